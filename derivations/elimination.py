@@ -1,0 +1,258 @@
+"""Derivation (c): the slice singularity function and the direct-kinematics polynomial.
+
+Slice function (Section IV, Steps 1-3).  With B1 = rho1 (cos theta1, sin theta1),
+the constraint equations (5) give rho2 (c2, s2) and rho3 (c3, s3) as functions of
+(rho1, theta1, alpha); rho2, rho3 are Eq. (6).  Substituting into Eq. (4) and
+multiplying by rho2 rho3 (Eq. (4) is trilinear in the leg directions) removes every
+square root:
+
+    S(rho1, theta1, alpha) = rho2 rho3 Eq4 = -det(A) / (8 rho1),
+
+a trigonometric polynomial whose zero set, for rho2 rho3 > 0, is exactly the
+singularity set of the slice rho1 = const.
+
+Direct kinematics.  Subtracting F1 from F2 and F3 leaves two equations linear in
+(x, y); Cramer's rule gives x = X/D, y = Y/D with X, Y, D polynomials in cos alpha,
+sin alpha, and F1 = 0 becomes
+
+    P(alpha) = X^2 + Y^2 - rho1^2 D^2 = 0.
+
+P is proved here to have no harmonics above 3: it is a trigonometric polynomial of
+degree 3, a0 + sum_k (a_k cos k alpha + b_k sin k alpha), with at most 6 real roots.
+In t = tan(alpha/2) its numerator is (1 + t^2)^3 times a sextic S(t) (the factor
+(1 + t^2)^3 is spurious: it has no real root); the numeric code uses the Fourier
+form on the circle, with a rotated half-angle chart, so alpha = pi (where the
+sextic's leading coefficient P(pi) may vanish) is an ordinary point.
+
+Run alone: ``python derivations/elimination.py``; writes rprsym/_generated/slice.py,
+rprsym/_generated/direct_kinematics.py and reports/derivations/elimination.tex, and
+exits 1 if a check fails.
+"""
+
+import sympy as sp
+
+import _codegen
+import _model as m
+
+SCRIPT = "elimination.py"
+d3, beta, t, z = sp.symbols("d3 beta t z", real=True)
+FOURIER_NAMES = ("a0", "a1", "b1", "a2", "b2", "a3", "b3")
+
+
+def slice_legs():
+    """u2, u3 of Eq. (5) with B1 = rho1 (cos theta1, sin theta1)."""
+    px, py = m.rho1 * sp.cos(m.theta1), m.rho1 * sp.sin(m.theta1)
+    return m.leg_vectors(px, py, m.alpha)[1:], (px, py)
+
+
+def paper_eq6():
+    """Eq. (6) as printed, squared, with d3, beta explicit."""
+    r1, t1, a = m.rho1, m.theta1, m.alpha
+    rho2_sq = (-m.a2x + r1 * sp.cos(t1) + m.d1 * sp.cos(a)) ** 2 + (r1 * sp.sin(t1) + m.d1 * sp.sin(a)) ** 2
+    rho3_sq = (m.a3x - r1 * sp.cos(t1) - d3 * sp.cos(a + beta)) ** 2 + (
+        m.a3y - r1 * sp.sin(t1) - d3 * sp.sin(a + beta)
+    ) ** 2
+    return rho2_sq, rho3_sq
+
+
+def slice_part():
+    """Checks, kernels and LaTeX of the slice function."""
+    (u2, u3), (px, py) = slice_legs()
+    polar = {m.b3x: d3 * sp.cos(beta), m.b3y: d3 * sp.sin(beta)}
+    rho2_sq, rho3_sq = paper_eq6()
+    c1, s1 = sp.cos(m.theta1), sp.sin(m.theta1)
+    S = m.eq4([c1, u2[0], u3[0]], [s1, u2[1], u3[1]])
+    det_a = -8 * m.eq4([px, u2[0], u3[0]], [py, u2[1], u3[1]])  # velocity_model.py's det(A)
+    angles = [m.theta1, m.alpha, beta]
+    checks = {
+        "Eq. (6) for rho2 equals |B2 - A2| from Eq. (5)": m.identical(u2.dot(u2), rho2_sq, angles),
+        "Eq. (6) for rho3 equals |B3 - A3| from Eq. (5)": m.identical(u3.dot(u3).subs(polar), rho3_sq, angles),
+        "slice function S = rho2 rho3 Eq4 = -det(A) / (8 rho1)": m.identical(-8 * m.rho1 * S, det_a, angles),
+    }
+    args = (m.rho1, m.theta1, m.alpha) + m.GEOMETRY
+    geo_doc = "Geometry as in rprsym.Manipulator.kernel_geometry."
+    kernels = [
+        _codegen.Kernel(
+            "slice_function",
+            args,
+            [S],
+            "Slice singularity function S(rho1, theta1, alpha) = rho2 rho3 Eq4 = -det(A)/(8 rho1).\n\n"
+            "rho1: leg 1 length; theta1: direction of leg 1 (B1 = rho1 (cos, sin)), radians; alpha:\n"
+            f"platform angle, radians.  Zero exactly on the singular set when rho2 rho3 > 0.  {geo_doc}\n"
+            "Returns the broadcast shape (length unit squared).",
+            (),
+        ),
+        _codegen.Kernel(
+            "slice_function_gradient",
+            args,
+            [sp.diff(S, v) for v in (m.rho1, m.theta1, m.alpha)],
+            f"Gradient of slice_function with respect to (rho1, theta1, alpha).  {geo_doc}\n"
+            "Returns shape (..., 3).",
+            (3,),
+        ),
+        _codegen.Kernel(
+            "slice_leg_lengths",
+            args,
+            [sp.sqrt(u2.dot(u2)), sp.sqrt(u3.dot(u3))],
+            f"Eq. (6): (rho2, rho3) of the configuration (rho1, theta1, alpha).  {geo_doc}\n"
+            "Returns shape (..., 2).",
+            (2,),
+        ),
+    ]
+    tex = (
+        "With $B_1 = \\rho_1(\\cos\\theta_1, \\sin\\theta_1)$, Eq.~(5) gives $\\rho_2, \\rho_3$ of Eq.~(6) and"
+        " multiplying Eq.~(4) by $\\rho_2\\rho_3$ gives the slice function\n"
+        + _codegen.latex_equation("slice", sp.Symbol("S(\\rho_1, \\theta_1, \\alpha)"), S)
+        + "proved equal to $-\\det\\mathbf{A}/(8\\rho_1)$.\n"
+    )
+    return checks, kernels, tex
+
+
+def linear_position():
+    """X, Y, D with x = X/D, y = Y/D solving F2 - F1 = F3 - F1 = 0 (Cramer)."""
+    ca, sa = sp.cos(m.alpha), sp.sin(m.alpha)
+    p2, q2 = m.d1 * ca - m.a2x, m.d1 * sa
+    p3, q3 = m.b3x * ca - m.b3y * sa - m.a3x, m.b3x * sa + m.b3y * ca - m.a3y
+    e2 = -(p2**2 + q2**2 + m.rho1**2 - m.rho2**2)
+    e3 = -(p3**2 + q3**2 + m.rho1**2 - m.rho3**2)
+    X, Y, D = e2 * q3 - e3 * q2, p2 * e3 - p3 * e2, 2 * (p2 * q3 - p3 * q2)
+    linear = [2 * X * p + 2 * Y * q - e * D for p, q, e in ((p2, q2, e2), (p3, q3, e3))]
+    return X, Y, D, linear
+
+
+def fourier(expr):
+    """Fourier coefficients (a0, a1, b1, ..., a4, b4) of a trig polynomial in alpha."""
+    poly, ((ca, sa),) = m.trig_to_poly(expr, [m.alpha])
+    laurent = sp.expand(poly.subs({ca: (z + 1 / z) / 2, sa: (z - 1 / z) / (2 * sp.I)}) * z**4)
+    c = sp.Poly(laurent, z).all_coeffs()[::-1]  # c[j] multiplies z**(j - 4)
+    c = c + [0] * (9 - len(c))
+    out = [sp.expand(c[4])]
+    for k in range(1, 5):
+        out += [sp.expand(c[4 + k] + c[4 - k]), sp.expand(sp.I * (c[4 + k] - c[4 - k]))]
+    return out
+
+
+# Monomials in (rho1^2, rho2^2, rho3^2) of degree <= 2: P is quadratic in the squared leg lengths.
+RHO_MONOMIALS = ((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (2, 0, 0), (1, 1, 0), (1, 0, 1), (0, 2, 0), (0, 1, 1), (0, 0, 2))
+
+
+def rho_matrix(coeffs):
+    """Matrix M (len(coeffs) x 10) with coeffs = M @ monomials(rho^2), and whether it is exact."""
+    rows = []
+    exact = True
+    for c in coeffs:
+        poly = sp.Poly(c, *m.RHO)
+        terms = {tuple(e // 2 for e in mono): coeff for mono, coeff in poly.terms()}
+        exact &= all(all(e % 2 == 0 for e in mono) for mono in poly.monoms()) and set(terms) <= set(RHO_MONOMIALS)
+        rows.append([sp.factor(terms.get(mono, 0)) for mono in RHO_MONOMIALS])
+    return sp.Matrix(rows), exact
+
+
+def half_angle_matrix():
+    """7x7 matrix T with sextic coefficients (ascending in t) = T @ (a0, a1, b1, ..., b3).
+
+    (1 + t^2)^3 cos(k alpha) and (1 + t^2)^3 sin(k alpha) are polynomials of degree
+    6 in t = tan(alpha/2).
+    """
+    ca, sa = (1 - t**2) / (1 + t**2), 2 * t / (1 + t**2)
+    basis = [sp.Integer(1)]
+    for k in range(1, 4):
+        ck = sp.expand_trig(sp.cos(k * m.alpha)).subs({sp.cos(m.alpha): ca, sp.sin(m.alpha): sa})
+        sk = sp.expand_trig(sp.sin(k * m.alpha)).subs({sp.cos(m.alpha): ca, sp.sin(m.alpha): sa})
+        basis += [ck, sk]
+    cols = [sp.Poly(sp.cancel(b * (1 + t**2) ** 3), t).all_coeffs()[::-1] for b in basis]
+    cols = [c + [0] * (7 - len(c)) for c in cols]
+    return sp.Matrix(7, 7, lambda i, j: cols[j][i])
+
+
+def dk_part():
+    """Checks, kernels and LaTeX of the direct-kinematics polynomial."""
+    X, Y, D, linear = linear_position()
+    P = X**2 + Y**2 - m.rho1**2 * D**2
+    coeffs = fourier(P)
+    tmat = half_angle_matrix()
+    half = {sp.cos(m.alpha): (1 - t**2) / (1 + t**2), sp.sin(m.alpha): 2 * t / (1 + t**2)}
+    numerator, denominator = sp.fraction(sp.together(P.subs(half)))
+    sextic, remainder = sp.div(sp.Poly(sp.expand(numerator), t), sp.Poly((1 + t**2) ** 3, t))
+    sextic_coeffs = sextic.all_coeffs()[::-1]
+    from_fourier = tmat * sp.Matrix(coeffs[:7])
+    rmat, quadratic = rho_matrix(coeffs[:7])
+    checks = {
+        "x = X/D, y = Y/D solve F2 - F1 = 0 and F3 - F1 = 0": all(m.identical(e, 0, [m.alpha]) for e in linear),
+        "P = X^2 + Y^2 - rho1^2 D^2 has no 4th harmonic: trig degree 3, <= 6 real roots": coeffs[7] == 0
+        and coeffs[8] == 0,
+        "P = a0 + sum a_k cos k alpha + b_k sin k alpha (Fourier form exact)": m.identical(
+            P,
+            coeffs[0] + sum(coeffs[2 * k - 1] * sp.cos(k * m.alpha) + coeffs[2 * k] * sp.sin(k * m.alpha) for k in (1, 2, 3)),
+            [m.alpha],
+        ),
+        "P(alpha) = S(t) / (1 + t^2)^3, t = tan(alpha/2), S of degree 6 (spurious factor removed)": remainder.is_zero
+        and sextic.degree() <= 6
+        and sp.expand(denominator - (1 + t**2) ** 6) == 0,
+        "Fourier coefficients are quadratic in (rho1^2, rho2^2, rho3^2)": quadratic,
+        "sextic coefficients = T @ Fourier coefficients": all(
+            sp.expand(a - b) == 0 for a, b in zip(from_fourier, sextic_coeffs + [0] * (7 - len(sextic_coeffs)))
+        ),
+    }
+    rho_args = m.RHO + m.GEOMETRY
+    geo_doc = "Geometry as in rprsym.Manipulator.kernel_geometry."
+    items = [
+        _codegen.Constant(
+            "HALF_ANGLE_MATRIX",
+            tmat,
+            "Sextic coefficients in t = tan(alpha/2), ascending, = HALF_ANGLE_MATRIX @ (a0, a1, b1, a2, b2, a3, b3):\n"
+            "(1 + t^2)^3 P(alpha) = S(t).",
+        ),
+        _codegen.Constant(
+            "RHO_MONOMIALS",
+            sp.Matrix(RHO_MONOMIALS),
+            "Exponents of (rho1^2, rho2^2, rho3^2) in the monomials that dk_fourier_matrix multiplies.",
+        ),
+        _codegen.Kernel(
+            "dk_fourier_matrix",
+            m.GEOMETRY,
+            list(rmat),
+            "Matrix M, shape (..., 7, 10), of the direct-kinematics polynomial's Fourier coefficients:\n"
+            "(a0, a1, b1, a2, b2, a3, b3) = M @ prod((rho1^2, rho2^2, rho3^2) ** RHO_MONOMIALS, axis=-1), with\n"
+            "P(alpha) = X^2 + Y^2 - rho1^2 D^2 = a0 + sum_k a_k cos(k alpha) + b_k sin(k alpha).\n\n"
+            f"Depends on the geometry only: evaluate once per manipulator.  {geo_doc}",
+            (7, 10),
+        ),
+        _codegen.Kernel(
+            "platform_position",
+            (m.alpha,) + rho_args,
+            [X, Y, D],
+            "(X, Y, D) with B1 = (X/D, Y/D) for a root alpha of the direct-kinematics polynomial.\n\n"
+            f"D = 0 where the linear system of F2 - F1, F3 - F1 degenerates.  {geo_doc}\n"
+            "Returns shape (..., 3).",
+            (3,),
+        ),
+    ]
+    names = [sp.Symbol(n) for n in FOURIER_NAMES]
+    tex = (
+        "Eliminating $(x, y)$ with the two linear equations $F_2 - F_1 = F_3 - F_1 = 0$ gives"
+        " $x = X/D$, $y = Y/D$ and\n"
+        + _codegen.latex_equation("dk", sp.Symbol("P(\\alpha)"), sp.Symbol("X^2 + Y^2 - \\rho_1^2 D^2"))
+        + "a trigonometric polynomial of degree 3 (its fourth harmonic vanishes identically):"
+        " $P = a_0 + \\sum_{k=1}^3 a_k\\cos k\\alpha + b_k \\sin k\\alpha$. In $t = \\tan(\\alpha/2)$,"
+        " $(1+t^2)^3 P = S(t)$ of degree 6, with coefficients\n"
+        + _codegen.latex_equation("halfangle", sp.Matrix(sp.symbols("s0:7")), tmat * sp.Matrix(names))
+        + "For the record, $a_3 = "
+        + _codegen.latex(sp.factor(coeffs[5]))
+        + "$.\n"
+    )
+    return checks, items, tex
+
+
+def derive():
+    slice_checks, slice_kernels, slice_tex = slice_part()
+    dk_checks, dk_items, dk_tex = dk_part()
+    modules = {
+        "slice.py": _codegen.module_source(SCRIPT, "Slice kernels: the singularity function of (rho1, theta1, alpha), Eq. (6).", slice_kernels),
+        "direct_kinematics.py": _codegen.module_source(SCRIPT, "Direct-kinematics kernels: the degree-3 trigonometric polynomial P(alpha).", dk_items),
+    }
+    return {**slice_checks, **dk_checks}, modules, slice_tex + dk_tex
+
+
+if __name__ == "__main__":
+    _codegen.main(derive, SCRIPT)

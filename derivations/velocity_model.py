@@ -1,0 +1,133 @@
+"""Derivation (b): the velocity model A t + B qdot = 0, Eq. (2), and det(A) vs Eq. (4).
+
+Constraint equations, Eq. (1): F_i(x, q) = |B_i - A_i|^2 - rho_i^2 = 0, i = 1, 2, 3,
+with the pose x = (x, y, alpha) of B1.  Differentiating in time with
+t = [w, c_dot] = [alpha_dot, x_dot, y_dot] (B1 the operational point) gives
+
+    A = dF/d(alpha, x, y),   B = dF/dq = diag(-2 rho_i).
+
+Proved here by exact algebra (canonical polynomials in x, y, cos alpha, sin alpha):
+
+    det(A) = -8 rho1 rho2 rho3 * Eq4(theta1, theta2, theta3),
+
+where theta_i is the direction of leg i, u_i = B_i - A_i = rho_i (cos theta_i,
+sin theta_i).  The factor -8 rho1 rho2 rho3 vanishes only when a leg length is zero
+(B_i = A_i); there theta_i is undefined and row i of A, which is 2 [(B_i - B1) x u_i,
+u_i], is zero, so A is singular although Eq. (4) says nothing.  Everywhere else
+det(A) = 0 <=> Eq. (4).
+
+Run alone: ``python derivations/velocity_model.py``; writes rprsym/_generated/pose.py
+and reports/derivations/velocity_model.tex and exits 1 if a check fails.
+"""
+
+import sympy as sp
+
+import _codegen
+import _model as m
+
+SCRIPT = "velocity_model.py"
+POSE = (m.x, m.y, m.alpha)
+
+
+def constraints():
+    """F(x, q), Eq. (1): squared leg length minus rho_i^2, one per leg."""
+    u = m.leg_vectors(*POSE)
+    return sp.Matrix([ui.dot(ui) - r**2 for ui, r in zip(u, m.RHO)])
+
+
+def cross(a, b):
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def derive():
+    F = constraints()
+    A = F.jacobian([m.alpha, m.x, m.y])
+    B = F.jacobian(list(m.RHO))
+    det_a = A.det(method="berkowitz")
+    u = m.leg_vectors(*POSE)
+    b = m.platform_points(*POSE)
+    eq4_of_u = m.eq4([ui[0] for ui in u], [ui[1] for ui in u])  # = rho1 rho2 rho3 Eq4(theta)
+    lam = sp.symbols("lambda1:4", positive=True)
+    c, s = sp.symbols("c1:4"), sp.symbols("s1:4")
+    scaled = m.eq4([l * ci for l, ci in zip(lam, c)], [l * si for l, si in zip(lam, s)])
+    rows_ok = all(
+        m.identical(A.row(i).T, 2 * sp.Matrix([cross(b[i] - b[0], u[i]), u[i][0], u[i][1]]), [m.alpha])
+        for i in range(3)
+    )
+    checks = {
+        "B = dF/dq = diag(-2 rho_i)": B == sp.diag(*[-2 * r for r in m.RHO]),
+        "row i of A = 2 [(B_i - B1) x u_i, u_i] (zero when rho_i = 0)": rows_ok,
+        "Eq. (4) is trilinear: Eq4(u_1, u_2, u_3) = rho1 rho2 rho3 Eq4(theta)": sp.expand(
+            scaled - lam[0] * lam[1] * lam[2] * m.eq4(c, s)
+        )
+        == 0,
+        "det(A) = -8 rho1 rho2 rho3 Eq4(theta) (exact, in pose coordinates)": m.identical(
+            det_a, -8 * eq4_of_u, [m.alpha]
+        ),
+    }
+    geo_doc = "geometry as in rprsym.Manipulator.kernel_geometry"
+    kernels = [
+        _codegen.Kernel(
+            "leg_lengths",
+            POSE + m.GEOMETRY,
+            [sp.sqrt(ui.dot(ui)) for ui in u],
+            "Inverse kinematics: leg lengths (rho1, rho2, rho3) of the pose (x, y, alpha).\n\n"
+            f"x, y: position of B1 (length unit); alpha: angle of B1->B2, radians; {geo_doc}.\n"
+            "Broadcasts; returns shape (..., 3).",
+            (3,),
+        ),
+        _codegen.Kernel(
+            "constraint_residuals",
+            POSE + m.RHO + m.GEOMETRY,
+            list(F),
+            "Eq. (1): F_i = |B_i - A_i|^2 - rho_i^2 for i = 1, 2, 3 (length unit squared).\n\n"
+            f"Pose as in leg_lengths, rho the leg lengths; {geo_doc}.  Returns shape (..., 3).",
+            (3,),
+        ),
+        _codegen.Kernel(
+            "jacobian_a",
+            POSE + m.GEOMETRY,
+            list(A),
+            "Matrix A of the velocity model A t + B qdot = 0, Eq. (2): A = dF/d(alpha, x, y).\n\n"
+            "Columns follow t = [w, x_dot, y_dot] (B1 the operational point); B = diag(-2 rho_i).\n"
+            f"{geo_doc}.  Returns shape (..., 3, 3).",
+            (3, 3),
+        ),
+        _codegen.Kernel(
+            "det_a",
+            POSE + m.GEOMETRY,
+            [-8 * eq4_of_u],
+            "det(A) in pose coordinates, = -8 rho1 rho2 rho3 Eq4 (proved in derivations/velocity_model.py).\n\n"
+            f"Its sign is the aspect of the pose; zero on the singularity surface.  {geo_doc}.\n"
+            "Returns the broadcast shape.",
+            (),
+        ),
+        _codegen.Kernel(
+            "det_a_gradient",
+            POSE + m.GEOMETRY,
+            [sp.diff(-8 * eq4_of_u, v) for v in POSE],
+            f"Gradient of det(A) with respect to (x, y, alpha).  {geo_doc}.  Returns shape (..., 3).",
+            (3,),
+        ),
+    ]
+    module = _codegen.module_source(SCRIPT, "Pose-space kernels: inverse kinematics, Eq. (1), A of Eq. (2), det(A).", kernels)
+    tex = (
+        "Constraint equations $F(\\mathbf{x}, \\mathbf{q}) = 0$, Eq.~(1), with $(b_{3x}, b_{3y}) ="
+        " d_3(\\cos\\beta, \\sin\\beta)$:\n"
+        + "".join(_codegen.latex_equation(f"F{i + 1}", f) for i, f in enumerate(F))
+        + "Differentiating gives $\\mathbf{A}\\mathbf{t} + \\mathbf{B}\\dot{\\mathbf{q}} = 0$ with"
+        " $\\mathbf{t} = [\\omega, \\dot{x}, \\dot{y}]^T$ and $\\mathbf{B} = "
+        + _codegen.latex(B)
+        + "$; row $i$ of $\\mathbf{A}$ is $2\\,[(B_i - B_1)\\times u_i,\\; u_i^T]$, $u_i = B_i - A_i$.\n"
+        "Exact algebra proves\n"
+        "\\begin{equation}\\label{eq:detA}\n\\det \\mathbf{A} = -8\\,\\rho_1\\rho_2\\rho_3\\,"
+        "\\left(A_{2x}s_2s_{31} + (A_{3x}s_3 - A_{3y}c_3)s_{12}\\right),\n\\end{equation}\n"
+        "the factor vanishing only where a leg length is zero ($B_i = A_i$, $\\theta_i$ undefined,"
+        " row $i$ of $\\mathbf{A}$ zero). In pose coordinates\n"
+        + _codegen.latex_equation("detA-pose", sp.Symbol("\\det A"), -8 * eq4_of_u)
+    )
+    return checks, {"pose.py": module}, tex
+
+
+if __name__ == "__main__":
+    _codegen.main(derive, SCRIPT)

@@ -1,0 +1,377 @@
+"""Inverse and direct kinematics, det(A) and aspects, vectorized over many poses or joint vectors.
+
+Poses are arrays (..., 3) of (x, y, alpha): B1 and the angle of B1->B2, radians.
+Joint vectors are arrays (..., 3) of leg lengths (rho1, rho2, rho3) > 0.
+
+Direct kinematics (all assembly modes).  derivations/elimination.py reduces the
+problem to the trigonometric polynomial P(alpha) of degree 3 (at most 6 real roots)
+with B1 = (X/D, Y/D).  Its real roots are isolated without a chart singularity:
+
+1. the critical points of P are the roots of P', found as eigenvalues of the
+   companion matrix of P' written in a rotated half-angle chart
+   t = tan((alpha - psi + pi)/2), psi the sample angle where |P'| is largest, so the
+   chart's point at infinity is far from any critical point (alpha = pi is an
+   ordinary point; the plain tan(alpha/2) sextic loses its leading coefficient there);
+2. between two consecutive critical points P is monotone: a sign change brackets
+   exactly one root, refined by safeguarded Newton; a critical point where |P| is
+   at rounding level is a double root (two modes coalescing, a singularity);
+3. each root gives B1 = (X/D, Y/D), or, where the linear system degenerates
+   (|D| tiny), the intersections of the circles of legs 1 and 2; every candidate is
+   polished by Newton on the constraint equations (1) and kept only if its leg
+   lengths reproduce rho to DK_TOLERANCE; duplicates are merged.
+"""
+
+import concurrent.futures
+import dataclasses
+import functools
+import os
+
+import numpy as np
+
+from ._generated import direct_kinematics as _dk
+from ._generated import pose as _pose
+from .errors import InvalidJointVectorError, InvalidPoseError
+
+MAX_MODES = 6
+# A solution is kept when |IK(pose) - rho| <= DK_TOLERANCE * max(1, max rho).  Newton on
+# Eq. (1) reaches ~1e-14 at regular poses; 1e-9 leaves room near double roots, where
+# the pose is only determined to sqrt(rounding) but its leg lengths still match.
+DK_TOLERANCE = 1e-9
+# Relative size of P, against its largest Fourier coefficient, under which a critical
+# point counts as a root (a double root): a few thousand rounding errors of P.
+DOUBLE_ROOT_RTOL = 1e-12
+# Two solutions closer than this (relative to the robot's size) are one assembly mode.
+DUPLICATE_RTOL = 1e-7
+CHUNK = 8192
+
+
+def _as_array(values, error, what):
+    arr = np.asarray(values, dtype=float)
+    if arr.shape[-1:] != (3,):
+        raise error(f"{what} must have a last axis of length 3, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        bad = arr[~np.all(np.isfinite(arr), axis=-1)][0] if arr.ndim > 1 else arr
+        raise error(f"{what} {bad.tolist()} is not finite")
+    return arr
+
+
+def check_poses(poses):
+    """Poses as a float array (..., 3); InvalidPoseError if not finite or of the wrong shape."""
+    return _as_array(poses, InvalidPoseError, "pose (x, y, alpha)")
+
+
+def check_joint_vectors(rho):
+    """Joint vectors as a float array (..., 3); InvalidJointVectorError unless finite and > 0."""
+    arr = _as_array(rho, InvalidJointVectorError, "joint vector (rho1, rho2, rho3)")
+    bad = np.any(arr <= 0, axis=-1)
+    if np.any(bad):
+        raise InvalidJointVectorError(f"joint vector {arr[bad][0].tolist() if arr.ndim > 1 else arr.tolist()} has a leg length <= 0")
+    return arr
+
+
+def leg_lengths(manipulator, poses):
+    """Inverse kinematics: leg lengths (..., 3) of poses (..., 3) = (x, y, alpha)."""
+    p = check_poses(poses)
+    return _pose.leg_lengths(p[..., 0], p[..., 1], p[..., 2], **manipulator.kernel_geometry)
+
+
+def det_a(manipulator, poses):
+    """det(A) of Eq. (2) at poses (..., 3); zero on singular poses (length unit^3... see derivations)."""
+    p = check_poses(poses)
+    return _pose.det_a(p[..., 0], p[..., 1], p[..., 2], **manipulator.kernel_geometry)
+
+
+def aspect(manipulator, poses):
+    """Sign of det(A), +1 or -1 (0 only on an exactly singular pose): the aspect of each pose."""
+    return np.sign(det_a(manipulator, poses)).astype(int)
+
+
+@dataclasses.dataclass(frozen=True)
+class AssemblyMode:
+    """One solution of the direct kinematics: pose of B1, platform angle and aspect."""
+
+    x: float
+    y: float
+    alpha: float
+    det_sign: int
+
+    @property
+    def pose(self):
+        return (self.x, self.y, self.alpha)
+
+
+@dataclasses.dataclass(frozen=True)
+class DirectKinematicsBatch:
+    """All real assembly modes of N joint vectors.
+
+    Attributes
+    ----------
+    rho : ndarray (N, 3)
+    poses : ndarray (N, 6, 3)
+        Solutions (x, y, alpha) sorted by alpha in (-pi, pi]; rows past count[i] are NaN.
+    det_sign : ndarray (N, 6) of int
+        Aspect of each solution; 0 past count[i].
+    count : ndarray (N,) of int
+        Number of real assembly modes (0 to 6; even except on singularities).
+    """
+
+    rho: np.ndarray
+    poses: np.ndarray
+    det_sign: np.ndarray
+    count: np.ndarray
+
+    def modes(self, i):
+        """The solutions of joint vector i as a list of AssemblyMode."""
+        return [AssemblyMode(*map(float, self.poses[i, k]), int(self.det_sign[i, k])) for k in range(self.count[i])]
+
+
+def direct_kinematics(manipulator, rho):
+    """All real assembly modes of one joint vector (rho1, rho2, rho3), sorted by alpha."""
+    rho = check_joint_vectors(rho)
+    if rho.shape != (3,):
+        raise InvalidJointVectorError(f"expected one joint vector of 3 leg lengths, got shape {rho.shape}")
+    return direct_kinematics_batch(manipulator, rho[None, :]).modes(0)
+
+
+def direct_kinematics_batch(manipulator, rho, workers=None):
+    """All real assembly modes of joint vectors rho (N, 3); see the module docstring.
+
+    Chunks run on `workers` threads (default: the CPU count); NumPy's batched
+    eigenvalue and array kernels release the GIL.
+    """
+    rho = check_joint_vectors(rho).reshape(-1, 3)
+    chunks = [rho[i : i + CHUNK] for i in range(0, len(rho), CHUNK)] or [rho]
+    solve = functools.partial(_solve_chunk, manipulator)
+    workers = workers or os.cpu_count() or 1
+    if len(chunks) == 1 or workers == 1:
+        parts = [solve(c) for c in chunks]
+    else:
+        with concurrent.futures.ThreadPoolExecutor(workers) as pool:
+            parts = list(pool.map(solve, chunks))
+    poses, signs, counts = (np.concatenate(p) for p in zip(*parts))
+    return DirectKinematicsBatch(rho, poses, signs, counts)
+
+
+@functools.lru_cache(maxsize=64)
+def _fourier_matrix(manipulator):
+    return _dk.dk_fourier_matrix(**manipulator.kernel_geometry)
+
+
+def fourier_coefficients(manipulator, rho):
+    """Fourier coefficients (..., 7) = (a0, a1, b1, a2, b2, a3, b3) of P(alpha) at joint vectors rho."""
+    r2 = np.asarray(rho, dtype=float) ** 2
+    monomials = np.prod(r2[..., None, :] ** _dk.RHO_MONOMIALS, axis=-1)
+    return monomials @ _fourier_matrix(manipulator).T
+
+
+def half_angle_polynomial(coefficients, phi=0.0):
+    """Sextic S(t), coefficients ascending, with (1 + t^2)^3 P(phi + 2 arctan t) = S(t).
+
+    phi = 0 gives the classical tan(alpha/2) sextic of derivations/elimination.py.
+    """
+    return _rotate(coefficients, phi) @ _dk.HALF_ANGLE_MATRIX.T
+
+
+def trig_eval(coefficients, alpha):
+    """P(alpha) and P'(alpha) for Fourier coefficients (..., 7) broadcast against alpha."""
+    c = coefficients
+    c1, s1 = np.cos(alpha), np.sin(alpha)
+    c2, s2 = 2 * c1 * c1 - 1, 2 * s1 * c1
+    c3, s3 = c1 * c2 - s1 * s2, s1 * c2 + c1 * s2
+    a0, a1, b1, a2, b2, a3, b3 = (c[..., k] for k in range(7))
+    value = a0 + a1 * c1 + b1 * s1 + a2 * c2 + b2 * s2 + a3 * c3 + b3 * s3
+    slope = b1 * c1 - a1 * s1 + 2 * (b2 * c2 - a2 * s2) + 3 * (b3 * c3 - a3 * s3)
+    return value, slope
+
+
+def derivative_coefficients(coefficients):
+    """Fourier coefficients of P' from those of P."""
+    c = coefficients
+    k = np.array([1.0, 1.0, 2.0, 2.0, 3.0, 3.0])
+    out = np.zeros_like(c)
+    out[..., 1::2] = k[::2] * c[..., 2::2]  # a'_k = k b_k
+    out[..., 2::2] = -k[1::2] * c[..., 1::2]  # b'_k = -k a_k
+    return out
+
+
+def _rotate(coefficients, phi):
+    """Coefficients of g(beta) = P(beta + phi)."""
+    c = np.asarray(coefficients, dtype=float)
+    phi = np.asarray(phi, dtype=float)
+    out = c.copy()
+    for k in (1, 2, 3):
+        ck, sk = np.cos(k * phi), np.sin(k * phi)
+        a, b = c[..., 2 * k - 1], c[..., 2 * k]
+        out[..., 2 * k - 1] = a * ck + b * sk
+        out[..., 2 * k] = b * ck - a * sk
+    return out
+
+
+def _critical_angles(coefficients):
+    """(n, 6) angles including every real critical point of P (extra points are harmless)."""
+    dcoef = derivative_coefficients(coefficients)
+    samples = np.linspace(-np.pi, np.pi, 12, endpoint=False)
+    values = trig_eval(dcoef[:, None, :], samples[None, :])[0]
+    psi = samples[np.argmax(np.abs(values), axis=1)]
+    phi = psi - np.pi  # t = infinity <=> alpha = psi, where |P'| is largest
+    sextic = half_angle_polynomial(dcoef, phi)
+    lead = sextic[:, 6:7]
+    flat = lead[:, 0] == 0  # P' identically zero: P constant, no critical point
+    lead = np.where(lead == 0, 1.0, lead)
+    companion = np.zeros((len(sextic), 6, 6))
+    companion[:, 0, :] = -sextic[:, 5::-1] / lead
+    companion[:, np.arange(1, 6), np.arange(5)] = 1.0
+    roots = np.linalg.eigvals(companion)
+    angles = phi[:, None] + 2 * np.arctan(roots.real)
+    angles[flat] = np.linspace(-np.pi, np.pi, 6, endpoint=False)
+    return np.sort(np.mod(angles + np.pi, 2 * np.pi) - np.pi, axis=1)
+
+
+def _bracketed_roots(coefficients, left, right):
+    """Root of P in each bracket [left, right] with a sign change (safeguarded Newton).
+
+    coefficients (m, 7), left and right (m,): one bracket per row.  Converged rows
+    (step below 1e-14 rad, far under what the Newton polish on Eq. (1) needs) leave
+    the active set.
+    """
+    f_left = trig_eval(coefficients, left)[0]
+    f_right = trig_eval(coefficients, right)[0]
+    x = left - f_left * (right - left) / (f_right - f_left)  # regula falsi start (f_left f_right < 0)
+    active = np.arange(len(x))
+    for _ in range(60):
+        if active.size == 0:
+            break
+        c, xa, la, ra, fla = coefficients[active], x[active], left[active], right[active], f_left[active]
+        f, df = trig_eval(c, xa)
+        same = np.sign(f) == np.sign(fla)
+        la, fla = np.where(same, xa, la), np.where(same, f, fla)
+        ra = np.where(same, ra, xa)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            newton = xa - f / df
+        inside = (newton > la) & (newton < ra)
+        new = np.where(f == 0, xa, np.where(inside, newton, 0.5 * (la + ra)))
+        x[active], left[active], right[active], f_left[active] = new, la, ra, fla
+        active = active[np.abs(new - xa) > 1e-14 * (1 + np.abs(xa))]
+    return x
+
+
+def _alpha_candidates(coefficients):
+    """Candidate roots of P: (row, alpha) pairs, from brackets and from touching critical points."""
+    crit = _critical_angles(coefficients)
+    right = np.concatenate([crit[:, 1:], crit[:, :1] + 2 * np.pi], axis=1)
+    scale = np.max(np.abs(coefficients), axis=1, keepdims=True)
+    f_crit = trig_eval(coefficients[:, None, :], crit)[0]
+    f_right = np.concatenate([f_crit[:, 1:], f_crit[:, :1]], axis=1)
+    row_b, col_b = np.nonzero(f_crit * f_right < 0)
+    roots = _bracketed_roots(coefficients[row_b], crit[row_b, col_b], right[row_b, col_b])
+    row_t, col_t = np.nonzero(np.abs(f_crit) <= DOUBLE_ROOT_RTOL * scale)
+    return np.concatenate([row_b, row_t]), np.concatenate([roots, crit[row_t, col_t]])
+
+
+def _circle_fallback(manipulator, alpha, rho):
+    """Poses at angle alpha from circle 1 (|B1| = rho1) and circle 2 (|B1 + d1 e - A2| = rho2)."""
+    centre = np.array([manipulator.a2x - manipulator.d1 * np.cos(alpha), -manipulator.d1 * np.sin(alpha)])
+    dist = np.hypot(*centre)
+    if dist == 0:
+        return []
+    along = (rho[0] ** 2 - rho[1] ** 2 + dist**2) / (2 * dist)
+    h2 = rho[0] ** 2 - along**2
+    if h2 < -(DK_TOLERANCE * max(1.0, rho.max())) ** 2:
+        return []
+    h = np.sqrt(max(h2, 0.0))
+    u = centre / dist
+    foot = along * u
+    normal = np.array([-u[1], u[0]])
+    return [(*(foot + s * h * normal), alpha) for s in (1.0, -1.0)]
+
+
+def _newton_polish(manipulator, poses, rho, max_steps=8):
+    """Newton on Eq. (1) with J = A, until |IK - rho| meets DK_TOLERANCE or max_steps.
+
+    A step is kept only where it lowers the residual, so a near-singular J (near a
+    double root) cannot throw a good pose away.  Returns (poses, residual).
+    """
+    geo = manipulator.kernel_geometry
+    p = poses.copy()
+    goal = 1e-14 * np.maximum(1.0, rho.max(axis=1))  # rounding level: stop early where reached
+
+    def residual(q, r):
+        return np.max(np.abs(_pose.leg_lengths(q[:, 0], q[:, 1], q[:, 2], **geo) - r), axis=1)
+
+    res = residual(p, rho)
+    active = np.flatnonzero(res > goal)
+    for _ in range(max_steps):
+        if active.size == 0:
+            break
+        q, r = p[active], rho[active]
+        F = _pose.constraint_residuals(q[:, 0], q[:, 1], q[:, 2], r[:, 0], r[:, 1], r[:, 2], **geo)
+        J = _pose.jacobian_a(q[:, 0], q[:, 1], q[:, 2], **geo)
+        regular = np.abs(np.linalg.det(J)) > 1e-300
+        J[~regular] = np.eye(3)
+        step = np.linalg.solve(J, -F[..., None])[..., 0]  # (d alpha, dx, dy)
+        step[~regular] = 0.0
+        trial = q + step[:, [1, 2, 0]]
+        trial_res = residual(trial, r)
+        better = trial_res < res[active]
+        p[active[better]], res[active[better]] = trial[better], trial_res[better]
+        active = active[better & (trial_res > goal[active])]
+    return p, res
+
+
+def _solve_chunk(manipulator, rho):
+    n = len(rho)
+    if n == 0:
+        return np.zeros((0, MAX_MODES, 3)), np.zeros((0, MAX_MODES), dtype=int), np.zeros(0, dtype=int)
+    coefficients = fourier_coefficients(manipulator, rho)
+    row, alpha = _alpha_candidates(coefficients)
+    geo = manipulator.kernel_geometry
+    r = rho[row]
+    X, Y, D = np.moveaxis(_dk.platform_position(alpha, r[:, 0], r[:, 1], r[:, 2], **geo), -1, 0)
+    # Near D = 0 the quotient X/D loses digits (X, Y -> 0 too): intersect circles instead.
+    degenerate = np.abs(D) <= 1e-6 * manipulator.scale**2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        poses = np.stack([X / D, Y / D, alpha], axis=1)
+    extra_rows, extra = [], []
+    for i in np.flatnonzero(degenerate):
+        for pose in _circle_fallback(manipulator, alpha[i], r[i]):
+            extra_rows.append(row[i])
+            extra.append(pose)
+    poses, row = poses[~degenerate], row[~degenerate]
+    if extra:
+        poses = np.concatenate([poses, np.array(extra)])
+        row = np.concatenate([row, np.array(extra_rows, dtype=int)])
+    poses, res = _newton_polish(manipulator, poses, rho[row])
+    good = res <= DK_TOLERANCE * np.maximum(1.0, rho[row].max(axis=1))
+    return _collect(manipulator, n, row[good], poses[good])
+
+
+def _collect(manipulator, n, row, poses):
+    """Group solutions per joint vector, merge duplicates, sort by alpha, attach aspects."""
+    poses = poses.copy()
+    poses[:, 2] = np.mod(poses[:, 2] + np.pi, 2 * np.pi) - np.pi
+    order = np.lexsort((poses[:, 2], row))
+    row, poses = row[order], poses[order]
+    starts = np.searchsorted(row, np.arange(n + 1))
+    slot = np.arange(len(row)) - starts[row]
+    width = max(int(slot.max()) + 1 if len(row) else 1, 1)
+    grid = np.full((n, width, 3), np.nan)
+    grid[row, slot] = poses
+    # Sorted by alpha, a duplicate sits next to its twin (or wraps from -pi to pi).
+    previous = np.roll(grid, 1, axis=1)
+    last = np.sum(~np.isnan(grid[..., 0]), axis=1) - 1
+    previous[:, 0] = grid[np.arange(n), np.maximum(last, 0)]
+    gap = np.abs(grid - previous)
+    gap[..., 2] = manipulator.scale * np.abs(np.mod(gap[..., 2] + np.pi, 2 * np.pi) - np.pi)
+    with np.errstate(invalid="ignore"):
+        duplicate = np.max(gap, axis=-1) <= DUPLICATE_RTOL * manipulator.scale  # NaN: empty slot
+    duplicate[:, 0] &= last > 0
+    keep = ~np.isnan(grid[..., 0]) & ~duplicate
+    count = np.minimum(keep.sum(axis=1), MAX_MODES)
+    rank = np.cumsum(keep, axis=1) - 1
+    out = np.full((n, MAX_MODES, 3), np.nan)
+    take = keep & (rank < MAX_MODES)
+    out[np.nonzero(take)[0], rank[take]] = grid[take]
+    signs = np.zeros((n, MAX_MODES), dtype=int)
+    filled = ~np.isnan(out[..., 0])
+    signs[filled] = aspect(manipulator, out[filled])
+    return out, signs, count
