@@ -100,6 +100,29 @@ def module_source(script, summary, items):
     return header + "\n\n" + "\n\n".join(parts)
 
 
+@dataclasses.dataclass
+class Derivation:
+    """What a derivation script produces.
+
+    checks: check name -> bool (exact symbolic results); modules: kernel file name ->
+    (module summary, [Kernel | Constant]); tex: the LaTeX fragment.
+    """
+
+    script: str
+    checks: dict
+    modules: dict
+    tex: str
+
+    def sources(self):
+        """Kernel file name -> generated Python source."""
+        return {name: module_source(self.script, summary, items) for name, (summary, items) in self.modules.items()}
+
+    def write(self, kernels_dir=KERNELS_DIR, tex_dir=TEX_DIR):
+        for name, source in self.sources().items():
+            write_text(pathlib.Path(kernels_dir) / name, source)
+        write_text(pathlib.Path(tex_dir) / self.script.replace(".py", ".tex"), self.tex)
+
+
 def write_text(path, text):
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)
@@ -126,21 +149,18 @@ def latex_equation(label, lhs, rhs=None):
     return "\\begin{equation}\\label{eq:" + label + "}\n" + body + "\n\\end{equation}\n"
 
 
-def main(derive, script, argv=None):
+def main(derive, argv=None):
     """Command-line entry point shared by the derivation scripts.
 
-    `derive()` returns (checks, modules, tex) where checks maps a check name to a
-    bool, modules maps a kernel file name to its source and tex is the LaTeX
-    fragment.  Writes them and exits 1 when any check fails.
+    Runs `derive()` (a Derivation), writes its kernels and LaTeX fragment, prints
+    the checks and exits 1 when any fails.
     """
-    parser = argparse.ArgumentParser(description=f"Run derivations/{script}.")
+    derivation = derive()
+    parser = argparse.ArgumentParser(description=f"Run derivations/{derivation.script}.")
     parser.add_argument("--kernels-dir", type=pathlib.Path, default=KERNELS_DIR)
     parser.add_argument("--tex-dir", type=pathlib.Path, default=TEX_DIR)
     args = parser.parse_args(argv)
-    checks, modules, tex = derive()
-    for name, source in modules.items():
-        write_text(args.kernels_dir / name, source)
-    write_text(args.tex_dir / script.replace(".py", ".tex"), tex)
-    for name, ok in checks.items():
+    derivation.write(args.kernels_dir, args.tex_dir)
+    for name, ok in derivation.checks.items():
         print(f"{'PASS' if ok else 'FAIL'}  {name}")
-    sys.exit(0 if all(checks.values()) else 1)
+    sys.exit(0 if all(derivation.checks.values()) else 1)

@@ -80,7 +80,6 @@ def derive():
         "rprsym.Manipulator.kernel_geometry.  Broadcasts; returns an array of the broadcast shape.",
         shape=(),
     )
-    module = _codegen.module_source(SCRIPT, "Concurrence condition of the leg axes, Eq. (4).", [kernel])
     tex = (
         "Leg axes, Eq.~(3):\n"
         + "".join(_codegen.latex_equation(f"axis{i + 1}", a) for i, a in enumerate(axes))
@@ -92,8 +91,9 @@ def derive():
         + f"The projective determinant of Eq.~(3) is ${_codegen.latex(k_proj)}$ times Eq.~(4), so Eq.~(4) also"
         + " covers three parallel axes (concurrence at infinity).\n"
     )
-    return checks, {"concurrence.py": module}, tex
+    modules = {"concurrence.py": ("Concurrence condition of the leg axes, Eq. (4).", [kernel])}
+    return _codegen.Derivation(SCRIPT, checks, modules, tex)
 
 
 if __name__ == "__main__":
-    _codegen.main(derive, SCRIPT)
+    _codegen.main(derive)

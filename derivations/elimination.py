@@ -248,11 +248,11 @@ def derive():
     slice_checks, slice_kernels, slice_tex = slice_part()
     dk_checks, dk_items, dk_tex = dk_part()
     modules = {
-        "slice.py": _codegen.module_source(SCRIPT, "Slice kernels: the singularity function of (rho1, theta1, alpha), Eq. (6).", slice_kernels),
-        "direct_kinematics.py": _codegen.module_source(SCRIPT, "Direct-kinematics kernels: the degree-3 trigonometric polynomial P(alpha).", dk_items),
+        "slice.py": ("Slice kernels: the singularity function of (rho1, theta1, alpha), Eq. (6).", slice_kernels),
+        "direct_kinematics.py": ("Direct-kinematics kernels: the degree-3 trigonometric polynomial P(alpha).", dk_items),
     }
-    return {**slice_checks, **dk_checks}, modules, slice_tex + dk_tex
+    return _codegen.Derivation(SCRIPT, {**slice_checks, **dk_checks}, modules, slice_tex + dk_tex)
 
 
 if __name__ == "__main__":
-    _codegen.main(derive, SCRIPT)
+    _codegen.main(derive)

@@ -110,7 +110,6 @@ def derive():
             (3,),
         ),
     ]
-    module = _codegen.module_source(SCRIPT, "Pose-space kernels: inverse kinematics, Eq. (1), A of Eq. (2), det(A).", kernels)
     tex = (
         "Constraint equations $F(\\mathbf{x}, \\mathbf{q}) = 0$, Eq.~(1), with $(b_{3x}, b_{3y}) ="
         " d_3(\\cos\\beta, \\sin\\beta)$:\n"
@@ -126,8 +125,9 @@ def derive():
         " row $i$ of $\\mathbf{A}$ zero). In pose coordinates\n"
         + _codegen.latex_equation("detA-pose", sp.Symbol("\\det A"), -8 * eq4_of_u)
     )
-    return checks, {"pose.py": module}, tex
+    modules = {"pose.py": ("Pose-space kernels: inverse kinematics, Eq. (1), A of Eq. (2), det(A).", kernels)}
+    return _codegen.Derivation(SCRIPT, checks, modules, tex)
 
 
 if __name__ == "__main__":
-    _codegen.main(derive, SCRIPT)
+    _codegen.main(derive)

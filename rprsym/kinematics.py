@@ -31,6 +31,7 @@ import numpy as np
 from ._generated import direct_kinematics as _dk
 from ._generated import pose as _pose
 from .errors import InvalidJointVectorError, InvalidPoseError
+from .evaluate import evaluate
 
 MAX_MODES = 6
 # A solution is kept when |IK(pose) - rho| <= DK_TOLERANCE * max(1, max rho).  Newton on
@@ -72,13 +73,13 @@ def check_joint_vectors(rho):
 def leg_lengths(manipulator, poses):
     """Inverse kinematics: leg lengths (..., 3) of poses (..., 3) = (x, y, alpha)."""
     p = check_poses(poses)
-    return _pose.leg_lengths(p[..., 0], p[..., 1], p[..., 2], **manipulator.kernel_geometry)
+    return evaluate(_pose.leg_lengths, p[..., 0], p[..., 1], p[..., 2], **manipulator.kernel_geometry)
 
 
 def det_a(manipulator, poses):
-    """det(A) of Eq. (2) at poses (..., 3); zero on singular poses (length unit^3... see derivations)."""
+    """det(A) of Eq. (2) at poses (..., 3), length unit^4 ((-8 rho1 rho2 rho3) x Eq. (4)); zero on singular poses."""
     p = check_poses(poses)
-    return _pose.det_a(p[..., 0], p[..., 1], p[..., 2], **manipulator.kernel_geometry)
+    return evaluate(_pose.det_a, p[..., 0], p[..., 1], p[..., 2], **manipulator.kernel_geometry)
 
 
 def aspect(manipulator, poses):

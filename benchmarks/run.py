@@ -1,0 +1,129 @@
+"""Benchmarks: ratios measured in one run, on this machine, against baselines timed alongside.
+
+1. Kernel: det(A) in pose coordinates on 1e6 poses, three ways: the generated NumPy
+   kernel (CSE), a naive sympy.lambdify of the expanded determinant without CSE, and
+   a compiled loop (numba) of the same CSE'd expression.
+2. Direct kinematics: joint vectors per second over 1e5 random reachable joint
+   vectors (IK of random poses), against numpy.roots on the classical tan(alpha/2)
+   sextic, one joint vector at a time (the textbook approach).
+
+Run: ``python benchmarks/run.py [--json]`` (needs the bench extra: pip install -e '.[bench]').
+"""
+
+import argparse
+import json
+import pathlib
+import sys
+import time
+
+import numpy as np
+import sympy as sp
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "derivations"))
+
+import _model  # noqa: E402
+import velocity_model  # noqa: E402
+
+from rprsym import Manipulator, direct_kinematics_batch, kinematics, leg_lengths  # noqa: E402
+from rprsym._generated import pose as pose_kernels  # noqa: E402
+from rprsym.evaluate import evaluate  # noqa: E402
+
+
+def best_of(f, repeat=5):
+    """Best wall time of `repeat` calls (s): the least disturbed by the other load on the machine."""
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def kernel_benchmark(n=1_000_000):
+    import numba
+
+    m = Manipulator.paper()
+    g = m.kernel_geometry
+    rng = np.random.default_rng(0)
+    x, y, a = rng.uniform(-20, 30, n), rng.uniform(-20, 30, n), rng.uniform(-np.pi, np.pi, n)
+    args = (_model.x, _model.y, _model.alpha) + _model.GEOMETRY
+    F = velocity_model.constraints()
+    det_expanded = sp.expand(F.jacobian([_model.alpha, _model.x, _model.y]).det(method="berkowitz"))
+    naive = sp.lambdify(args, det_expanded, "numpy", cse=False)
+    det_compact = -8 * _model.eq4(*zip(*[(u[0], u[1]) for u in _model.leg_vectors(_model.x, _model.y, _model.alpha)]))
+    scalar = numba.njit(sp.lambdify(args, det_compact, "math", cse=True))
+
+    @numba.njit
+    def loop(x, y, a, a2x, a3x, a3y, d1, b3x, b3y):
+        out = np.empty(x.shape[0])
+        for i in range(x.shape[0]):
+            out[i] = scalar(x[i], y[i], a[i], a2x, a3x, a3y, d1, b3x, b3y)
+        return out
+
+    ref = pose_kernels.det_a(x, y, a, **g)
+    for f in (naive, loop):  # also compiles numba
+        np.testing.assert_allclose(f(x, y, a, *g.values()), ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+    t_whole = best_of(lambda: pose_kernels.det_a(x, y, a, **g))
+    t_block = best_of(lambda: evaluate(pose_kernels.det_a, x, y, a, workers=1, **g))
+    t_threads = best_of(lambda: evaluate(pose_kernels.det_a, x, y, a, **g))
+    t_naive = best_of(lambda: naive(x, y, a, *g.values()))
+    t_loop = best_of(lambda: loop(x, y, a, *g.values()))
+    return {
+        "points": n,
+        "naive_ops": int(sp.count_ops(det_expanded)),
+        "generated_whole_array_s": t_whole,
+        "generated_blocked_1_thread_s": t_block,
+        "generated_blocked_threads_s": t_threads,
+        "naive_lambdify_s": t_naive,
+        "numba_loop_1_thread_s": t_loop,
+        "naive_over_generated_blocked": t_naive / t_block,
+        "generated_whole_over_numba": t_whole / t_loop,
+        "generated_blocked_1_thread_over_numba": t_block / t_loop,
+        "generated_blocked_threads_over_numba": t_threads / t_loop,
+    }
+
+
+def dk_benchmark(n=100_000, n_baseline=2_000):
+    m = Manipulator.paper()
+    rng = np.random.default_rng(1)
+    poses = np.column_stack([rng.uniform(-20, 30, n), rng.uniform(-20, 30, n), rng.uniform(-np.pi, np.pi, n)])
+    rho = leg_lengths(m, poses)
+    direct_kinematics_batch(m, rho[:1000])  # warm-up
+    t_batch = best_of(lambda: direct_kinematics_batch(m, rho), repeat=3)
+    t_serial = best_of(lambda: direct_kinematics_batch(m, rho, workers=1), repeat=3)
+
+    def baseline():
+        # roots of the tan(alpha/2) sextic, then B1 = (X/D, Y/D): no polish, no alpha = pi handling
+        coeffs = kinematics.fourier_coefficients(m, rho[:n_baseline])
+        for c in kinematics.half_angle_polynomial(coeffs):
+            t = np.roots(c[::-1])
+            t[np.abs(t.imag) < 1e-9 * (1 + abs(t))].real
+
+    t_base = best_of(baseline, repeat=3) * n / n_baseline
+    return {
+        "joint_vectors": n,
+        "batch_s": t_batch,
+        "joint_vectors_per_s": n / t_batch,
+        "joint_vectors_per_s_one_thread": n / t_serial,
+        "numpy_roots_loop_per_s": n / t_base,
+        "speedup_over_numpy_roots": t_base / t_batch,
+    }
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    results = {"kernel_det_a": kernel_benchmark(), "direct_kinematics": dk_benchmark()}
+    if args.json:
+        print(json.dumps(results, indent=2))
+        return
+    for name, values in results.items():
+        print(name)
+        for key, value in values.items():
+            print(f"  {key:40s} {value:.4g}" if isinstance(value, float) else f"  {key:40s} {value}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,52 @@
+"""Shared test set-up: the deterministic hypothesis profile, geometry strategies, the derivations."""
+
+import math
+import pathlib
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, settings
+from hypothesis import strategies as st
+
+from rprsym import Manipulator
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+# Deterministic: the same examples on every run and machine, so a failure reproduces.
+settings.register_profile(
+    "deterministic", derandomize=True, deadline=None, print_blob=True, suppress_health_check=[HealthCheck.too_slow]
+)
+settings.load_profile("deterministic")
+
+
+@st.composite
+def manipulators(draw):
+    """Valid random geometries: base and platform of comparable size, no near-degenerate triangle."""
+    a2x = draw(st.floats(3.0, 30.0))
+    a3x = draw(st.floats(-15.0, 30.0))
+    a3y = draw(st.floats(-20.0, 20.0))
+    if math.hypot(a3x, a3y) < 1.0 or math.hypot(a3x - a2x, a3y) < 1.0:
+        a3y += 5.0  # keep A3 away from A1 and A2
+    d1 = draw(st.floats(3.0, 30.0))
+    d3 = draw(st.floats(3.0, 30.0))
+    beta = draw(st.floats(0.2, math.pi - 0.2))
+    d2 = math.sqrt(d1**2 + d3**2 - 2 * d1 * d3 * math.cos(beta))
+    return Manipulator(a2x=a2x, a3x=a3x, a3y=a3y, d1=d1, d2=d2, d3=d3, name="random")
+
+
+def random_poses(rng, n, manipulator):
+    """n poses (x, y, alpha) around the base, over a box scaled to the robot."""
+    s = manipulator.scale
+    return np.column_stack([rng.uniform(-1.5 * s, 2 * s, n), rng.uniform(-1.5 * s, 2 * s, n), rng.uniform(-np.pi, np.pi, n)])
+
+
+@pytest.fixture(scope="session")
+def derivations():
+    """The three derivations, run once per session (about 30 s): name -> Derivation."""
+    pytest.importorskip("sympy")
+    sys.path.insert(0, str(ROOT / "derivations"))
+    import importlib
+
+    names = ("concurrence", "velocity_model", "elimination")
+    return {name: importlib.import_module(name).derive() for name in names}
