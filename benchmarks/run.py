@@ -25,7 +25,7 @@ sys.path.insert(0, str(ROOT / "derivations"))
 import _model  # noqa: E402
 import velocity_model  # noqa: E402
 
-from rprsym import Manipulator, direct_kinematics_batch, kinematics, leg_lengths  # noqa: E402
+from rprsym import Manipulator, direct_kinematics_batch, kinematics, leg_lengths, trigpoly  # noqa: E402
 from rprsym._generated import pose as pose_kernels  # noqa: E402
 from rprsym.evaluate import evaluate  # noqa: E402
 
@@ -96,7 +96,7 @@ def dk_benchmark(n=100_000, n_baseline=2_000):
     def baseline():
         # roots of the tan(alpha/2) sextic, then B1 = (X/D, Y/D): no polish, no alpha = pi handling
         coeffs = kinematics.fourier_coefficients(m, rho[:n_baseline])
-        for c in kinematics.half_angle_polynomial(coeffs):
+        for c in trigpoly.half_angle_polynomial(coeffs):
             t = np.roots(c[::-1])
             t[np.abs(t.imag) < 1e-9 * (1 + abs(t))].real
 

@@ -64,10 +64,16 @@ def slice_part():
     S = m.eq4([c1, u2[0], u3[0]], [s1, u2[1], u3[1]])
     det_a = -8 * m.eq4([px, u2[0], u3[0]], [py, u2[1], u3[1]])  # velocity_model.py's det(A)
     angles = [m.theta1, m.alpha, beta]
+    s_alpha = fourier(S, 2)
+    t4 = sp.symbols("q0:5")
+    quartic = sum(q * t**k for k, q in enumerate(t4))
     checks = {
         "Eq. (6) for rho2 equals |B2 - A2| from Eq. (5)": m.identical(u2.dot(u2), rho2_sq, angles),
         "Eq. (6) for rho3 equals |B3 - A3| from Eq. (5)": m.identical(u3.dot(u3).subs(polar), rho3_sq, angles),
         "slice function S = rho2 rho3 Eq4 = -det(A) / (8 rho1)": m.identical(-8 * m.rho1 * S, det_a, angles),
+        "S is a trig polynomial of degree 2 in alpha (<= 4 singular alphas per theta1)": m.identical(
+            S, fourier_sum(s_alpha, m.alpha), angles
+        ),
     }
     args = (m.rho1, m.theta1, m.alpha) + m.GEOMETRY
     geo_doc = "Geometry as in rprsym.Manipulator.kernel_geometry."
@@ -98,6 +104,37 @@ def slice_part():
             "Returns shape (..., 2).",
             (2,),
         ),
+        _codegen.Kernel(
+            "slice_leg_lengths_jacobian",
+            args,
+            [sp.diff(sp.sqrt(u.dot(u)), v) for u in (u2, u3) for v in (m.theta1, m.alpha)],
+            f"d(rho2, rho3)/d(theta1, alpha) of Eq. (6), rows rho2, rho3.  {geo_doc}  Returns shape (..., 2, 2).",
+            (2, 2),
+        ),
+        _codegen.Kernel(
+            "slice_alpha_fourier",
+            (m.rho1, m.theta1) + m.GEOMETRY,
+            s_alpha,
+            "S as a trig polynomial in alpha: (A0, A1, B1, A2, B2) with\n"
+            "S = A0 + A1 cos(alpha) + B1 sin(alpha) + A2 cos(2 alpha) + B2 sin(2 alpha).\n\n"
+            f"{geo_doc}  Returns shape (..., 5).",
+            (5,),
+        ),
+        _codegen.Kernel(
+            "slice_alpha_fourier_dtheta1",
+            (m.rho1, m.theta1) + m.GEOMETRY,
+            [sp.diff(c, m.theta1) for c in s_alpha],
+            f"d/dtheta1 of slice_alpha_fourier.  {geo_doc}  Returns shape (..., 5).",
+            (5,),
+        ),
+        _codegen.Kernel(
+            "quartic_discriminant",
+            t4,
+            [sp.discriminant(quartic, t)],
+            "Discriminant of the binary quartic q0 + q1 t + q2 t^2 + q3 t^3 + q4 t^4 (formal degree 4:\n"
+            "it also vanishes for a double root at t = infinity, q4 = q3 = 0).  Returns the broadcast shape.",
+            (),
+        ),
     ]
     tex = (
         "With $B_1 = \\rho_1(\\cos\\theta_1, \\sin\\theta_1)$, Eq.~(5) gives $\\rho_2, \\rho_3$ of Eq.~(6) and"
@@ -120,16 +157,26 @@ def linear_position():
     return X, Y, D, linear
 
 
-def fourier(expr):
-    """Fourier coefficients (a0, a1, b1, ..., a4, b4) of a trig polynomial in alpha."""
+def fourier(expr, degree):
+    """Fourier coefficients (a0, a1, b1, ..., a_n, b_n), n = degree, of a trig polynomial in alpha.
+
+    Other angles stay in the coefficients.  Harmonics above `degree` are not returned:
+    callers check them with `identical`.
+    """
     poly, ((ca, sa),) = m.trig_to_poly(expr, [m.alpha])
-    laurent = sp.expand(poly.subs({ca: (z + 1 / z) / 2, sa: (z - 1 / z) / (2 * sp.I)}) * z**4)
-    c = sp.Poly(laurent, z).all_coeffs()[::-1]  # c[j] multiplies z**(j - 4)
-    c = c + [0] * (9 - len(c))
-    out = [sp.expand(c[4])]
-    for k in range(1, 5):
-        out += [sp.expand(c[4 + k] + c[4 - k]), sp.expand(sp.I * (c[4 + k] - c[4 - k]))]
+    laurent = sp.expand(poly.subs({ca: (z + 1 / z) / 2, sa: (z - 1 / z) / (2 * sp.I)}) * z**degree)
+    c = sp.Poly(laurent, z).all_coeffs()[::-1]  # c[j] multiplies z**(j - degree)
+    c = c + [0] * (2 * degree + 1 - len(c))
+    out = [sp.expand(c[degree])]
+    for k in range(1, degree + 1):
+        out += [sp.expand(c[degree + k] + c[degree - k]), sp.expand(sp.I * (c[degree + k] - c[degree - k]))]
     return out
+
+
+def fourier_sum(coeffs, angle):
+    """a0 + sum_k a_k cos(k angle) + b_k sin(k angle) from (a0, a1, b1, ...)."""
+    n = (len(coeffs) - 1) // 2
+    return coeffs[0] + sum(coeffs[2 * k - 1] * sp.cos(k * angle) + coeffs[2 * k] * sp.sin(k * angle) for k in range(1, n + 1))
 
 
 # Monomials in (rho1^2, rho2^2, rho3^2) of degree <= 2: P is quadratic in the squared leg lengths.
@@ -169,7 +216,7 @@ def dk_part():
     """Checks, kernels and LaTeX of the direct-kinematics polynomial."""
     X, Y, D, linear = linear_position()
     P = X**2 + Y**2 - m.rho1**2 * D**2
-    coeffs = fourier(P)
+    coeffs = fourier(P, 4)
     tmat = half_angle_matrix()
     half = {sp.cos(m.alpha): (1 - t**2) / (1 + t**2), sp.sin(m.alpha): 2 * t / (1 + t**2)}
     numerator, denominator = sp.fraction(sp.together(P.subs(half)))
@@ -182,9 +229,7 @@ def dk_part():
         "P = X^2 + Y^2 - rho1^2 D^2 has no 4th harmonic: trig degree 3, <= 6 real roots": coeffs[7] == 0
         and coeffs[8] == 0,
         "P = a0 + sum a_k cos k alpha + b_k sin k alpha (Fourier form exact)": m.identical(
-            P,
-            coeffs[0] + sum(coeffs[2 * k - 1] * sp.cos(k * m.alpha) + coeffs[2 * k] * sp.sin(k * m.alpha) for k in (1, 2, 3)),
-            [m.alpha],
+            P, fourier_sum(coeffs[:7], m.alpha), [m.alpha]
         ),
         "P(alpha) = S(t) / (1 + t^2)^3, t = tan(alpha/2), S of degree 6 (spurious factor removed)": remainder.is_zero
         and sextic.degree() <= 6
@@ -197,12 +242,6 @@ def dk_part():
     rho_args = m.RHO + m.GEOMETRY
     geo_doc = "Geometry as in rprsym.Manipulator.kernel_geometry."
     items = [
-        _codegen.Constant(
-            "HALF_ANGLE_MATRIX",
-            tmat,
-            "Sextic coefficients in t = tan(alpha/2), ascending, = HALF_ANGLE_MATRIX @ (a0, a1, b1, a2, b2, a3, b3):\n"
-            "(1 + t^2)^3 P(alpha) = S(t).",
-        ),
         _codegen.Constant(
             "RHO_MONOMIALS",
             sp.Matrix(RHO_MONOMIALS),

@@ -11,6 +11,7 @@ from .errors import (
     InvalidPoseError,
     RprsymError,
 )
+from . import trigpoly
 from .geometry import Manipulator
 from .kinematics import AssemblyMode, aspect, det_a, direct_kinematics, direct_kinematics_batch, leg_lengths
 
@@ -28,4 +29,5 @@ __all__ = [
     "direct_kinematics",
     "direct_kinematics_batch",
     "leg_lengths",
+    "trigpoly",
 ]

@@ -7,14 +7,12 @@ Direct kinematics (all assembly modes).  derivations/elimination.py reduces the
 problem to the trigonometric polynomial P(alpha) of degree 3 (at most 6 real roots)
 with B1 = (X/D, Y/D).  Its real roots are isolated without a chart singularity:
 
-1. the critical points of P are the roots of P', found as eigenvalues of the
-   companion matrix of P' written in a rotated half-angle chart
-   t = tan((alpha - psi + pi)/2), psi the sample angle where |P'| is largest, so the
-   chart's point at infinity is far from any critical point (alpha = pi is an
-   ordinary point; the plain tan(alpha/2) sextic loses its leading coefficient there);
+1. rprsym.trigpoly.real_roots_batch finds the critical points of P in a half-angle
+   chart rotated away from them (alpha = pi is an ordinary point; the plain
+   tan(alpha/2) sextic loses its leading coefficient there);
 2. between two consecutive critical points P is monotone: a sign change brackets
-   exactly one root, refined by safeguarded Newton; a critical point where |P| is
-   at rounding level is a double root (two modes coalescing, a singularity);
+   exactly one root; a critical point where |P| is at rounding level is a double
+   root (two modes coalescing, a singularity);
 3. each root gives B1 = (X/D, Y/D), or, where the linear system degenerates
    (|D| tiny), the intersections of the circles of legs 1 and 2; every candidate is
    polished by Newton on the constraint equations (1) and kept only if its leg
@@ -32,15 +30,13 @@ from ._generated import direct_kinematics as _dk
 from ._generated import pose as _pose
 from .errors import InvalidJointVectorError, InvalidPoseError
 from .evaluate import evaluate
+from .trigpoly import real_roots_batch
 
 MAX_MODES = 6
 # A solution is kept when |IK(pose) - rho| <= DK_TOLERANCE * max(1, max rho).  Newton on
 # Eq. (1) reaches ~1e-14 at regular poses; 1e-9 leaves room near double roots, where
 # the pose is only determined to sqrt(rounding) but its leg lengths still match.
 DK_TOLERANCE = 1e-9
-# Relative size of P, against its largest Fourier coefficient, under which a critical
-# point counts as a root (a double root): a few thousand rounding errors of P.
-DOUBLE_ROOT_RTOL = 1e-12
 # Two solutions closer than this (relative to the robot's size) are one assembly mode.
 DUPLICATE_RTOL = 1e-7
 CHUNK = 8192
@@ -165,110 +161,6 @@ def fourier_coefficients(manipulator, rho):
     return monomials @ _fourier_matrix(manipulator).T
 
 
-def half_angle_polynomial(coefficients, phi=0.0):
-    """Sextic S(t), coefficients ascending, with (1 + t^2)^3 P(phi + 2 arctan t) = S(t).
-
-    phi = 0 gives the classical tan(alpha/2) sextic of derivations/elimination.py.
-    """
-    return _rotate(coefficients, phi) @ _dk.HALF_ANGLE_MATRIX.T
-
-
-def trig_eval(coefficients, alpha):
-    """P(alpha) and P'(alpha) for Fourier coefficients (..., 7) broadcast against alpha."""
-    c = coefficients
-    c1, s1 = np.cos(alpha), np.sin(alpha)
-    c2, s2 = 2 * c1 * c1 - 1, 2 * s1 * c1
-    c3, s3 = c1 * c2 - s1 * s2, s1 * c2 + c1 * s2
-    a0, a1, b1, a2, b2, a3, b3 = (c[..., k] for k in range(7))
-    value = a0 + a1 * c1 + b1 * s1 + a2 * c2 + b2 * s2 + a3 * c3 + b3 * s3
-    slope = b1 * c1 - a1 * s1 + 2 * (b2 * c2 - a2 * s2) + 3 * (b3 * c3 - a3 * s3)
-    return value, slope
-
-
-def derivative_coefficients(coefficients):
-    """Fourier coefficients of P' from those of P."""
-    c = coefficients
-    k = np.array([1.0, 1.0, 2.0, 2.0, 3.0, 3.0])
-    out = np.zeros_like(c)
-    out[..., 1::2] = k[::2] * c[..., 2::2]  # a'_k = k b_k
-    out[..., 2::2] = -k[1::2] * c[..., 1::2]  # b'_k = -k a_k
-    return out
-
-
-def _rotate(coefficients, phi):
-    """Coefficients of g(beta) = P(beta + phi)."""
-    c = np.asarray(coefficients, dtype=float)
-    phi = np.asarray(phi, dtype=float)
-    out = c.copy()
-    for k in (1, 2, 3):
-        ck, sk = np.cos(k * phi), np.sin(k * phi)
-        a, b = c[..., 2 * k - 1], c[..., 2 * k]
-        out[..., 2 * k - 1] = a * ck + b * sk
-        out[..., 2 * k] = b * ck - a * sk
-    return out
-
-
-def _critical_angles(coefficients):
-    """(n, 6) angles including every real critical point of P (extra points are harmless)."""
-    dcoef = derivative_coefficients(coefficients)
-    samples = np.linspace(-np.pi, np.pi, 12, endpoint=False)
-    values = trig_eval(dcoef[:, None, :], samples[None, :])[0]
-    psi = samples[np.argmax(np.abs(values), axis=1)]
-    phi = psi - np.pi  # t = infinity <=> alpha = psi, where |P'| is largest
-    sextic = half_angle_polynomial(dcoef, phi)
-    lead = sextic[:, 6:7]
-    flat = lead[:, 0] == 0  # P' identically zero: P constant, no critical point
-    lead = np.where(lead == 0, 1.0, lead)
-    companion = np.zeros((len(sextic), 6, 6))
-    companion[:, 0, :] = -sextic[:, 5::-1] / lead
-    companion[:, np.arange(1, 6), np.arange(5)] = 1.0
-    roots = np.linalg.eigvals(companion)
-    angles = phi[:, None] + 2 * np.arctan(roots.real)
-    angles[flat] = np.linspace(-np.pi, np.pi, 6, endpoint=False)
-    return np.sort(np.mod(angles + np.pi, 2 * np.pi) - np.pi, axis=1)
-
-
-def _bracketed_roots(coefficients, left, right):
-    """Root of P in each bracket [left, right] with a sign change (safeguarded Newton).
-
-    coefficients (m, 7), left and right (m,): one bracket per row.  Converged rows
-    (step below 1e-14 rad, far under what the Newton polish on Eq. (1) needs) leave
-    the active set.
-    """
-    f_left = trig_eval(coefficients, left)[0]
-    f_right = trig_eval(coefficients, right)[0]
-    x = left - f_left * (right - left) / (f_right - f_left)  # regula falsi start (f_left f_right < 0)
-    active = np.arange(len(x))
-    for _ in range(60):
-        if active.size == 0:
-            break
-        c, xa, la, ra, fla = coefficients[active], x[active], left[active], right[active], f_left[active]
-        f, df = trig_eval(c, xa)
-        same = np.sign(f) == np.sign(fla)
-        la, fla = np.where(same, xa, la), np.where(same, f, fla)
-        ra = np.where(same, ra, xa)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            newton = xa - f / df
-        inside = (newton > la) & (newton < ra)
-        new = np.where(f == 0, xa, np.where(inside, newton, 0.5 * (la + ra)))
-        x[active], left[active], right[active], f_left[active] = new, la, ra, fla
-        active = active[np.abs(new - xa) > 1e-14 * (1 + np.abs(xa))]
-    return x
-
-
-def _alpha_candidates(coefficients):
-    """Candidate roots of P: (row, alpha) pairs, from brackets and from touching critical points."""
-    crit = _critical_angles(coefficients)
-    right = np.concatenate([crit[:, 1:], crit[:, :1] + 2 * np.pi], axis=1)
-    scale = np.max(np.abs(coefficients), axis=1, keepdims=True)
-    f_crit = trig_eval(coefficients[:, None, :], crit)[0]
-    f_right = np.concatenate([f_crit[:, 1:], f_crit[:, :1]], axis=1)
-    row_b, col_b = np.nonzero(f_crit * f_right < 0)
-    roots = _bracketed_roots(coefficients[row_b], crit[row_b, col_b], right[row_b, col_b])
-    row_t, col_t = np.nonzero(np.abs(f_crit) <= DOUBLE_ROOT_RTOL * scale)
-    return np.concatenate([row_b, row_t]), np.concatenate([roots, crit[row_t, col_t]])
-
-
 def _circle_fallback(manipulator, alpha, rho):
     """Poses at angle alpha from circle 1 (|B1| = rho1) and circle 2 (|B1 + d1 e - A2| = rho2)."""
     centre = np.array([manipulator.a2x - manipulator.d1 * np.cos(alpha), -manipulator.d1 * np.sin(alpha)])
@@ -324,7 +216,7 @@ def _solve_chunk(manipulator, rho):
     if n == 0:
         return np.zeros((0, MAX_MODES, 3)), np.zeros((0, MAX_MODES), dtype=int), np.zeros(0, dtype=int)
     coefficients = fourier_coefficients(manipulator, rho)
-    row, alpha = _alpha_candidates(coefficients)
+    row, alpha = real_roots_batch(coefficients)
     geo = manipulator.kernel_geometry
     r = rho[row]
     X, Y, D = np.moveaxis(_dk.platform_position(alpha, r[:, 0], r[:, 1], r[:, 2], **geo), -1, 0)

@@ -5,7 +5,7 @@ import pytest
 import sympy as sp
 
 import rprsym._generated as generated
-from rprsym import Manipulator, kinematics
+from rprsym import Manipulator, kinematics, trigpoly
 from rprsym._generated import concurrence, direct_kinematics, pose, slice as slice_kernels
 
 ANGLES = {"alpha", "theta1", "theta2", "theta3"}
@@ -126,35 +126,13 @@ def test_slice_kernels_agree_with_the_pose_kernels():
     np.testing.assert_allclose(slice_kernels.slice_function(r1, t1, a, **g), -det / (8 * r1), rtol=1e-9, atol=1e-9 * np.abs(det / r1).max())
 
 
-def test_half_angle_sextic_is_the_rotated_fourier_polynomial():
-    m = Manipulator.paper()
-    rng = np.random.default_rng(5)
-    coeffs = kinematics.fourier_coefficients(m, rng.uniform(5, 45, (20, 3)))
-    for phi in (0.0, 1.3, -2.9):
-        sextic = kinematics.half_angle_polynomial(coeffs, phi)
-        t = rng.uniform(-4, 4, 20)
-        lhs = np.array([np.polyval(s[::-1], ti) for s, ti in zip(sextic, t)])
-        rhs = (1 + t**2) ** 3 * kinematics.trig_eval(coeffs, phi + 2 * np.arctan(t))[0]
-        np.testing.assert_allclose(lhs, rhs, rtol=1e-10, atol=1e-12 * np.abs(coeffs).max())
-
-
-def test_fourier_slope_matches_central_differences():
-    m = Manipulator.paper()
-    coeffs = kinematics.fourier_coefficients(m, np.array([[35.0, 25.0, 45.0]]))[0]
-    a = np.linspace(-3, 3, 41)
-    value, slope = kinematics.trig_eval(coeffs, a)
-    h = 1e-6
-    fd = (kinematics.trig_eval(coeffs, a + h)[0] - kinematics.trig_eval(coeffs, a - h)[0]) / (2 * h)
-    assert np.max(np.abs(slope - fd)) <= 1e-7 * np.max(np.abs(slope))
-
-
 def test_dk_polynomial_vanishes_at_the_pose_it_came_from():
     m = Manipulator.paper()
     rng = np.random.default_rng(6)
     p = np.column_stack([rng.uniform(-20, 30, 100), rng.uniform(-20, 30, 100), rng.uniform(-3, 3, 100)])
     rho = pose.leg_lengths(p[:, 0], p[:, 1], p[:, 2], **m.kernel_geometry)
     coeffs = kinematics.fourier_coefficients(m, rho)
-    value = kinematics.trig_eval(coeffs, p[:, 2])[0]
+    value = trigpoly.evaluate(coeffs, p[:, 2])
     assert np.max(np.abs(value) / np.abs(coeffs).max(axis=1)) <= 1e-12
     X, Y, D = np.moveaxis(direct_kinematics.platform_position(p[:, 2], *rho.T, **m.kernel_geometry), -1, 0)
     np.testing.assert_allclose(np.column_stack([X / D, Y / D]), p[:, :2], rtol=1e-9, atol=1e-9)

@@ -17,6 +17,7 @@ from rprsym import (
     direct_kinematics_batch,
     kinematics,
     leg_lengths,
+    trigpoly,
 )
 from rprsym._generated import direct_kinematics as dk_kernels
 
@@ -114,7 +115,7 @@ def test_pose_with_alpha_pi_where_the_tan_half_sextic_degenerates():
     pose = np.array([8.0, 21.0, np.pi])
     rho = leg_lengths(m, pose)
     coeffs = kinematics.fourier_coefficients(m, rho)
-    sextic = kinematics.half_angle_polynomial(coeffs)  # classical t = tan(alpha/2)
+    sextic = trigpoly.half_angle_polynomial(coeffs)  # classical t = tan(alpha/2)
     assert abs(sextic[6]) <= 1e-12 * np.abs(sextic).max()  # alpha = pi is t = infinity: leading coefficient vanishes
     modes = direct_kinematics(m, rho)
     assert pose_distance(m, [s.pose for s in modes], pose).min() <= 1e-9 * m.scale

@@ -11,11 +11,6 @@ def _stack(*outputs):
     return numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1).astype(float)
 
 
-# Sextic coefficients in t = tan(alpha/2), ascending, = HALF_ANGLE_MATRIX @ (a0, a1, b1, a2, b2, a3, b3):
-# (1 + t^2)^3 P(alpha) = S(t).
-HALF_ANGLE_MATRIX = numpy.array([[1.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0], [0.0, 0.0, 2.0, 0.0, 4.0, 0.0, 6.0], [3.0, 1.0, 0.0, -5.0, 0.0, -15.0, 0.0], [0.0, 0.0, 4.0, 0.0, 0.0, 0.0, -20.0], [3.0, -1.0, 0.0, -5.0, 0.0, 15.0, 0.0], [0.0, 0.0, 2.0, 0.0, -4.0, 0.0, 6.0], [1.0, -1.0, 0.0, 1.0, 0.0, -1.0, 0.0]])
-
-
 # Exponents of (rho1^2, rho2^2, rho3^2) in the monomials that dk_fourier_matrix multiplies.
 RHO_MONOMIALS = numpy.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [2.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 0.0, 1.0], [0.0, 2.0, 0.0], [0.0, 1.0, 1.0], [0.0, 0.0, 2.0]])
 
