@@ -114,6 +114,88 @@ def cmd_dk(args):
     return 0
 
 
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def cmd_slice(args):
+    from . import plots, slices
+
+    m = _geometry(args)
+    if args.plot:
+        plots.check_path(args.plot)
+    s = slices.trace(m, args.rho1)
+    regions = slices.regions(s, resolution=args.resolution)
+    payload = {
+        "rho1": s.rho1,
+        "geometry": m.name,
+        "branches": [b.points.tolist() for b in s.branches],
+        "cusps": [list(c.rho[1:]) for c in s.cusps],
+        "turning_points": s.turning_points.tolist(),
+        "regions": regions.regions,
+    }
+    if args.plot:
+        plots.save(plots.slice_figure(s, regions), args.plot)
+    rows = [(i + 1, len(b.points), float(b.points[:, 0].min()), float(b.points[:, 0].max()), float(b.points[:, 1].min()), float(b.points[:, 1].max())) for i, b in enumerate(s.branches)]
+    text = (
+        f"slice rho1 = {s.rho1:g}: {len(s.branches)} branch(es), {len(s.cusps)} cusp(s)\n"
+        + table(["branch", "vertices", "rho2 min", "rho2 max", "rho3 min", "rho3 max"], rows)
+        + "\n\n"
+        + table(["cusp", "rho2", "rho3", "|P|", "|P'|", "|P''|"], [(i + 1, c.rho[1], c.rho[2], *c.triple_root) for i, c in enumerate(s.cusps)])
+        + "\n\n"
+        + table(["region", "modes", "area", "rho2", "rho3"], [(i + 1, r["modes"], r["area"], *r["point"]) for i, r in enumerate(regions.regions)])
+    )
+    _emit(args, payload, text)
+    return 0
+
+
+def cmd_surface(args):
+    from . import plots, surface
+
+    m = _geometry(args)
+    if args.mesh:
+        surface.check_mesh_path(args.mesh)
+    if args.plot:
+        plots.check_path(args.plot)
+    surf = surface.build(m, (args.rho1_min, args.rho1_max), slices=args.slices, levels=args.levels, progress=not args.json)
+    residual = float(surface.residuals(surf).max()) if len(surf.vertices) else 0.0
+    written = {}
+    if args.mesh:
+        written["mesh"] = str(surf.save_mesh(args.mesh))
+    if args.points:
+        written["points"] = str(surf.save_points(args.points))
+    if args.plot:
+        written["plot"] = str(plots.save(plots.surface_figure(surf), args.plot))
+    payload = {
+        "rho1_range": list(surf.rho1_range),
+        "geometry": m.name,
+        "slices": len(surf.slices),
+        "points": int(len(surf.points())),
+        "cusps": [list(c.rho) for s in surf.slices for c in s.cusps],
+        "vertices": int(len(surf.vertices)),
+        "faces": int(len(surf.faces)),
+        "max_vertex_residual": residual,
+        "files": written,
+    }
+    rows = [
+        ("rho1 range", f"({surf.rho1_range[0]:g}, {surf.rho1_range[1]:g}]"),
+        ("traced slices", len(surf.slices)),
+        ("slice points", payload["points"]),
+        ("cusps", len(payload["cusps"])),
+        ("mesh vertices", payload["vertices"]),
+        ("mesh faces", payload["faces"]),
+        ("max |S|/scale at vertices", f"{residual:.2e}"),
+    ] + [(f"wrote {k}", v) for k, v in written.items()]
+    _emit(args, payload, table(["quantity", "value"], rows))
+    return 0
+
+
 def build_parser():
     parser = _Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -134,6 +216,22 @@ def build_parser():
     for name in ("rho1", "rho2", "rho3"):
         p.add_argument(name, type=_number)
     p.set_defaults(func=cmd_dk)
+
+    p = sub.add_parser("slice", parents=[common], help="singular curves, cusps and mode regions of a slice rho1 = const")
+    p.add_argument("rho1", type=_number)
+    p.add_argument("--plot", metavar="FILE", help="write the Fig. 3 equivalent (.png, .pdf, .svg)")
+    p.add_argument("--resolution", type=_positive_int, default=200, help="grid for the mode regions (default 200)")
+    p.set_defaults(func=cmd_slice)
+
+    p = sub.add_parser("surface", parents=[common], help="the joint-space singularity surface for rho1 in (A, B]")
+    p.add_argument("--rho1-min", type=_number, default=0.0)
+    p.add_argument("--rho1-max", type=_number, default=50.0)
+    p.add_argument("--slices", type=_positive_int, default=50, help="traced slices (default 50)")
+    p.add_argument("--levels", type=_positive_int, default=100, help="rho1 levels of the mesh (default 100)")
+    p.add_argument("--mesh", metavar="FILE", help="write the mesh (.ply, .stl, .obj)")
+    p.add_argument("--points", metavar="FILE.npz", help="write the traced slice points")
+    p.add_argument("--plot", metavar="FILE", help="write the Fig. 4 equivalent (.png, .pdf, .svg)")
+    p.set_defaults(func=cmd_surface)
     return parser
 
 

@@ -37,6 +37,10 @@ MAX_MODES = 6
 # Eq. (1) reaches ~1e-14 at regular poses; 1e-9 leaves room near double roots, where
 # the pose is only determined to sqrt(rounding) but its leg lengths still match.
 DK_TOLERANCE = 1e-9
+# A critical point of P with |P| below this fraction of its largest coefficient is tried
+# as a double root; the leg-length test (DK_TOLERANCE) then keeps it or not.  Joint
+# vectors computed on the singularity surface carry |P| of that order from rounding.
+DOUBLE_ROOT_CANDIDATE = 1e-8
 # Two solutions closer than this (relative to the robot's size) are one assembly mode.
 DUPLICATE_RTOL = 1e-7
 CHUNK = 8192
@@ -216,7 +220,7 @@ def _solve_chunk(manipulator, rho):
     if n == 0:
         return np.zeros((0, MAX_MODES, 3)), np.zeros((0, MAX_MODES), dtype=int), np.zeros(0, dtype=int)
     coefficients = fourier_coefficients(manipulator, rho)
-    row, alpha = real_roots_batch(coefficients)
+    row, alpha = real_roots_batch(coefficients, touch=DOUBLE_ROOT_CANDIDATE)
     geo = manipulator.kernel_geometry
     r = rho[row]
     X, Y, D = np.moveaxis(_dk.platform_position(alpha, r[:, 0], r[:, 1], r[:, 2], **geo), -1, 0)
@@ -249,15 +253,19 @@ def _collect(manipulator, n, row, poses):
     width = max(int(slot.max()) + 1 if len(row) else 1, 1)
     grid = np.full((n, width, 3), np.nan)
     grid[row, slot] = poses
-    # Sorted by alpha, a duplicate sits next to its twin (or wraps from -pi to pi).
-    previous = np.roll(grid, 1, axis=1)
+    # Sorted by alpha, a duplicate sits right after its twin, or is the last solution
+    # twinned with the first across alpha = +-pi.
+    def same(a, b):
+        gap = np.abs(a - b)
+        gap[..., 2] = manipulator.scale * np.abs(np.mod(gap[..., 2] + np.pi, 2 * np.pi) - np.pi)
+        with np.errstate(invalid="ignore"):
+            return np.max(gap, axis=-1) <= DUPLICATE_RTOL * manipulator.scale  # NaN (empty slot): never
+
+    duplicate = np.zeros(grid.shape[:2], dtype=bool)
+    duplicate[:, 1:] = same(grid[:, 1:], grid[:, :-1])
     last = np.sum(~np.isnan(grid[..., 0]), axis=1) - 1
-    previous[:, 0] = grid[np.arange(n), np.maximum(last, 0)]
-    gap = np.abs(grid - previous)
-    gap[..., 2] = manipulator.scale * np.abs(np.mod(gap[..., 2] + np.pi, 2 * np.pi) - np.pi)
-    with np.errstate(invalid="ignore"):
-        duplicate = np.max(gap, axis=-1) <= DUPLICATE_RTOL * manipulator.scale  # NaN: empty slot
-    duplicate[:, 0] &= last > 0
+    rows = np.flatnonzero(last > 0)
+    duplicate[rows, last[rows]] |= same(grid[rows, last[rows]], grid[rows, 0])
     keep = ~np.isnan(grid[..., 0]) & ~duplicate
     count = np.minimum(keep.sum(axis=1), MAX_MODES)
     rank = np.cumsum(keep, axis=1) - 1

@@ -104,9 +104,14 @@ def _critical_points(coefficients):
 
 
 def _bracketed(coefficients, left, right):
-    """The root of row i in [left_i, right_i] (f changes sign there), by safeguarded Newton."""
+    """The root of row i in [left_i, right_i] (f changes sign there), by safeguarded Newton.
+
+    A row is done when its Newton step is below 1e-14 rad or |f| is at rounding level
+    (8 ulps of its coefficient scale), where further steps only chase noise.
+    """
     f_left = evaluate(coefficients, left)
     f_right = evaluate(coefficients, right)
+    noise = 8 * np.finfo(float).eps * coefficient_scale(coefficients)
     x = left - f_left * (right - left) / (f_right - f_left)  # regula falsi start
     active = np.arange(len(x))
     for _ in range(60):
@@ -120,18 +125,22 @@ def _bracketed(coefficients, left, right):
         with np.errstate(divide="ignore", invalid="ignore"):
             newton = xa - f / df
         inside = (newton > la) & (newton < ra)
-        new = np.where(f == 0, xa, np.where(inside, newton, 0.5 * (la + ra)))
+        at_noise = np.abs(f) <= noise[active]  # xa is as good as rounding allows
+        new = np.where(at_noise, xa, np.where(inside, newton, 0.5 * (la + ra)))
         x[active], left[active], right[active], f_left[active] = new, la, ra, fla
-        active = active[np.abs(new - xa) > 1e-14 * (1 + np.abs(xa))]
+        active = active[~(at_noise | (np.abs(new - xa) <= 1e-14 * (1 + np.abs(xa))))]
     return x
 
 
-def real_roots_batch(coefficients):
+def real_roots_batch(coefficients, touch=DOUBLE_ROOT_RTOL):
     """All real roots of each row of coefficients (m, 2n+1).
 
-    Returns (row, x): row indices and roots in [-pi, pi] (unsorted; a double root may
-    appear twice, once from each adjacent bracket or as a touching critical point:
-    callers merge duplicates at their own tolerance).
+    A critical point where |f| <= touch x (largest coefficient) is returned as a
+    (double) root; callers with a better test of a root (the DK's leg-length residual)
+    pass a looser `touch` and filter.  Returns (row, x): row indices and roots in
+    [-pi, pi] (unsorted; a double root may appear twice, once from each adjacent
+    bracket or as a touching critical point: callers merge duplicates at their own
+    tolerance).
     """
     c = np.asarray(coefficients, dtype=float)
     if len(c) == 0:
@@ -141,9 +150,12 @@ def real_roots_batch(coefficients):
     scale = np.max(np.abs(c), axis=1, keepdims=True)
     f_crit = evaluate(c[:, None, :], crit)
     f_right = np.concatenate([f_crit[:, 1:], f_crit[:, :1]], axis=1)
-    row_b, col_b = np.nonzero(f_crit * f_right < 0)
+    change = f_crit * f_right < 0  # arc from critical point j to j + 1 holds one root
+    row_b, col_b = np.nonzero(change)
     roots = _bracketed(c[row_b], crit[row_b, col_b], right[row_b, col_b])
-    row_t, col_t = np.nonzero(np.abs(f_crit) <= DOUBLE_ROOT_RTOL * scale)
+    # A critical point between two sign changes sits between two close simple roots.
+    isolated = ~change & ~np.roll(change, 1, axis=1)
+    row_t, col_t = np.nonzero((np.abs(f_crit) <= touch * scale) & isolated)
     x = np.concatenate([roots, crit[row_t, col_t]])
     return np.concatenate([row_b, row_t]), np.mod(x + np.pi, 2 * np.pi) - np.pi
 

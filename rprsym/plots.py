@@ -1,0 +1,87 @@
+"""Figures (matplotlib, headless): the Fig. 3 and Fig. 4 equivalents.
+
+Files are written reproducibly: no creation date in PDF or PNG metadata, so the
+same data give the same bytes.
+"""
+
+import pathlib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import BoundaryNorm, ListedColormap  # noqa: E402
+
+from .errors import RprsymError  # noqa: E402
+
+FORMATS = {".png", ".pdf", ".svg"}
+# Number of assembly modes -> shade (the paper's figures are gray scale).
+MODE_COLOURS = ["#ffffff", "#d9d9d9", "#a6a6a6", "#6e6e6e"]
+
+
+def check_path(path):
+    """RprsymError unless `path` ends in a figure format."""
+    path = pathlib.Path(path)
+    if path.suffix.lower() not in FORMATS:
+        raise RprsymError(f"unknown figure format {path.suffix!r} for {path}: use one of {', '.join(sorted(FORMATS))}")
+    return path
+
+
+def save(fig, path):
+    """Save `fig` to `path` (.png, .pdf or .svg) without time stamps and close it."""
+    path = check_path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    metadata = {"CreationDate": None} if path.suffix.lower() == ".pdf" else {"Date": None} if path.suffix == ".svg" else {}
+    fig.savefig(path, dpi=150, metadata=metadata, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def slice_figure(slice_, regions=None):
+    """Fig. 3: singular curves of a slice in (rho2, rho3), cusps marked, regions shaded by mode count."""
+    fig, ax = plt.subplots(figsize=(6.4, 6.0))
+    if regions is not None:
+        modes = np.where(regions.modes % 2 == 0, regions.modes, np.nan)
+        cmap = ListedColormap(MODE_COLOURS)
+        norm = BoundaryNorm([-1, 1, 3, 5, 7], cmap.N)
+        d2, d3 = regions.rho2[1] - regions.rho2[0], regions.rho3[1] - regions.rho3[0]
+        extent = (regions.rho2[0] - d2 / 2, regions.rho2[-1] + d2 / 2, regions.rho3[0] - d3 / 2, regions.rho3[-1] + d3 / 2)
+        im = ax.imshow(modes.T, origin="lower", extent=extent, cmap=cmap, norm=norm, interpolation="nearest")
+        bar = fig.colorbar(im, ax=ax, ticks=[0, 2, 4, 6], fraction=0.046, pad=0.04)
+        bar.set_label("real assembly modes")
+    for branch in slice_.branches:
+        closed = np.vstack([branch.points, branch.points[:1]])
+        ax.plot(closed[:, 0], closed[:, 1], "k-", lw=0.9)
+    if slice_.cusps:
+        c = np.array([cusp.rho[1:] for cusp in slice_.cusps])
+        ax.plot(c[:, 0], c[:, 1], "o", ms=5, mfc="none", mec="crimson", mew=1.4, label=f"cusps ({len(c)})")
+        ax.legend(loc="upper left")
+    ax.set_xlabel(r"$\rho_2$")
+    ax.set_ylabel(r"$\rho_3$")
+    ax.set_title(rf"Singular curves of the slice $\rho_1 = {slice_.rho1:g}$")
+    ax.set_aspect("equal")
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+    return fig
+
+
+def surface_figure(surface, elev=22, azim=-125):
+    """Fig. 4: the joint-space singularity surface (its mesh), rho1 vertical as in the paper."""
+    fig = plt.figure(figsize=(7.0, 6.4))
+    ax = fig.add_subplot(projection="3d")
+    v, f = surface.vertices, surface.faces
+    # Translucent, so the cuspidal inner sheets show through the outer (reach) sheet.
+    ax.plot_trisurf(v[:, 1], v[:, 2], f, v[:, 0], cmap="viridis", linewidth=0, antialiased=False, alpha=0.3)
+    for s in surface.slices:
+        for b in s.branches:
+            closed = np.vstack([b.points, b.points[:1]])
+            ax.plot(closed[:, 0], closed[:, 1], np.full(len(closed), s.rho1), "k-", lw=0.3)
+    ax.set_xlabel(r"$\rho_2$")
+    ax.set_ylabel(r"$\rho_3$")
+    ax.zaxis.set_rotate_label(False)
+    ax.set_zlabel(r"$\rho_1$")
+    ax.view_init(elev=elev, azim=azim)
+    lo, hi = surface.rho1_range
+    ax.set_title(rf"Joint-space singularity surface, $\rho_1 \in ({lo:g}, {hi:g}]$")
+    return fig

@@ -1,0 +1,552 @@
+"""Joint-space singular curves of a slice rho1 = const (Section IV, Steps 1-3, Fig. 3).
+
+The singular set of the slice is the zero set of the slice function
+S(theta1, alpha) = rho2 rho3 Eq4 = -det(A)/(8 rho1) (derivations/elimination.py) on
+the torus of (theta1, alpha), mapped to (rho2, rho3) by Eq. (6).  For fixed theta1,
+S is a trigonometric polynomial of degree 2 in alpha, so its <= 4 real roots are
+found exactly (rprsym.trigpoly).  The tracer is a sweep in theta1:
+
+1. Turning points (S = dS/dalpha = 0, where two alpha-roots merge and the curve
+   folds back in theta1) are located by bisection on the exact root count between
+   samples, then polished by Newton on (S, S_alpha).  A loop narrower than the
+   sample spacing holds an extremum of S; extrema are the sign changes of
+   dS/dtheta1 along the tracks of alpha-critical points, and their theta1 join the
+   samples, so such a loop changes the count and is found too.
+2. Between consecutive turning points the count is constant and the roots, sorted
+   around the circle, keep their cyclic order: tracks follow by cyclic matching.
+   Samples cluster towards the turning points, where roots move like a square root.
+3. Tracks join at turning points (the merging pair) or pass across them; the
+   result is a set of closed curves on the torus, each a branch.
+4. Every segment whose image in (rho2, rho3) deviates from its chord by more than
+   CHORD_TOLERANCE is split at its midpoint, projected onto S = 0 by Newton.
+5. Cusps (three assembly modes coalesce, a triple root of the DK polynomial) are
+   where the image velocity J T (T the tangent of the curve, J = d(rho2, rho3)/
+   d(theta1, alpha)) vanishes and reverses: sign changes of J T . J T_previous.
+
+Units: lengths in the robot's unit, angles in radians.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+
+from . import trigpoly
+from ._generated import slice as _slice
+from .errors import RprsymError
+from .geometry import Manipulator
+from .kinematics import fourier_coefficients
+
+SAMPLES = 720  # initial theta1 samples over the circle
+CHORD_TOLERANCE = 1e-3  # max distance of a curve point from its polyline chord, in (rho2, rho3)
+RESIDUAL_RTOL = 1e-10  # |S| / (coefficient scale of S) on every vertex
+ROOT_MERGE = 1e-9  # alpha-roots closer than this (rad) are one (double) root
+TURNING_WIDTH = 1e-6  # theta1-bracket width at which bisection hands over to Newton on (S, S_alpha)
+# A sign flip of the image velocity within this distance (relative to the robot) of
+# rho2 = 0 or rho3 = 0 is the fold of rho_i = |u_i| through u_i = 0, not a cusp.
+AXIS_GAP = 1e-3
+
+
+class InvalidSliceError(RprsymError, ValueError):
+    """A slice request with a bad value (rho1 not finite or not positive)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Branch:
+    """One closed singular curve of a slice.
+
+    configs : (n, 2) array of (theta1, alpha), radians, alpha unwrapped along the curve.
+    points : (n, 2) array of (rho2, rho3), the image by Eq. (6); the polyline closes
+        from the last vertex back to the first.
+    """
+
+    configs: np.ndarray
+    points: np.ndarray
+    closed: bool = True
+
+
+@dataclasses.dataclass(frozen=True)
+class Cusp:
+    """A cusp of a slice: joint vector, configuration and the DK triple-root residuals.
+
+    rho : (rho1, rho2, rho3); theta1, alpha : configuration (radians); pose : (x, y, alpha)
+    of B1; triple_root : |P|, |P'|, |P''| at alpha over the DK coefficient scale.
+    """
+
+    rho: tuple
+    theta1: float
+    alpha: float
+    pose: tuple
+    triple_root: tuple
+
+
+@dataclasses.dataclass(frozen=True)
+class Slice:
+    """All singular curves of the slice rho1 = const of a manipulator."""
+
+    manipulator: Manipulator
+    rho1: float
+    branches: list
+    cusps: list
+    turning_points: np.ndarray  # (k, 2) of (theta1, alpha)
+
+    @property
+    def points(self):
+        """All vertices as one (n, 2) array of (rho2, rho3)."""
+        return np.concatenate([b.points for b in self.branches]) if self.branches else np.zeros((0, 2))
+
+
+def check_rho1(rho1):
+    try:
+        value = float(rho1)
+    except (TypeError, ValueError):
+        raise InvalidSliceError(f"rho1 must be a number, got {rho1!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise InvalidSliceError(f"rho1 = {rho1} must be finite and > 0")
+    return value
+
+
+class _SliceFunction:
+    """S(theta1, alpha) at fixed rho1 with its derivatives, from the generated kernels."""
+
+    def __init__(self, manipulator, rho1):
+        self.m, self.rho1, self.geo = manipulator, rho1, manipulator.kernel_geometry
+        probe = self.alpha_coefficients(np.linspace(-np.pi, np.pi, 64, endpoint=False))
+        self.scale = float(np.max(trigpoly.coefficient_scale(probe)))
+
+    def alpha_coefficients(self, theta1):
+        return _slice.slice_alpha_fourier(self.rho1, np.asarray(theta1, dtype=float), **self.geo)
+
+    def alpha_coefficients_dtheta(self, theta1):
+        return _slice.slice_alpha_fourier_dtheta1(self.rho1, np.asarray(theta1, dtype=float), **self.geo)
+
+    def derivatives(self, theta1, alpha):
+        """S, S_theta, S_alpha, S_theta_alpha, S_alpha_alpha at arrays of points."""
+        c, ct = self.alpha_coefficients(theta1), self.alpha_coefficients_dtheta(theta1)
+        ev = trigpoly.evaluate
+        return ev(c, alpha), ev(ct, alpha), ev(c, alpha, 1), ev(ct, alpha, 1), ev(c, alpha, 2)
+
+    def roots(self, theta1):
+        """alpha-roots at each theta1: list of sorted arrays, duplicates merged."""
+        return _grouped(len(theta1), *trigpoly.real_roots_batch(self.alpha_coefficients(theta1)))
+
+    def alpha_critical(self, theta1):
+        """alpha-critical points (S_alpha = 0) at each theta1: list of sorted arrays."""
+        d = trigpoly.derivative(self.alpha_coefficients(theta1))
+        return _grouped(len(theta1), *trigpoly.real_roots_batch(d))
+
+    def project(self, theta1, alpha, steps=6):
+        """Newton projection of points onto S = 0 along grad S."""
+        for _ in range(steps):
+            s, st, sa = self.derivatives(theta1, alpha)[:3]
+            g2 = st**2 + sa**2
+            step = np.where(g2 > 0, s / np.where(g2 > 0, g2, 1.0), 0.0)
+            theta1, alpha = theta1 - step * st, alpha - step * sa
+            if np.max(np.abs(s), initial=0.0) <= 1e-3 * RESIDUAL_RTOL * self.scale:
+                break
+        return theta1, alpha
+
+    def image(self, theta1, alpha):
+        return _slice.slice_leg_lengths(self.rho1, theta1, alpha, **self.geo)
+
+
+def _grouped(n, row, x):
+    """Per-row sorted roots with near-duplicates (circularly) merged: a list of n arrays."""
+    order = np.lexsort((x, row))
+    row, x = row[order], x[order]
+    same_row = np.concatenate([[False], row[1:] == row[:-1]])
+    keep = ~(same_row & (np.diff(x, prepend=-np.inf) <= ROOT_MERGE))
+    row, x = row[keep], x[keep]
+    starts = np.searchsorted(row, np.arange(n + 1))
+    first, last = starts[:-1], starts[1:] - 1
+    has_two = last > first
+    wrap = np.zeros(n, dtype=bool)
+    wrap[has_two] = x[first[has_two]] + 2 * np.pi - x[last[has_two]] <= ROOT_MERGE
+    keep = np.ones(len(x), dtype=bool)
+    keep[first[wrap]] = False
+    return np.split(x[keep], np.searchsorted(row[keep], np.arange(1, n)))
+
+
+def _circular(a):
+    return np.mod(a + np.pi, 2 * np.pi) - np.pi
+
+
+def _padded(groups, width=4):
+    """List of arrays -> (n, width) array padded with NaN."""
+    out = np.full((len(groups), width), np.nan)
+    for i, g in enumerate(groups):
+        out[i, : len(g)] = g
+    return out
+
+
+def _critical_thetas(f, theta):
+    """theta1 of the critical points of S: sign changes of S_theta along alpha-critical tracks.
+
+    Each alpha-critical point at sample i is followed to the nearest one at sample i+1.
+    """
+    crit = _padded(f.alpha_critical(theta))
+    n = len(theta)
+    nxt = np.roll(np.arange(n), -1)
+    theta_next = theta[nxt] + np.where(nxt == 0, 2 * np.pi, 0.0)
+    ok = ~np.isnan(crit)
+    st = np.where(ok, f.derivatives(np.repeat(theta[:, None], 4, axis=1), np.nan_to_num(crit))[1], np.nan)
+    gap = np.abs(_circular(crit[:, :, None] - crit[nxt][:, None, :]))
+    gap = np.where(np.isnan(gap), np.inf, gap)
+    partner = np.argmin(gap, axis=2)
+    st_next = np.take_along_axis(st[nxt], partner, axis=1)
+    with np.errstate(invalid="ignore"):
+        flips = ok & np.isfinite(np.min(gap, axis=2)) & (np.sign(st) != np.sign(st_next))
+    found = []
+    for i, k in zip(*np.nonzero(flips)):
+        tc, _ = _newton_critical(f, 0.5 * (theta[i] + theta_next[i]), crit[i, k])
+        if tc is not None:
+            found.append(_circular(tc))
+    return np.array(found)
+
+
+def _newton_critical(f, theta1, alpha, steps=20):
+    """A critical point of S (grad S = 0) near (theta1, alpha), by Newton on the gradient."""
+    for _ in range(steps):
+        c, ct = f.alpha_coefficients(theta1), f.alpha_coefficients_dtheta(theta1)
+        h = 1e-6
+        ctt = (f.alpha_coefficients_dtheta(theta1 + h) - f.alpha_coefficients_dtheta(theta1 - h)) / (2 * h)
+        g = np.array([trigpoly.evaluate(ct, alpha), trigpoly.evaluate(c, alpha, 1)])
+        H = np.array(
+            [
+                [trigpoly.evaluate(ctt, alpha), trigpoly.evaluate(ct, alpha, 1)],
+                [trigpoly.evaluate(ct, alpha, 1), trigpoly.evaluate(c, alpha, 2)],
+            ]
+        )
+        try:
+            step = np.linalg.solve(H, g)
+        except np.linalg.LinAlgError:
+            return None, None
+        theta1, alpha = theta1 - step[0], alpha - step[1]
+        if np.max(np.abs(step)) < 1e-13:
+            return theta1, alpha
+    return None, None
+
+
+def _turning_points(f, theta, counts):
+    """(theta*, alpha*) where the number of alpha-roots changes, polished by Newton on (S, S_alpha)."""
+    n = len(theta)
+    left = theta.copy()
+    right = np.concatenate([theta[1:], theta[:1] + 2 * np.pi])
+    c_left, c_right = counts, np.roll(counts, -1)
+    flagged = c_left != c_right
+    a, b, ca, cb = left[flagged], right[flagged], c_left[flagged], c_right[flagged]
+    while a.size and np.max(b - a) > TURNING_WIDTH:
+        mid = 0.5 * (a + b)
+        cm = np.array([len(r) for r in f.roots(_circular(mid))])
+        lo, hi = cm != ca, cm != cb  # change in the left half, in the right half
+        a, b, ca, cb = (
+            np.concatenate([a[lo], mid[hi]]),
+            np.concatenate([mid[lo], b[hi]]),
+            np.concatenate([ca[lo], cm[hi]]),
+            np.concatenate([cm[lo], cb[hi]]),
+        )
+    points = []
+    thetas = np.sort(_circular(0.5 * (a + b)))
+    thetas = thetas[np.concatenate([[True], np.diff(thetas) > 2 * TURNING_WIDTH])] if thetas.size else thetas
+    for t in thetas:
+        crit = f.alpha_critical(np.array([t]))[0]
+        if crit.size == 0:
+            continue
+        values = trigpoly.evaluate(f.alpha_coefficients(t), crit)
+        alpha = crit[np.argmin(np.abs(values))]
+        points.append(_newton_fold(f, t, alpha))
+    _ = n
+    return np.array(points).reshape(-1, 2)
+
+
+def _newton_fold(f, theta1, alpha, steps=8):
+    """Newton on (S, S_alpha) = 0 from a bracketed turning point."""
+    for _ in range(steps):
+        s, st, sa, sta, saa = (float(v) for v in f.derivatives(np.array(theta1), np.array(alpha)))
+        J = np.array([[st, sa], [sta, saa]])
+        if abs(np.linalg.det(J)) == 0:
+            break
+        step = np.linalg.solve(J, [s, sa])
+        theta1, alpha = theta1 - step[0], alpha - step[1]
+        if np.max(np.abs(step)) < 1e-14:
+            break
+    return _circular(theta1), _circular(alpha)
+
+
+def _interval_tracks(f, a, b, count, per_radian=100):
+    """Tracks (list of (m, 2) arrays of (theta1, alpha), alpha unwrapped) on the open interval (a, b)."""
+    m = max(8, int(per_radian * (b - a)))
+    u = np.linspace(0, 1, m + 2)[1:-1]
+    u = np.concatenate([[2e-3], u, [1 - 2e-3]])
+    theta = a + (b - a) * (1 - np.cos(np.pi * u)) / 2  # clustered towards both turning points
+    roots = f.roots(_circular(theta))
+    keep = [i for i, r in enumerate(roots) if len(r) == count]
+    if count == 0 or not keep:
+        return []
+    theta = theta[keep]
+    R = np.array([roots[i] for i in keep])  # (m, count), each row sorted
+    # Between samples the roots keep their cyclic order: position p continues at (p + shift) % count.
+    costs = np.stack([np.sum(np.abs(_circular(np.roll(R[1:], -s, axis=1) - R[:-1])), axis=1) for s in range(count)], axis=1)
+    shift = np.concatenate([[0], np.cumsum(np.argmin(costs, axis=1))])
+    labels = (np.arange(count)[None, :] + shift[:, None]) % count
+    tracks = []
+    for k in range(count):
+        alpha = np.unwrap(R[np.arange(len(theta)), labels[:, k]])
+        tracks.append(np.column_stack([theta, alpha]))
+    return tracks
+
+
+def _join(tracks_by_interval, turning, intervals):
+    """Join track ends into closed curves on the torus.
+
+    Each track has a start end (at its interval's left turning point) and a finish end.
+    At a turning point, two ends on the same side within the fold are joined through
+    the fold vertex; the others are joined across by nearest alpha.
+    """
+    tracks = [t for ts in tracks_by_interval for t in ts]
+    owner = [i for i, ts in enumerate(tracks_by_interval) for _ in ts]
+    link = {}
+    fold_vertex = {}
+    n_int = len(intervals)
+    for j in range(n_int):
+        left_ends = [(k, "finish") for k, o in enumerate(owner) if o == (j - 1) % n_int]
+        right_ends = [(k, "start") for k, o in enumerate(owner) if o == j]
+        fold = turning[j] if turning is not None else None
+
+        def alpha_at(end):
+            k, side = end
+            return tracks[k][-1 if side == "finish" else 0, 1]
+
+        left_ends = sorted(left_ends, key=alpha_at)
+        right_ends = sorted(right_ends, key=alpha_at)
+        if fold is not None and len(left_ends) != len(right_ends):
+            bigger = left_ends if len(left_ends) > len(right_ends) else right_ends
+            gaps = np.abs(_circular(np.array([alpha_at(e) for e in bigger]) - fold[1]))
+            pair = [bigger[i] for i in np.argsort(gaps)[:2]]
+            link[pair[0]], link[pair[1]] = pair[1], pair[0]
+            fold_vertex[pair[0]] = fold_vertex[pair[1]] = tuple(fold)
+            bigger[:] = [e for e in bigger if e not in pair]
+        used = set()
+        for e in left_ends:
+            a = alpha_at(e)
+            options = [r for r in right_ends if r not in used]
+            if not options:
+                break
+            r = min(options, key=lambda r: abs(_circular(alpha_at(r) - a)))
+            used.add(r)
+            link[e], link[r] = r, e
+    return tracks, link, fold_vertex
+
+
+def _walk(tracks, link, fold_vertex):
+    """Closed polylines (theta1, alpha) from tracks and their end links."""
+    seen, curves = set(), []
+    for k0 in range(len(tracks)):
+        if k0 in seen:
+            continue
+        pieces, k, side = [], k0, "start"
+        while True:
+            seen.add(k)
+            body = tracks[k] if side == "start" else tracks[k][::-1]
+            pieces.append(body)
+            exit_end = (k, "finish" if side == "start" else "start")
+            if exit_end in fold_vertex:
+                pieces.append(np.array([fold_vertex[exit_end]]))
+            nxt = link.get(exit_end)
+            if nxt is None or nxt[0] == k0 and nxt[1] == "start":
+                break
+            k, side = nxt
+            if k in seen:
+                break
+        curve = np.concatenate(pieces)
+        curve[:, 1] = np.unwrap(curve[:, 1])
+        curve[:, 0] = np.unwrap(curve[:, 0])
+        curves.append(curve)
+    return curves
+
+
+def _refine(f, curve):
+    """Insert projected midpoints until every image chord is within CHORD_TOLERANCE."""
+    for _ in range(20):
+        nxt = np.roll(curve, -1, axis=0)
+        delta = np.column_stack([nxt[:, 0] - curve[:, 0], _circular(nxt[:, 1] - curve[:, 1])])
+        delta[:, 0] = _circular(delta[:, 0])
+        mid = curve + delta / 2
+        mt, ma = f.project(mid[:, 0], mid[:, 1])
+        p, q, r = f.image(curve[:, 0], curve[:, 1]), f.image(nxt[:, 0], nxt[:, 1]), f.image(mt, ma)
+        chord = q - p
+        length = np.hypot(chord[:, 0], chord[:, 1])
+        along = np.where(length > 0, ((r - p) * chord).sum(axis=1) / np.where(length > 0, length**2, 1), 0)
+        off = np.hypot(*(r - p - np.clip(along, 0, 1)[:, None] * chord).T)
+        bad = off > CHORD_TOLERANCE
+        if not np.any(bad):
+            break
+        inserted = np.column_stack([mt, ma])
+        out = np.empty((len(curve) + int(bad.sum()), 2))
+        positions = np.arange(len(curve)) + np.concatenate([[0], np.cumsum(bad)[:-1]])
+        out[positions] = curve
+        out[positions[bad] + 1] = inserted[bad]
+        curve = out
+    return curve
+
+
+def _image_velocity(f, theta1, alpha):
+    """J T: the image in (rho2, rho3) of the curve tangent T = (-S_alpha, S_theta)."""
+    _, st, sa = f.derivatives(theta1, alpha)[:3]
+    J = _slice.slice_leg_lengths_jacobian(f.rho1, theta1, alpha, **f.geo)
+    T = np.stack([-sa, st], axis=-1)
+    return np.einsum("...ij,...j->...i", J, T)
+
+
+def _cusps(f, curve):
+    """Cusps on a closed curve: sign changes of J T against its neighbour's, located by Illinois.
+
+    Returns an (k, 2) array of (theta1, alpha).
+    """
+    w = _image_velocity(f, curve[:, 0], curve[:, 1])
+    nxt = np.roll(np.arange(len(curve)), -1)
+    flips = np.flatnonzero(np.sum(w * w[nxt], axis=1) < 0)
+    p, w0 = curve[flips], w[flips]
+    delta = _circular(curve[nxt[flips]] - p)
+
+    def point(s):
+        return f.project(p[:, 0] + s * delta[:, 0], p[:, 1] + s * delta[:, 1])
+
+    probe = [f.image(*point(np.full(len(p), s))) for s in np.linspace(0, 1, 9)]
+    # the curve passes through rho2 = 0 or rho3 = 0: |u_i| folds there, no cusp
+    keep = np.min(np.stack(probe), axis=(0, 2)) >= AXIS_GAP * f.m.scale
+    p, w0, delta = p[keep], w0[keep], delta[keep]
+
+    def g(s):
+        return np.sum(_image_velocity(f, *point(s)) * w0, axis=1)
+
+    lo, hi = np.zeros(len(p)), np.ones(len(p))
+    g_lo, g_hi = g(lo), g(hi)
+    s = lo
+    for _ in range(60):
+        s = hi - g_hi * (hi - lo) / (g_hi - g_lo)
+        g_s = g(s)
+        left = np.sign(g_s) == np.sign(g_lo)
+        # Illinois: halve the stale end's value so the bracket shrinks from both sides
+        g_hi = np.where(left, g_hi / 2, g_s)
+        hi = np.where(left, hi, s)
+        g_lo = np.where(left, g_s, g_lo / 2)
+        lo = np.where(left, s, lo)
+        if np.all((hi - lo <= 1e-10) | (g_s == 0)):
+            break
+    return np.column_stack(point(s)) if len(p) else np.zeros((0, 2))
+
+
+def _cusp_record(f, theta1, alpha):
+    rho2, rho3 = (float(v) for v in f.image(theta1, alpha))
+    rho = (f.rho1, rho2, rho3)
+    coeffs = fourier_coefficients(f.m, np.array(rho))
+    scale = trigpoly.coefficient_scale(coeffs)
+    residual = tuple(float(abs(trigpoly.evaluate(coeffs, _circular(alpha), k)) / scale) for k in range(3))
+    pose = (f.rho1 * math.cos(theta1), f.rho1 * math.sin(theta1), float(_circular(alpha)))
+    return Cusp(rho, float(_circular(theta1)), float(_circular(alpha)), pose, residual)
+
+
+def trace(manipulator, rho1):
+    """All singular curves of the slice rho1 = const, their turning points and cusps.
+
+    Parameters
+    ----------
+    manipulator : Manipulator
+    rho1 : float
+        Length of leg 1, > 0.
+
+    Returns
+    -------
+    Slice
+        branches: closed polylines in (rho2, rho3) (and their (theta1, alpha)), every
+        vertex on S = 0 to RESIDUAL_RTOL and chords within CHORD_TOLERANCE; cusps.
+    """
+    rho1 = check_rho1(rho1)
+    f = _SliceFunction(manipulator, rho1)
+    theta = np.linspace(-np.pi, np.pi, SAMPLES, endpoint=False)
+    extra = _critical_thetas(f, theta)
+    theta = np.unique(np.concatenate([theta, extra])) if extra.size else theta
+    counts = np.array([len(r) for r in f.roots(theta)])
+    turning = _turning_points(f, theta, counts)
+    if len(turning):
+        order = np.argsort(turning[:, 0])
+        turning = turning[order]
+        edges = np.concatenate([turning[:, 0], turning[:1, 0] + 2 * np.pi])
+        intervals = list(zip(edges[:-1], edges[1:]))
+        mids = np.array([0.5 * (a + b) for a, b in intervals])
+        interval_counts = [len(r) for r in f.roots(_circular(mids))]
+        tracks = [_interval_tracks(f, a, b, c) for (a, b), c in zip(intervals, interval_counts)]
+        folds = turning
+    else:
+        intervals = [(-np.pi, np.pi)]
+        tracks = [_interval_tracks(f, -np.pi, np.pi, int(counts[0]))]
+        folds = None
+    tracks, link, fold_vertex = _join(tracks, folds, intervals)
+    curves = [_refine(f, c) for c in _walk(tracks, link, fold_vertex)]
+    branches, cusps = [], []
+    for c in curves:
+        for t, a in _cusps(f, c):
+            cusps.append(_cusp_record(f, t, a))
+        branches.append(Branch(c, f.image(c[:, 0], c[:, 1])))
+    return Slice(manipulator, rho1, branches, cusps, turning)
+
+
+def residuals(slice_):
+    """|S| / scale on every vertex of every branch (the tracer's RESIDUAL_RTOL check)."""
+    f = _SliceFunction(slice_.manipulator, slice_.rho1)
+    if not slice_.branches:
+        return np.zeros(0)
+    c = np.concatenate([b.configs for b in slice_.branches])
+    return np.abs(f.derivatives(c[:, 0], c[:, 1])[0]) / f.scale
+
+
+@dataclasses.dataclass(frozen=True)
+class Regions:
+    """The slice plane divided by its singular curves, each region with its number of assembly modes.
+
+    rho2, rho3 : (n,) cell centres; modes : (n, n) DK mode count at (rho2[i], rho3[j]);
+    labels : (n, n) region index per cell (-1 never); regions : list of dicts
+    {"modes": k, "area": a (length unit^2), "point": [rho2, rho3]} (a cell of the region).
+    """
+
+    rho2: np.ndarray
+    rho3: np.ndarray
+    modes: np.ndarray
+    labels: np.ndarray
+    regions: list
+
+
+def regions(slice_, resolution=200, extent=None):
+    """Label the regions of a slice by their number of real assembly modes (0, 2, 4, 6).
+
+    The DK of the foundation counts modes on a resolution x resolution grid over
+    `extent` ((rho2_max, rho3_max); default: the branches' bounding box plus 10%);
+    connected cells of equal count form a region (scipy.ndimage.label).  Cells the
+    curves cross may carry an odd count; they are left out of the regions.
+    """
+    from scipy import ndimage
+
+    from .kinematics import direct_kinematics_batch
+
+    if extent is None:
+        pts = slice_.points if len(slice_.points) else np.array([[slice_.manipulator.scale] * 2])
+        extent = 1.1 * pts.max(axis=0)
+    rho2 = (np.arange(resolution) + 0.5) * extent[0] / resolution
+    rho3 = (np.arange(resolution) + 0.5) * extent[1] / resolution
+    R2, R3 = np.meshgrid(rho2, rho3, indexing="ij")
+    q = np.column_stack([np.full(R2.size, slice_.rho1), R2.ravel(), R3.ravel()])
+    modes = direct_kinematics_batch(slice_.manipulator, q).count.reshape(R2.shape)
+    labels = np.full(modes.shape, -1)
+    found = []
+    cell = (extent[0] / resolution) * (extent[1] / resolution)
+    for k in np.unique(modes):
+        if k % 2:
+            continue
+        lab, n = ndimage.label(modes == k)
+        for j in range(1, n + 1):
+            cells = np.argwhere(lab == j)
+            centre = cells[np.argmin(np.sum((cells - cells.mean(axis=0)) ** 2, axis=1))]
+            labels[lab == j] = len(found)
+            found.append({"modes": int(k), "area": float(len(cells) * cell), "point": [float(rho2[centre[0]]), float(rho3[centre[1]])]})
+    return Regions(rho2, rho3, modes, labels, found)

@@ -1,0 +1,211 @@
+"""Slices: vertices on the curve, traced points are DK double roots, completeness against brute force,
+cusps are DK triple roots, mode regions; and the surface mesh."""
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.spatial import cKDTree
+
+from rprsym import Manipulator, direct_kinematics_batch, kinematics, slices, surface, trigpoly
+from rprsym._generated import slice as slice_kernels
+from rprsym.cli import main
+
+from conftest import manipulators
+
+
+@pytest.fixture(scope="module")
+def paper_slice():
+    return slices.trace(Manipulator.paper(), 17.0)
+
+
+def brute_force(m, rho1, n=1200):
+    """Sign changes of S on an n x n (theta1, alpha) grid, linearly interpolated, mapped by Eq. (6)."""
+    grid = np.linspace(-np.pi, np.pi, n, endpoint=False)
+    T, A = np.meshgrid(grid, grid, indexing="ij")
+    S = slice_kernels.slice_function(rho1, T, A, **m.kernel_geometry)
+    points = []
+    for axis in (0, 1):
+        S2 = np.roll(S, -1, axis=axis)
+        i, j = np.nonzero(S * S2 < 0)
+        w = S[i, j] / (S[i, j] - S2[i, j]) * (2 * np.pi / n)
+        points.append(np.column_stack([grid[i] + w * (axis == 0), grid[j] + w * (axis == 1)]))
+    c = np.concatenate(points)
+    return slice_kernels.slice_leg_lengths(rho1, c[:, 0], c[:, 1], **m.kernel_geometry)
+
+
+def densified(s, step=2e-3):
+    out = []
+    for b in s.branches:
+        p = np.vstack([b.points, b.points[:1]])
+        for a, c in zip(p[:-1], p[1:]):
+            k = max(1, int(np.hypot(*(c - a)) / step))
+            out.append(a + np.linspace(0, 1, k, endpoint=False)[:, None] * (c - a))
+    return np.concatenate(out)
+
+
+def assert_complete(m, rho1, s):
+    """Every brute-force singular point within 1e-2 of a traced branch; no traced vertex far from one.
+
+    The brute-force points are 2 pi / 1200 apart in (theta1, alpha): up to ~0.3 length units
+    apart in (rho2, rho3) for robots of size ~30, so 'far' is 0.5.
+    """
+    brute = brute_force(m, rho1)
+    assert len(brute) > 0 and s.branches
+    assert cKDTree(densified(s)).query(brute)[0].max() <= 1e-2
+    assert cKDTree(brute).query(s.points)[0].max() <= 0.5
+
+
+def test_every_vertex_is_on_the_curve(paper_slice):
+    assert slices.residuals(paper_slice).max() <= slices.RESIDUAL_RTOL
+
+
+def test_chords_are_within_tolerance(paper_slice):
+    """Midpoints of every chord, projected onto the curve, lie within 1e-3 of the chord."""
+    f = slices._SliceFunction(paper_slice.manipulator, paper_slice.rho1)
+    for b in paper_slice.branches:
+        c = b.configs
+        nxt = np.roll(c, -1, axis=0)
+        mid = c + slices._circular(nxt - c) / 2
+        mt, ma = f.project(mid[:, 0], mid[:, 1])
+        r = f.image(mt, ma)
+        p, q = b.points, np.roll(b.points, -1, axis=0)
+        chord = q - p
+        t = np.clip(np.sum((r - p) * chord, axis=1) / np.maximum(np.sum(chord**2, axis=1), 1e-300), 0, 1)
+        assert np.max(np.hypot(*(r - p - t[:, None] * chord).T)) <= slices.CHORD_TOLERANCE * 1.01
+
+
+def test_traced_points_are_dk_double_roots(paper_slice):
+    """At a traced joint vector two assembly modes coalesce: P and P' vanish at the pose's alpha."""
+    m = paper_slice.manipulator
+    b = paper_slice.branches[0]
+    pick = np.linspace(0, len(b.points) - 1, 60).astype(int)
+    pick = pick[np.min(b.points[pick], axis=1) > 0.5]  # away from rho_i = 0, where the DK degenerates
+    rho = np.column_stack([np.full(len(pick), paper_slice.rho1), b.points[pick]])
+    coeffs = kinematics.fourier_coefficients(m, rho)
+    alpha = slices._circular(b.configs[pick, 1])
+    scale = trigpoly.coefficient_scale(coeffs)
+    assert np.max(np.abs(trigpoly.evaluate(coeffs, alpha)) / scale) <= 1e-10
+    assert np.max(np.abs(trigpoly.evaluate(coeffs, alpha, 1)) / scale) <= 1e-8
+    # and the DK itself finds that pose
+    batch = direct_kinematics_batch(m, rho)
+    for i in range(len(rho)):
+        found = batch.poses[i, : batch.count[i], 2]
+        assert np.min(np.abs(slices._circular(found - alpha[i]))) <= 1e-5
+
+
+def test_paper_slice_is_complete(paper_slice):
+    assert_complete(Manipulator.paper(), 17.0, paper_slice)
+
+
+@settings(max_examples=12)
+@given(manipulators(), st.floats(0.05, 1.5))
+def test_random_slices_are_complete(m, fraction):
+    rho1 = fraction * m.scale
+    assert_complete(m, rho1, slices.trace(m, rho1))
+
+
+def test_cusps_are_triple_roots(paper_slice):
+    assert len(paper_slice.cusps) >= 4
+    for c in paper_slice.cusps:
+        assert max(c.triple_root) <= 1e-10
+        # a cusp is on the curve and the DK at its joint vector has the pose with alpha
+        assert c.rho[0] == paper_slice.rho1
+        np.testing.assert_allclose(kinematics.leg_lengths(paper_slice.manipulator, c.pose), c.rho, rtol=1e-9)
+
+
+def test_cusp_detector_rejects_an_ordinary_point(paper_slice):
+    """At a generic traced vertex P'' is far from zero: the triple-root check can fail."""
+    m = paper_slice.manipulator
+    b = paper_slice.branches[0]
+    i = len(b.points) // 3
+    rho = np.array([paper_slice.rho1, *b.points[i]])
+    coeffs = kinematics.fourier_coefficients(m, rho)
+    assert abs(trigpoly.evaluate(coeffs, b.configs[i, 1], 2)) / trigpoly.coefficient_scale(coeffs) > 1e-6
+
+
+def test_regions_have_even_mode_counts_and_include_six(paper_slice):
+    r = slices.regions(paper_slice, resolution=120)
+    counts = {x["modes"] for x in r.regions}
+    assert counts <= {0, 2, 4, 6} and {0, 2, 4, 6} <= counts
+    # a region's sample point has that many modes, by the DK directly
+    for x in r.regions:
+        q = [paper_slice.rho1, *x["point"]]
+        assert len(kinematics.direct_kinematics(paper_slice.manipulator, q)) == x["modes"]
+
+
+def test_tracer_benchmark_geometry_has_turning_points(paper_slice):
+    assert len(paper_slice.turning_points) >= 1
+    f = slices._SliceFunction(paper_slice.manipulator, paper_slice.rho1)
+    s, _, sa = f.derivatives(paper_slice.turning_points[:, 0], paper_slice.turning_points[:, 1])[:3]
+    assert np.max(np.abs(s)) / f.scale <= 1e-10 and np.max(np.abs(sa)) / f.scale <= 1e-8
+
+
+@pytest.mark.parametrize("rho1", [0.0, -3.0, float("nan"), float("inf")])
+def test_bad_rho1_is_rejected(rho1):
+    with pytest.raises(slices.InvalidSliceError, match="rho1"):
+        slices.trace(Manipulator.paper(), rho1)
+
+
+def test_surface_mesh_vertices_are_on_the_surface(tmp_path):
+    m = Manipulator.paper()
+    surf = surface.build(m, (0.0, 50.0), slices=5, levels=40, grid=96, progress=False)
+    assert len(surf.faces) > 1000
+    assert surface.residuals(surf).max() <= slices.RESIDUAL_RTOL
+    # mesh vertices are singular joint vectors: det A = 0 at their configuration
+    r, t, a = surf.configs[::97].T
+    pose = np.column_stack([r * np.cos(t), r * np.sin(t), a])
+    det = kinematics.det_a(m, pose)
+    rho = kinematics.leg_lengths(m, pose)
+    assert np.max(np.abs(det) / (8 * rho.prod(axis=1) * m.scale)) <= 1e-9
+    for suffix in (".ply", ".stl", ".obj"):
+        path = surf.save_mesh(tmp_path / f"s{suffix}")
+        assert path.stat().st_size > 1000
+    import trimesh
+
+    back = trimesh.load(tmp_path / "s.ply", process=False)
+    assert len(back.faces) == len(surf.faces)
+    npz = np.load(surf.save_points(tmp_path / "p.npz"))
+    assert npz["points"].shape[1] == 3 and len(npz["rho1"]) == 5
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [({"rho1_range": (10.0, 5.0)}, "non-empty"), ({"rho1_range": (3.0, 3.0)}, "non-empty"), ({"slices": 0}, "positive integer")],
+)
+def test_bad_surface_requests_are_rejected(kwargs, message):
+    with pytest.raises(surface.InvalidSurfaceError, match=message):
+        surface.build(Manipulator.paper(), **{"progress": False, **kwargs})
+
+
+def test_unknown_mesh_suffix_is_rejected():
+    with pytest.raises(surface.InvalidSurfaceError, match="unknown mesh format"):
+        surface.check_mesh_path("surface.dxf")
+
+
+def test_slice_cli_json_and_plot(capsys, tmp_path):
+    code = main(["slice", "17", "--json", "--resolution", "60", "--plot", str(tmp_path / "f3.png")])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and data["rho1"] == 17.0
+    assert len(data["cusps"]) >= 4 and all(len(p) == 2 for p in data["cusps"])
+    assert all(len(v) == 2 for b in data["branches"] for v in b)
+    assert {"modes", "area", "point"} <= set(data["regions"][0])
+    assert (tmp_path / "f3.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["slice", "0"], "rho1 = 0.0 must be finite and > 0"),
+        (["slice", "17", "--plot", "x.jpg"], "unknown figure format"),
+        (["surface", "--rho1-min", "9", "--rho1-max", "2"], "non-empty"),
+        (["surface", "--slices", "0"], "must be >= 1"),
+        (["surface", "--mesh", "out.dxf"], "unknown mesh format"),
+    ],
+)
+def test_slice_and_surface_cli_errors(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
