@@ -7,7 +7,15 @@
    vectors (IK of random poses), against numpy.roots on the classical tan(alpha/2)
    sextic, one joint vector at a time (the textbook approach).
 
-Run: ``python benchmarks/run.py [--json]`` (needs the bench extra: pip install -e '.[bench]').
+3. Slice tracer (rho1 = 17, paper robot) against brute-force sampling of S on a
+   (theta1, alpha) grid with linear interpolation of sign changes.  Accuracy is the
+   largest distance from the curve (the tracer's densified polyline) to the nearest
+   point of the brute-force set; the brute-force time at the tracer's accuracy
+   (CHORD_TOLERANCE) is extrapolated from the measured grid (time ~ n^2, distance ~ 1/n).
+4. Surface: 500 traced slices over (0, 50], and the 500-level marching-cubes mesh.
+
+Run: ``python benchmarks/run.py [--json] [--only NAME ...]`` (needs the bench extra:
+pip install -e '.[bench]').
 """
 
 import argparse
@@ -111,11 +119,77 @@ def dk_benchmark(n=100_000, n_baseline=2_000):
     }
 
 
+def slice_benchmark(n_grid=1200):
+    from scipy.spatial import cKDTree
+
+    from rprsym import slices
+    from rprsym._generated import slice as slice_kernels
+
+    m = Manipulator.paper()
+    g = m.kernel_geometry
+    traced = slices.trace(m, 17.0)
+    t_trace = best_of(lambda: slices.trace(m, 17.0), repeat=10)
+    grid = np.linspace(-np.pi, np.pi, n_grid, endpoint=False)
+
+    def brute():
+        T, A = np.meshgrid(grid, grid, indexing="ij")
+        S = slice_kernels.slice_function(17.0, T, A, **g)
+        pts = []
+        for axis in (0, 1):
+            S2 = np.roll(S, -1, axis=axis)
+            i, j = np.nonzero(S * S2 < 0)
+            w = S[i, j] / (S[i, j] - S2[i, j]) * (2 * np.pi / n_grid)
+            pts.append(np.column_stack([grid[i] + w * (axis == 0), grid[j] + w * (axis == 1)]))
+        c = np.concatenate(pts)
+        return slice_kernels.slice_leg_lengths(17.0, c[:, 0], c[:, 1], **g)
+
+    t_brute = best_of(brute, repeat=3)
+    curve = []
+    for b in traced.branches:
+        p = np.vstack([b.points, b.points[:1]])
+        for a, c in zip(p[:-1], p[1:]):
+            k = max(1, int(np.hypot(*(c - a)) / 1e-3))
+            curve.append(a + np.linspace(0, 1, k, endpoint=False)[:, None] * (c - a))
+    brute_error = float(cKDTree(brute()).query(np.concatenate(curve))[0].max())
+    scale = brute_error / slices.CHORD_TOLERANCE
+    return {
+        "trace_s": t_trace,
+        "trace_vertices": int(len(traced.points)),
+        "brute_grid": n_grid,
+        "brute_s": t_brute,
+        "brute_distance_to_curve": brute_error,
+        "tracer_distance_bound": slices.CHORD_TOLERANCE,
+        "brute_s_at_tracer_accuracy": t_brute * scale**2,
+        "speedup_at_equal_accuracy": t_brute * scale**2 / t_trace,
+    }
+
+
+def surface_benchmark(n=500):
+    from rprsym import slices, surface
+
+    m = Manipulator.paper()
+    t0 = time.perf_counter()
+    for r in surface.slice_levels((0.0, 50.0), n):
+        slices.trace(m, r)
+    t_slices = time.perf_counter() - t0
+    t_mesh = best_of(lambda: surface.mesh(m, (0.0, 50.0), levels=n), repeat=1)
+    return {"slices": n, "traced_slices_s": t_slices, "per_slice_s": t_slices / n, "mesh_levels": n, "mesh_s": t_mesh}
+
+
+BENCHMARKS = {
+    "kernel_det_a": kernel_benchmark,
+    "direct_kinematics": dk_benchmark,
+    "slice": slice_benchmark,
+    "surface": surface_benchmark,
+}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
+    parser.add_argument("--only", nargs="+", choices=sorted(BENCHMARKS), help="run only these")
     args = parser.parse_args()
-    results = {"kernel_det_a": kernel_benchmark(), "direct_kinematics": dk_benchmark()}
+    results = {name: BENCHMARKS[name]() for name in (args.only or BENCHMARKS)}
     if args.json:
         print(json.dumps(results, indent=2))
         return

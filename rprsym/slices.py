@@ -37,11 +37,11 @@ from .errors import RprsymError
 from .geometry import Manipulator
 from .kinematics import fourier_coefficients
 
-SAMPLES = 720  # initial theta1 samples over the circle
+SAMPLES = 360  # initial theta1 samples over the circle
 CHORD_TOLERANCE = 1e-3  # max distance of a curve point from its polyline chord, in (rho2, rho3)
 RESIDUAL_RTOL = 1e-10  # |S| / (coefficient scale of S) on every vertex
 ROOT_MERGE = 1e-9  # alpha-roots closer than this (rad) are one (double) root
-TURNING_WIDTH = 1e-6  # theta1-bracket width at which bisection hands over to Newton on (S, S_alpha)
+TURNING_WIDTH = 1e-4  # theta1-bracket width at which bisection hands over to Newton on (S, S_alpha)
 # A sign flip of the image velocity within this distance (relative to the robot) of
 # rho2 = 0 or rho3 = 0 is the fold of rho_i = |u_i| through u_i = 0, not a cusp.
 AXIS_GAP = 1e-3
@@ -196,45 +196,43 @@ def _critical_thetas(f, theta):
     st_next = np.take_along_axis(st[nxt], partner, axis=1)
     with np.errstate(invalid="ignore"):
         flips = ok & np.isfinite(np.min(gap, axis=2)) & (np.sign(st) != np.sign(st_next))
-    found = []
-    for i, k in zip(*np.nonzero(flips)):
-        tc, _ = _newton_critical(f, 0.5 * (theta[i] + theta_next[i]), crit[i, k])
-        if tc is not None:
-            found.append(_circular(tc))
-    return np.array(found)
+    i, k = np.nonzero(flips)
+    tc, _, ok = _newton_critical(f, 0.5 * (theta[i] + theta_next[i]), crit[i, k])
+    return _circular(tc[ok])
 
 
 def _newton_critical(f, theta1, alpha, steps=20):
-    """A critical point of S (grad S = 0) near (theta1, alpha), by Newton on the gradient."""
+    """Critical points of S (grad S = 0) near arrays (theta1, alpha), by Newton on the gradient.
+
+    S_theta_theta comes from central differences of the generated S_theta (h = 1e-6:
+    Newton needs only an approximate Hessian).  Returns (theta1, alpha, converged).
+    """
+    done = np.zeros(len(theta1), dtype=bool)
     for _ in range(steps):
+        if len(theta1) == 0:
+            break
         c, ct = f.alpha_coefficients(theta1), f.alpha_coefficients_dtheta(theta1)
         h = 1e-6
         ctt = (f.alpha_coefficients_dtheta(theta1 + h) - f.alpha_coefficients_dtheta(theta1 - h)) / (2 * h)
-        g = np.array([trigpoly.evaluate(ct, alpha), trigpoly.evaluate(c, alpha, 1)])
-        H = np.array(
-            [
-                [trigpoly.evaluate(ctt, alpha), trigpoly.evaluate(ct, alpha, 1)],
-                [trigpoly.evaluate(ct, alpha, 1), trigpoly.evaluate(c, alpha, 2)],
-            ]
-        )
-        try:
-            step = np.linalg.solve(H, g)
-        except np.linalg.LinAlgError:
-            return None, None
-        theta1, alpha = theta1 - step[0], alpha - step[1]
-        if np.max(np.abs(step)) < 1e-13:
-            return theta1, alpha
-    return None, None
+        ev = trigpoly.evaluate
+        g = np.stack([ev(ct, alpha), ev(c, alpha, 1)], axis=-1)
+        H = np.stack([np.stack([ev(ctt, alpha), ev(ct, alpha, 1)], -1), np.stack([ev(ct, alpha, 1), ev(c, alpha, 2)], -1)], -2)
+        singular = np.linalg.det(H) == 0
+        H[singular] = np.eye(2)
+        step = np.linalg.solve(H, g[..., None])[..., 0]
+        step[singular] = 0.0
+        theta1, alpha = theta1 - step[:, 0], alpha - step[:, 1]
+        done = np.max(np.abs(step), axis=1) < 1e-13
+        if np.all(done):
+            break
+    return theta1, alpha, done
 
 
 def _turning_points(f, theta, counts):
     """(theta*, alpha*) where the number of alpha-roots changes, polished by Newton on (S, S_alpha)."""
-    n = len(theta)
-    left = theta.copy()
     right = np.concatenate([theta[1:], theta[:1] + 2 * np.pi])
-    c_left, c_right = counts, np.roll(counts, -1)
-    flagged = c_left != c_right
-    a, b, ca, cb = left[flagged], right[flagged], c_left[flagged], c_right[flagged]
+    flagged = counts != np.roll(counts, -1)
+    a, b, ca, cb = theta[flagged], right[flagged], counts[flagged], np.roll(counts, -1)[flagged]
     while a.size and np.max(b - a) > TURNING_WIDTH:
         mid = 0.5 * (a + b)
         cm = np.array([len(r) for r in f.roots(_circular(mid))])
@@ -245,35 +243,32 @@ def _turning_points(f, theta, counts):
             np.concatenate([ca[lo], cm[hi]]),
             np.concatenate([cm[lo], cb[hi]]),
         )
-    points = []
     thetas = np.sort(_circular(0.5 * (a + b)))
     thetas = thetas[np.concatenate([[True], np.diff(thetas) > 2 * TURNING_WIDTH])] if thetas.size else thetas
-    for t in thetas:
-        crit = f.alpha_critical(np.array([t]))[0]
-        if crit.size == 0:
-            continue
-        values = trigpoly.evaluate(f.alpha_coefficients(t), crit)
-        alpha = crit[np.argmin(np.abs(values))]
-        points.append(_newton_fold(f, t, alpha))
-    _ = n
-    return np.array(points).reshape(-1, 2)
+    crit = f.alpha_critical(thetas)
+    # the merging pair sits at the alpha-critical point where |S| is least
+    start = [(t, c[np.argmin(np.abs(trigpoly.evaluate(f.alpha_coefficients(t), c)))]) for t, c in zip(thetas, crit) if c.size]
+    if not start:
+        return np.zeros((0, 2))
+    t0, a0 = np.array(start).T
+    return np.column_stack(_newton_fold(f, t0, a0))
 
 
 def _newton_fold(f, theta1, alpha, steps=8):
-    """Newton on (S, S_alpha) = 0 from a bracketed turning point."""
+    """Newton on (S, S_alpha) = 0 from bracketed turning points (arrays)."""
     for _ in range(steps):
-        s, st, sa, sta, saa = (float(v) for v in f.derivatives(np.array(theta1), np.array(alpha)))
-        J = np.array([[st, sa], [sta, saa]])
-        if abs(np.linalg.det(J)) == 0:
-            break
-        step = np.linalg.solve(J, [s, sa])
-        theta1, alpha = theta1 - step[0], alpha - step[1]
-        if np.max(np.abs(step)) < 1e-14:
+        s, st, sa, sta, saa = f.derivatives(theta1, alpha)
+        det = st * saa - sa * sta
+        safe = np.where(det == 0, 1.0, det)
+        d_theta = np.where(det == 0, 0.0, (s * saa - sa * sa) / safe)
+        d_alpha = np.where(det == 0, 0.0, (st * sa - sta * s) / safe)
+        theta1, alpha = theta1 - d_theta, alpha - d_alpha
+        if np.max(np.abs(np.concatenate([d_theta, d_alpha]))) < 1e-14:
             break
     return _circular(theta1), _circular(alpha)
 
 
-def _interval_tracks(f, a, b, count, per_radian=100):
+def _interval_tracks(f, a, b, count, per_radian=60):
     """Tracks (list of (m, 2) arrays of (theta1, alpha), alpha unwrapped) on the open interval (a, b)."""
     m = max(8, int(per_radian * (b - a)))
     u = np.linspace(0, 1, m + 2)[1:-1]
@@ -366,27 +361,31 @@ def _walk(tracks, link, fold_vertex):
 
 
 def _refine(f, curve):
-    """Insert projected midpoints until every image chord is within CHORD_TOLERANCE."""
-    for _ in range(20):
-        nxt = np.roll(curve, -1, axis=0)
-        delta = np.column_stack([nxt[:, 0] - curve[:, 0], _circular(nxt[:, 1] - curve[:, 1])])
-        delta[:, 0] = _circular(delta[:, 0])
-        mid = curve + delta / 2
-        mt, ma = f.project(mid[:, 0], mid[:, 1])
-        p, q, r = f.image(curve[:, 0], curve[:, 1]), f.image(nxt[:, 0], nxt[:, 1]), f.image(mt, ma)
-        chord = q - p
-        length = np.hypot(chord[:, 0], chord[:, 1])
-        along = np.where(length > 0, ((r - p) * chord).sum(axis=1) / np.where(length > 0, length**2, 1), 0)
-        off = np.hypot(*(r - p - np.clip(along, 0, 1)[:, None] * chord).T)
-        bad = off > CHORD_TOLERANCE
-        if not np.any(bad):
+    """Insert projected midpoints until every image chord is within CHORD_TOLERANCE.
+
+    Only the segments split in the previous round (the new halves) are examined again.
+    """
+    active = np.ones(len(curve), dtype=bool)  # segment i runs from vertex i to vertex i+1
+    for _ in range(30):
+        idx = np.flatnonzero(active)
+        if idx.size == 0:
             break
-        inserted = np.column_stack([mt, ma])
-        out = np.empty((len(curve) + int(bad.sum()), 2))
-        positions = np.arange(len(curve)) + np.concatenate([[0], np.cumsum(bad)[:-1]])
-        out[positions] = curve
-        out[positions[bad] + 1] = inserted[bad]
-        curve = out
+        a, b = curve[idx], curve[(idx + 1) % len(curve)]
+        mt, ma = f.project(*(a + _circular(b - a) / 2).T)
+        p, q, r = f.image(a[:, 0], a[:, 1]), f.image(b[:, 0], b[:, 1]), f.image(mt, ma)
+        chord = q - p
+        length2 = np.sum(chord**2, axis=1)
+        along = np.clip(np.sum((r - p) * chord, axis=1) / np.where(length2 > 0, length2, 1.0), 0, 1)
+        bad = np.hypot(*(r - p - along[:, None] * chord).T) > CHORD_TOLERANCE
+        split = np.zeros(len(curve), dtype=bool)
+        split[idx[bad]] = True
+        inserted = np.full((len(curve), 2), np.nan)
+        inserted[idx[bad]] = np.column_stack([mt, ma])[bad]
+        # interleave vertex i and, where split, the midpoint of segment i
+        out = np.column_stack([curve, inserted]).reshape(-1, 2)
+        keep = np.column_stack([np.ones(len(curve), dtype=bool), split]).ravel()
+        curve = out[keep]
+        active = np.column_stack([split, split]).ravel()[keep]
     return curve
 
 
@@ -406,33 +405,35 @@ def _cusps(f, curve):
     w = _image_velocity(f, curve[:, 0], curve[:, 1])
     nxt = np.roll(np.arange(len(curve)), -1)
     flips = np.flatnonzero(np.sum(w * w[nxt], axis=1) < 0)
+    # The fold of rho_i = |u_i| where the curve passes through u_i = 0 also reverses the
+    # image: there rho_i at an end of the segment is within the segment's image length.
+    ends_a, ends_b = f.image(*curve[flips].T), f.image(*curve[nxt[flips]].T)
+    reach = np.hypot(*(ends_b - ends_a).T) + AXIS_GAP * f.m.scale
+    flips = flips[np.minimum(ends_a, ends_b).min(axis=1) > reach]
     p, w0 = curve[flips], w[flips]
     delta = _circular(curve[nxt[flips]] - p)
 
     def point(s):
         return f.project(p[:, 0] + s * delta[:, 0], p[:, 1] + s * delta[:, 1])
 
-    probe = [f.image(*point(np.full(len(p), s))) for s in np.linspace(0, 1, 9)]
-    # the curve passes through rho2 = 0 or rho3 = 0: |u_i| folds there, no cusp
-    keep = np.min(np.stack(probe), axis=(0, 2)) >= AXIS_GAP * f.m.scale
-    p, w0, delta = p[keep], w0[keep], delta[keep]
-
     def g(s):
-        return np.sum(_image_velocity(f, *point(s)) * w0, axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.nan_to_num(np.sum(_image_velocity(f, *point(s)) * w0, axis=1))
 
     lo, hi = np.zeros(len(p)), np.ones(len(p))
     g_lo, g_hi = g(lo), g(hi)
-    s = lo
+    s, side = lo, np.zeros(len(p))
     for _ in range(60):
-        s = hi - g_hi * (hi - lo) / (g_hi - g_lo)
+        previous = s
+        s = hi - g_hi * (hi - lo) / np.where(g_hi == g_lo, 1.0, g_hi - g_lo)
         g_s = g(s)
-        left = np.sign(g_s) == np.sign(g_lo)
-        # Illinois: halve the stale end's value so the bracket shrinks from both sides
-        g_hi = np.where(left, g_hi / 2, g_s)
-        hi = np.where(left, hi, s)
-        g_lo = np.where(left, g_s, g_lo / 2)
-        lo = np.where(left, s, lo)
-        if np.all((hi - lo <= 1e-10) | (g_s == 0)):
+        left = np.sign(g_s) == np.sign(g_lo)  # s replaces lo
+        # Illinois: when the same end is replaced twice running, halve the other end's value
+        g_hi = np.where(left, np.where(side == 1, g_hi / 2, g_hi), g_s)
+        g_lo = np.where(left, g_s, np.where(side == -1, g_lo / 2, g_lo))
+        lo, hi = np.where(left, s, lo), np.where(left, hi, s)
+        side = np.where(left, 1, -1)
+        if np.all((hi - lo <= 1e-10) | (g_s == 0) | (np.abs(s - previous) <= 1e-10)):
             break
     return np.column_stack(point(s)) if len(p) else np.zeros((0, 2))
 
