@@ -45,8 +45,22 @@ class Constant:
     doc: str
 
 
+class _Printer(NumPyPrinter):
+    """NumPy printer writing x**n, n = 2..4, as x*x*...*x.
+
+    Identical for floats; for python-flint balls it matters: arb's x**2 of a ball
+    containing 0 is nan (a real power), while x*x is a valid enclosure.
+    """
+
+    def _print_Pow(self, expr, rational=False):
+        if expr.exp.is_Integer and 2 <= expr.exp <= 4:
+            base = self.parenthesize(expr.base, 1000)  # atoms bare, anything else in parentheses
+            return "*".join([base] * int(expr.exp))
+        return super()._print_Pow(expr, rational=rational)
+
+
 def _printer():
-    return NumPyPrinter({"fully_qualified_modules": True, "standard": "python3"})
+    return _Printer({"fully_qualified_modules": True, "standard": "python3"})
 
 
 def kernel_source(kernel):
@@ -95,7 +109,9 @@ def module_source(script, summary, items):
         '"""\n\n'
         "import numpy\n\n\n"
         "def _stack(*outputs):\n"
-        "    return numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1).astype(float)\n"
+        "    # object arrays (python-flint balls, for rprsym.certify) keep their type\n"
+        "    out = numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1)\n"
+        "    return out if out.dtype == object else out.astype(float)\n"
     )
     return header + "\n\n" + "\n\n".join(parts)
 

@@ -105,11 +105,19 @@ def slice_part():
             (2,),
         ),
         _codegen.Kernel(
+            "slice_leg_lengths_squared",
+            args,
+            [u2.dot(u2), u3.dot(u3)],
+            f"(rho2^2, rho3^2) of Eq. (6), without the square roots.  {geo_doc}  Returns shape (..., 2).",
+            (2,),
+        ),
+        _codegen.Kernel(
             "slice_leg_lengths_jacobian",
             args,
-            [sp.diff(sp.sqrt(u.dot(u)), v) for u in (u2, u3) for v in (m.theta1, m.alpha)],
-            f"d(rho2, rho3)/d(theta1, alpha) of Eq. (6), rows rho2, rho3.  {geo_doc}  Returns shape (..., 2, 2).",
-            (2, 2),
+            [sp.diff(sp.sqrt(u.dot(u)), v) for u in (u2, u3) for v in (m.rho1, m.theta1, m.alpha)],
+            f"d(rho2, rho3)/d(rho1, theta1, alpha) of Eq. (6), rows rho2, rho3.  {geo_doc}\n"
+            "Returns shape (..., 2, 3).",
+            (2, 3),
         ),
         _codegen.Kernel(
             "slice_alpha_fourier",

@@ -392,7 +392,7 @@ def _refine(f, curve):
 def _image_velocity(f, theta1, alpha):
     """J T: the image in (rho2, rho3) of the curve tangent T = (-S_alpha, S_theta)."""
     _, st, sa = f.derivatives(theta1, alpha)[:3]
-    J = _slice.slice_leg_lengths_jacobian(f.rho1, theta1, alpha, **f.geo)
+    J = _slice.slice_leg_lengths_jacobian(f.rho1, theta1, alpha, **f.geo)[..., 1:]
     T = np.stack([-sa, st], axis=-1)
     return np.einsum("...ij,...j->...i", J, T)
 

@@ -8,7 +8,9 @@ import numpy
 
 
 def _stack(*outputs):
-    return numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1).astype(float)
+    # object arrays (python-flint balls, for rprsym.certify) keep their type
+    out = numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1)
+    return out if out.dtype == object else out.astype(float)
 
 
 def concurrence(theta1, theta2, theta3, a2x, a3x, a3y, d1, b3x, b3y):

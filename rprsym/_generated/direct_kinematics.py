@@ -8,7 +8,9 @@ import numpy
 
 
 def _stack(*outputs):
-    return numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1).astype(float)
+    # object arrays (python-flint balls, for rprsym.certify) keep their type
+    out = numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1)
+    return out if out.dtype == object else out.astype(float)
 
 
 # Exponents of (rho1^2, rho2^2, rho3^2) in the monomials that dk_fourier_matrix multiplies.
@@ -24,23 +26,23 @@ def dk_fourier_matrix(a2x, a3x, a3y, d1, b3x, b3y):
 
     Generated: 1263 operations after common-subexpression elimination.
     """
-    _c0 = a2x**2
-    _c1 = a3x**4
-    _c2 = a3y**4
-    _c3 = b3x**4
-    _c4 = b3y**4
-    _c5 = a2x**4
-    _c6 = a3x**2
-    _c7 = a3y**2
-    _c8 = b3x**2
-    _c9 = b3y**2
-    _c10 = d1**4
-    _c11 = d1**2
-    _c12 = a2x**3
-    _c13 = a3x**3
+    _c0 = (a2x)*(a2x)
+    _c1 = (a3x)*(a3x)*(a3x)*(a3x)
+    _c2 = (a3y)*(a3y)*(a3y)*(a3y)
+    _c3 = (b3x)*(b3x)*(b3x)*(b3x)
+    _c4 = (b3y)*(b3y)*(b3y)*(b3y)
+    _c5 = (a2x)*(a2x)*(a2x)*(a2x)
+    _c6 = (a3x)*(a3x)
+    _c7 = (a3y)*(a3y)
+    _c8 = (b3x)*(b3x)
+    _c9 = (b3y)*(b3y)
+    _c10 = (d1)*(d1)*(d1)*(d1)
+    _c11 = (d1)*(d1)
+    _c12 = (a2x)*(a2x)*(a2x)
+    _c13 = (a3x)*(a3x)*(a3x)
     _c14 = 2*_c13
-    _c15 = b3x**3
-    _c16 = d1**3
+    _c15 = (b3x)*(b3x)*(b3x)
+    _c16 = (d1)*(d1)*(d1)
     _c17 = 2*_c16
     _c18 = _c13*a2x
     _c19 = _c11*_c18
@@ -85,12 +87,12 @@ def dk_fourier_matrix(a2x, a3x, a3y, d1, b3x, b3y):
     _c58 = 4*_c50
     _c59 = a3y*b3y
     _c60 = 4*_c59
-    _c61 = b3y**3
+    _c61 = (b3y)*(b3y)*(b3y)
     _c62 = _c61*a3y
     _c63 = a2x*d1
     _c64 = 4*_c63
     _c65 = 4*_c52
-    _c66 = a3y**3
+    _c66 = (a3y)*(a3y)*(a3y)
     _c67 = _c66*b3y
     _c68 = _c12*d1
     _c69 = _c50*_c7
@@ -217,10 +219,10 @@ def platform_position(alpha, rho1, rho2, rho3, a2x, a3x, a3y, d1, b3x, b3y):
     _c0 = numpy.sin(alpha)
     _c1 = numpy.cos(alpha)
     _c2 = _c0*b3x + _c1*b3y - a3y
-    _c3 = rho1**2
+    _c3 = (rho1)*(rho1)
     _c4 = _c1*d1 - a2x
-    _c5 = -_c0**2*d1**2 - _c3 - _c4**2 + rho2**2
+    _c5 = -(_c0)*(_c0)*(d1)*(d1) - _c3 - (_c4)*(_c4) + (rho2)*(rho2)
     _c6 = -_c0*b3y + _c1*b3x - a3x
-    _c7 = -_c2**2 - _c3 - _c6**2 + rho3**2
+    _c7 = -(_c2)*(_c2) - _c3 - (_c6)*(_c6) + (rho3)*(rho3)
     _c8 = _c0*d1
     return _stack(_c2*_c5 - _c7*_c8, _c4*_c7 - _c5*_c6, 2*_c2*_c4 - 2*_c6*_c8)

@@ -8,7 +8,9 @@ import numpy
 
 
 def _stack(*outputs):
-    return numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1).astype(float)
+    # object arrays (python-flint balls, for rprsym.certify) keep their type
+    out = numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1)
+    return out if out.dtype == object else out.astype(float)
 
 
 def leg_lengths(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
@@ -21,7 +23,7 @@ def leg_lengths(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     """
     _c0 = numpy.sin(alpha)
     _c1 = numpy.cos(alpha)
-    return _stack(numpy.sqrt(x**2 + y**2), numpy.sqrt((_c0*d1 + y)**2 + (_c1*d1 - a2x + x)**2), numpy.sqrt((_c0*b3x + _c1*b3y - a3y + y)**2 + (-_c0*b3y + _c1*b3x - a3x + x)**2))
+    return _stack(numpy.sqrt((x)*(x) + (y)*(y)), numpy.sqrt((_c0*d1 + y)*(_c0*d1 + y) + (_c1*d1 - a2x + x)*(_c1*d1 - a2x + x)), numpy.sqrt((_c0*b3x + _c1*b3y - a3y + y)*(_c0*b3x + _c1*b3y - a3y + y) + (-_c0*b3y + _c1*b3x - a3x + x)*(-_c0*b3y + _c1*b3x - a3x + x)))
 
 
 def constraint_residuals(x, y, alpha, rho1, rho2, rho3, a2x, a3x, a3y, d1, b3x, b3y):
@@ -33,7 +35,7 @@ def constraint_residuals(x, y, alpha, rho1, rho2, rho3, a2x, a3x, a3y, d1, b3x, 
     """
     _c0 = numpy.sin(alpha)
     _c1 = numpy.cos(alpha)
-    return _stack(-rho1**2 + x**2 + y**2, -rho2**2 + (_c0*d1 + y)**2 + (_c1*d1 - a2x + x)**2, -rho3**2 + (_c0*b3x + _c1*b3y - a3y + y)**2 + (-_c0*b3y + _c1*b3x - a3x + x)**2)
+    return _stack(-(rho1)*(rho1) + (x)*(x) + (y)*(y), -(rho2)*(rho2) + (_c0*d1 + y)*(_c0*d1 + y) + (_c1*d1 - a2x + x)*(_c1*d1 - a2x + x), -(rho3)*(rho3) + (_c0*b3x + _c1*b3y - a3y + y)*(_c0*b3x + _c1*b3y - a3y + y) + (-_c0*b3y + _c1*b3x - a3x + x)*(-_c0*b3y + _c1*b3x - a3x + x))
 
 
 def jacobian_a(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):

@@ -1,0 +1,253 @@
+"""Certification that a joint-space box holds no singularity (ball arithmetic, branch and prune).
+
+A pose is described by the slice coordinates (rho1, theta1, alpha): B1 = rho1 (cos
+theta1, sin theta1), alpha the platform angle; rho2, rho3 follow by Eq. (6) and the
+pose is singular iff S(rho1, theta1, alpha) = 0 (derivations/elimination.py).  The
+preimage of the box B = prod [lo_i, hi_i] is covered by [lo1, hi1] x [-pi, pi]^2.
+Each sub-box X of that cover is evaluated in ball arithmetic (python-flint's arb,
+through the same generated kernels, which accept object arrays of balls):
+
+- pruned if the enclosure of rho2 or rho3 over X misses [lo_i, hi_i] (no pose of X
+  has its leg lengths in B), or if the enclosure of S over X excludes 0 (no pose of X
+  is singular).  S is enclosed both directly and by the mean-value form
+  S(m) + grad S(X) . (X - m), whose width shrinks quadratically with X;
+- refuted if S changes sign between two points of X whose leg lengths are in B: the
+  zero on the segment between them is located by bisection and verified in ball
+  arithmetic (S of opposite certain signs at the ends of a tiny segment whose rho
+  enclosures lie in B: a singular pose in B exists by the intermediate value theorem);
+- otherwise split along the coordinate that contributes most to the mean-value width.
+
+`certified` means every sub-box was pruned: arb's enclosures are rigorous, so no
+pose with leg lengths in B is singular.  The box is connected and free of
+singularities, so its number of real assembly modes is constant: it is counted at
+the centre.  The budget (sub-boxes examined) ends the search as `undecided`, never
+silently.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+
+from ._generated import slice as _slice
+from .errors import RprsymError
+from .kinematics import direct_kinematics
+
+INITIAL_SPLITS = 48  # of theta1 and of alpha
+MAX_BOXES = 400_000
+
+
+class InvalidBoxError(RprsymError, ValueError):
+    """A box with a bad centre or half-widths (the message names the value)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Certificate:
+    """Result of `box`.
+
+    status : "certified" | "refuted" | "undecided"
+    boxes : number of sub-boxes examined
+    witness : joint vector (rho1, rho2, rho3) of a verified singular pose in the box, or None
+    witness_pose : its pose (x, y, alpha), or None
+    modes : the constant number of real assembly modes over a certified box, else None
+    """
+
+    status: str
+    boxes: int
+    witness: tuple
+    witness_pose: tuple
+    modes: int
+    center: tuple
+    half_widths: tuple
+
+
+def check_box(center, half_widths):
+    """Centre and half-widths as float arrays; InvalidBoxError naming a bad value."""
+    c = np.asarray(center, dtype=float)
+    h = np.asarray(half_widths, dtype=float)
+    if c.shape != (3,) or h.shape != (3,):
+        raise InvalidBoxError(f"centre and half-widths need 3 values each, got {c.tolist()} and {h.tolist()}")
+    for name, v in (("centre", c), ("half-widths", h)):
+        if not np.all(np.isfinite(v)):
+            raise InvalidBoxError(f"{name} {v.tolist()} is not finite")
+    if np.any(c <= 0):
+        raise InvalidBoxError(f"centre {c.tolist()} has a leg length <= 0")
+    if np.any(h <= 0):
+        raise InvalidBoxError(f"half-widths {h.tolist()} must be > 0")
+    if np.any(c - h <= 0):
+        raise InvalidBoxError(f"box {c.tolist()} +/- {h.tolist()} reaches a leg length <= 0")
+    return c, h
+
+
+def _arb():
+    try:
+        import flint
+    except ImportError:
+        raise RprsymError("certification needs python-flint: pip install python-flint") from None
+    return flint.arb
+
+
+def _balls(lo, hi):
+    """Object array of arb balls enclosing [lo, hi] elementwise."""
+    arb = _arb()
+    mid = 0.5 * (lo + hi)
+    rad = np.maximum(hi - mid, mid - lo) * (1 + 1e-15) + 1e-300
+    return np.array([arb(float(m), float(r)) for m, r in zip(mid, rad)], dtype=object)
+
+
+def _points(values):
+    arb = _arb()
+    return np.array([arb(float(v)) for v in values], dtype=object)
+
+
+def _certain(balls, op):
+    """Elementwise rigorous comparison of balls (True only if certain)."""
+    return np.array([op(b) for b in balls], dtype=bool)
+
+
+class _Problem:
+    def __init__(self, manipulator, lo, hi):
+        self.m, self.geo, self.lo, self.hi = manipulator, manipulator.kernel_geometry, lo, hi
+
+    def legs_outside(self, X):
+        """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously)."""
+        r = _slice.slice_leg_lengths_squared(*X, **self.geo)  # no square roots: valid balls near rho = 0
+        out = np.zeros(len(X[0]), dtype=bool)
+        for k, i in ((0, 1), (1, 2)):
+            b = r[:, k]
+            out |= _certain(b, lambda v, lo=self.lo[i] ** 2: v < lo) | _certain(b, lambda v, hi=self.hi[i] ** 2: v > hi)
+        return out
+
+    def singular_free(self, X, mids, widths):
+        """Sub-boxes where S certainly has no zero; also the split scores |grad S| * width."""
+        naive = _slice.slice_function(*X, **self.geo)
+        grad = _slice.slice_function_gradient(*X, **self.geo)
+        at_mid = _slice.slice_function(*[_points(m) for m in mids], **self.geo)
+        offsets = [_balls(-w / 2, w / 2) for w in widths]
+        mv = at_mid + sum(grad[:, j] * offsets[j] for j in range(3))
+        free = np.zeros(len(naive), dtype=bool)
+        for s in (naive, mv):
+            free |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
+        # Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j.
+        J = np.abs(_slice.slice_leg_lengths_jacobian(*mids, **self.geo)).sum(axis=1)
+        J[:, 0] += 1.0
+        return free, J * np.column_stack(widths)
+
+    def float_state(self, points):
+        """S and 'leg lengths in the box' at float points (n, 3)."""
+        r1, t1, a = points.T
+        s = _slice.slice_function(r1, t1, a, **self.geo)
+        legs = _slice.slice_leg_lengths(r1, t1, a, **self.geo)
+        inside = (r1 >= self.lo[0]) & (r1 <= self.hi[0])
+        for k, i in ((0, 1), (1, 2)):
+            inside &= (legs[:, k] >= self.lo[i]) & (legs[:, k] <= self.hi[i])
+        return s, inside
+
+    def witness(self, p, q):
+        """A verified singular configuration between float points p and q (S of opposite signs), or None."""
+        s_p = self.float_state(p[None])[0][0]
+        for _ in range(80):
+            mid = 0.5 * (p + q)
+            s_m = self.float_state(mid[None])[0][0]
+            if s_m == 0:
+                p = q = mid
+                break
+            if np.sign(s_m) == np.sign(s_p):
+                p, s_p = mid, s_m
+            else:
+                q = mid
+        # verify: certain opposite signs at the ends of a tiny segment inside the box
+        d = q - p
+        if np.max(np.abs(d)) == 0:
+            d = np.array([0.0, 1e-12, 0.0])
+        a_end, b_end = p - 1e-9 * d / max(np.max(np.abs(d)), 1e-300), q + 1e-9 * d / max(np.max(np.abs(d)), 1e-300)
+        ends = [_slice.slice_function(*_points(e), **self.geo).item() for e in (a_end, b_end)]
+        signs_ok = (ends[0] > 0 and ends[1] < 0) or (ends[0] < 0 and ends[1] > 0)
+        lo_pt, hi_pt = np.minimum(a_end, b_end), np.maximum(a_end, b_end)
+        X = [_balls(np.array([lo_pt[j]]), np.array([hi_pt[j]])) for j in range(3)]
+        legs = _slice.slice_leg_lengths_squared(*X, **self.geo)[0]
+        inside = X[0][0] >= self.lo[0] and X[0][0] <= self.hi[0]
+        for k, i in ((0, 1), (1, 2)):
+            inside = inside and legs[k] >= self.lo[i] ** 2 and legs[k] <= self.hi[i] ** 2
+        if not (signs_ok and inside):
+            return None
+        z = 0.5 * (p + q)
+        legs = _slice.slice_leg_lengths(*z, **self.geo)
+        return z, (float(z[0]), float(legs[0]), float(legs[1]))
+
+
+def box(manipulator, center, half_widths, max_boxes=MAX_BOXES):
+    """Certify, refute or leave undecided that the box center +/- half_widths is singularity-free.
+
+    Parameters
+    ----------
+    manipulator : Manipulator
+    center, half_widths : sequences of 3 floats
+        The joint-space box prod [c_i - h_i, c_i + h_i] (length unit), inside rho_i > 0.
+    max_boxes : int
+        Budget of sub-boxes examined before giving up as "undecided".
+
+    Returns
+    -------
+    Certificate
+    """
+    c, h = check_box(center, half_widths)
+    lo, hi = c - h, c + h
+    problem = _Problem(manipulator, lo, hi)
+    edges = np.linspace(-np.pi, np.pi, INITIAL_SPLITS + 1)
+    T0, A0 = np.meshgrid(np.arange(INITIAL_SPLITS), np.arange(INITIAL_SPLITS), indexing="ij")
+    box_lo = np.column_stack([np.full(T0.size, lo[0]), edges[T0.ravel()], edges[A0.ravel()]])
+    box_hi = np.column_stack([np.full(T0.size, hi[0]), edges[T0.ravel() + 1], edges[A0.ravel() + 1]])
+    examined = 0
+    while len(box_lo):
+        if examined + len(box_lo) > max_boxes:
+            return Certificate("undecided", examined, None, None, None, tuple(c), tuple(h))
+        examined += len(box_lo)
+        X = [_balls(box_lo[:, j], box_hi[:, j]) for j in range(3)]
+        keep = ~problem.legs_outside(X)
+        box_lo, box_hi = box_lo[keep], box_hi[keep]
+        if not len(box_lo):
+            break
+        X = [x[keep] for x in X]
+        mids = 0.5 * (box_lo + box_hi)
+        widths = box_hi - box_lo
+        free, score = problem.singular_free(X, mids.T, widths.T)
+        box_lo, box_hi, mids, score = box_lo[~free], box_hi[~free], mids[~free], score[~free]
+        found = _refute(problem, box_lo, box_hi, mids)
+        if found is not None:
+            z, rho = found
+            pose = (z[0] * math.cos(z[1]), z[0] * math.sin(z[1]), float(np.mod(z[2] + np.pi, 2 * np.pi) - np.pi))
+            return Certificate("refuted", examined, rho, pose, None, tuple(c), tuple(h))
+        box_lo, box_hi = _split(box_lo, box_hi, np.argmax(score, axis=1) if len(score) else np.zeros(0, int))
+    modes = len(direct_kinematics(manipulator, c))
+    return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h))
+
+
+def _refute(problem, box_lo, box_hi, mids):
+    """A verified singular configuration in one of the boxes, from sign changes of S among
+    each box's centre and corners that have their leg lengths in the joint box."""
+    if not len(box_lo):
+        return None
+    corners = np.array([[i, j, k] for i in (0, 1) for j in (0, 1) for k in (0, 1)], dtype=float)
+    pts = np.concatenate([mids[:, None, :], box_lo[:, None, :] + corners[None] * (box_hi - box_lo)[:, None, :]], axis=1)
+    s, inside = problem.float_state(pts.reshape(-1, 3))
+    s, inside = s.reshape(pts.shape[:2]), inside.reshape(pts.shape[:2])
+    positive = np.any(inside & (s > 0), axis=1)
+    negative = np.any(inside & (s < 0), axis=1)
+    for b in np.flatnonzero(positive & negative)[:8]:
+        p = pts[b][np.flatnonzero(inside[b] & (s[b] > 0))[0]]
+        q = pts[b][np.flatnonzero(inside[b] & (s[b] < 0))[0]]
+        found = problem.witness(p, q)
+        if found is not None:
+            return found
+    return None
+
+
+def _split(box_lo, box_hi, axis):
+    """Halve each box along its axis."""
+    mid = 0.5 * (box_lo + box_hi)
+    rows = np.arange(len(box_lo))
+    lo2, hi1 = box_lo.copy(), box_hi.copy()
+    lo2[rows, axis] = mid[rows, axis]
+    hi1[rows, axis] = mid[rows, axis]
+    return np.concatenate([box_lo, lo2]), np.concatenate([hi1, box_hi])
