@@ -216,7 +216,7 @@ def box(manipulator, center, half_widths, max_boxes=MAX_BOXES):
         found = _refute(problem, box_lo, box_hi, mids)
         if found is not None:
             z, rho = found
-            pose = (z[0] * math.cos(z[1]), z[0] * math.sin(z[1]), float(np.mod(z[2] + np.pi, 2 * np.pi) - np.pi))
+            pose = (float(z[0] * math.cos(z[1])), float(z[0] * math.sin(z[1])), float(np.mod(z[2] + np.pi, 2 * np.pi) - np.pi))
             return Certificate("refuted", examined, rho, pose, None, tuple(c), tuple(h))
         box_lo, box_hi = _split(box_lo, box_hi, np.argmax(score, axis=1) if len(score) else np.zeros(0, int))
     modes = len(direct_kinematics(manipulator, c))

@@ -196,6 +196,58 @@ def cmd_surface(args):
     return 0
 
 
+def _distance_payload(d):
+    return {"center": list(d.center), "distance": d.distance, "witness": list(d.witness), "contact": d.contact, "method": d.method, "certified": d.certified, "witness_pose": list(d.pose)}
+
+
+def cmd_distance(args):
+    from . import boxes
+
+    m = _geometry(args)
+    d = boxes.distance(m, [args.q1, args.q2, args.q3], method=args.method, resolution=args.resolution)
+    rows = [("centre", str(list(d.center))), ("distance", d.distance), ("witness (rho)", str([round(v, 9) for v in d.witness])),
+            ("witness pose (x, y, alpha)", str([round(v, 9) for v in d.pose])), ("contact", d.contact), ("method", d.method),
+            ("certified (exact to 1e-6)", str(d.certified))]
+    _emit(args, _distance_payload(d), table(["quantity", "value"], rows))
+    return 0
+
+
+def cmd_box(args):
+    from . import boxes
+
+    m = _geometry(args)
+    start = [args.q1, args.q2, args.q3]
+    if args.shape == "cube":
+        b = boxes.optimize_cube(m, start, optimizer=args.optimizer, method=args.method, margin=args.margin,
+                                step=args.step, reduction=args.reduction, final_step=args.final_step)
+    else:
+        b = boxes.optimize_box(m, start, free_center=args.optimizer == "global", margin=args.margin, final_step=args.final_step)
+    payload = {"start": list(b.start), "center": list(b.center), "distance": b.distance.distance, "half_widths": list(b.half_widths),
+               "joint_limits": [list(l) for l in b.joint_limits], "certified": b.certified, "contact": b.distance.contact,
+               "witness": list(b.distance.witness), "shape": b.shape, "optimizer": b.optimizer, "margin": b.margin,
+               "modes": b.certificate.modes if b.certificate else None}
+    rows = [("start", str(list(b.start))), ("optimized centre", str([round(v, 6) for v in b.center])),
+            ("exact distance d (before margin)", b.distance.distance), ("contact", b.distance.contact),
+            ("half-widths (d - s) w", str([round(v, 6) for v in b.half_widths]))]
+    rows += [(f"rho{i + 1} limits", f"[{lo:.6f}, {hi:.6f}]") for i, (lo, hi) in enumerate(b.joint_limits)]
+    rows += [("certified", str(b.certified)), ("assembly modes in the box", str(payload["modes"]))]
+    _emit(args, payload, table(["quantity", "value"], rows))
+    return 0
+
+
+def cmd_certify(args):
+    from . import certify
+
+    m = _geometry(args)
+    c = certify.box(m, args.center, args.half_widths, max_boxes=args.budget)
+    payload = {"status": c.status, "witness": list(c.witness) if c.witness else None, "boxes": c.boxes, "modes": c.modes,
+               "witness_pose": list(c.witness_pose) if c.witness_pose else None, "center": list(c.center), "half_widths": list(c.half_widths)}
+    rows = [("status", c.status), ("sub-boxes examined", c.boxes), ("witness (rho)", str(payload["witness"])),
+            ("witness pose", str(payload["witness_pose"])), ("assembly modes", str(c.modes))]
+    _emit(args, payload, table(["quantity", "value"], rows))
+    return 0
+
+
 def build_parser():
     parser = _Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -232,6 +284,31 @@ def build_parser():
     p.add_argument("--points", metavar="FILE.npz", help="write the traced slice points")
     p.add_argument("--plot", metavar="FILE", help="write the Fig. 4 equivalent (.png, .pdf, .svg)")
     p.set_defaults(func=cmd_surface)
+
+    p = sub.add_parser("distance", parents=[common], help="Chebyshev distance from a joint vector to the singularities")
+    for name in ("q1", "q2", "q3"):
+        p.add_argument(name, type=_number)
+    p.add_argument("--method", choices=["exact", "sampled"], default="exact")
+    p.add_argument("--resolution", type=_number, default=0.5, help="sampled surface spacing (default 0.5)")
+    p.set_defaults(func=cmd_distance)
+
+    p = sub.add_parser("box", parents=[common], help="maximal singularity-free cube or box and its joint limits")
+    for name in ("q1", "q2", "q3"):
+        p.add_argument(name, type=_number)
+    p.add_argument("--optimizer", choices=["hooke-jeeves", "global"], default="hooke-jeeves")
+    p.add_argument("--shape", choices=["cube", "box"], default="cube")
+    p.add_argument("--method", choices=["exact", "sampled"], default="exact", help="distance for Hooke-Jeeves")
+    p.add_argument("--margin", type=_number, default=0.1, help="security value s of Eq. (9) (default 0.1)")
+    p.add_argument("--step", type=_number, default=1.0, help="Hooke-Jeeves initial step")
+    p.add_argument("--reduction", type=_number, default=0.5, help="Hooke-Jeeves step reduction factor")
+    p.add_argument("--final-step", type=_number, default=1e-3, help="Hooke-Jeeves final step")
+    p.set_defaults(func=cmd_box)
+
+    p = sub.add_parser("certify", parents=[common], help="prove a joint-space box singularity-free, or refute it")
+    p.add_argument("--center", type=_number, nargs=3, required=True, metavar="Q")
+    p.add_argument("--half-widths", type=_number, nargs=3, required=True, metavar="H")
+    p.add_argument("--budget", type=_positive_int, default=400_000, help="sub-boxes before 'undecided'")
+    p.set_defaults(func=cmd_certify)
     return parser
 
 

@@ -5,7 +5,7 @@ import math
 import pytest
 from hypothesis import given
 
-from paper_values import PAPER
+from rprsym.paper import PAPER
 from rprsym import GeometryFileError, InvalidGeometryError, Manipulator
 
 from conftest import manipulators

@@ -1,8 +1,8 @@
 """Every number the paper prints, as ID'd records with exactly the digits it prints.
 
 Zein, Wenger, Chablat, "Singularity Surfaces and Maximal Singularity-Free Boxes in the
-Joint Space of Planar 3-RPR Parallel Manipulators" (text in ../shared/paper).  Tests
-and reports compare computed values with these; nothing in rprsym's code path reads them.
+Joint Space of Planar 3-RPR Parallel Manipulators".  Tests and the comparison tables
+read these; no computation does (nothing is tuned towards them).
 """
 
 PAPER = {
