@@ -13,6 +13,8 @@
    point of the brute-force set; the brute-force time at the tracer's accuracy
    (CHORD_TOLERANCE) is extrapolated from the measured grid (time ~ n^2, distance ~ 1/n).
 4. Surface: 500 traced slices over (0, 50], and the 500-level marching-cubes mesh.
+5. Distance: exact (certified) vs the paper's sampled Eq. (7) on the same centres,
+   and the certification time of a ~7-unit cube with a margin of 0.1%.
 
 Run: ``python benchmarks/run.py [--json] [--only NAME ...]`` (needs the bench extra:
 pip install -e '.[bench]').
@@ -176,11 +178,47 @@ def surface_benchmark(n=500):
     return {"slices": n, "traced_slices_s": t_slices, "per_slice_s": t_slices / n, "mesh_levels": n, "mesh_s": t_mesh}
 
 
+def distance_benchmark():
+    """Exact distance vs the paper-style sampled distance on the same centres.
+
+    The sampled distance is an upper bound whose error shrinks with the resolution;
+    at each resolution its error against the certified exact value is reported, and
+    the time the sampled method would need for the exact method's accuracy
+    (CERTIFY_GAP) is extrapolated from the finest resolution measured (error ~ h,
+    time ~ 1/h^2: slices and points per slice both scale with 1/h).
+    """
+    from rprsym import boxes, certify
+
+    m = Manipulator.paper()
+    centres = [(35.0, 25.0, 45.0), (30.0, 50.0, 35.0), (41.8457, 25.0, 44.3438)]
+    out = {}
+    for c in centres:
+        boxes._slice_samples.cache_clear()
+        t_exact = best_of(lambda: boxes.exact_distance(m, c), repeat=1)
+        boxes._slice_samples.cache_clear()
+        t_local = best_of(lambda: boxes.exact_distance(m, c, certify=False), repeat=1)
+        d = boxes.exact_distance(m, c)
+        row = {"exact": d.distance, "exact_certified_s": t_exact, "exact_uncertified_s": t_local}
+        for h in (1.0, 0.25, 0.1):
+            boxes._slice_samples.cache_clear()
+            t = best_of(lambda: boxes.sampled_distance(m, c, resolution=h), repeat=1)
+            err = boxes.sampled_distance(m, c, resolution=h).distance - d.distance
+            row[f"sampled_{h}_s"] = t
+            row[f"sampled_{h}_error"] = err
+        row["sampled_s_at_exact_accuracy"] = row["sampled_0.1_s"] * (row["sampled_0.1_error"] / boxes.CERTIFY_GAP) ** 2
+        row["speedup_at_equal_accuracy"] = row["sampled_s_at_exact_accuracy"] / t_exact
+        t_cert = best_of(lambda: certify.box(m, c, [d.distance * (1 - 1e-3)] * 3), repeat=1)
+        row["certify_0.1%_margin_s"] = t_cert
+        out[str(c)] = row
+    return out
+
+
 BENCHMARKS = {
     "kernel_det_a": kernel_benchmark,
     "direct_kinematics": dk_benchmark,
     "slice": slice_benchmark,
     "surface": surface_benchmark,
+    "distance": distance_benchmark,
 }
 
 
@@ -193,10 +231,17 @@ def main():
     if args.json:
         print(json.dumps(results, indent=2))
         return
+    def show(values, indent):
+        for key, value in values.items():
+            if isinstance(value, dict):
+                print(f"{indent}{key}")
+                show(value, indent + "  ")
+            else:
+                print(f"{indent}{key:40s} {value:.4g}" if isinstance(value, float) else f"{indent}{key:40s} {value}")
+
     for name, values in results.items():
         print(name)
-        for key, value in values.items():
-            print(f"  {key:40s} {value:.4g}" if isinstance(value, float) else f"  {key:40s} {value}")
+        show(values, "  ")
 
 
 if __name__ == "__main__":

@@ -248,6 +248,55 @@ def cmd_certify(args):
     return 0
 
 
+def _example_rows(name, rows):
+    """Table rows (method, centre, distance, contact, certified) of one example, paper first."""
+    from .paper import PAPER
+
+    def fmt(c):
+        return "(" + ", ".join(f"{v:.4f}" for v in c) + ")"
+
+    hj_s, hj_s_exact = rows["hooke_jeeves_sampled"]
+    out = [
+        ("paper, at Q0", fmt(PAPER[f"{name}.Q0"]), PAPER[f"{name}.dmin_at_Q0"], "", ""),
+        ("sampled (res. 1), at Q0", fmt(rows["sampled_at_q0"].center), rows["sampled_at_q0"].distance, "", ""),
+        ("exact, at Q0", fmt(rows["exact_at_q0"].center), rows["exact_at_q0"].distance, rows["exact_at_q0"].contact, str(rows["exact_at_q0"].certified)),
+        ("paper, optimized", fmt(PAPER[f"{name}.center_optimized"]), PAPER[f"{name}.dmin_optimized"], "", ""),
+        ("exact at the paper's centre", fmt(rows["exact_at_published_center"].center), rows["exact_at_published_center"].distance,
+         rows["exact_at_published_center"].contact, str(rows["exact_at_published_center"].certified)),
+        ("paper's cube (d - s) certifies?", fmt(PAPER[f"{name}.center_optimized"]), PAPER[f"{name}.dmin_after_margin"], "",
+         rows["published_cube"].status),
+        ("Hooke-Jeeves, sampled (its value)", fmt(hj_s.x), hj_s.value, "", ""),
+        ("  exact distance of that centre", fmt(hj_s.x), hj_s_exact.distance, hj_s_exact.contact, str(hj_s_exact.certified)),
+        ("Hooke-Jeeves, exact", fmt(rows["hooke_jeeves_exact"].center), rows["hooke_jeeves_exact"].distance.distance,
+         rows["hooke_jeeves_exact"].distance.contact, str(rows["hooke_jeeves_exact"].certified)),
+        ("global (DE + Hooke-Jeeves)", fmt(rows["global"].center), rows["global"].distance.distance,
+         rows["global"].distance.contact, str(rows["global"].certified)),
+    ]
+    return out
+
+
+def cmd_examples(args):
+    from . import boxes, plots, surface
+    from .paper import PAPER
+
+    m = Manipulator.paper()
+    payload, text = {}, []
+    surf = None
+    for name in ("ex1", "ex2"):
+        rows = boxes.example(m, PAPER[f"{name}.Q0"], published=(PAPER[f"{name}.center_optimized"], PAPER[f"{name}.dmin_optimized"]))
+        table_rows = _example_rows(name, rows)
+        payload[name] = [dict(zip(["method", "center", "distance", "contact", "certified"], r)) for r in table_rows]
+        payload[name + "_published_cube_witness"] = list(rows["published_cube"].witness or [])
+        text.append(f"Example {name[-1]}: Q0 = {PAPER[f'{name}.Q0']}\n" + table(["method", "centre", "d", "contact", "certified"], table_rows))
+        if args.plot_dir:
+            surf = surf or surface.build(m, (15.0, 65.0), slices=1, levels=150, progress=False)
+            best = rows["hooke_jeeves_exact"]
+            plots.save(plots.cube_figure(surf, best), f"{args.plot_dir}/{name}_cube.png")
+            plots.save(plots.cube_slices_figure(m, best), f"{args.plot_dir}/{name}_cube_slices.png")
+    _emit(args, payload, "\n\n".join(text))
+    return 0
+
+
 def build_parser():
     parser = _Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -303,6 +352,10 @@ def build_parser():
     p.add_argument("--reduction", type=_number, default=0.5, help="Hooke-Jeeves step reduction factor")
     p.add_argument("--final-step", type=_number, default=1e-3, help="Hooke-Jeeves final step")
     p.set_defaults(func=cmd_box)
+
+    p = sub.add_parser("examples", parents=[common], help="Examples 1 and 2 of Section V.B, paper vs computed")
+    p.add_argument("--plot-dir", metavar="DIR", help="also write the Fig. 5 / Fig. 8 equivalents there")
+    p.set_defaults(func=cmd_examples)
 
     p = sub.add_parser("certify", parents=[common], help="prove a joint-space box singularity-free, or refute it")
     p.add_argument("--center", type=_number, nargs=3, required=True, metavar="Q")

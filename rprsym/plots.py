@@ -85,3 +85,63 @@ def surface_figure(surface, elev=22, azim=-125):
     lo, hi = surface.rho1_range
     ax.set_title(rf"Joint-space singularity surface, $\rho_1 \in ({lo:g}, {hi:g}]$")
     return fig
+
+
+def _cube_edges(center, half):
+    c, h = np.asarray(center), np.asarray(half)
+    corners = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], dtype=float)
+    pts = c + corners * h
+    for a in range(8):
+        for b in range(a + 1, 8):
+            if np.sum(corners[a] != corners[b]) == 1:
+                yield pts[[a, b]]
+
+
+def cube_figure(surface, box, elev=22, azim=-125, window=2.0):
+    """Fig. 5 / Fig. 8: the singularity surface near a cube, the cube and its contact point."""
+    fig = plt.figure(figsize=(7.0, 6.4))
+    ax = fig.add_subplot(projection="3d")
+    c, h = np.asarray(box.center), np.asarray(box.half_widths)
+    lo, hi = c - window * h, c + window * h
+    v, f = surface.vertices, surface.faces
+    near = np.all((v[f].mean(axis=1) >= lo) & (v[f].mean(axis=1) <= hi), axis=1)
+    if np.any(near):
+        ax.plot_trisurf(v[:, 1], v[:, 2], f[near], v[:, 0], color="#7aa6c2", linewidth=0, antialiased=False, alpha=0.35)
+    for e in _cube_edges(c, h):
+        ax.plot(e[:, 1], e[:, 2], e[:, 0], "k-", lw=1.2)
+    w = box.distance.witness
+    ax.plot([w[1]], [w[2]], [w[0]], "o", color="crimson", ms=6, label=f"closest singular point ({box.distance.contact} contact)")
+    ax.set_xlim(lo[1], hi[1])
+    ax.set_ylim(lo[2], hi[2])
+    ax.set_zlim(lo[0], hi[0])
+    ax.set_xlabel(r"$\rho_2$")
+    ax.set_ylabel(r"$\rho_3$")
+    ax.zaxis.set_rotate_label(False)
+    ax.set_zlabel(r"$\rho_1$")
+    ax.view_init(elev=elev, azim=azim)
+    ax.legend(loc="upper left")
+    centre = ", ".join(f"{x:.3f}" for x in c)
+    ax.set_title(f"Singularity-free cube, centre ({centre}), half-width {h[0]:.3f}")
+    return fig
+
+
+def cube_slices_figure(manipulator, box, window=1.6):
+    """Slices rho1 = c1 - h1, c1, c1 + h1 through a box: singular curves and the box's section."""
+    from . import slices
+
+    c, h = np.asarray(box.center), np.asarray(box.half_widths)
+    fig, axes = plt.subplots(1, 3, figsize=(13.5, 4.6), sharey=True)
+    for ax, rho1 in zip(axes, (c[0] - h[0], c[0], c[0] + h[0])):
+        s = slices.trace(manipulator, rho1)
+        for b in s.branches:
+            p = np.vstack([b.points, b.points[:1]])
+            ax.plot(p[:, 0], p[:, 1], "k-", lw=0.9)
+        ax.add_patch(plt.Rectangle((c[1] - h[1], c[2] - h[2]), 2 * h[1], 2 * h[2], fill=False, ec="crimson", lw=1.5))
+        ax.set_xlim(c[1] - window * 2 * h[1], c[1] + window * 2 * h[1])
+        ax.set_ylim(c[2] - window * 2 * h[2], c[2] + window * 2 * h[2])
+        ax.set_aspect("equal")
+        ax.set_title(rf"$\rho_1 = {rho1:.3f}$")
+        ax.set_xlabel(r"$\rho_2$")
+    axes[0].set_ylabel(r"$\rho_3$")
+    fig.suptitle("Slices through the box (red): no singular curve enters it")
+    return fig
