@@ -24,16 +24,37 @@ def degree(coefficients):
     return (np.shape(coefficients)[-1] - 1) // 2
 
 
+def _harmonics(n, x):
+    """cos(kx), sin(kx) for k = 1..n, from one cos and one sin (angle-addition recurrence)."""
+    c1, s1 = np.cos(x), np.sin(x)
+    out = [(c1, s1)]
+    for _ in range(n - 1):
+        c, s = out[-1]
+        out.append((c * c1 - s * s1, s * c1 + c * s1))
+    return out
+
+
+def _combine(c, harmonics, order):
+    # d^j/dx^j [a cos kx + b sin kx] = k^j [a cos(kx + j pi/2) + b sin(kx + j pi/2)]
+    out = c[..., 0] * (order == 0)
+    for k, (ck, sk) in enumerate(harmonics, start=1):
+        cos_j, sin_j = ((ck, sk), (-sk, ck), (-ck, -sk), (sk, -ck))[order % 4]
+        out = out + k**order * (c[..., 2 * k - 1] * cos_j + c[..., 2 * k] * sin_j)
+    return out
+
+
 def evaluate(coefficients, x, order=0):
     """The `order`-th derivative of f at x (broadcasting coefficients (..., 2n+1) against x)."""
     c = np.asarray(coefficients, dtype=float)
-    n = degree(c)
-    out = c[..., 0] * (order == 0) + np.zeros(np.shape(x))
-    for k in range(1, n + 1):
-        a, b = c[..., 2 * k - 1], c[..., 2 * k]
-        phase = k * np.asarray(x) + order * np.pi / 2  # d/dx cos(kx) = k cos(kx + pi/2)
-        out = out + k**order * (a * np.cos(phase) + b * np.sin(phase))
-    return out
+    x = np.asarray(x, dtype=float)
+    return _combine(c, _harmonics(degree(c), x), order) + np.zeros(np.broadcast_shapes(c.shape[:-1], x.shape))
+
+
+def value_and_slope(coefficients, x):
+    """f(x) and f'(x), sharing the harmonics."""
+    c = np.asarray(coefficients, dtype=float)
+    h = _harmonics(degree(c), np.asarray(x, dtype=float))
+    return _combine(c, h, 0), _combine(c, h, 1)
 
 
 def derivative(coefficients):
@@ -118,7 +139,7 @@ def _bracketed(coefficients, left, right):
         if active.size == 0:
             break
         c, xa, la, ra, fla = coefficients[active], x[active], left[active], right[active], f_left[active]
-        f, df = evaluate(c, xa), evaluate(c, xa, 1)
+        f, df = value_and_slope(c, xa)
         same = np.sign(f) == np.sign(fla)
         la, fla = np.where(same, xa, la), np.where(same, f, fla)
         ra = np.where(same, ra, xa)
@@ -171,6 +192,7 @@ __all__ = [
     "degree",
     "derivative",
     "evaluate",
+    "value_and_slope",
     "half_angle_matrix",
     "half_angle_polynomial",
     "real_roots_batch",
