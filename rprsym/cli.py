@@ -12,11 +12,13 @@ import math
 import pathlib
 import sys
 
+import numpy as np
+
 from .errors import RprsymError
 from .geometry import Manipulator
 from .kinematics import aspect, det_a, direct_kinematics, leg_lengths
 
-DERIVATIONS = ("concurrence", "velocity_model", "elimination")
+DERIVATIONS = ("concurrence", "velocity_model", "elimination", "workspace_conic")
 
 
 class UsageError(RprsymError):
@@ -297,6 +299,34 @@ def cmd_examples(args):
     return 0
 
 
+def cmd_workspace(args):
+    from . import plots, workspace
+
+    m = _geometry(args)
+    if args.plot:
+        plots.check_path(args.plot)
+    im = workspace.image(m, args.center, args.half_widths, grid=args.grid)
+    comps = []
+    for c in im.components:
+        comps.append({
+            "aspect": c.aspect, "volume": c.volume, "volume_error": c.volume_error, "mesh_volume": c.mesh_volume,
+            "bbox": [list(b) for b in c.bbox], "regular_box": [list(b) for b in c.regular_box],
+            "regular_disc": {"center": list(c.regular_disc["center"]) if c.regular_disc["center"] else None,
+                             "radius": c.regular_disc["radius"],
+                             "alpha_range": list(c.regular_disc["alpha_range"]) if c.regular_disc["alpha_range"] else None},
+        })
+    payload = {"center": list(im.center), "half_widths": list(im.half_widths), "components": comps, "aspects_constant": im.aspects_constant}
+    if args.plot:
+        plots.save(plots.workspace_figure(im), args.plot)
+    rows = [(i + 1, f"{c['aspect']:+d}", c["volume"], c["volume_error"], c["mesh_volume"],
+             float(np.prod([hi - lo for lo, hi in c["regular_box"]])), c["regular_disc"]["radius"] or 0.0)
+            for i, c in enumerate(comps)]
+    text = (f"{len(comps)} component(s); one aspect each: {im.aspects_constant}\n"
+            + table(["#", "aspect", "volume (MC)", "+-", "volume (mesh)", "regular box vol.", "disc radius"], rows))
+    _emit(args, payload, text)
+    return 0
+
+
 def build_parser():
     parser = _Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -352,6 +382,13 @@ def build_parser():
     p.add_argument("--reduction", type=_number, default=0.5, help="Hooke-Jeeves step reduction factor")
     p.add_argument("--final-step", type=_number, default=1e-3, help="Hooke-Jeeves final step")
     p.set_defaults(func=cmd_box)
+
+    p = sub.add_parser("workspace", parents=[common], help="DK images of a joint-space box: components, aspects, regular workspace")
+    p.add_argument("--center", type=_number, nargs=3, required=True, metavar="Q")
+    p.add_argument("--half-widths", type=_number, nargs=3, required=True, metavar="H")
+    p.add_argument("--grid", type=_positive_int, default=128, help="voxels per axis (default 128)")
+    p.add_argument("--plot", metavar="FILE", help="write the Fig. 6 / Fig. 9 equivalent")
+    p.set_defaults(func=cmd_workspace)
 
     p = sub.add_parser("examples", parents=[common], help="Examples 1 and 2 of Section V.B, paper vs computed")
     p.add_argument("--plot-dir", metavar="DIR", help="also write the Fig. 5 / Fig. 8 equivalents there")

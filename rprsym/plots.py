@@ -145,3 +145,55 @@ def cube_slices_figure(manipulator, box, window=1.6):
     axes[0].set_ylabel(r"$\rho_3$")
     fig.suptitle("Slices through the box (red): no singular curve enters it")
     return fig
+
+
+ASPECT_COLOURS = {1: "#d95f02", -1: "#1b9e77"}
+
+
+def workspace_figure(image, elev=25, azim=-60):
+    """Fig. 6 / Fig. 9: the DK images of a joint box (boundary meshes, black) and their
+    projections onto the (x, y) plane (gray), drawn below them."""
+    fig = plt.figure(figsize=(7.2, 6.4))
+    ax = fig.add_subplot(projection="3d")
+    floor = min(c.bbox[2][0] for c in image.components) - 0.5 if image.components else -np.pi
+    for comp in image.components:
+        v, f = comp.mesh
+        ax.plot_trisurf(v[:, 0], v[:, 1], f, v[:, 2], color="0.15", linewidth=0, alpha=0.55, antialiased=False)
+        s = comp.samples[:: max(1, len(comp.samples) // 4000)]
+        ax.scatter(s[:, 0], s[:, 1], np.full(len(s), floor), s=1, c="0.6", depthshade=False)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_zlabel(r"$\alpha$ [rad]")
+    ax.view_init(elev=elev, azim=azim)
+    centre = ", ".join(f"{v:.3f}" for v in image.center)
+    ax.set_title(f"DK images of the cube centred at ({centre}), half-width {image.half_widths[0]:.3f}")
+    return fig
+
+
+def workspace_singularities_figure(manipulator, image, grid=90):
+    """Fig. 7: the workspace singularity surface det(A) = 0 in (x, y, alpha), coloured by
+    alpha, with the components of a box image coloured by aspect."""
+    from skimage.measure import marching_cubes
+
+    from .kinematics import det_a
+
+    x, y, a = image.grid
+    xs = np.linspace(x[0], x[-1], grid)
+    ys = np.linspace(y[0], y[-1], grid)
+    al = np.linspace(-np.pi, np.pi, grid)
+    X, Y, A = np.meshgrid(xs, ys, al, indexing="ij")
+    D = det_a(manipulator, np.stack([X, Y, A], axis=-1))
+    D = D / np.max(np.abs(D), axis=(0, 1), keepdims=True)
+    verts, faces, _, _ = marching_cubes(D, 0.0, spacing=(xs[1] - xs[0], ys[1] - ys[0], al[1] - al[0]))
+    verts += np.array([xs[0], ys[0], al[0]])
+    fig = plt.figure(figsize=(7.2, 6.4))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot_trisurf(verts[:, 0], verts[:, 1], faces, verts[:, 2], cmap="plasma", linewidth=0, alpha=0.18, antialiased=False)
+    for comp in image.components:
+        v, f = comp.mesh
+        ax.plot_trisurf(v[:, 0], v[:, 1], f, v[:, 2], color=ASPECT_COLOURS.get(comp.aspect, "k"), linewidth=0, alpha=0.9, antialiased=False)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_zlabel(r"$\alpha$ [rad]")
+    ax.set_title("Workspace singularities (det A = 0) and the two components\n(orange: det A > 0, green: det A < 0)")
+    return fig

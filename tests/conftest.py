@@ -48,5 +48,5 @@ def derivations():
     sys.path.insert(0, str(ROOT / "derivations"))
     import importlib
 
-    names = ("concurrence", "velocity_model", "elimination")
+    names = ("concurrence", "velocity_model", "elimination", "workspace_conic")
     return {name: importlib.import_module(name).derive() for name in names}
