@@ -125,25 +125,13 @@ def slice_benchmark(n_grid=1200):
     from scipy.spatial import cKDTree
 
     from rprsym import slices
-    from rprsym._generated import slice as slice_kernels
 
     m = Manipulator.paper()
-    g = m.kernel_geometry
     traced = slices.trace(m, 17.0)
     t_trace = best_of(lambda: slices.trace(m, 17.0), repeat=10)
-    grid = np.linspace(-np.pi, np.pi, n_grid, endpoint=False)
 
     def brute():
-        T, A = np.meshgrid(grid, grid, indexing="ij")
-        S = slice_kernels.slice_function(17.0, T, A, **g)
-        pts = []
-        for axis in (0, 1):
-            S2 = np.roll(S, -1, axis=axis)
-            i, j = np.nonzero(S * S2 < 0)
-            w = S[i, j] / (S[i, j] - S2[i, j]) * (2 * np.pi / n_grid)
-            pts.append(np.column_stack([grid[i] + w * (axis == 0), grid[j] + w * (axis == 1)]))
-        c = np.concatenate(pts)
-        return slice_kernels.slice_leg_lengths(17.0, c[:, 0], c[:, 1], **g)
+        return slices.grid_sample(m, 17.0, n_grid)
 
     t_brute = best_of(brute, repeat=3)
     curve = []

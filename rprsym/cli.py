@@ -295,6 +295,11 @@ def cmd_examples(args):
             best = rows["hooke_jeeves_exact"]
             plots.save(plots.cube_figure(surf, best), f"{args.plot_dir}/{name}_cube.png")
             plots.save(plots.cube_slices_figure(m, best), f"{args.plot_dir}/{name}_cube_slices.png")
+            from . import workspace
+
+            im = workspace.image(m, best.center, best.half_widths)
+            plots.save(plots.workspace_figure(im), f"{args.plot_dir}/{name}_workspace.png")
+            plots.save(plots.workspace_singularities_figure(m, im), f"{args.plot_dir}/{name}_workspace_singularities.png")
     _emit(args, payload, "\n\n".join(text))
     return 0
 

@@ -493,6 +493,25 @@ def trace(manipulator, rho1):
     return Slice(manipulator, rho1, branches, cusps, turning)
 
 
+def grid_sample(manipulator, rho1, n=1200):
+    """Brute-force singular points of a slice, independent of the tracer: sign changes of S
+    between neighbours of an n x n (theta1, alpha) grid, linearly interpolated and mapped
+    by Eq. (6).  Returns (k, 2) points (rho2, rho3).  The reference for completeness tests
+    and the baseline of benchmarks/run.py."""
+    rho1 = check_rho1(rho1)
+    grid = np.linspace(-np.pi, np.pi, n, endpoint=False)
+    T, A = np.meshgrid(grid, grid, indexing="ij")
+    S = _slice.slice_function(rho1, T, A, **manipulator.kernel_geometry)
+    points = []
+    for axis in (0, 1):
+        S2 = np.roll(S, -1, axis=axis)
+        i, j = np.nonzero(S * S2 < 0)
+        w = S[i, j] / (S[i, j] - S2[i, j]) * (2 * np.pi / n)
+        points.append(np.column_stack([grid[i] + w * (axis == 0), grid[j] + w * (axis == 1)]))
+    c = np.concatenate(points)
+    return _slice.slice_leg_lengths(rho1, c[:, 0], c[:, 1], **manipulator.kernel_geometry)
+
+
 def residuals(slice_):
     """|S| / scale on every vertex of every branch (the tracer's RESIDUAL_RTOL check)."""
     f = _SliceFunction(slice_.manipulator, slice_.rho1)

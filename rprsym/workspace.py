@@ -194,26 +194,35 @@ def _mesh_volume(verts, faces):
     return float(abs(np.einsum("ij,ij->i", v0, np.cross(v1, v2)).sum()) / 6)
 
 
-def _regular_box(cells, axes):
-    """Largest axis-aligned voxel box inside the component: from the deepest voxel of the
-    chessboard distance transform, grown face by face while the faces stay inside."""
+def _regular_box(cells, axes, seeds=8):
+    """Largest axis-aligned voxel box inside the component (greedy): grown face by face,
+    while the new face stays inside, from each of the `seeds` deepest voxels of the
+    chessboard distance transform; the largest result (physical volume) wins."""
     depth = ndimage.distance_transform_cdt(cells, metric="chessboard")
-    i0 = np.unravel_index(np.argmax(depth), depth.shape)
-    lo, hi = list(i0), list(i0)
-    grown = True
-    while grown:
-        grown = False
-        for d in range(3):
-            for side in (0, 1):
-                tl, th = lo.copy(), hi.copy()
-                if side == 0 and tl[d] > 0:
-                    tl[d] -= 1
-                elif side == 1 and th[d] < cells.shape[d] - 1:
-                    th[d] += 1
-                else:
-                    continue
-                if cells[tl[0] : th[0] + 1, tl[1] : th[1] + 1, tl[2] : th[2] + 1].all():
-                    lo, hi, grown = tl, th, True
+    order = np.argsort(depth.ravel())[::-1][:seeds]
+    steps = [ax[1] - ax[0] for ax in axes]
+    best, best_volume = None, -1.0
+    for flat in order:
+        lo = list(np.unravel_index(flat, depth.shape))
+        hi = list(lo)
+        grown = True
+        while grown:
+            grown = False
+            for d in range(3):
+                for side in (0, 1):
+                    tl, th = lo.copy(), hi.copy()
+                    if side == 0 and tl[d] > 0:
+                        tl[d] -= 1
+                    elif side == 1 and th[d] < cells.shape[d] - 1:
+                        th[d] += 1
+                    else:
+                        continue
+                    if cells[tl[0] : th[0] + 1, tl[1] : th[1] + 1, tl[2] : th[2] + 1].all():
+                        lo, hi, grown = tl, th, True
+        volume = np.prod([(u - l) * st for l, u, st in zip(lo, hi, steps)])
+        if volume > best_volume:
+            best, best_volume = (lo, hi), volume
+    lo, hi = best
     return tuple((float(ax[l]), float(ax[u])) for ax, l, u in zip(axes, lo, hi))
 
 
@@ -274,7 +283,8 @@ def optimize_regular(manipulator, start, margin=0.1, step=2.0, final_step=0.5, g
     Hooke-Jeeves over the centre; at each centre the cube is the exact (uncertified)
     distance minus the margin, its image is resolved on a grid x grid x grid voxel grid,
     and the objective is the largest regular-box volume over the components.  The
-    result is re-evaluated at the default grid.  Returns (centre, cube half-width, Image).
+    result's image is on the same grid, so start and result compare like for like.
+    Returns (centre, cube half-width, Image).
     """
     from .boxes import exact_distance, hooke_jeeves
 
@@ -289,4 +299,4 @@ def optimize_regular(manipulator, start, margin=0.1, step=2.0, final_step=0.5, g
 
     best = hooke_jeeves(objective, start, step=step, reduction=0.5, final_step=final_step).x
     h = exact_distance(manipulator, best).distance - margin
-    return best, h, image(manipulator, best, [h] * 3)
+    return best, h, image(manipulator, best, [h] * 3, grid=grid)

@@ -6,10 +6,16 @@ import sympy as sp
 
 import rprsym._generated as generated
 from rprsym import Manipulator, kinematics, trigpoly
-from rprsym._generated import concurrence, direct_kinematics, pose, slice as slice_kernels
+from rprsym._generated import concurrence, direct_kinematics, pose, slice as slice_kernels, workspace
 
 ANGLES = {"alpha", "theta1", "theta2", "theta3"}
-KERNEL_MODULES = {"concurrence.py": concurrence, "pose.py": pose, "slice.py": slice_kernels, "direct_kinematics.py": direct_kinematics}
+KERNEL_MODULES = {
+    "concurrence.py": concurrence,
+    "pose.py": pose,
+    "slice.py": slice_kernels,
+    "direct_kinematics.py": direct_kinematics,
+    "workspace.py": workspace,
+}
 
 
 def random_arguments(rng, symbols, n):

@@ -21,21 +21,6 @@ def paper_slice():
     return slices.trace(Manipulator.paper(), 17.0)
 
 
-def brute_force(m, rho1, n=1200):
-    """Sign changes of S on an n x n (theta1, alpha) grid, linearly interpolated, mapped by Eq. (6)."""
-    grid = np.linspace(-np.pi, np.pi, n, endpoint=False)
-    T, A = np.meshgrid(grid, grid, indexing="ij")
-    S = slice_kernels.slice_function(rho1, T, A, **m.kernel_geometry)
-    points = []
-    for axis in (0, 1):
-        S2 = np.roll(S, -1, axis=axis)
-        i, j = np.nonzero(S * S2 < 0)
-        w = S[i, j] / (S[i, j] - S2[i, j]) * (2 * np.pi / n)
-        points.append(np.column_stack([grid[i] + w * (axis == 0), grid[j] + w * (axis == 1)]))
-    c = np.concatenate(points)
-    return slice_kernels.slice_leg_lengths(rho1, c[:, 0], c[:, 1], **m.kernel_geometry)
-
-
 def densified(s, step=2e-3):
     out = []
     for b in s.branches:
@@ -52,7 +37,7 @@ def assert_complete(m, rho1, s):
     The brute-force points are 2 pi / 1200 apart in (theta1, alpha): up to ~0.3 length units
     apart in (rho2, rho3) for robots of size ~30, so 'far' is 0.5.
     """
-    brute = brute_force(m, rho1)
+    brute = slices.grid_sample(m, rho1)
     assert len(brute) > 0 and s.branches
     assert cKDTree(densified(s)).query(brute)[0].max() <= 1e-2
     assert cKDTree(brute).query(s.points)[0].max() <= 0.5
