@@ -1,6 +1,5 @@
 """The derivations: every exact check passes and the checked-in kernels are what they generate."""
 
-import importlib
 import subprocess
 import sys
 

@@ -1,10 +1,8 @@
 """Generated kernels against SymPy at 30 digits, gradients against central differences, identities."""
 
 import numpy as np
-import pytest
 import sympy as sp
 
-import rprsym._generated as generated
 from rprsym import Manipulator, kinematics, trigpoly
 from rprsym._generated import concurrence, direct_kinematics, pose, slice as slice_kernels, workspace
 

@@ -10,7 +10,6 @@ from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
 from rprsym import Manipulator, direct_kinematics_batch, kinematics, slices, surface, trigpoly
-from rprsym._generated import slice as slice_kernels
 from rprsym.cli import main
 
 from conftest import manipulators

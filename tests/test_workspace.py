@@ -4,7 +4,6 @@ import json
 
 import numpy as np
 import pytest
-import sympy as sp
 
 from rprsym import Manipulator, det_a, leg_lengths, workspace
 from rprsym.cli import main
