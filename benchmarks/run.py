@@ -15,6 +15,7 @@
 4. Surface: 500 traced slices over (0, 50], and the 500-level marching-cubes mesh.
 5. Distance: exact (certified) vs the paper's sampled Eq. (7) on the same centres,
    and the certification time of a ~7-unit cube with a margin of 0.1%.
+6. Sweep: 4 geometries serially and on 2 local processes.
 
 Run: ``python benchmarks/run.py [--json] [--only NAME ...]`` (needs the bench extra:
 pip install -e '.[bench]').
@@ -201,12 +202,31 @@ def distance_benchmark():
     return out
 
 
+def sweep_benchmark():
+    """A 4-geometry sweep (d1 in 15..19) serial vs 2 local processes, and the time per geometry."""
+    from rprsym import boxes, design
+
+    grid = {"d1": list(np.linspace(15.0, 19.0, 4))}
+    boxes._slice_samples.cache_clear()
+    t0 = time.perf_counter()
+    serial = design.sweep(grid, backend="serial", progress=False)
+    t_serial = time.perf_counter() - t0
+    boxes._slice_samples.cache_clear()  # forked workers would inherit a warm cache
+    t0 = time.perf_counter()
+    design.sweep(grid, backend="processes", workers=2, progress=False)
+    t_proc = time.perf_counter() - t0
+    per = [float(r["seconds"]) for r in serial]
+    return {"geometries": len(serial), "serial_s": t_serial, "processes_2_s": t_proc, "speedup_2_workers": t_serial / t_proc,
+            "per_geometry_s_min": min(per), "per_geometry_s_max": max(per)}
+
+
 BENCHMARKS = {
     "kernel_det_a": kernel_benchmark,
     "direct_kinematics": dk_benchmark,
     "slice": slice_benchmark,
     "surface": surface_benchmark,
     "distance": distance_benchmark,
+    "sweep": sweep_benchmark,
 }
 
 

@@ -309,11 +309,17 @@ def joint_limits(center, half_widths):
     return tuple((float(c - h), float(c + h)) for c, h in zip(center, half_widths))
 
 
-def _objective(manipulator, method, resolution, weights):
-    """Distance of a candidate centre, 0 where the centre leaves rho > 0 (for the optimizers)."""
+def _objective(manipulator, method, resolution, weights, bounds=None):
+    """Distance of a candidate centre for the optimizers: 0 where the centre leaves rho > 0 or
+    `bounds`, and where it has no assembly mode (an unreachable cube is trivially free of
+    singularities and useless: the search would drift out of the reachable joint space)."""
+    from .kinematics import direct_kinematics
+
+    lo, hi = (np.array(bounds, dtype=float).T if bounds is not None else (np.zeros(3), np.full(3, np.inf)))
 
     def f(c):
-        if np.any(np.asarray(c) <= 0):
+        c = np.asarray(c, dtype=float)
+        if np.any(c <= 0) or np.any(c < lo) or np.any(c > hi) or not direct_kinematics(manipulator, c):
             return 0.0
         if method == "sampled":
             return sampled_distance(manipulator, c, resolution, weights).distance
@@ -337,14 +343,15 @@ def _finish(manipulator, start, center, weights, margin, optimizer, shape, resol
     return SafeBox(tuple(map(float, start)), tuple(map(float, center)), d, tuple(map(float, half)), margin, joint_limits(center, half), cert, optimizer, shape)
 
 
-def _global_centre(manipulator, c0, bounds, resolution, reduction, final_step, seed, starts=3):
-    """Differential evolution on the sampled distance over `bounds` (default c0 +- 50%),
-    then Hooke-Jeeves on the exact distance from the best `starts` distinct members of
-    the final population and from c0; the best polished centre wins."""
+def _global_centre(manipulator, c0, bounds, resolution, reduction, final_step, seed, starts=3, maxiter=60, popsize=12):
+    """Differential evolution on the sampled distance over `bounds` (default c0 +- 50%;
+    `maxiter` generations of `popsize` x 3 members), then Hooke-Jeeves on the exact
+    distance from the best `starts` distinct members of the final population and from
+    c0; the best polished centre wins."""
     bounds = bounds or [(0.5 * v, 1.5 * v) for v in c0]
-    sampled = _objective(manipulator, "sampled", resolution, np.ones(3))
-    exact = _objective(manipulator, "exact", resolution, np.ones(3))
-    de = differential_evolution(lambda c: -sampled(c), bounds, seed=seed, tol=1e-8, maxiter=60, popsize=12, polish=False, init="sobol")
+    sampled = _objective(manipulator, "sampled", resolution, np.ones(3), bounds)
+    exact = _objective(manipulator, "exact", resolution, np.ones(3), bounds)
+    de = differential_evolution(lambda c: -sampled(c), bounds, seed=seed, tol=1e-8, maxiter=maxiter, popsize=popsize, polish=False, init="sobol")
     order = np.argsort(de.population_energies)
     candidates = [c0]
     for i in order:
@@ -356,12 +363,13 @@ def _global_centre(manipulator, c0, bounds, resolution, reduction, final_step, s
     return max(polished, key=lambda r: r.value).x
 
 
-def optimize_cube(manipulator, start, optimizer="hooke-jeeves", method="exact", margin=DEFAULT_MARGIN, step=1.0, reduction=0.5, final_step=1e-3, resolution=0.5, bounds=None, seed=0):
+def optimize_cube(manipulator, start, optimizer="hooke-jeeves", method="exact", margin=DEFAULT_MARGIN, step=1.0, reduction=0.5, final_step=1e-3, resolution=0.5, bounds=None, seed=0, search=None):
     """Maximal singularity-free cube: optimize the centre, subtract the margin, certify (Section V.A).
 
     optimizer "hooke-jeeves": the paper's local pattern search from `start` with the
     `method` distance; "global": differential evolution on the sampled distance over
-    `bounds` (default: start +- 50%), polished by Hooke-Jeeves on the exact distance.
+    `bounds` (default: start +- 50%), polished by Hooke-Jeeves on the exact distance
+    (`search`: optional dict of starts, maxiter, popsize for the global search).
     The result's distance is the exact (certified) distance of the optimized centre
     before the margin; half-width d - s; joint limits by Eq. (9).
     """
@@ -371,7 +379,7 @@ def optimize_cube(manipulator, start, optimizer="hooke-jeeves", method="exact", 
     if optimizer == "hooke-jeeves":
         best = hooke_jeeves(_objective(manipulator, method, resolution, w), c0, step, reduction, final_step).x
     elif optimizer == "global":
-        best = _global_centre(manipulator, c0, bounds, resolution, reduction, final_step, seed)
+        best = _global_centre(manipulator, c0, bounds, resolution, reduction, final_step, seed, **(search or {}))
     else:
         raise InvalidCubeError(f"unknown optimizer {optimizer!r}: use 'hooke-jeeves' or 'global'")
     return _finish(manipulator, c0, best, w, margin, optimizer, "cube", resolution)

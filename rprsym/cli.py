@@ -332,6 +332,27 @@ def cmd_workspace(args):
     return 0
 
 
+def cmd_sweep(args):
+    from . import design, plots
+
+    params = dict(design.parse_param(p) for p in args.param)
+    if len(params) != len(args.param):
+        raise RprsymError("a parameter is given twice")
+    base = _geometry(args)
+    settings = design.Settings(margin=args.margin)
+    rows = design.sweep(params, settings, backend=args.backend, out_dir=args.out, workers=args.workers,
+                        scheduler=args.scheduler, progress=not args.json, base=base)
+    if args.out and len(params) == 2:
+        x, y = list(params)
+        plots.save(design.map_figure(rows, x, y, base=base), f"{args.out}/sweep_map.png")
+    names = list(params)
+    table_rows = [tuple(r[n] for n in names) + (r["status"], r["half_width"] if r["half_width"] != "" else "",
+                  float(r["seconds"]), r["reason"][:60]) for r in rows]
+    text = table(names + ["status", "half-width", "seconds", "reason"], table_rows)
+    _emit(args, {"rows": rows, "parameters": params, "backend": args.backend}, text)
+    return 0
+
+
 def build_parser():
     parser = _Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -394,6 +415,16 @@ def build_parser():
     p.add_argument("--grid", type=_positive_int, default=128, help="voxels per axis (default 128)")
     p.add_argument("--plot", metavar="FILE", help="write the Fig. 6 / Fig. 9 equivalent")
     p.set_defaults(func=cmd_workspace)
+
+    p = sub.add_parser("sweep", parents=[common], help="largest certified cube over a grid of link dimensions")
+    p.add_argument("--param", action="append", required=True, metavar="NAME=START:STOP:COUNT",
+                   help="a swept parameter (a2x, a3x, a3y, d1, d2, d3 or scale); repeat for a grid")
+    p.add_argument("--backend", choices=["serial", "processes", "dask"], default="serial")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="dask scheduler address (default: a local cluster)")
+    p.add_argument("--workers", type=_positive_int, default=2)
+    p.add_argument("--margin", type=_number, default=0.1)
+    p.add_argument("--out", metavar="DIR", help="write sweep.csv, sweep.jsonl (resumable) and the map")
+    p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("examples", parents=[common], help="Examples 1 and 2 of Section V.B, paper vs computed")
     p.add_argument("--plot-dir", metavar="DIR", help="also write the Fig. 5 / Fig. 8 equivalents there")

@@ -162,7 +162,9 @@ def fourier_coefficients(manipulator, rho):
     """Fourier coefficients (..., 7) = (a0, a1, b1, a2, b2, a3, b3) of P(alpha) at joint vectors rho."""
     r2 = np.asarray(rho, dtype=float) ** 2
     monomials = np.prod(r2[..., None, :] ** _dk.RHO_MONOMIALS, axis=-1)
-    return monomials @ _fourier_matrix(manipulator).T
+    # einsum, not @: BLAS may split a matrix product by its thread count, which would make
+    # results depend on the process (dask workers run with one BLAS thread)
+    return np.einsum("...j,kj->...k", monomials, _fourier_matrix(manipulator))
 
 
 def _circle_fallback(manipulator, alpha, rho):

@@ -103,7 +103,7 @@ def half_angle_matrix(n):
 def half_angle_polynomial(coefficients, phi=0.0):
     """Polynomial S(t), ascending, with (1 + t^2)^n f(phi + 2 arctan t) = S(t)."""
     c = np.asarray(coefficients, dtype=float)
-    return rotate(c, phi) @ half_angle_matrix(degree(c)).T
+    return np.einsum("...j,kj->...k", rotate(c, phi), half_angle_matrix(degree(c)))  # no BLAS: see kinematics
 
 
 def _critical_points(coefficients):
