@@ -126,6 +126,12 @@ class _SliceFunction:
         ev = trigpoly.evaluate
         return ev(c, alpha), ev(ct, alpha), ev(c, alpha, 1), ev(ct, alpha, 1), ev(c, alpha, 2)
 
+    def gradient(self, theta1, alpha):
+        """S, S_theta, S_alpha at arrays of points (the harmonics of alpha computed once)."""
+        c, ct = self.alpha_coefficients(theta1), self.alpha_coefficients_dtheta(theta1)
+        h = trigpoly.harmonics(2, np.asarray(alpha, dtype=float))
+        return trigpoly.combine(c, h, 0), trigpoly.combine(ct, h, 0), trigpoly.combine(c, h, 1)
+
     def roots(self, theta1):
         """alpha-roots at each theta1: list of sorted arrays, duplicates merged."""
         return _grouped(len(theta1), *trigpoly.real_roots_batch(self.alpha_coefficients(theta1)))
@@ -138,7 +144,7 @@ class _SliceFunction:
     def project(self, theta1, alpha, steps=6):
         """Newton projection of points onto S = 0 along grad S."""
         for _ in range(steps):
-            s, st, sa = self.derivatives(theta1, alpha)[:3]
+            s, st, sa = self.gradient(theta1, alpha)
             g2 = st**2 + sa**2
             step = np.where(g2 > 0, s / np.where(g2 > 0, g2, 1.0), 0.0)
             theta1, alpha = theta1 - step * st, alpha - step * sa
@@ -391,7 +397,7 @@ def _refine(f, curve):
 
 def _image_velocity(f, theta1, alpha):
     """J T: the image in (rho2, rho3) of the curve tangent T = (-S_alpha, S_theta)."""
-    _, st, sa = f.derivatives(theta1, alpha)[:3]
+    _, st, sa = f.gradient(theta1, alpha)
     J = _slice.slice_leg_lengths_jacobian(f.rho1, theta1, alpha, **f.geo)[..., 1:]
     T = np.stack([-sa, st], axis=-1)
     return np.einsum("...ij,...j->...i", J, T)

@@ -24,7 +24,7 @@ def degree(coefficients):
     return (np.shape(coefficients)[-1] - 1) // 2
 
 
-def _harmonics(n, x):
+def harmonics(n, x):
     """cos(kx), sin(kx) for k = 1..n, from one cos and one sin (angle-addition recurrence)."""
     c1, s1 = np.cos(x), np.sin(x)
     out = [(c1, s1)]
@@ -34,10 +34,14 @@ def _harmonics(n, x):
     return out
 
 
-def _combine(c, harmonics, order):
-    # d^j/dx^j [a cos kx + b sin kx] = k^j [a cos(kx + j pi/2) + b sin(kx + j pi/2)]
+def combine(c, h, order):
+    """The order-th derivative of f from its coefficients and harmonics(n, x).
+
+    d^j/dx^j [a cos kx + b sin kx] = k^j [a cos(kx + j pi/2) + b sin(kx + j pi/2)].
+    Lets a caller evaluate several polynomials (or orders) at the same x for one cos/sin.
+    """
     out = c[..., 0] * (order == 0)
-    for k, (ck, sk) in enumerate(harmonics, start=1):
+    for k, (ck, sk) in enumerate(h, start=1):
         cos_j, sin_j = ((ck, sk), (-sk, ck), (-ck, -sk), (sk, -ck))[order % 4]
         out = out + k**order * (c[..., 2 * k - 1] * cos_j + c[..., 2 * k] * sin_j)
     return out
@@ -47,14 +51,14 @@ def evaluate(coefficients, x, order=0):
     """The `order`-th derivative of f at x (broadcasting coefficients (..., 2n+1) against x)."""
     c = np.asarray(coefficients, dtype=float)
     x = np.asarray(x, dtype=float)
-    return _combine(c, _harmonics(degree(c), x), order) + np.zeros(np.broadcast_shapes(c.shape[:-1], x.shape))
+    return combine(c, harmonics(degree(c), x), order) + np.zeros(np.broadcast_shapes(c.shape[:-1], x.shape))
 
 
 def value_and_slope(coefficients, x):
     """f(x) and f'(x), sharing the harmonics."""
     c = np.asarray(coefficients, dtype=float)
-    h = _harmonics(degree(c), np.asarray(x, dtype=float))
-    return _combine(c, h, 0), _combine(c, h, 1)
+    h = harmonics(degree(c), np.asarray(x, dtype=float))
+    return combine(c, h, 0), combine(c, h, 1)
 
 
 def derivative(coefficients):
@@ -189,12 +193,14 @@ def coefficient_scale(coefficients):
 __all__ = [
     "DOUBLE_ROOT_RTOL",
     "coefficient_scale",
+    "combine",
     "degree",
     "derivative",
     "evaluate",
     "value_and_slope",
     "half_angle_matrix",
     "half_angle_polynomial",
+    "harmonics",
     "real_roots_batch",
     "rotate",
 ]
