@@ -281,10 +281,12 @@ def cmd_examples(args):
     from . import boxes, plots, surface
     from .paper import PAPER
 
+    from tqdm import tqdm
+
     m = Manipulator.paper()
     payload, text = {}, []
     surf = None
-    for name in ("ex1", "ex2"):
+    for name in tqdm(("ex1", "ex2"), desc="examples", unit="example", disable=args.json):
         rows = boxes.example(m, PAPER[f"{name}.Q0"], published=(PAPER[f"{name}.center_optimized"], PAPER[f"{name}.dmin_optimized"]))
         table_rows = _example_rows(name, rows)
         payload[name] = [dict(zip(["method", "center", "distance", "contact", "certified"], r)) for r in table_rows]
