@@ -163,8 +163,10 @@ def surface_benchmark(n=500):
     for r in surface.slice_levels((0.0, 50.0), n):
         slices.trace(m, r)
     t_slices = time.perf_counter() - t0
+    t_parallel = best_of(lambda: surface._trace_all(m, surface.slice_levels((0.0, 50.0), n), 2, False), repeat=1)
     t_mesh = best_of(lambda: surface.mesh(m, (0.0, 50.0), levels=n), repeat=1)
-    return {"slices": n, "traced_slices_s": t_slices, "per_slice_s": t_slices / n, "mesh_levels": n, "mesh_s": t_mesh}
+    return {"slices": n, "traced_slices_s": t_slices, "per_slice_s": t_slices / n, "traced_slices_2_processes_s": t_parallel,
+            "mesh_levels": n, "mesh_s": t_mesh}
 
 
 def distance_benchmark():

@@ -137,7 +137,22 @@ def _project(manipulator, rho1, theta1, alpha, steps=8):
     return theta1, alpha
 
 
-def build(manipulator, rho1_range=(0.0, 50.0), slices=50, levels=100, grid=128, progress=True):
+def _trace_all(manipulator, levels, workers, progress):
+    """Trace the slices, on `workers` processes when there are enough of them to pay off."""
+    import concurrent.futures
+    import functools
+
+    from tqdm import tqdm
+
+    bar = dict(total=len(levels), desc="slices", unit="slice", disable=not progress)
+    if workers <= 1 or len(levels) < 20:
+        return [_slices.trace(manipulator, r) for r in tqdm(levels, **bar)]
+    with concurrent.futures.ProcessPoolExecutor(workers) as pool:
+        chunks = pool.map(functools.partial(_slices.trace, manipulator), levels, chunksize=max(1, len(levels) // (8 * workers)))
+        return list(tqdm(chunks, **bar))
+
+
+def build(manipulator, rho1_range=(0.0, 50.0), slices=50, levels=100, grid=128, progress=True, workers=None):
     """The singularity surface: traced slices and a mesh (see the module docstring).
 
     Parameters
@@ -150,11 +165,13 @@ def build(manipulator, rho1_range=(0.0, 50.0), slices=50, levels=100, grid=128, 
         Marching-cubes resolution: rho1 levels and angle samples per turn.
     progress : bool
         Show a tqdm progress bar over the slices.
+    workers : int, optional
+        Processes tracing the slices (default: the CPU count; 1 traces in this process).
     """
-    lo, hi = check_range(rho1_range, slices)
-    from tqdm import tqdm
+    import os
 
-    traced = [_slices.trace(manipulator, r) for r in tqdm(slice_levels((lo, hi), slices), desc="slices", unit="slice", disable=not progress)]
+    lo, hi = check_range(rho1_range, slices)
+    traced = _trace_all(manipulator, slice_levels((lo, hi), slices), workers or os.cpu_count() or 1, progress)
     vertices, faces, configs = mesh(manipulator, (lo, hi), levels, grid)
     return Surface(manipulator, (lo, hi), vertices, faces, configs, traced)
 
