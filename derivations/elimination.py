@@ -65,8 +65,6 @@ def slice_part():
     det_a = -8 * m.eq4([px, u2[0], u3[0]], [py, u2[1], u3[1]])  # velocity_model.py's det(A)
     angles = [m.theta1, m.alpha, beta]
     s_alpha = fourier(S, 2)
-    t4 = sp.symbols("q0:5")
-    quartic = sum(q * t**k for k, q in enumerate(t4))
     checks = {
         "Eq. (6) for rho2 equals |B2 - A2| from Eq. (5)": m.identical(u2.dot(u2), rho2_sq, angles),
         "Eq. (6) for rho3 equals |B3 - A3| from Eq. (5)": m.identical(u3.dot(u3).subs(polar), rho3_sq, angles),
@@ -134,14 +132,6 @@ def slice_part():
             [sp.diff(c, m.theta1) for c in s_alpha],
             f"d/dtheta1 of slice_alpha_fourier.  {geo_doc}  Returns shape (..., 5).",
             (5,),
-        ),
-        _codegen.Kernel(
-            "quartic_discriminant",
-            t4,
-            [sp.discriminant(quartic, t)],
-            "Discriminant of the binary quartic q0 + q1 t + q2 t^2 + q3 t^3 + q4 t^4 (formal degree 4:\n"
-            "it also vanishes for a double root at t = infinity, q4 = q3 = 0).  Returns the broadcast shape.",
-            (),
         ),
     ]
     tex = (
