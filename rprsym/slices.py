@@ -41,7 +41,7 @@ SAMPLES = 360  # initial theta1 samples over the circle
 CHORD_TOLERANCE = 1e-3  # max distance of a curve point from its polyline chord, in (rho2, rho3)
 RESIDUAL_RTOL = 1e-10  # |S| / (coefficient scale of S) on every vertex
 ROOT_MERGE = 1e-9  # alpha-roots closer than this (rad) are one (double) root
-TURNING_WIDTH = 1e-4  # theta1-bracket width at which bisection hands over to Newton on (S, S_alpha)
+TURNING_WIDTH = 2e-3  # theta1-bracket width at which bisection hands over to Newton on (S, S_alpha)
 # A sign flip of the image velocity within this distance (relative to the robot) of
 # rho2 = 0 or rho3 = 0 is the fold of rho_i = |u_i| through u_i = 0, not a cusp.
 AXIS_GAP = 1e-3
@@ -234,12 +234,10 @@ def _newton_critical(f, theta1, alpha, steps=20):
     return theta1, alpha, done
 
 
-def _turning_points(f, theta, counts):
-    """(theta*, alpha*) where the number of alpha-roots changes, polished by Newton on (S, S_alpha)."""
-    right = np.concatenate([theta[1:], theta[:1] + 2 * np.pi])
-    flagged = counts != np.roll(counts, -1)
-    a, b, ca, cb = theta[flagged], right[flagged], counts[flagged], np.roll(counts, -1)[flagged]
-    while a.size and np.max(b - a) > TURNING_WIDTH:
+def _bisect_counts(f, a, b, ca, cb, width):
+    """Narrow brackets [a, b] whose alpha-root counts differ (ca != cb) to `width`, keeping every
+    half in which the count still changes (a bracket may hold several turning points)."""
+    while a.size and np.max(b - a) > width:
         mid = 0.5 * (a + b)
         cm = np.array([len(r) for r in f.roots(_circular(mid))])
         lo, hi = cm != ca, cm != cb  # change in the left half, in the right half
@@ -249,15 +247,50 @@ def _turning_points(f, theta, counts):
             np.concatenate([ca[lo], cm[hi]]),
             np.concatenate([cm[lo], cb[hi]]),
         )
-    thetas = np.sort(_circular(0.5 * (a + b)))
-    thetas = thetas[np.concatenate([[True], np.diff(thetas) > 2 * TURNING_WIDTH])] if thetas.size else thetas
-    crit = f.alpha_critical(thetas)
-    # the merging pair sits at the alpha-critical point where |S| is least
-    start = [(t, c[np.argmin(np.abs(trigpoly.evaluate(f.alpha_coefficients(t), c)))]) for t, c in zip(thetas, crit) if c.size]
-    if not start:
+    return a, b, ca, cb
+
+
+def _polish_folds(f, a, b):
+    """Newton on (S, S_alpha) from each bracket's midpoint and its alpha-critical point of least
+    |S|; returns (points (k, 2), converged inside its bracket (k,))."""
+    mid = _circular(0.5 * (a + b))
+    crit = f.alpha_critical(mid)
+    keep = np.array([c.size > 0 for c in crit], dtype=bool)
+    a0 = np.array([c[np.argmin(np.abs(trigpoly.evaluate(f.alpha_coefficients(t), c)))] for t, c in zip(mid, crit) if c.size])
+    if not keep.any():
+        return np.zeros((0, 2)), np.zeros(0, dtype=bool), keep
+    t, al = _newton_fold(f, mid[keep], a0)
+    s, _, sa = f.gradient(t, al)
+    offset = _circular(t - a[keep])
+    inside = (offset >= -1e-9) & (offset <= (b - a)[keep] + 1e-9)
+    ok = inside & (np.abs(s) <= 1e-10 * f.scale) & (np.abs(sa) <= 1e-8 * f.scale)
+    # where Newton left the bracket, the bracket itself (narrow by then) locates the fold
+    t, al = np.where(ok, t, mid[keep]), np.where(ok, al, a0)
+    return np.column_stack([t, al]), ok, keep
+
+
+def _turning_points(f, theta, counts):
+    """(theta*, alpha*) where the number of alpha-roots changes.
+
+    Brackets are bisected on the exact root count to TURNING_WIDTH, then polished by Newton
+    on (S, S_alpha); a bracket whose Newton result is not a fold inside it is bisected further
+    (to 1e-12) and polished again.
+    """
+    right = np.concatenate([theta[1:], theta[:1] + 2 * np.pi])
+    nxt = np.roll(counts, -1)
+    flagged = counts != nxt
+    a, b, ca, cb = _bisect_counts(f, theta[flagged], right[flagged], counts[flagged], nxt[flagged], TURNING_WIDTH)
+    points, ok, keep = _polish_folds(f, a, b)
+    if len(points) and not ok.all():
+        idx = np.flatnonzero(keep)[~ok]
+        a2, b2, _, _ = _bisect_counts(f, a[idx], b[idx], ca[idx], cb[idx], 1e-12)
+        more, ok2, _ = _polish_folds(f, a2, b2)
+        points = np.concatenate([points[ok], more])
+    if not len(points):
         return np.zeros((0, 2))
-    t0, a0 = np.array(start).T
-    return np.column_stack(_newton_fold(f, t0, a0))
+    points = points[np.argsort(points[:, 0])]
+    distinct = np.concatenate([[True], np.diff(points[:, 0]) > 1e-9])
+    return points[distinct]
 
 
 def _newton_fold(f, theta1, alpha, steps=8):
