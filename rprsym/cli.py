@@ -322,13 +322,14 @@ def cmd_workspace(args):
                              "radius": c.regular_disc["radius"],
                              "alpha_range": list(c.regular_disc["alpha_range"]) if c.regular_disc["alpha_range"] else None},
         })
-    payload = {"center": list(im.center), "half_widths": list(im.half_widths), "components": comps, "aspects_constant": im.aspects_constant}
+    payload = {"center": list(im.center), "half_widths": list(im.half_widths), "components": comps,
+               "aspects_constant": im.aspects_constant, "box_status": im.box_status}
     if args.plot:
         plots.save(plots.workspace_figure(im), args.plot)
     rows = [(i + 1, f"{c['aspect']:+d}", c["volume"], c["volume_error"], c["mesh_volume"],
              float(np.prod([hi - lo for lo, hi in c["regular_box"]])), c["regular_disc"]["radius"] or 0.0)
             for i, c in enumerate(comps)]
-    text = (f"{len(comps)} component(s); one aspect each: {im.aspects_constant}\n"
+    text = (f"box {im.box_status}; {len(comps)} component(s); one aspect each: {im.aspects_constant}\n"
             + table(["#", "aspect", "volume (MC)", "+-", "volume (mesh)", "regular box vol.", "disc radius"], rows))
     _emit(args, payload, text)
     return 0

@@ -9,6 +9,11 @@ uniform random poses, with its standard error), and by the divergence theorem on
 its boundary mesh, the zero level of g = max_i |rho_i - c_i| / h_i - 1 (the image of
 the box's faces through the DK branches), by marching cubes.
 
+The box is certified first (rprsym.certify): only a singularity-free box has an image
+made of one copy of the box per assembly mode, so only then are voxel pieces that the
+grid cut off merged into those copies; otherwise the raw voxel components are returned
+and `box_status` says why.
+
 Regular workspace (the paper's future work): in each component, the largest
 axis-aligned box in (x, y, alpha) and the largest cylinder (a disc in (x, y) held
 over an orientation interval, by volume pi r^2 (a1 - a0)).  Both are verified by
@@ -23,9 +28,11 @@ from scipy import ndimage
 
 from ._generated import pose as _pose
 from ._generated import workspace as _ws
+from . import certify as _certify
 from .certify import check_box
 from .kinematics import leg_lengths
 
+CERTIFY_BUDGET = 100_000  # sub-boxes for the joint box's certificate
 GRID = 128  # voxels per axis: the mesh volume converges to the Monte Carlo one within 2% here
 
 
@@ -58,6 +65,7 @@ class Image:
     components: list
     aspects_constant: bool
     grid: tuple  # (x, y, alpha) axes
+    box_status: str  # the joint box's certificate: "certified", "refuted" or "undecided"
 
 
 def _g(manipulator, center, half, poses):
@@ -106,7 +114,9 @@ def image(manipulator, center, half_widths, grid=GRID, samples=200_000, seed=0):
     g = _g(manipulator, c, h, poses)
     det = _pose.det_a(X, Y, A, **manipulator.kernel_geometry)
     labels, n = _label_periodic(g <= 0)
-    labels = _merge_to_branches(manipulator, c, labels, n, (x, y, a), det)
+    free = _certify.box(manipulator, c, h, max_boxes=CERTIFY_BUDGET).status
+    if free == "certified":  # only then is the image one copy of the box per assembly mode
+        labels = _merge_to_branches(manipulator, c, labels, n, (x, y, a), det)
     rng = np.random.default_rng(seed)
     steps = (x[1] - x[0], y[1] - y[0], a[1] - a[0])
     comps, constant = [], True
@@ -116,7 +126,7 @@ def image(manipulator, center, half_widths, grid=GRID, samples=200_000, seed=0):
         constant &= len(signs) == 1
         comps.append(_component(manipulator, c, h, cells, (x, y, a), steps, int(signs[0]), rng, samples))
     comps.sort(key=lambda comp: -comp.volume)
-    return Image(tuple(c), tuple(h), comps, bool(constant), (x, y, a))
+    return Image(tuple(c), tuple(h), comps, bool(constant), (x, y, a), free)
 
 
 def _merge_to_branches(manipulator, center, labels, n, axes, det):

@@ -18,6 +18,7 @@ def image():
 
 
 def test_two_components_one_per_aspect(image):
+    assert image.box_status == "certified"
     assert len(image.components) == 2 and image.aspects_constant
     assert {c.aspect for c in image.components} == {1, -1}
 
@@ -80,3 +81,9 @@ def test_workspace_cli(capsys, tmp_path):
 def test_bad_box_is_rejected(capsys, half):
     assert main(["workspace", "--center", "35", "25", "45", "--half-widths", *map(str, half)]) == 2
     assert "rprsym: error:" in capsys.readouterr().err
+
+
+def test_a_box_with_singularities_is_not_merged_into_branches():
+    m = Manipulator(10.0, 4.0, 8.0, 6.0, 5.0, 7.0)
+    im = workspace.image(m, (9.0, 8.0, 7.5), (0.3, 0.3, 0.3), grid=48, samples=2000)
+    assert im.box_status == "refuted"
