@@ -156,20 +156,18 @@ class _Problem:
                 p, s_p = mid, s_m
             else:
                 q = mid
-        # verify: certain opposite signs at the ends of a tiny segment inside the box
+        # verify: certain opposite signs at the ends of a tiny segment whose enclosure is in the box
         d = q - p
-        if np.max(np.abs(d)) == 0:
-            d = np.array([0.0, 1e-12, 0.0])
-        a_end, b_end = p - 1e-9 * d / max(np.max(np.abs(d)), 1e-300), q + 1e-9 * d / max(np.max(np.abs(d)), 1e-300)
-        ends = [_slice.slice_function(*_points(e), **self.geo).item() for e in (a_end, b_end)]
-        signs_ok = (ends[0] > 0 and ends[1] < 0) or (ends[0] < 0 and ends[1] > 0)
-        lo_pt, hi_pt = np.minimum(a_end, b_end), np.maximum(a_end, b_end)
-        X = [_balls(np.array([lo_pt[j]]), np.array([hi_pt[j]])) for j in range(3)]
+        unit = d / np.max(np.abs(d)) if np.any(d) else np.array([0.0, 1.0, 0.0])
+        a_end, b_end = p - 1e-9 * unit, q + 1e-9 * unit
+        s_a, s_b = (_slice.slice_function(*_points(e), **self.geo).item() for e in (a_end, b_end))
+        if not ((s_a > 0 and s_b < 0) or (s_a < 0 and s_b > 0)):
+            return None
+        X = [_balls(np.array([min(u, v)]), np.array([max(u, v)])) for u, v in zip(a_end, b_end)]
+        if not (X[0][0] >= self.lo[0] and X[0][0] <= self.hi[0]):
+            return None
         legs = _slice.slice_leg_lengths_squared(*X, **self.geo)[0]
-        inside = X[0][0] >= self.lo[0] and X[0][0] <= self.hi[0]
-        for k, i in ((0, 1), (1, 2)):
-            inside = inside and legs[k] >= self.lo[i] ** 2 and legs[k] <= self.hi[i] ** 2
-        if not (signs_ok and inside):
+        if not all(legs[k] >= self.lo[i] ** 2 and legs[k] <= self.hi[i] ** 2 for k, i in ((0, 1), (1, 2))):
             return None
         z = 0.5 * (p + q)
         legs = _slice.slice_leg_lengths(*z, **self.geo)

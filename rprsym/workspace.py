@@ -124,7 +124,7 @@ def image(manipulator, center, half_widths, grid=GRID, samples=200_000, seed=0):
         cells = labels == k
         signs = np.unique(np.sign(det[cells]))
         constant &= len(signs) == 1
-        comps.append(_component(manipulator, c, h, cells, (x, y, a), steps, int(signs[0]), rng, samples))
+        comps.append(_component(manipulator, c, h, g, cells, (x, y, a), steps, int(signs[0]), rng, samples))
     comps.sort(key=lambda comp: -comp.volume)
     return Image(tuple(c), tuple(h), comps, bool(constant), (x, y, a), free)
 
@@ -164,7 +164,7 @@ def _merge_to_branches(manipulator, center, labels, n, axes, det):
     return out
 
 
-def _component(manipulator, c, h, cells, axes, steps, sign, rng, samples):
+def _component(manipulator, c, h, g, cells, axes, steps, sign, rng, samples):
     x, y, a = axes
     idx = np.argwhere(cells)
     lo = np.array([x[idx[:, 0].min()], y[idx[:, 1].min()], a[idx[:, 2].min()]]) - np.array(steps)
@@ -178,24 +178,21 @@ def _component(manipulator, c, h, cells, axes, steps, sign, rng, samples):
     box_volume = float(np.prod(hi - lo))
     p = member.mean()
     volume, error = box_volume * p, box_volume * math.sqrt(p * (1 - p) / samples)
-    mesh = _boundary_mesh(manipulator, c, h, cells, axes)
+    mesh = _boundary_mesh(g, cells, axes)
     bbox = tuple((float(l), float(u)) for l, u in zip(lo, hi))
     return Component(sign, volume, error, _mesh_volume(*mesh), bbox, _regular_box(cells, axes), _regular_disc(cells, axes), mesh, pts[member])
 
 
-def _boundary_mesh(manipulator, c, h, cells, axes):
-    """Marching cubes on g restricted to the component (the image of the box faces)."""
+def _boundary_mesh(g, cells, axes):
+    """Marching cubes on the grid's g restricted to the component (the image of the box faces)."""
     from skimage.measure import marching_cubes
 
     x, y, a = axes
-    X, Y, A = np.meshgrid(x, y, a, indexing="ij")
-    g = _g(manipulator, c, h, np.stack([X, Y, A], axis=-1))
-    near = ndimage.binary_dilation(cells, iterations=2)
-    g = np.where(near, g, 1.0)
+    g = np.where(ndimage.binary_dilation(cells, iterations=2), g, 1.0)
     pad = np.pad(g, 1, constant_values=1.0)  # closes components touching the grid's alpha ends
-    verts, faces, _, _ = marching_cubes(pad, level=0.0, spacing=(x[1] - x[0], y[1] - y[0], a[1] - a[0]))
-    verts = verts - np.array([x[1] - x[0], y[1] - y[0], a[1] - a[0]]) + np.array([x[0], y[0], a[0]])
-    return verts, faces
+    spacing = np.array([x[1] - x[0], y[1] - y[0], a[1] - a[0]])
+    verts, faces, _, _ = marching_cubes(pad, level=0.0, spacing=tuple(spacing))
+    return verts - spacing + np.array([x[0], y[0], a[0]]), faces
 
 
 def _mesh_volume(verts, faces):
