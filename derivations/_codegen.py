@@ -7,6 +7,7 @@ compared byte for byte with the checked-in module (tests/test_generated_fresh.py
 """
 
 import argparse
+import json
 import dataclasses
 import pathlib
 import sys
@@ -17,7 +18,7 @@ from sympy.printing.numpy import NumPyPrinter
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 KERNELS_DIR = ROOT / "rprsym" / "_generated"
-TEX_DIR = ROOT / "reports" / "derivations"
+TEX_DIR = KERNELS_DIR / "tex"
 
 
 @dataclasses.dataclass
@@ -121,7 +122,8 @@ class Derivation:
     """What a derivation script produces.
 
     checks: check name -> bool (exact symbolic results); modules: kernel file name ->
-    (module summary, [Kernel | Constant]); tex: the LaTeX fragment.
+    (module summary, [Kernel | Constant]); tex: the LaTeX fragment (written with the checks
+    beside it as JSON, for the report).
     """
 
     script: str
@@ -136,7 +138,9 @@ class Derivation:
     def write(self, kernels_dir=KERNELS_DIR, tex_dir=TEX_DIR):
         for name, source in self.sources().items():
             write_text(pathlib.Path(kernels_dir) / name, source)
-        write_text(pathlib.Path(tex_dir) / self.script.replace(".py", ".tex"), self.tex)
+        stem = pathlib.Path(tex_dir) / self.script.replace(".py", "")
+        write_text(stem.with_suffix(".tex"), self.tex)
+        write_text(stem.with_suffix(".json"), json.dumps({"checks": self.checks}, indent=1, sort_keys=True) + "\n")
 
 
 def write_text(path, text):

@@ -40,6 +40,12 @@ def leg_vectors(px, py, angle):
     return tuple(b - a for b, a in zip(platform_points(px, py, angle), BASE))
 
 
+def paper_eq4():
+    """Eq. (4) exactly as printed, with s_ij = sin(theta_i - theta_j)."""
+    t1, t2, t3 = THETA
+    return a2x * sp.sin(t2) * sp.sin(t3 - t1) + (a3x * sp.sin(t3) - a3y * sp.cos(t3)) * sp.sin(t1 - t2)
+
+
 def eq4(c, s):
     """Eq. (4) of the paper with c_i, s_i given as sequences (cos, sin of theta_i).
 

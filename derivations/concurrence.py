@@ -14,7 +14,7 @@ case and is shown to be the same polynomial, so Eq. (4) holds for concurrence at
 infinity too.
 
 Run alone: ``python derivations/concurrence.py``; writes
-rprsym/_generated/concurrence.py and reports/derivations/concurrence.tex and exits
+rprsym/_generated/concurrence.py and rprsym/_generated/tex/concurrence.tex and exits
 1 if a check fails.
 """
 
@@ -37,12 +37,6 @@ def axis_equations(px, py):
     ]
 
 
-def paper_eq4():
-    """Eq. (4) exactly as printed, with s_ij = sin(theta_i - theta_j)."""
-    t1, t2, t3 = m.THETA
-    return m.a2x * sp.sin(t2) * sp.sin(t3 - t1) + (m.a3x * sp.sin(t3) - m.a3y * sp.cos(t3)) * sp.sin(t1 - t2)
-
-
 def constant_ratio(lhs, rhs):
     """lhs / rhs if it is a nonzero number (proved on canonical polynomials), else None."""
     p, _ = m.trig_to_poly(lhs, m.THETA)
@@ -55,7 +49,7 @@ def derive():
     axes = axis_equations(m.x, m.y)
     meet = sp.solve(axes[:2], [m.x, m.y], dict=True)[0]
     numerator, denominator = sp.fraction(sp.together(axes[2].subs(meet)))
-    eq4 = paper_eq4()
+    eq4 = m.paper_eq4()
     k_elim = constant_ratio(numerator, eq4)
     # Projective form: axis_i = n_i . (x, y, 1); concurrence (at infinity too) <=> det = 0.
     w = sp.Symbol("w")

@@ -25,7 +25,7 @@ form on the circle, with a rotated half-angle chart, so alpha = pi (where the
 sextic's leading coefficient P(pi) may vanish) is an ordinary point.
 
 Run alone: ``python derivations/elimination.py``; writes rprsym/_generated/slice.py,
-rprsym/_generated/direct_kinematics.py and reports/derivations/elimination.tex, and
+rprsym/_generated/direct_kinematics.py and rprsym/_generated/tex/elimination.tex, and
 exits 1 if a check fails.
 """
 
@@ -137,7 +137,7 @@ def slice_part():
     tex = (
         "With $B_1 = \\rho_1(\\cos\\theta_1, \\sin\\theta_1)$, Eq.~(5) gives $\\rho_2, \\rho_3$ of Eq.~(6) and"
         " multiplying Eq.~(4) by $\\rho_2\\rho_3$ gives the slice function\n"
-        + _codegen.latex_equation("slice", sp.Symbol("S(\\rho_1, \\theta_1, \\alpha)"), S)
+        + _codegen.latex_equation("slice", sp.Function("S")(m.rho1, m.theta1, m.alpha), S)
         + "proved equal to $-\\det\\mathbf{A}/(8\\rho_1)$.\n"
     )
     return checks, kernels, tex
@@ -266,10 +266,11 @@ def dk_part():
         ),
     ]
     names = [sp.Symbol(n) for n in FOURIER_NAMES]
+    big_x, big_y, big_d = sp.symbols("X Y D")
     tex = (
         "Eliminating $(x, y)$ with the two linear equations $F_2 - F_1 = F_3 - F_1 = 0$ gives"
         " $x = X/D$, $y = Y/D$ and\n"
-        + _codegen.latex_equation("dk", sp.Symbol("P(\\alpha)"), sp.Symbol("X^2 + Y^2 - \\rho_1^2 D^2"))
+        + _codegen.latex_equation("dk", sp.Function("P")(m.alpha), big_x**2 + big_y**2 - m.rho1**2 * big_d**2)
         + "a trigonometric polynomial of degree 3 (its fourth harmonic vanishes identically):"
         " $P = a_0 + \\sum_{k=1}^3 a_k\\cos k\\alpha + b_k \\sin k\\alpha$. In $t = \\tan(\\alpha/2)$,"
         " $(1+t^2)^3 P = S(t)$ of degree 6, with coefficients\n"

@@ -17,7 +17,7 @@ u_i], is zero, so A is singular although Eq. (4) says nothing.  Everywhere else
 det(A) = 0 <=> Eq. (4).
 
 Run alone: ``python derivations/velocity_model.py``; writes rprsym/_generated/pose.py
-and reports/derivations/velocity_model.tex and exits 1 if a check fails.
+and rprsym/_generated/tex/velocity_model.tex and exits 1 if a check fails.
 """
 
 import sympy as sp
@@ -27,6 +27,7 @@ import _model as m
 
 SCRIPT = "velocity_model.py"
 POSE = (m.x, m.y, m.alpha)
+DET_A = sp.Symbol("\\det \\mathbf{A}")
 
 
 def constraints():
@@ -119,11 +120,10 @@ def derive():
         + _codegen.latex(B)
         + "$; row $i$ of $\\mathbf{A}$ is $2\\,[(B_i - B_1)\\times u_i,\\; u_i^T]$, $u_i = B_i - A_i$.\n"
         "Exact algebra proves\n"
-        "\\begin{equation}\\label{eq:detA}\n\\det \\mathbf{A} = -8\\,\\rho_1\\rho_2\\rho_3\\,"
-        "\\left(A_{2x}s_2s_{31} + (A_{3x}s_3 - A_{3y}c_3)s_{12}\\right),\n\\end{equation}\n"
-        "the factor vanishing only where a leg length is zero ($B_i = A_i$, $\\theta_i$ undefined,"
+        + _codegen.latex_equation("detA", DET_A, -8 * m.rho1 * m.rho2 * m.rho3 * m.paper_eq4())
+        +         "the factor vanishing only where a leg length is zero ($B_i = A_i$, $\\theta_i$ undefined,"
         " row $i$ of $\\mathbf{A}$ zero). In pose coordinates\n"
-        + _codegen.latex_equation("detA-pose", sp.Symbol("\\det A"), -8 * eq4_of_u)
+        + _codegen.latex_equation("detA-pose", DET_A, -8 * eq4_of_u)
     )
     modules = {"pose.py": ("Pose-space kernels: inverse kinematics, Eq. (1), A of Eq. (2), det(A).", kernels)}
     return _codegen.Derivation(SCRIPT, checks, modules, tex)

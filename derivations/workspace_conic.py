@@ -10,7 +10,7 @@ with coefficients trigonometric in alpha.  The identity is proved exactly and th
 coefficients become a generated kernel (rprsym/_generated/workspace.py).
 
 Run alone: ``python derivations/workspace_conic.py``; writes
-rprsym/_generated/workspace.py and reports/derivations/workspace_conic.tex and exits
+rprsym/_generated/workspace.py and rprsym/_generated/tex/workspace_conic.tex and exits
 1 if a check fails.
 """
 

@@ -99,8 +99,14 @@ def _slice_samples(manipulator, rho1, resolution):
 def sampled_surface(manipulator, rho1_range, resolution):
     """Points and configs of the surface sampled every `resolution` (rho1 on the grid k * resolution)."""
     lo, hi = rho1_range
-    levels = resolution * np.arange(max(1, math.ceil(lo / resolution)), math.floor(hi / resolution) + 1)
-    parts = [_slice_samples(manipulator, float(round(r, 12)), resolution) for r in levels if r > 0]
+    return _sampled_levels(manipulator, max(1, math.ceil(lo / resolution)), math.floor(hi / resolution), resolution)
+
+
+@functools.lru_cache(maxsize=256)
+def _sampled_levels(manipulator, first, last, resolution):
+    """Slices k * resolution for k = first..last, stacked once (the optimizers ask for the same
+    windows many times)."""
+    parts = [_slice_samples(manipulator, float(round(k * resolution, 12)), resolution) for k in range(first, last + 1)]
     if not parts:
         return np.zeros((0, 3)), np.zeros((0, 3))
     return np.concatenate([p for p, _ in parts]), np.concatenate([c for _, c in parts])
@@ -411,25 +417,40 @@ def optimize_box(manipulator, start, free_center=False, margin=DEFAULT_MARGIN, r
     return _finish(manipulator, c0, c, shape(v), margin, "hooke-jeeves", "box", resolution)
 
 
+EXAMPLE_STEPS = ("sampled_at_q0", "exact_at_q0", "hooke_jeeves_sampled", "hooke_jeeves_exact", "global", "published_cube", "exact_at_published_center")
+
+
+def example_step(manipulator, q0, step, published=None, margin=DEFAULT_MARGIN, paper_resolution=1.0, global_radius=10.0):
+    """One computation of a Section V.B example (see `example`); steps are independent, so they
+    can run in parallel.  "hooke_jeeves_sampled" returns (PatternSearch, exact Distance of its centre)."""
+    q0 = check_center(q0)
+    if step == "sampled_at_q0":
+        return sampled_distance(manipulator, q0, paper_resolution)
+    if step == "exact_at_q0":
+        return exact_distance(manipulator, q0)
+    if step == "hooke_jeeves_sampled":
+        hj = hooke_jeeves(_objective(manipulator, "sampled", paper_resolution, np.ones(3)), q0, 1.0, 0.5, paper_resolution / 8)
+        return hj, exact_distance(manipulator, hj.x)
+    if step == "hooke_jeeves_exact":
+        return optimize_cube(manipulator, q0, "hooke-jeeves", "exact", margin)
+    if step == "global":
+        bounds = [(max(v - global_radius, 1.0), v + global_radius) for v in q0]
+        return optimize_cube(manipulator, q0, "global", margin=margin, bounds=bounds)
+    if step in ("published_cube", "exact_at_published_center") and published is not None:
+        centre, d_min = published
+        if step == "published_cube":
+            return _certify.box(manipulator, centre, [d_min - margin] * 3)
+        return exact_distance(manipulator, centre)
+    raise InvalidCubeError(f"unknown example step {step!r} (or no published cube given): use one of {', '.join(EXAMPLE_STEPS)}")
+
+
 def example(manipulator, q0, published=None, margin=DEFAULT_MARGIN, paper_resolution=1.0, global_radius=10.0):
-    """One of Section V.B's examples, every way: a dict of rows for the comparison table.
+    """One of Section V.B's examples, every way: a dict step -> result for the comparison table.
 
     q0 : the example's initial centre.  published : optional (centre, d_min) of the
     paper's optimized cube, whose cube (half-width d_min - margin) is certified or
     refuted here.  paper_resolution : the sampled surface's spacing for the
     paper-style columns.  The global search runs over q0 +- global_radius.
     """
-    q0 = check_center(q0)
-    rows = {}
-    rows["sampled_at_q0"] = sampled_distance(manipulator, q0, paper_resolution)
-    rows["exact_at_q0"] = exact_distance(manipulator, q0)
-    hj_sampled = hooke_jeeves(_objective(manipulator, "sampled", paper_resolution, np.ones(3)), q0, 1.0, 0.5, paper_resolution / 8)
-    rows["hooke_jeeves_sampled"] = (hj_sampled, exact_distance(manipulator, hj_sampled.x))
-    rows["hooke_jeeves_exact"] = optimize_cube(manipulator, q0, "hooke-jeeves", "exact", margin)
-    bounds = [(max(v - global_radius, 1.0), v + global_radius) for v in q0]
-    rows["global"] = optimize_cube(manipulator, q0, "global", margin=margin, bounds=bounds)
-    if published is not None:
-        centre, d_min = published
-        rows["published_cube"] = _certify.box(manipulator, centre, [d_min - margin] * 3)
-        rows["exact_at_published_center"] = exact_distance(manipulator, centre)
-    return rows
+    steps = EXAMPLE_STEPS if published is not None else EXAMPLE_STEPS[:5]
+    return {step: example_step(manipulator, q0, step, published, margin, paper_resolution, global_radius) for step in steps}

@@ -364,7 +364,7 @@ def build_parser():
     common.add_argument("--geometry", metavar="FILE.toml", help="robot geometry (default: the paper's robot)")
 
     p = sub.add_parser("derive", parents=[common], help="run the SymPy derivations and print their checks")
-    p.add_argument("--write", action="store_true", help="also regenerate rprsym/_generated and reports/derivations")
+    p.add_argument("--write", action="store_true", help="also regenerate rprsym/_generated (kernels and LaTeX fragments)")
     p.set_defaults(func=cmd_derive)
 
     p = sub.add_parser("ik", parents=[common], help="inverse kinematics of a pose (x, y, alpha [rad])")

@@ -28,14 +28,16 @@ def check_path(path):
     return path
 
 
-def save(fig, path):
-    """Save `fig` to `path` (.png, .pdf or .svg) without time stamps and close it."""
-    path = check_path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    metadata = {"CreationDate": None} if path.suffix.lower() == ".pdf" else {"Date": None} if path.suffix == ".svg" else {}
-    fig.savefig(path, dpi=150, metadata=metadata, bbox_inches="tight")
+def save(fig, *paths):
+    """Save `fig` to each path (.png, .pdf or .svg) without time stamps, close it; returns the first."""
+    paths = [check_path(p) for p in paths]
+    for path in paths:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        suffix = path.suffix.lower()
+        metadata = {"CreationDate": None} if suffix == ".pdf" else {"Date": None} if suffix == ".svg" else {}
+        fig.savefig(path, dpi=150, metadata=metadata, bbox_inches="tight")
     plt.close(fig)
-    return path
+    return paths[0]
 
 
 def slice_figure(slice_, regions=None):

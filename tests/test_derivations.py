@@ -26,8 +26,10 @@ def test_checked_in_kernels_match_a_fresh_derivation(derivations, tmp_path):
     assert [p.name for p in generated] == [p.name for p in checked_in]
     for fresh, current in zip(generated, checked_in):
         assert fresh.read_text() == current.read_text(), f"{current.name} is stale: regenerate it"
-    for tex in (tmp_path / "tex").glob("*.tex"):
-        assert tex.read_text() == (ROOT / "reports" / "derivations" / tex.name).read_text()
+    fragments = sorted((tmp_path / "tex").iterdir())
+    assert [p.name for p in fragments] == sorted(p.name for p in (ROOT / "rprsym" / "_generated" / "tex").iterdir())
+    for fresh in fragments:
+        assert fresh.read_text() == (ROOT / "rprsym" / "_generated" / "tex" / fresh.name).read_text(), f"{fresh.name} is stale"
 
 
 @pytest.mark.parametrize("script", ["concurrence.py", "velocity_model.py"])
