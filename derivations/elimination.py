@@ -273,7 +273,7 @@ def dk_part():
         + _codegen.latex_equation("dk", sp.Function("P")(m.alpha), big_x**2 + big_y**2 - m.rho1**2 * big_d**2)
         + "a trigonometric polynomial of degree 3 (its fourth harmonic vanishes identically):"
         " $P = a_0 + \\sum_{k=1}^3 a_k\\cos k\\alpha + b_k \\sin k\\alpha$. In $t = \\tan(\\alpha/2)$,"
-        " $(1+t^2)^3 P = S(t)$ of degree 6, with coefficients\n"
+        " $(1+t^2)^3 P = \\sum_{j=0}^{6} s_j t^j$, with coefficients\n"
         + _codegen.latex_equation("halfangle", sp.Matrix(sp.symbols("s0:7")), tmat * sp.Matrix(names))
         + "For the record, $a_3 = "
         + _codegen.latex(sp.factor(coeffs[5]))

@@ -278,32 +278,50 @@ def _example_rows(name, rows):
 
 
 def cmd_examples(args):
-    from . import boxes, plots, surface
+    from . import boxes
     from .paper import PAPER
 
     from tqdm import tqdm
 
     m = Manipulator.paper()
     payload, text = {}, []
-    surf = None
     for name in tqdm(("ex1", "ex2"), desc="examples", unit="example", disable=args.json):
         rows = boxes.example(m, PAPER[f"{name}.Q0"], published=(PAPER[f"{name}.center_optimized"], PAPER[f"{name}.dmin_optimized"]))
         table_rows = _example_rows(name, rows)
         payload[name] = [dict(zip(["method", "center", "distance", "contact", "certified"], r)) for r in table_rows]
         payload[name + "_published_cube_witness"] = list(rows["published_cube"].witness or [])
         text.append(f"Example {name[-1]}: Q0 = {PAPER[f'{name}.Q0']}\n" + table(["method", "centre", "d", "contact", "certified"], table_rows))
-        if args.plot_dir:
-            surf = surf or surface.build(m, (15.0, 65.0), slices=1, levels=150, progress=False)
-            best = rows["hooke_jeeves_exact"]
-            plots.save(plots.cube_figure(surf, best), f"{args.plot_dir}/{name}_cube.png")
-            plots.save(plots.cube_slices_figure(m, best), f"{args.plot_dir}/{name}_cube_slices.png")
-            from . import workspace
-
-            im = workspace.image(m, best.center, best.half_widths)
-            plots.save(plots.workspace_figure(im), f"{args.plot_dir}/{name}_workspace.png")
-            plots.save(plots.workspace_singularities_figure(m, im), f"{args.plot_dir}/{name}_workspace_singularities.png")
     _emit(args, payload, "\n\n".join(text))
     return 0
+
+
+def cmd_reproduce(args):
+    from .report import reproduce
+
+    q0s = [args.q0[i:i + 3] for i in range(0, len(args.q0), 3)] if args.q0 else None
+    if args.q0 and len(args.q0) % 3:
+        raise UsageError(f"--q0 takes 3 numbers per centre, got {len(args.q0)}")
+    outcome = reproduce(_geometry(args), args.out, q0s, progress=not args.json, pdf=not args.no_pdf)
+    res, t = outcome.results, outcome.timings
+    rows = []
+    for name, e in res["examples"].items():
+        best = e[e["best"]] if e["best"] else None
+        rows.append((name, _fmt_vec(e["q0"]), e["exact_at_q0"]["distance"], e.get("published_cube", {}).get("status", ""),
+                     _fmt_vec(best["center"]) if best else "", best["half_width"] if best else math.nan,
+                     best["certificate"]["status"] if best else "none"))
+    files = sorted(str(q.relative_to(outcome.directory)) for q in outcome.directory.rglob("*") if q.is_file())
+    payload = {"directory": str(outcome.directory), "files": files, "timings": t, "pdf": str(outcome.pdf) if outcome.pdf else None,
+               "pdf_message": outcome.pdf_message, "examples": {r[0]: dict(zip(["q0", "exact_at_q0", "paper_cube", "center", "half_width", "certificate"], r[1:])) for r in rows}}
+    text = (table(["example", "Q0", "d exact at Q0", "paper's cube", "best cube centre", "half-width", "certificate"], rows)
+            + f"\n\nwrote {len(files)} files to {outcome.directory}/ (report.tex, {'report.pdf, ' if outcome.pdf else ''}index.html, results.json, figures/, surface.ply)"
+            + f"\nrun time {t['total']:.1f} s on {t['cpus']} CPU(s) without the LaTeX compile ({t['latex']})"
+            + (f"\n{outcome.pdf_message}" if outcome.pdf_message else ""))
+    _emit(args, payload, text)
+    return 0
+
+
+def _fmt_vec(v):
+    return "(" + ", ".join(f"{x:.4f}" for x in v) + ")"
 
 
 def cmd_workspace(args):
@@ -430,8 +448,13 @@ def build_parser():
     p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("examples", parents=[common], help="Examples 1 and 2 of Section V.B, paper vs computed")
-    p.add_argument("--plot-dir", metavar="DIR", help="also write the Fig. 5 / Fig. 8 equivalents there")
     p.set_defaults(func=cmd_examples)
+
+    p = sub.add_parser("reproduce", parents=[common], help="the whole paper: report.tex/pdf, offline index.html, results.json, figures")
+    p.add_argument("--out", metavar="DIR", default="reports", help="output directory (default reports/)")
+    p.add_argument("--q0", type=_number, nargs="+", metavar="Q", help="initial cube centres, 3 numbers each (default: the paper's, scaled)")
+    p.add_argument("--no-pdf", action="store_true", help="do not compile report.pdf")
+    p.set_defaults(func=cmd_reproduce)
 
     p = sub.add_parser("certify", parents=[common], help="prove a joint-space box singularity-free, or refute it")
     p.add_argument("--center", type=_number, nargs=3, required=True, metavar="Q")

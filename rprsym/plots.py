@@ -74,7 +74,7 @@ def surface_figure(surface, elev=22, azim=-125):
     ax = fig.add_subplot(projection="3d")
     v, f = surface.vertices, surface.faces
     # Translucent, so the cuspidal inner sheets show through the outer (reach) sheet.
-    ax.plot_trisurf(v[:, 1], v[:, 2], f, v[:, 0], cmap="viridis", linewidth=0, antialiased=False, alpha=0.3)
+    ax.plot_trisurf(v[:, 1], v[:, 2], f, v[:, 0], cmap="viridis", linewidth=0, antialiased=False, alpha=0.3, rasterized=True)
     for s in surface.slices:
         for b in s.branches:
             closed = np.vstack([b.points, b.points[:1]])
@@ -108,7 +108,7 @@ def cube_figure(surface, box, elev=22, azim=-125, window=2.0):
     v, f = surface.vertices, surface.faces
     near = np.all((v[f].mean(axis=1) >= lo) & (v[f].mean(axis=1) <= hi), axis=1)
     if np.any(near):
-        ax.plot_trisurf(v[:, 1], v[:, 2], f[near], v[:, 0], color="#7aa6c2", linewidth=0, antialiased=False, alpha=0.35)
+        ax.plot_trisurf(v[:, 1], v[:, 2], f[near], v[:, 0], color="#7aa6c2", linewidth=0, antialiased=False, alpha=0.35, rasterized=True)
     for e in _cube_edges(c, h):
         ax.plot(e[:, 1], e[:, 2], e[:, 0], "k-", lw=1.2)
     w = box.distance.witness
@@ -160,9 +160,9 @@ def workspace_figure(image, elev=25, azim=-60):
     floor = min(c.bbox[2][0] for c in image.components) - 0.5 if image.components else -np.pi
     for comp in image.components:
         v, f = comp.mesh
-        ax.plot_trisurf(v[:, 0], v[:, 1], f, v[:, 2], color="0.15", linewidth=0, alpha=0.55, antialiased=False)
+        ax.plot_trisurf(v[:, 0], v[:, 1], f, v[:, 2], color="0.15", linewidth=0, alpha=0.55, antialiased=False, rasterized=True)
         s = comp.samples[:: max(1, len(comp.samples) // 4000)]
-        ax.scatter(s[:, 0], s[:, 1], np.full(len(s), floor), s=1, c="0.6", depthshade=False)
+        ax.scatter(s[:, 0], s[:, 1], np.full(len(s), floor), s=1, c="0.6", depthshade=False, rasterized=True)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel(r"$\alpha$ [rad]")
@@ -190,10 +190,10 @@ def workspace_singularities_figure(manipulator, image, grid=90):
     verts += np.array([xs[0], ys[0], al[0]])
     fig = plt.figure(figsize=(7.2, 6.4))
     ax = fig.add_subplot(projection="3d")
-    ax.plot_trisurf(verts[:, 0], verts[:, 1], faces, verts[:, 2], cmap="plasma", linewidth=0, alpha=0.18, antialiased=False)
+    ax.plot_trisurf(verts[:, 0], verts[:, 1], faces, verts[:, 2], cmap="plasma", linewidth=0, alpha=0.18, antialiased=False, rasterized=True)
     for comp in image.components:
         v, f = comp.mesh
-        ax.plot_trisurf(v[:, 0], v[:, 1], f, v[:, 2], color=ASPECT_COLOURS.get(comp.aspect, "k"), linewidth=0, alpha=0.9, antialiased=False)
+        ax.plot_trisurf(v[:, 0], v[:, 1], f, v[:, 2], color=ASPECT_COLOURS.get(comp.aspect, "k"), linewidth=0, alpha=0.9, antialiased=False, rasterized=True)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel(r"$\alpha$ [rad]")

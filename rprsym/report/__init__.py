@@ -1,0 +1,81 @@
+"""`rprsym reproduce`: the paper regenerated as report.tex/report.pdf and an offline index.html.
+
+Writes into the output directory: results.json (every number of the report, sorted keys),
+report.tex (from a jinja2 template), report.pdf (when a TeX engine is present), index.html
+(MathML, plotly embedded: no network fetch), figures/*.png and *.pdf, surface.ply (the
+singularity-surface mesh) and timings.json (wall-clock times; the only output that changes
+from run to run).  Data flow: compute (tasks on a process pool) -> results (JSON) ->
+document (blocks) -> render (templates).
+"""
+
+import dataclasses
+import json
+import os
+import pathlib
+import time
+
+from ..errors import RprsymError
+from ..geometry import Manipulator
+from . import compute, document, figures, render, results
+
+
+class ReportError(RprsymError, ValueError):
+    """The report cannot be written where asked."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Outcome:
+    """What `reproduce` wrote: the directory, the results dictionary, the timings and the PDF
+    (None when no TeX engine was found; `pdf_message` then says how to get one)."""
+
+    directory: pathlib.Path
+    results: dict
+    timings: dict
+    pdf: pathlib.Path
+    pdf_message: str
+
+
+def reproduce(manipulator=None, out="reports", q0s=None, workers=None, progress=True, pdf=True):
+    """Run every computation of the report for `manipulator` (default: the paper's robot) and write it to `out`.
+
+    q0s : optional initial centres of the cube searches (default: the paper's Q0 of Examples
+    1 and 2, scaled to the robot's size).  pdf : compile report.pdf when a TeX engine is present.
+    """
+    start = time.perf_counter()
+    m = manipulator or Manipulator.paper()
+    out = pathlib.Path(out)
+    p = compute.plan(m, q0s)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ReportError(f"cannot write the report to {out}: {exc.strerror}") from None
+    raw, task_seconds, compute_wall = compute.run(p, workers, progress)
+    t = time.perf_counter()
+    names = figures.draw(p, raw, out / "figures")
+    raw[("surface",)][0].save_mesh(out / "surface.ply")
+    figures_wall = time.perf_counter() - t
+    t = time.perf_counter()
+    engine = render.tex_engine()
+    res = {**results.collect(p, raw, engine), "figures": names}
+    title = document.title(res)
+    blocks = document.blocks(res)
+    (out / "results.json").write_text(results.dumps(res))
+    (out / "report.tex").write_text(render.latex(title, res, blocks))
+    interactive = figures.interactive(p, raw)
+    write_wall = time.perf_counter() - t
+    pdf_path, message, latex_wall = None, None, None
+    if pdf and engine:
+        t = time.perf_counter()
+        pdf_path = render.compile_pdf(out)
+        latex_wall = time.perf_counter() - t
+    elif pdf:
+        message = render.TEX_HINT
+    timings = {
+        "total": time.perf_counter() - start - (latex_wall or 0.0), "compute": compute_wall, "figures": figures_wall, "write": write_wall,
+        "latex": f"{latex_wall:.1f} s" if latex_wall is not None else "not run", "cpus": os.cpu_count(),
+        "tasks": sorted(((" ".join(k), v) for k, v in task_seconds.items()), key=lambda kv: -kv[1]),
+    }
+    (out / "index.html").write_text(render.html(title, res, blocks, interactive, timings))
+    timings["total"] = time.perf_counter() - start - (latex_wall or 0.0)
+    (out / "timings.json").write_text(json.dumps(timings, indent=1, sort_keys=True) + "\n")
+    return Outcome(out, res, timings, pdf_path, message)

@@ -1,0 +1,247 @@
+"""The report's content: a list of blocks built from results.json alone.
+
+Both templates (report.tex.j2, index.html.j2) render the same blocks, so the PDF and the
+HTML say the same thing.  Block kinds: section, para, derivation (a fragment written by
+derivations/), table, figure, interactive (HTML only: the 3-D view), timings.  Text is in the
+markup of `rprsym.report.markup`.  Comparisons with the paper appear only for the paper's robot.
+"""
+
+from .markup import escape_tex
+
+FIGURE_OF = {"slice": 3, "surface": 4, "cube_ex1": 5, "workspace_ex1": 6, "workspace_singularities_ex1": 7, "cube_ex2": 8, "workspace_ex2": 9}
+STEP_NAMES = {"hooke_jeeves_exact": "Hooke-Jeeves on the exact distance", "global": "global search (differential evolution + Hooke-Jeeves)"}
+
+
+def f(x, digits=6):
+    return f"{x:.{digits}f}"
+
+
+def vec(v, digits=4):
+    return "(" + ", ".join(f"{x:.{digits}f}" for x in v) + ")"
+
+
+def printed(v):
+    """A paper value with the digits the paper prints."""
+    return "(" + ", ".join(f"{x:g}" for x in v) + ")" if isinstance(v, (list, tuple)) else f"{v:g}"
+
+
+def table(caption, columns, rows, align=None):
+    return {"kind": "table", "caption": caption, "columns": columns, "rows": [[str(c) for c in r] for r in rows],
+            "align": align or "l" + "r" * (len(columns) - 1)}
+
+
+def figure(name, caption, results):
+    number = FIGURE_OF.get(name) if results["paper_robot"] else None
+    prefix = f"Fig.~{number} equivalent. " if number else ""
+    return {"kind": "figure", "name": name, "caption": prefix + caption}
+
+
+def para(text):
+    return {"kind": "para", "text": text}
+
+
+def section(title):
+    return {"kind": "section", "title": title}
+
+
+def title(results):
+    r = results["robot"]
+    if results["paper_robot"]:
+        return "Zein, Wenger, Chablat reproduced: singularity surfaces and maximal singularity-free boxes of a planar 3-RPR manipulator"
+    return f"Singularity surface and maximal singularity-free cubes of the 3-RPR manipulator ``{escape_tex(r['name'])}''"
+
+
+def blocks(results):
+    """Every block of the report, in order."""
+    out = _robot(results) + _derivations(results) + _slice(results) + _surface(results)
+    for name in results["examples"]:
+        out += _example(results, name)
+    out += _workspace(results) + _reproducibility(results)
+    return out
+
+
+def _robot(results):
+    r = results["robot"]
+    out = [section("The robot")]
+    intro = (f"Base $A_1 = (0, 0)$, $A_2 = ({r['a2x']:g}, 0)$, $A_3 = ({r['a3x']:g}, {r['a3y']:g})$; platform sides "
+             f"$d_1 = {r['d1']:g}$, $d_2 = {r['d2']:g}$, $d_3 = {r['d3']:g}$ (arbitrary length unit), so the platform angle at "
+             f"$B_1$ is $\\beta = {f(r['beta'])}$ rad. ")
+    if results["paper_robot"]:
+        intro += ("This is the robot of the paper (Section IV). Every number below was computed by rprsym from the "
+                  "derivations up; the paper's printed values appear only in the comparison columns, never as input.")
+    else:
+        intro += (f"The paper's settings (slice, surface range, initial centres, margin) are lengths for its robot; "
+                  f"here they are scaled by the ratio of the robots' sizes, {f(results['settings']['length_scale'], 4)}.")
+    out.append(para(intro))
+    return out
+
+
+def _derivations(results):
+    out = [section("Singularity equations"),
+           para("Each equation below is printed by \\texttt{sympy.latex} from the derivation script that also generated "
+                "the numeric kernels (\\texttt{derivations/*.py}); every identity is proved by exact algebra "
+                "(canonical polynomials in the sines and cosines).")]
+    for name in ("concurrence", "velocity_model", "elimination", "workspace_conic"):
+        out.append({"kind": "derivation", "name": name})
+    rows = [(f"\\texttt{{{escape_tex(name)}.py}}", escape_tex(check), "proved" if ok else "FAILED")
+            for name, checks in results["derivations"].items() for check, ok in checks.items()]
+    out.append(table("Exact checks of the derivations.", ["script", "check", "result"], rows, "lp{0.62\\linewidth}l"))
+    return out
+
+
+def _slice(results):
+    s = results["slice"]
+    out = [section(f"The slice $\\rho_1 = {s['rho1']:g}$")]
+    text = (f"The tracer finds {s['branches']} closed singular curve(s) with {len(s['cusps'])} cusps and "
+            f"{s['turning_points']} turning points of $\\theta_1$; its {s['vertices']} vertices satisfy Eq.~(4) to "
+            f"$|S|/\\text{{scale}} \\le {s['max_residual']:.1e}$. Regions are shaded by their number of real assembly "
+            f"modes (direct kinematics on a {s['region_resolution']} $\\times$ {s['region_resolution']} grid). ")
+    if results["paper_robot"]:
+        text += "The paper's Fig.~3 shows the same slice: a curve with cusps bounding regions of 2, 4 and 6 modes; it prints no numbers for it."
+    out += [para(text), figure("slice", f"Singular curves of the slice $\\rho_1 = {s['rho1']:g}$, cusps circled.", results)]
+    rows = [(i + 1, f(c["rho"][1], 4), f(c["rho"][2], 4), f(c["theta1"], 5), f(c["alpha"], 5), f"{max(c['triple_root']):.1e}")
+            for i, c in enumerate(s["cusps"])]
+    out.append(table("Cusps of the slice: each is a triple root of the direct-kinematics polynomial "
+                     "(largest of $|P|, |P'|, |P''|$ relative to the coefficients).",
+                     ["cusp", "$\\rho_2$", "$\\rho_3$", "$\\theta_1$ [rad]", "$\\alpha$ [rad]", "triple root"], rows))
+    rows = [(r["modes"], f(r["area"], 2), vec(r["point"], 3)) for r in s["regions"] if r["area"] >= 1.0]
+    small = sum(1 for r in s["regions"] if r["area"] < 1.0)
+    out.append(table("Assembly-mode regions of the slice (area in length unit$^2$; a cell inside each)"
+                     + (f"; {small} slivers under 1 unit$^2$ at the cusps are not listed" if small else "") + ".",
+                     ["modes", "area", "point $(\\rho_2, \\rho_3)$"], rows))
+    return out
+
+
+def _surface(results):
+    s = results["surface"]
+    lo, hi = s["rho1_range"]
+    text = (f"The surface over $\\rho_1 \\in ({lo:g}, {hi:g}]$ is meshed by marching cubes on the slice function "
+            f"$S(\\rho_1, \\theta_1, \\alpha)$ ({results['settings']['surface_levels']} levels of $\\rho_1$, "
+            f"{results['settings']['surface_grid']} samples per turn of each angle) and every vertex is projected back onto "
+            f"$S = 0$: {s['vertices']} vertices, {s['faces']} triangles, largest residual {s['max_residual']:.1e}. "
+            f"The black curves are {s['traced_slices']} traced slices. ")
+    if results["paper_robot"]:
+        text += "The paper meshed sampled slices in a CAD program (its Fig.~4); this mesh comes from the equation itself."
+    return [section("The singularity surface"), para(text),
+            figure("surface", f"Joint-space singularity surface for $\\rho_1 \\in ({lo:g}, {hi:g}]$.", results),
+            {"kind": "interactive"}]
+
+
+def _distance_row(label, d, certificate=None):
+    cert = certificate or ("certified" if d.get("certified") else "not certified" if d.get("certified") is False else "")
+    return (label, vec(d["center"]), f(d["distance"]), d["contact"], cert)
+
+
+def _cube_row(label, cube):
+    c = cube["certificate"]
+    return (label, vec(cube["center"]), f(cube["distance"]["distance"]), cube["distance"]["contact"],
+            f"{c['status']} ({c['boxes']} boxes)")
+
+
+def _example(results, name):
+    e = results["examples"][name]
+    paper = e.get("paper")
+    number = name[2:]
+    out = [section(f"Example {number}: $Q_0 = {printed(e['q0'])}$")]
+    rows = []
+    if paper:
+        rows.append(("paper, at $Q_0$", printed(paper["Q0"]), printed(paper["dmin_at_Q0"]), "", ""))
+    rows.append(_distance_row(f"sampled surface (res.~{results['settings']['paper_resolution']:g}), at $Q_0$", e["sampled_at_q0"]))
+    rows.append(_distance_row("exact, at $Q_0$", e["exact_at_q0"]))
+    if paper:
+        cube = e["published_cube"]
+        rows.append(("paper, optimized", printed(paper["center_optimized"]), printed(paper["dmin_optimized"]), "", ""))
+        rows.append(_distance_row("exact, at the paper's centre", e["exact_at_published_center"]))
+        rows.append((f"paper's cube, half-width {printed(paper['dmin_after_margin'])}", printed(paper["center_optimized"]), "", "",
+                     f"\\textbf{{{cube['status']}}}"))
+    hj = e["hooke_jeeves_sampled"]
+    rows.append(("Hooke-Jeeves, sampled (its value)", vec(hj["center"]), f(hj["value"]), "", ""))
+    rows.append(_distance_row("\\quad exact distance there", hj["exact"]))
+    rows.append(_cube_row("Hooke-Jeeves, exact", e["hooke_jeeves_exact"]))
+    rows.append(_cube_row("global (DE + Hooke-Jeeves)", e["global"]))
+    out.append(table(f"Example {number}: distances $d$ from each centre to the singularity surface (Chebyshev, Eq.~(7)) and "
+                     "the certificates of the cubes.", ["method", "centre", "$d$", "contact", "certificate"], rows, "lllll"))
+    out.append(para(_example_explanation(results, name)))
+    best = e["best"]
+    if best is not None:
+        cube = e[best]
+        out.append(figure(f"cube_{name}", f"The cube of the {STEP_NAMES[best]} (half-width {f(cube['half_width'], 4)} after the "
+                                         f"margin $s = {cube['margin']:g}$) and the surface near it; red: the closest singular point.", results))
+        out.append(figure(f"cube_slices_{name}", "Slices through the top, middle and bottom of that cube: no singular curve enters its section.", results))
+        rows = [(f"$\\rho_{i + 1}$", f(lo, 4), f(hi, 4)) for i, (lo, hi) in enumerate(cube["joint_limits"])]
+        out.append(table(f"Joint limits, Eq.~(9), of Example {number}'s certified cube.", ["leg", "min", "max"], rows))
+    return out
+
+
+def _example_explanation(results, name):
+    e = results["examples"][name]
+    paper = e.get("paper")
+    exact, sampled = e["exact_at_q0"], e["sampled_at_q0"]
+    text = (f"At $Q_0$ the exact distance is {f(exact['distance'])} (a {exact['contact']} contact), the sampled one "
+            f"{f(sampled['distance'])}: a sampled distance is an upper bound, since the true closest point lies between samples. ")
+    if paper:
+        cube = e["published_cube"]
+        gap = paper["dmin_optimized"] - e["exact_at_published_center"]["distance"]
+        text += (f"The paper's {printed(paper['dmin_at_Q0'])} is {f(paper['dmin_at_Q0'] - exact['distance'], 3)} above the exact value. "
+                 f"At the paper's optimized centre the exact distance is {f(e['exact_at_published_center']['distance'])}, "
+                 f"{f(gap, 3)} below the printed {printed(paper['dmin_optimized'])}")
+        if gap > paper["margin"]:
+            text += f", more than the margin $s = {printed(paper['margin'])}$"
+        if cube["status"] == "refuted":
+            text += (f"; so the paper's cube is {cube['status']}: the certifier exhibits a singular joint vector "
+                     f"{vec(cube['witness'], 3)} inside it, verified in ball arithmetic. ")
+        else:
+            text += f"; the paper's cube is {cube['status']} by the certifier. "
+    hj = e["hooke_jeeves_sampled"]
+    text += (f"Hooke-Jeeves on the sampled distance (steps 1 to {hj['final_step']:g}, {hj['evaluations']} evaluations) stops at "
+             f"{vec(hj['center'])}, whose exact distance is {f(hj['exact']['distance'])}. ")
+    hje, glob = e["hooke_jeeves_exact"], e["global"]
+    text += (f"On the exact distance it reaches {f(hje['distance']['distance'])}; the global search reaches "
+             f"{f(glob['distance']['distance'])}. Hooke-Jeeves is a local method on a non-smooth max-min function: "
+             "it stops at the first point where no step of its final size improves, so different starts (or roundings) can stop at different local optima.")
+    return text
+
+
+def _workspace(results):
+    out = [section("The workspace side")]
+    text = ("The direct-kinematics image of each certified cube is resolved on a voxel grid over $(x, y, \\alpha)$ "
+            f"({results['settings']['workspace_grid']}$^3$), its components labelled with $\\alpha$ periodic; volumes by Monte "
+            "Carlo (with one standard error) and by the boundary mesh; inside each component, the largest axis-aligned "
+            "box and $\\alpha$-cylinder found (a lower bound), checked by sampling. ")
+    if results["paper_robot"]:
+        refuted = [n[2:] for n, e in results["examples"].items() if e.get("published_cube", {}).get("status") == "refuted"]
+        text += "The paper shows the images of its cubes (Figs.~6, 7, 9): two separate components, one per aspect, of irregular shape. "
+        if refuted:
+            text += f"Its cube(s) of Example(s) {', '.join(refuted)} are refuted above, so the images are those of the certified cubes."
+    out.append(para(text))
+    for name, w in results["workspace"].items():
+        if w is None:
+            continue
+        n = name[2:]
+        out.append(figure(f"workspace_{name}", f"Example {n}: images of the cube by the direct kinematics (black) and their projections onto the $(x, y)$ plane (gray).", results))
+        if f"workspace_singularities_{name}" in results.get("figures", []):
+            out.append(figure(f"workspace_singularities_{name}", "The components with the workspace singularities $\\det \\mathbf{A} = 0$ (coloured by $\\alpha$).", results))
+        rows = [(i + 1, f"{c['aspect']:+d}", f"{f(c['volume'], 1)} $\\pm$ {f(c['volume_error'], 1)}", f(c["mesh_volume"], 1),
+                 f(c["regular_box_volume"], 2), f"{100 * c['regular_box_verified']:.1f}\\%",
+                 f(c["regular_disc"]["radius"] or 0.0, 3), f"{100 * c['regular_disc_verified']:.1f}\\%")
+                for i, c in enumerate(w["components"])]
+        out.append(table(f"Example {n}: components of the image of the cube centred at {vec(w['center'])} ({w['box_status']}); "
+                         "volumes in length unit$^2$ rad; regular box and disc (radius) with the fraction of sampled poses "
+                         "that map into the cube with the component's aspect.",
+                         ["component", "aspect", "volume (MC)", "volume (mesh)", "regular box", "checked", "disc radius", "checked"], rows))
+        rows = [(i + 1, f(md["x"], 4), f(md["y"], 4), f(md["alpha"], 5), f"{md['aspect']:+d}") for i, md in enumerate(w["modes_at_center"])]
+        out.append(table(f"Example {n}: the assembly modes at the cube's centre (one per component).", ["mode", "$x$", "$y$", "$\\alpha$ [rad]", "aspect"], rows))
+    return out
+
+
+def _reproducibility(results):
+    v = results["versions"]
+    rows = [(escape_tex(k), escape_tex(val) if val else "not installed") for k, val in sorted(v.items())]
+    s = results["settings"]
+    text = (f"Settings: slice $\\rho_1 = {s['slice_rho1']:g}$; surface over $({s['surface_range'][0]:g}, {s['surface_range'][1]:g}]$; "
+            f"margin $s = {s['margin']:g}$; sampled surface spacing {s['paper_resolution']:g}; global search over $Q_0 \\pm {s['global_radius']:g}$. "
+            "Every computation runs with one BLAS thread per task and fixed seeds, so two runs give the same bytes "
+            "(results.json, report.tex, report.pdf). Wall-clock times differ from run to run, so they are not in the PDF: "
+            "they are in timings.json and in the HTML report.")
+    return [section("Reproducibility"), para(text), {"kind": "timings"},
+            table("Software used.", ["package", "version"], rows, "ll")]

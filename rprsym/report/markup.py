@@ -1,0 +1,80 @@
+"""The report's text markup, one source for both outputs.
+
+Report text is written in a small subset of LaTeX: inline math `$...$`, `\\emph{}`,
+`\\textbf{}`, `\\texttt{}`, `~`, `--`, `\\%`, `\\&`, `\\_`, and (in the derivation fragments)
+`equation` environments.  `to_latex` makes it safe for pdflatex (long formulas breakable);
+`to_html` turns it into HTML with the math as MathML (latex2mathml), so the HTML report needs
+no script and no font from anywhere.
+"""
+
+import html
+import re
+
+from latex2mathml.converter import convert
+
+MATH = re.compile(r"\$([^$]+)\$")
+EQUATION = re.compile(r"\\begin\{equation\}(?:\\label\{[^}]*\})?\s*(.*?)\s*\\end\{equation\}", re.S)
+COMMANDS = {"emph": "em", "textbf": "strong", "texttt": "code"}
+LONG_FORMULA = 160  # characters of LaTeX beyond which a display formula is set as breakable text math
+TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_", "{": r"\{", "}": r"\}",
+               "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
+
+
+def escape_tex(text):
+    """Plain text (a robot's name, a version string) made literal for LaTeX."""
+    return "".join(TEX_SPECIAL.get(ch, ch) for ch in str(text))
+
+
+def _breakable(formula):
+    """TeX breaks inline math at binary operators, but not inside \\left( ... \\right) groups."""
+    return formula.replace(r"\left(", "(").replace(r"\right)", ")")
+
+
+def to_latex(text):
+    """Report markup -> LaTeX: long display equations become breakable paragraphs."""
+    def display(match):
+        body = match.group(1)
+        if len(body) <= LONG_FORMULA:
+            return match.group(0)
+        return "\\begin{flushleft}\\hspace*{2em}$\\displaystyle " + _breakable(body) + "$\\end{flushleft}"
+
+    text = EQUATION.sub(display, text)
+    return MATH.sub(lambda m: "$" + _breakable(m.group(1)) + "$", text)
+
+
+def _text_to_html(text):
+    out = html.escape(text, quote=False)
+    for command, tag in COMMANDS.items():
+        out = re.sub(r"\\" + command + r"\{([^{}]*)\}", rf"<{tag}>\1</{tag}>", out)
+    for tex, char in ((r"\textbackslash{}", "\\"), (r"\textasciitilde{}", "&#126;"), (r"\textasciicircum{}", "^"), ("---", "\u2014"),
+                      ("--", "\u2013"), ("~", "\u00a0"), ("&#126;", "~"), (r"\%", "%"), (r"\&amp;", "&amp;"), (r"\_", "_"), (r"\#", "#"),
+                      (r"\$", "$"), (r"\{", "{"), (r"\}", "}"), ("``", "\u201c"), ("''", "\u201d")):
+        out = out.replace(tex, char)
+    return out
+
+
+def _math_to_html(formula, display=False):
+    # plain parentheses: MathML's stretchy fences space every sin( ) apart
+    return convert(_breakable(formula.strip()), display="block" if display else "inline")
+
+
+def to_html(text):
+    """Report markup -> HTML (a string of trusted markup): text escaped, math as MathML."""
+    parts = []
+    pos = 0
+    for eq in EQUATION.finditer(text):
+        parts.append(_inline_to_html(text[pos:eq.start()]))
+        parts.append('<div class="equation">' + _math_to_html(eq.group(1), display=True) + "</div>")
+        pos = eq.end()
+    parts.append(_inline_to_html(text[pos:]))
+    return "".join(parts)
+
+
+def _inline_to_html(text):
+    parts, pos = [], 0
+    for m in MATH.finditer(text):
+        parts.append(_text_to_html(text[pos:m.start()]))
+        parts.append(_math_to_html(m.group(1)))
+        pos = m.end()
+    parts.append(_text_to_html(text[pos:]))
+    return "".join(parts)

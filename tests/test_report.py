@@ -1,0 +1,200 @@
+"""`rprsym reproduce`: byte-for-byte reproducibility, the report's claims, the offline HTML, other robots.
+
+Two full runs on the paper's robot (one through the CLI) and one on another robot, about a
+minute each.  pdflatex and Chromium are optional on a developer machine (the tests that need
+them skip); CI sets RPRSYM_REQUIRE_TOOLS=1, which turns a missing tool into a failure.
+"""
+
+import json
+import math
+import os
+import re
+import shutil
+
+import numpy as np
+import pytest
+
+from rprsym import Manipulator, det_a, direct_kinematics, leg_lengths
+from rprsym.cli import main
+from rprsym.paper import PAPER
+from rprsym.report import markup, render, reproduce
+
+REQUIRE_TOOLS = os.environ.get("RPRSYM_REQUIRE_TOOLS") == "1"
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+BYTE_IDENTICAL = ["results.json", "report.tex", "surface.ply"]
+
+
+def need(tool, found):
+    if not found:
+        if REQUIRE_TOOLS:
+            pytest.fail(f"{tool} is required here (RPRSYM_REQUIRE_TOOLS=1) but not installed")
+        pytest.skip(f"{tool} not installed")
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """Two reproduce runs of the paper's robot: the CLI into a/, the API into b/."""
+    a, b = tmp_path_factory.mktemp("a"), tmp_path_factory.mktemp("b")
+    assert main(["reproduce", "--out", str(a), "--json"]) == 0
+    outcome = reproduce(out=b, progress=False)
+    return a, b, outcome
+
+
+def test_two_runs_give_the_same_bytes(runs):
+    a, b, outcome = runs
+    names = BYTE_IDENTICAL + sorted(str(p.relative_to(a)) for p in (a / "figures").iterdir())
+    if outcome.pdf is not None:
+        names.append("report.pdf")
+    different = [n for n in names if (a / n).read_bytes() != (b / n).read_bytes()]
+    assert not different
+    assert len(names) >= 20
+
+
+def test_the_pdf_is_built_when_tex_is_present(runs):
+    _, b, outcome = runs
+    need("pdflatex", render.tex_engine())
+    assert outcome.pdf == b / "report.pdf"
+    assert (b / "report.pdf").read_bytes().startswith(b"%PDF")
+    assert not list(b.glob("report.aux")), "latexmk's auxiliary files are removed"
+
+
+def test_results_json_is_canonical_and_complete(runs):
+    _, b, _ = runs
+    text = (b / "results.json").read_text()
+    data = json.loads(text)
+    assert text == json.dumps(data, indent=1, sort_keys=True, allow_nan=False) + "\n"
+    assert set(data) >= {"robot", "derivations", "slice", "surface", "examples", "workspace", "versions", "settings", "figures"}
+    assert all(all(checks.values()) for checks in data["derivations"].values())
+    assert data["paper_robot"] is True
+
+
+def test_the_report_numbers_come_from_results_json(runs):
+    """The example tables print the exact distances of results.json, to 6 decimals."""
+    _, b, _ = runs
+    data = json.loads((b / "results.json").read_text())
+    tex = (b / "report.tex").read_text()
+    for e in data["examples"].values():
+        for value in (e["exact_at_q0"]["distance"], e["global"]["distance"]["distance"], e["exact_at_published_center"]["distance"]):
+            assert f"{value:.6f}" in tex
+
+
+def test_the_reported_refutations_are_real_singular_points(runs):
+    """Independent of the certifier: each witness of a refuted paper cube lies inside that cube,
+    its pose reproduces the witness by IK, and det(A) vanishes there (relative to a nearby pose)."""
+    m = Manipulator.paper()
+    data = json.loads((runs[1] / "results.json").read_text())
+    for name, e in data["examples"].items():
+        cube = e["published_cube"]
+        assert cube["status"] == "refuted"
+        centre, half = np.array(PAPER[f"{name}.center_optimized"]), PAPER[f"{name}.dmin_after_margin"]
+        w = np.array(cube["witness"])
+        assert np.all(np.abs(w - centre) <= half)
+        pose = np.array(cube["witness_pose"])
+        np.testing.assert_allclose(leg_lengths(m, pose), w, rtol=1e-9)
+        nearby = abs(det_a(m, pose + [0.5, 0.0, 0.0]))
+        assert abs(det_a(m, pose)) <= 1e-8 * nearby
+
+
+def test_the_reported_cubes_are_certified_and_beat_the_sampled_values(runs):
+    data = json.loads((runs[1] / "results.json").read_text())
+    for name, e in data["examples"].items():
+        best = e[e["best"]]
+        assert best["certificate"]["status"] == "certified"
+        assert math.isclose(best["half_width"], best["distance"]["distance"] - best["margin"], rel_tol=1e-12)
+        # the sampled distance is an upper bound of the exact one at the same centre
+        assert e["sampled_at_q0"]["distance"] >= e["exact_at_q0"]["distance"] - 1e-9
+        assert e["hooke_jeeves_sampled"]["value"] >= e["hooke_jeeves_sampled"]["exact"]["distance"] - 1e-9
+        modes = direct_kinematics(Manipulator.paper(), best["center"])
+        assert len(modes) == best["certificate"]["modes"] == len(data["workspace"][name]["components"])
+
+
+def test_html_is_offline(runs):
+    """No element refers outside the output directory (links inside the embedded plotly bundle,
+    e.g. map attributions, are never fetched: the Chromium test checks requests), math as MathML."""
+    _, b, _ = runs
+    page = (b / "index.html").read_text()
+    markup_only = re.sub(r"<script\b.*?</script>", "", page, flags=re.S)
+    refs = re.findall(r"""(?:src|href)\s*=\s*["']([^"']+)""", markup_only)
+    external = [r for r in refs if re.match(r"[a-z]+:", r) and not r.startswith(("data:", "#"))]
+    assert not external
+    assert page.count("<math") > 50 and "surface3d" in page and "Plotly.newPlot" in page
+
+
+def test_html_in_headless_chromium_makes_no_request_and_logs_no_error(runs):
+    """Chromium loads index.html from disk; every request must stay in the report's directory."""
+    need("chromium", CHROMIUM)
+    playwright = pytest.importorskip("playwright.sync_api")
+    _, b, _ = runs
+    base = b.resolve().as_uri()
+    requests, errors = [], []
+    flags = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+             "--disable-component-update", "--disable-sync"]
+    with playwright.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=flags)
+        page = browser.new_page()
+        page.on("request", lambda r: requests.append(r.url))
+        page.on("console", lambda msg: errors.append(msg.text) if msg.type == "error" else None)
+        page.on("pageerror", lambda exc: errors.append(str(exc)))
+        page.goto((b / "index.html").resolve().as_uri(), wait_until="load")
+        page.wait_for_selector("#surface3d canvas", timeout=30_000)
+        page.wait_for_timeout(1000)
+        mathml = page.locator("math").count()
+        browser.close()
+    assert not errors
+    assert requests and all(u.startswith(base + "/") for u in requests), [u for u in requests if not u.startswith(base)]
+    assert mathml > 50
+
+
+@pytest.fixture(scope="module")
+def other_robot(tmp_path_factory):
+    """Another robot (not the paper's), with TeX hidden: the paper columns and the PDF are left out."""
+    m = Manipulator(a2x=14.0, a3x=1.0, a3y=11.0, d1=15.5, d2=15.0, d3=19.0, name="test_robot #1")
+    out = tmp_path_factory.mktemp("other")
+    mp = pytest.MonkeyPatch()
+    mp.setattr(render, "tex_engine", lambda: None)
+    try:
+        outcome = reproduce(m, out, progress=False)
+    finally:
+        mp.undo()
+    return m, out, outcome
+
+
+def test_other_robot_report_leaves_out_the_paper(other_robot):
+    m, out, outcome = other_robot
+    data = json.loads((out / "results.json").read_text())
+    tex = (out / "report.tex").read_text()
+    assert data["paper_robot"] is False and data["robot"]["d1"] == m.d1
+    assert all("paper" not in e and "published_cube" not in e for e in data["examples"].values())
+    assert "paper, at" not in tex and "Fig.~3 equivalent" not in tex
+    assert r"test\_robot \#1" in tex  # the name is escaped for LaTeX
+    page = (out / "index.html").read_text()
+    assert "paper, at" not in page and "Fig.\u00a03 equivalent" not in page and "test_robot #1" in page
+
+
+def test_other_robot_without_tex_says_how_to_get_it(other_robot):
+    _, out, outcome = other_robot
+    assert outcome.pdf is None and "apt-get install" in outcome.pdf_message
+    assert (out / "report.tex").exists() and (out / "index.html").exists() and not (out / "report.pdf").exists()
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--q0", "1", "2"], "3 numbers per centre"),
+    (["--q0", "1", "1", "60"], "no assembly mode"),  # rho3 > rho1 + |A1A3| + d3: unreachable
+    (["--q0", "-1", "20", "20"], "centre"),
+    (["--out", "/proc/rprsym-report"], "cannot write the report"),
+])
+def test_bad_reproduce_input_is_one_line_and_exit_2(capsys, argv, needle):
+    code = main(["reproduce", *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and needle in err and err.count("\n") == 1
+
+
+def test_markup_to_latex_breaks_long_formulas_and_html_escapes_text():
+    long = "\\begin{equation}\\label{eq:x}\n" + " + ".join([r"\sin{\left(\alpha \right)}"] * 20) + "\n\\end{equation}\n"
+    tex = markup.to_latex(long)
+    assert "\\left(" not in tex and "flushleft" in tex
+    short = "\\begin{equation}\\label{eq:y}\nx = 0\n\\end{equation}\n"
+    assert markup.to_latex(short) == short
+    html = markup.to_html("a <b> \\& $x_1 < 2$ \\emph{c}~d")
+    assert "&lt;b&gt;" in html and "<em>c</em>" in html and "<math" in html and "\u00a0d" in html and "&amp;" in html
+    assert markup.to_latex(markup.escape_tex("a_b #1 50%")) == r"a\_b \#1 50\%"
