@@ -222,6 +222,21 @@ def sweep_benchmark():
             "per_geometry_s_min": min(per), "per_geometry_s_max": max(per)}
 
 
+def reproduce_benchmark():
+    """`rprsym reproduce` (without LaTeX) on one worker process vs all cores, and its stages."""
+    import tempfile
+
+    from rprsym.report import reproduce
+
+    out = {}
+    for workers in (1, None):
+        with tempfile.TemporaryDirectory() as tmp:
+            t = reproduce(out=tmp, workers=workers, progress=False, pdf=False).timings
+        out["1_worker" if workers == 1 else "all_cores"] = {k: t[k] for k in ("total", "compute", "figures", "write")}
+    out["speedup_all_cores"] = out["1_worker"]["total"] / out["all_cores"]["total"]
+    return out
+
+
 BENCHMARKS = {
     "kernel_det_a": kernel_benchmark,
     "direct_kinematics": dk_benchmark,
@@ -229,6 +244,7 @@ BENCHMARKS = {
     "surface": surface_benchmark,
     "distance": distance_benchmark,
     "sweep": sweep_benchmark,
+    "reproduce": reproduce_benchmark,
 }
 
 
