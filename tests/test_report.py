@@ -104,6 +104,11 @@ def test_the_reported_cubes_are_certified_and_beat_the_sampled_values(runs):
         # the sampled distance is an upper bound of the exact one at the same centre
         assert e["sampled_at_q0"]["distance"] >= e["exact_at_q0"]["distance"] - 1e-9
         assert e["hooke_jeeves_sampled"]["value"] >= e["hooke_jeeves_sampled"]["exact"]["distance"] - 1e-9
+        # the maximal box starts from the cube's shape and only accepts improvements
+        box = data["boxes"][name]
+        assert box["certificate"]["status"] == "certified" and box["center"] == best["center"]
+        assert box["volume"] >= (2 * best["half_width"]) ** 3 * (1 - 1e-12)
+        assert math.isclose(np.prod(box["weights"]), 1.0, rel_tol=1e-12)
         modes = direct_kinematics(Manipulator.paper(), best["center"])
         assert len(modes) == best["certificate"]["modes"] == len(data["workspace"][name]["components"])
 
@@ -198,3 +203,4 @@ def test_markup_to_latex_breaks_long_formulas_and_html_escapes_text():
     html = markup.to_html("a <b> \\& $x_1 < 2$ \\emph{c}~d")
     assert "&lt;b&gt;" in html and "<em>c</em>" in html and "<math" in html and "\u00a0d" in html and "&amp;" in html
     assert markup.to_latex(markup.escape_tex("a_b #1 50%")) == r"a\_b \#1 50\%"
+    assert markup.to_html("\\quad x") == "\u2003x"

@@ -49,14 +49,12 @@ def reproduce(manipulator=None, out="reports", q0s=None, workers=None, progress=
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ReportError(f"cannot write the report to {out}: {exc.strerror}") from None
-    raw, task_seconds, compute_wall = compute.run(p, workers, progress)
+    drawer = figures.Drawer(p, out / "figures")
+    raw, task_seconds, compute_wall = compute.run(p, workers, progress, on_result=drawer)
     t = time.perf_counter()
-    names = figures.draw(p, raw, out / "figures")
     raw[("surface",)][0].save_mesh(out / "surface.ply")
-    figures_wall = time.perf_counter() - t
-    t = time.perf_counter()
     engine = render.tex_engine()
-    res = {**results.collect(p, raw, engine), "figures": names}
+    res = {**results.collect(p, raw, engine), "figures": sorted(drawer.names)}
     title = document.title(res)
     blocks = document.blocks(res)
     (out / "results.json").write_text(results.dumps(res))
@@ -71,7 +69,7 @@ def reproduce(manipulator=None, out="reports", q0s=None, workers=None, progress=
     elif pdf:
         message = render.TEX_HINT
     timings = {
-        "total": time.perf_counter() - start - (latex_wall or 0.0), "compute": compute_wall, "figures": figures_wall, "write": write_wall,
+        "total": time.perf_counter() - start - (latex_wall or 0.0), "compute": compute_wall, "figures": drawer.seconds, "write": write_wall,
         "latex": f"{latex_wall:.1f} s" if latex_wall is not None else "not run", "cpus": os.cpu_count(),
         "tasks": sorted(((" ".join(k), v) for k, v in task_seconds.items()), key=lambda kv: -kv[1]),
     }

@@ -14,7 +14,6 @@ import dataclasses
 import os
 import time
 
-import numpy as np
 
 from .. import boxes, slices, surface, workspace
 from ..geometry import Manipulator
@@ -25,6 +24,7 @@ SURFACE_LEVELS = 200  # marching-cubes rho1 levels over (0, 50]: 0.25 apart
 SURFACE_GRID = 128  # angle samples per turn for the mesh
 OVERLAY_SLICES = 10  # traced slices drawn on the Fig. 4 equivalent
 REGION_RESOLUTION = 200  # DK mode-count grid of the Fig. 3 equivalent
+BOX_FINAL_STEP = 1e-2  # Hooke-Jeeves final step in log(shape) of the maximal box: 1% in each half-width ratio
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,7 +55,7 @@ class Plan:
         return {
             "slice_rho1": self.slice_rho1, "surface_range": list(self.surface_range), "surface_levels": SURFACE_LEVELS,
             "surface_grid": SURFACE_GRID, "overlay_slices": OVERLAY_SLICES, "region_resolution": REGION_RESOLUTION,
-            "margin": self.margin, "paper_resolution": self.paper_resolution, "global_radius": self.global_radius,
+            "margin": self.margin, "paper_resolution": self.paper_resolution, "box_final_step": BOX_FINAL_STEP, "global_radius": self.global_radius,
             "workspace_grid": workspace.GRID, "length_scale": self.manipulator.scale / Manipulator.paper().scale,
             "examples": {e.name: list(e.q0) for e in self.examples},
         }
@@ -109,6 +109,11 @@ def workspace_task(m, center, half_widths):
     return image, checks, direct_kinematics(m, center)
 
 
+def box_task(m, center, margin):
+    """The maximal box (unequal half-widths) at a cube's centre: Section V's boxes beyond cubes."""
+    return boxes.optimize_box(m, center, margin=margin, final_step=BOX_FINAL_STEP)
+
+
 def _timed(fn, *args):
     from threadpoolctl import threadpool_limits
 
@@ -129,11 +134,11 @@ def best_cube(rows):
     return max(cubes, key=lambda b: b.half_widths[0]) if cubes else None
 
 
-def run(p, workers=None, progress=True):
+def run(p, workers=None, progress=True, on_result=None):
     """Run every task of plan `p`; returns (results by task key, seconds by task key, wall seconds).
 
-    Keys: ("slice",), ("surface",), ("example", name, step), ("workspace", name).  The
-    workspace tasks start when their example's cubes are known.  Longest tasks are
+    Keys: ("slice",), ("surface",), ("example", name, step), ("workspace", name), ("box", name).
+    The workspace and box tasks start when their example's cubes are known.  Longest tasks are
     submitted first so the pool stays busy.
     """
     from tqdm import tqdm
@@ -143,7 +148,7 @@ def run(p, workers=None, progress=True):
     jobs += [(("example", e.name, s), example_task, (m, e, s, p.margin, p.paper_resolution, p.global_radius))
              for e in p.examples for s in _steps(e) if s != "global"]
     jobs += [(("surface",), surface_task, (m, p.surface_range)), (("slice",), slice_task, (m, p.slice_rho1))]
-    total = len(jobs) + len(p.examples)
+    total = len(jobs) + 2 * len(p.examples)
     results, seconds = {}, {}
     start = time.perf_counter()
     with concurrent.futures.ProcessPoolExecutor(workers or os.cpu_count() or 1) as pool, \
@@ -156,20 +161,23 @@ def run(p, workers=None, progress=True):
                 results[key], seconds[key] = future.result()
                 bar.set_postfix_str(" ".join(map(str, key)))
                 bar.update()
-                if key[0] == "example" and _maybe_workspace(p, key[1], results, pool, pending):
-                    bar.update()
+                if key[0] == "example" and _after_cubes(p, key[1], results, pool, pending):
+                    bar.update(2)
+                if on_result is not None:
+                    on_result(results)
     return results, seconds, time.perf_counter() - start
 
 
-def _maybe_workspace(p, name, results, pool, pending):
-    """Submit the workspace task of example `name` once both of its cube searches are done;
-    True when the example has no certified cube (nothing to image)."""
+def _after_cubes(p, name, results, pool, pending):
+    """Submit the workspace and box tasks of example `name` once both of its cube searches are
+    done, at the best cube; True when the example has no certified cube (nothing to submit)."""
     rows = {s: results.get(("example", name, s)) for s in ("hooke_jeeves_exact", "global")}
     if None in rows.values() or ("workspace", name) in pending.values() or ("workspace", name) in results:
         return False
     best = best_cube(rows)
     if best is None:
-        results[("workspace", name)] = None
+        results[("workspace", name)] = results[("box", name)] = None
         return True
     pending[pool.submit(_timed, workspace_task, p.manipulator, best.center, best.half_widths)] = ("workspace", name)
+    pending[pool.submit(_timed, box_task, p.manipulator, best.center, p.margin)] = ("box", name)
     return False

@@ -56,7 +56,7 @@ def blocks(results):
     out = _robot(results) + _derivations(results) + _slice(results) + _surface(results)
     for name in results["examples"]:
         out += _example(results, name)
-    out += _workspace(results) + _reproducibility(results)
+    out += _boxes(results) + _workspace(results) + _reproducibility(results)
     return out
 
 
@@ -200,6 +200,27 @@ def _example_explanation(results, name):
              f"{f(glob['distance']['distance'])}. Hooke-Jeeves is a local method on a non-smooth max-min function: "
              "it stops at the first point where no step of its final size improves, so different starts (or roundings) can stop at different local optima.")
     return text
+
+
+def _boxes(results):
+    rows = []
+    for name, b in results["boxes"].items():
+        if b is None:
+            continue
+        cube = results["examples"][name][results["examples"][name]["best"]]
+        cube_volume = (2 * cube["half_width"]) ** 3
+        rows.append((name[2:], vec(b["center"]), vec(b["half_widths"], 3), f(b["volume"], 1), f(cube_volume, 1),
+                     f"{100 * (b['volume'] / cube_volume - 1):+.1f}\\%", f"{b['certificate']['status']} ({b['certificate']['boxes']} boxes)"))
+    if not rows:
+        return []
+    text = ("Beyond cubes: at each certified cube's centre, the box of shape $w$ ($w_1 w_2 w_3 = 1$) is free up to the weighted "
+            "Chebyshev distance $t(w) = \\min_{Q_s} \\max_i |Q_{s,i} - Q_{0,i}| / w_i$, so its volume is $8 t^3$; Hooke-Jeeves on "
+            "$(\\log w_1, \\log w_2)$ with the exact weighted distance maximizes it (final step "
+            f"{results['settings']['box_final_step']:g}), then the half-widths are $(t - s) w_i$ and the box is certified. "
+            "A cube whose closest contact is a vertex with all three gaps equal is already optimal against that contact.")
+    return [section("Maximal boxes"), para(text),
+            table("Maximal boxes (unequal half-widths) at the cubes' centres, compared with the cubes.",
+                  ["example", "centre", "half-widths", "volume", "cube volume", "gain", "certificate"], rows, "llrrrrl")]
 
 
 def _workspace(results):

@@ -1,34 +1,53 @@
 """The report's figures (PNG for the HTML, PDF for LaTeX) and its interactive 3-D view."""
 
+import time
+
 import numpy as np
 
 from .. import plots
 from . import compute
 
 
-def draw(p, raw, directory):
-    """Draw every figure of plan `p` into `directory` as NAME.png and NAME.pdf; returns the names."""
-    names = []
-
-    def save(fig, name):
-        plots.save(fig, directory / f"{name}.png", directory / f"{name}.pdf")
-        names.append(name)
-
-    s, regions, _ = raw[("slice",)]
-    save(plots.slice_figure(s, regions), "slice")
-    surf, _ = raw[("surface",)]
-    save(plots.surface_figure(surf), "surface")
+def specs(p):
+    """Every figure of plan `p`: name -> (the task keys it needs, a function of the raw results
+    returning the matplotlib figure)."""
+    out = {
+        "slice": ([("slice",)], lambda raw: plots.slice_figure(*raw[("slice",)][:2])),
+        "surface": ([("surface",)], lambda raw: plots.surface_figure(raw[("surface",)][0])),
+    }
     for i, e in enumerate(p.examples):
-        best = _best(raw, e.name)
-        if best is None:
-            continue
-        save(plots.cube_figure(surf, best), f"cube_{e.name}")
-        save(plots.cube_slices_figure(p.manipulator, best), f"cube_slices_{e.name}")
-        image = raw[("workspace", e.name)][0]
-        save(plots.workspace_figure(image), f"workspace_{e.name}")
+        n = e.name
+        cubes = [("example", n, "hooke_jeeves_exact"), ("example", n, "global"), ("workspace", n)]
+        out[f"cube_{n}"] = ([("surface",), *cubes], lambda raw, n=n: plots.cube_figure(raw[("surface",)][0], _best(raw, n)))
+        out[f"cube_slices_{n}"] = (cubes, lambda raw, n=n: plots.cube_slices_figure(p.manipulator, _best(raw, n)))
+        out[f"workspace_{n}"] = (cubes, lambda raw, n=n: plots.workspace_figure(raw[("workspace", n)][0]))
         if i == 0:  # Fig. 7 shows the first example only
-            save(plots.workspace_singularities_figure(p.manipulator, image), f"workspace_singularities_{e.name}")
-    return names
+            out[f"workspace_singularities_{n}"] = (cubes, lambda raw, n=n: plots.workspace_singularities_figure(p.manipulator, raw[("workspace", n)][0]))
+    return out
+
+
+class Drawer:
+    """Draws each figure into `directory` (NAME.png and NAME.pdf) as soon as its inputs are there,
+    so drawing overlaps the computations still running; a figure whose example has no certified
+    cube (workspace result None) is skipped."""
+
+    def __init__(self, p, directory):
+        self.pending = specs(p)
+        self.directory = directory
+        self.names = []
+        self.seconds = 0.0
+
+    def __call__(self, raw):
+        for name, (needs, make) in list(self.pending.items()):
+            if not all(k in raw for k in needs):
+                continue
+            del self.pending[name]
+            if any(raw[k] is None for k in needs):
+                continue
+            start = time.perf_counter()
+            plots.save(make(raw), self.directory / f"{name}.png", self.directory / f"{name}.pdf")
+            self.seconds += time.perf_counter() - start
+            self.names.append(name)
 
 
 def _best(raw, name):

@@ -46,7 +46,7 @@ def _text_to_html(text):
     out = html.escape(text, quote=False)
     for command, tag in COMMANDS.items():
         out = re.sub(r"\\" + command + r"\{([^{}]*)\}", rf"<{tag}>\1</{tag}>", out)
-    for tex, char in ((r"\textbackslash{}", "\\"), (r"\textasciitilde{}", "&#126;"), (r"\textasciicircum{}", "^"), ("---", "\u2014"),
+    for tex, char in ((r"\quad ", "\u2003"), (r"\textbackslash{}", "\\"), (r"\textasciitilde{}", "&#126;"), (r"\textasciicircum{}", "^"), ("---", "\u2014"),
                       ("--", "\u2013"), ("~", "\u00a0"), ("&#126;", "~"), (r"\%", "%"), (r"\&amp;", "&amp;"), (r"\_", "_"), (r"\#", "#"),
                       (r"\$", "$"), (r"\{", "{"), (r"\}", "}"), ("``", "\u201c"), ("''", "\u201d")):
         out = out.replace(tex, char)
@@ -74,7 +74,9 @@ def _inline_to_html(text):
     parts, pos = [], 0
     for m in MATH.finditer(text):
         parts.append(_text_to_html(text[pos:m.start()]))
-        parts.append(_math_to_html(m.group(1)))
+        formula = _math_to_html(m.group(1))
+        # MathML does not wrap lines: a long formula scrolls inside the paragraph instead of overflowing it
+        parts.append(f'<span class="long-math">{formula}</span>' if len(m.group(1)) > LONG_FORMULA else formula)
         pos = m.end()
     parts.append(_text_to_html(text[pos:]))
     return "".join(parts)

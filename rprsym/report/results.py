@@ -79,6 +79,15 @@ def _cube(b):
             "margin": b.margin, "joint_limits": plain(b.joint_limits), "certificate": plain(cert), "optimizer": b.optimizer}
 
 
+def _box(b):
+    """A maximal box: its shape weights (product 1), weighted distance, half-widths after the margin."""
+    if b is None:
+        return None
+    return {"center": list(b.center), "weights": list(b.distance.weights), "distance": _distance(b.distance),
+            "half_widths": list(b.half_widths), "volume": float(np.prod(2 * np.array(b.half_widths))), "margin": b.margin,
+            "joint_limits": plain(b.joint_limits), "certificate": plain(b.certificate)}
+
+
 def _example(example, raw):
     step = {s: raw[("example", example.name, s)] for s in compute._steps(example)}
     hj, hj_exact = step["hooke_jeeves_sampled"]
@@ -144,5 +153,6 @@ def collect(p, raw, tex_engine):
         "surface": _surface(raw[("surface",)]),
         "examples": {e.name: _example(e, raw) for e in p.examples},
         "workspace": {e.name: _workspace(raw[("workspace", e.name)]) for e in p.examples},
+        "boxes": {e.name: _box(raw[("box", e.name)]) for e in p.examples},
         "versions": {**versions(), "tex": tex_engine},
     }
