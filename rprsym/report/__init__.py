@@ -73,7 +73,6 @@ def reproduce(manipulator=None, out="reports", q0s=None, workers=None, progress=
         "latex": f"{latex_wall:.1f} s" if latex_wall is not None else "not run", "cpus": os.cpu_count(),
         "tasks": sorted(((" ".join(k), v) for k, v in task_seconds.items()), key=lambda kv: -kv[1]),
     }
-    (out / "index.html").write_text(render.html(title, res, blocks, interactive, timings))
-    timings["total"] = time.perf_counter() - start - (latex_wall or 0.0)
+    (out / "index.html").write_text(render.html(title, res, blocks, interactive, timings, pdf_path is not None))
     (out / "timings.json").write_text(json.dumps(timings, indent=1, sort_keys=True) + "\n")
     return Outcome(out, res, timings, pdf_path, message)

@@ -53,10 +53,11 @@ def latex(title, results, blocks):
     return _environment(True).get_template("report.tex.j2").render(title=title, results=results, blocks=blocks, fragments=fragments())
 
 
-def html(title, results, blocks, interactive, timings):
-    """The text of index.html; `interactive` is trusted HTML (the plotly view)."""
+def html(title, results, blocks, interactive, timings, has_pdf):
+    """The text of index.html; `interactive` is trusted HTML (the plotly view); `has_pdf`: link report.pdf."""
     return _environment(False).get_template("index.html.j2").render(
-        title=title, results=results, blocks=blocks, fragments=fragments(), interactive=Markup(interactive), timings=timings)
+        title=title, results=results, blocks=blocks, fragments=fragments(), interactive=Markup(interactive), timings=timings,
+        has_pdf=has_pdf)
 
 
 def tex_engine():
