@@ -420,6 +420,11 @@ def optimize_box(manipulator, start, free_center=False, margin=DEFAULT_MARGIN, r
 EXAMPLE_STEPS = ("sampled_at_q0", "exact_at_q0", "hooke_jeeves_sampled", "hooke_jeeves_exact", "global", "published_cube", "exact_at_published_center")
 
 
+def example_steps(published=None):
+    """The steps of an example: the last two need the paper's published cube."""
+    return EXAMPLE_STEPS if published is not None else EXAMPLE_STEPS[:5]
+
+
 def example_step(manipulator, q0, step, published=None, margin=DEFAULT_MARGIN, paper_resolution=1.0, global_radius=10.0):
     """One computation of a Section V.B example (see `example`); steps are independent, so they
     can run in parallel.  "hooke_jeeves_sampled" returns (PatternSearch, exact Distance of its centre)."""
@@ -452,5 +457,4 @@ def example(manipulator, q0, published=None, margin=DEFAULT_MARGIN, paper_resolu
     refuted here.  paper_resolution : the sampled surface's spacing for the
     paper-style columns.  The global search runs over q0 +- global_radius.
     """
-    steps = EXAMPLE_STEPS if published is not None else EXAMPLE_STEPS[:5]
-    return {step: example_step(manipulator, q0, step, published, margin, paper_resolution, global_radius) for step in steps}
+    return {step: example_step(manipulator, q0, step, published, margin, paper_resolution, global_radius) for step in example_steps(published)}

@@ -123,10 +123,6 @@ def _timed(fn, *args):
     return out, time.perf_counter() - start
 
 
-def _steps(example):
-    return boxes.EXAMPLE_STEPS if example.published is not None else boxes.EXAMPLE_STEPS[:5]
-
-
 def best_cube(rows):
     """The largest certified cube of an example: the exact Hooke-Jeeves one unless the global
     search certified a strictly larger one (None when neither is certified)."""
@@ -146,7 +142,7 @@ def run(p, workers=None, progress=True, on_result=None):
     m = p.manipulator
     jobs = [(("example", e.name, "global"), example_task, (m, e, "global", p.margin, p.paper_resolution, p.global_radius)) for e in p.examples]
     jobs += [(("example", e.name, s), example_task, (m, e, s, p.margin, p.paper_resolution, p.global_radius))
-             for e in p.examples for s in _steps(e) if s != "global"]
+             for e in p.examples for s in boxes.example_steps(e.published) if s != "global"]
     jobs += [(("surface",), surface_task, (m, p.surface_range)), (("slice",), slice_task, (m, p.slice_rho1))]
     total = len(jobs) + 2 * len(p.examples)
     results, seconds = {}, {}

@@ -127,8 +127,8 @@ def _surface(results):
             {"kind": "interactive"}]
 
 
-def _distance_row(label, d, certificate=None):
-    cert = certificate or ("certified" if d.get("certified") else "not certified" if d.get("certified") is False else "")
+def _distance_row(label, d):
+    cert = "certified" if d["certified"] else "not certified" if d["certified"] is False else ""
     return (label, vec(d["center"]), f(d["distance"]), d["contact"], cert)
 
 

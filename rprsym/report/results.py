@@ -13,7 +13,7 @@ import platform
 
 import numpy as np
 
-from .. import __version__
+from .. import __version__, boxes
 from ..paper import PAPER
 from . import compute
 
@@ -67,15 +67,9 @@ def _surface(raw):
             "max_residual": float(residuals.max()), "traced_slices": len(surf.slices)}
 
 
-def _distance(d):
-    out = plain(d)
-    out["certified"] = d.certified
-    return out
-
-
 def _cube(b):
     cert = b.certificate
-    return {"start": list(b.start), "center": list(b.center), "distance": _distance(b.distance), "half_width": b.half_widths[0],
+    return {"start": list(b.start), "center": list(b.center), "distance": plain(b.distance), "half_width": b.half_widths[0],
             "margin": b.margin, "joint_limits": plain(b.joint_limits), "certificate": plain(cert), "optimizer": b.optimizer}
 
 
@@ -83,20 +77,20 @@ def _box(b):
     """A maximal box: its shape weights (product 1), weighted distance, half-widths after the margin."""
     if b is None:
         return None
-    return {"center": list(b.center), "weights": list(b.distance.weights), "distance": _distance(b.distance),
+    return {"center": list(b.center), "weights": list(b.distance.weights), "distance": plain(b.distance),
             "half_widths": list(b.half_widths), "volume": float(np.prod(2 * np.array(b.half_widths))), "margin": b.margin,
             "joint_limits": plain(b.joint_limits), "certificate": plain(b.certificate)}
 
 
 def _example(example, raw):
-    step = {s: raw[("example", example.name, s)] for s in compute._steps(example)}
+    step = {s: raw[("example", example.name, s)] for s in boxes.example_steps(example.published)}
     hj, hj_exact = step["hooke_jeeves_sampled"]
     out = {
         "q0": list(example.q0),
-        "sampled_at_q0": _distance(step["sampled_at_q0"]),
-        "exact_at_q0": _distance(step["exact_at_q0"]),
+        "sampled_at_q0": plain(step["sampled_at_q0"]),
+        "exact_at_q0": plain(step["exact_at_q0"]),
         "hooke_jeeves_sampled": {"center": list(hj.x), "value": hj.value, "evaluations": hj.evaluations, "final_step": hj.step,
-                                 "exact": _distance(hj_exact)},
+                                 "exact": plain(hj_exact)},
         "hooke_jeeves_exact": _cube(step["hooke_jeeves_exact"]),
         "global": _cube(step["global"]),
     }
@@ -106,7 +100,7 @@ def _example(example, raw):
         n = example.name
         out["paper"] = {k: plain(PAPER[f"{n}.{k}"]) for k in ("Q0", "dmin_at_Q0", "edge_at_Q0", "dmin_optimized", "center_optimized", "margin", "dmin_after_margin")}
         out["published_cube"] = plain(step["published_cube"])
-        out["exact_at_published_center"] = _distance(step["exact_at_published_center"])
+        out["exact_at_published_center"] = plain(step["exact_at_published_center"])
     return out
 
 
