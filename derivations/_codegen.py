@@ -11,7 +11,6 @@ import json
 import dataclasses
 import pathlib
 import sys
-import textwrap
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
@@ -26,15 +25,68 @@ class Kernel:
     """One generated function.
 
     name: Python name; args: input symbols, in order; outputs: expressions, flat
-    in row-major order; doc: docstring body; shape: trailing shape of the result,
-    () for a single scalar output, (k,) for k outputs, (3, 3) for a matrix.
+    in row-major order; summary: the docstring's first line; returns: what the
+    result is (shape, unit, meaning); shape: trailing shape of the result, () for a
+    single scalar output, (k,) for k outputs, (3, 3) for a matrix; notes: an
+    optional paragraph (the equation it implements, how it was proved).
     """
 
     name: str
     args: tuple
     outputs: list
-    doc: str
+    summary: str
+    returns: str
     shape: tuple
+    notes: str = ""
+
+
+# The docstrings' Parameters sections: consecutive arguments of a group are documented together.
+ARGUMENT_GROUPS = (
+    (("x", "y"), "array_like", "Position of B1 in the base frame (length unit)."),
+    (("alpha",), "array_like", "Platform angle: the angle of B1->B2 from the x-axis (rad)."),
+    (("rho1", "rho2", "rho3"), "array_like", "Leg length(s) |A_i B_i| (length unit), > 0."),
+    (("theta1", "theta2", "theta3"), "array_like",
+     "Direction(s) of the leg(s) A_i -> B_i from the x-axis (rad); B1 = rho1 (cos theta1, sin theta1)."),
+    (("a2x", "a3x", "a3y", "d1", "b3x", "b3y"), "float or array_like",
+     "The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),\n"
+     "d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame."),
+)
+BROADCAST_NOTE = (
+    "All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)\n"
+    "and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give\n"
+    "rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to\n"
+    "a valid ball)."
+)
+
+
+def parameters_section(args):
+    """numpydoc Parameters section of a kernel taking `args` (symbols)."""
+    names = [str(a) for a in args]
+    lines = ["Parameters", "----------"]
+    i = 0
+    while i < len(names):
+        group = next(g for g in ARGUMENT_GROUPS if names[i] in g[0])
+        j = i
+        while j < len(names) and names[j] in group[0]:
+            j += 1
+        lines.append(f"{', '.join(names[i:j])} : {group[1]}")
+        lines += ["    " + line for line in group[2].splitlines()]
+        i = j
+    return lines
+
+
+def docstring(kernel, ops):
+    """numpydoc docstring of a kernel."""
+    lines = [kernel.summary, ""]
+    if kernel.notes:
+        lines += kernel.notes.strip().splitlines() + [""]
+    lines += parameters_section(kernel.args) + [""]
+    shape = "(...)" if kernel.shape == () else "(..., " + ", ".join(str(n) for n in kernel.shape) + ")"
+    lines += ["Returns", "-------", f"ndarray, shape {shape}"]
+    lines += ["    " + line for line in kernel.returns.strip().splitlines()]
+    lines += ["", "Notes", "-----"] + BROADCAST_NOTE.splitlines()
+    lines += ["", f"Generated: {ops} operations after common-subexpression elimination."]
+    return lines
 
 
 @dataclasses.dataclass
@@ -80,8 +132,8 @@ def kernel_source(kernel):
     else:
         body.append(f"out = {stacked}")
         body.append(f"return out.reshape(out.shape[:-1] + {kernel.shape!r})")
-    doc = textwrap.indent(kernel.doc.strip() + f"\n\nGenerated: {ops} operations after common-subexpression elimination.", "    ")
-    lines = [f"def {kernel.name}({arg_names}):", '    """' + doc.lstrip(), '    """']
+    doc = docstring(kernel, ops)
+    lines = [f"def {kernel.name}({arg_names}):", '    """' + doc[0]] + [("    " + line).rstrip() for line in doc[1:]] + ['    """']
     lines += ["    " + line for line in body]
     return "\n".join(lines) + "\n", ops
 

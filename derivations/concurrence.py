@@ -69,10 +69,10 @@ def derive():
         "concurrence",
         m.THETA + m.GEOMETRY,
         [eq4],
-        "Eq. (4): A2x s2 s31 + (A3x s3 - A3y c3) s12; zero iff the leg axes are concurrent.\n\n"
-        "theta_i: angle of leg i (A_i -> B_i) from the x-axis, radians; geometry as in\n"
-        "rprsym.Manipulator.kernel_geometry.  Broadcasts; returns an array of the broadcast shape.",
-        shape=(),
+        "Eq. (4): A2x s2 s31 + (A3x s3 - A3y c3) s12, zero iff the three leg axes are concurrent.",
+        "Eq. (4) at the leg directions (length unit), with s_i = sin(theta_i), s_ij = sin(theta_i - theta_j);\n"
+        "zero iff the leg axes meet in one point, possibly at infinity (parallel axes).",
+        (),
     )
     tex = (
         "Leg axes, Eq.~(3):\n"

@@ -74,63 +74,65 @@ def slice_part():
         ),
     }
     args = (m.rho1, m.theta1, m.alpha) + m.GEOMETRY
-    geo_doc = "Geometry as in rprsym.Manipulator.kernel_geometry."
+    config = "configuration (rho1, theta1, alpha): B1 = rho1 (cos theta1, sin theta1), platform angle alpha"
     kernels = [
         _codegen.Kernel(
             "slice_function",
             args,
             [S],
-            "Slice singularity function S(rho1, theta1, alpha) = rho2 rho3 Eq4 = -det(A)/(8 rho1).\n\n"
-            "rho1: leg 1 length; theta1: direction of leg 1 (B1 = rho1 (cos, sin)), radians; alpha:\n"
-            f"platform angle, radians.  Zero exactly on the singular set when rho2 rho3 > 0.  {geo_doc}\n"
-            "Returns the broadcast shape (length unit squared).",
+            "The slice singularity function S(rho1, theta1, alpha) = rho2 rho3 Eq. (4) = -det(A)/(8 rho1).",
+            f"S at the {config} (length unit^3); zero exactly on the singular set where rho2 rho3 > 0.",
             (),
+            "Eq. (4) with the leg directions of Eq. (5) substituted and multiplied by rho2 rho3, which\n"
+            "removes every square root (Section IV, Step 1).",
         ),
         _codegen.Kernel(
             "slice_function_gradient",
             args,
             [sp.diff(S, v) for v in (m.rho1, m.theta1, m.alpha)],
-            f"Gradient of slice_function with respect to (rho1, theta1, alpha).  {geo_doc}\n"
-            "Returns shape (..., 3).",
+            "Gradient of slice_function with respect to the configuration (rho1, theta1, alpha).",
+            "(dS/drho1, dS/dtheta1, dS/dalpha): length unit^2, then length unit^3 per rad twice.",
             (3,),
         ),
         _codegen.Kernel(
             "slice_leg_lengths",
             args,
             [sp.sqrt(u2.dot(u2)), sp.sqrt(u3.dot(u3))],
-            f"Eq. (6): (rho2, rho3) of the configuration (rho1, theta1, alpha).  {geo_doc}\n"
-            "Returns shape (..., 2).",
+            "Eq. (6): the leg lengths rho2, rho3 of a configuration (rho1, theta1, alpha).",
+            f"(rho2, rho3) at the {config} (length unit).",
             (2,),
         ),
         _codegen.Kernel(
             "slice_leg_lengths_squared",
             args,
             [u2.dot(u2), u3.dot(u3)],
-            f"(rho2^2, rho3^2) of Eq. (6), without the square roots.  {geo_doc}  Returns shape (..., 2).",
+            "Eq. (6) squared: (rho2^2, rho3^2), without square roots (valid on balls around rho = 0).",
+            "(rho2^2, rho3^2) (length unit squared).",
             (2,),
         ),
         _codegen.Kernel(
             "slice_leg_lengths_jacobian",
             args,
             [sp.diff(sp.sqrt(u.dot(u)), v) for u in (u2, u3) for v in (m.rho1, m.theta1, m.alpha)],
-            f"d(rho2, rho3)/d(rho1, theta1, alpha) of Eq. (6), rows rho2, rho3.  {geo_doc}\n"
-            "Returns shape (..., 2, 3).",
+            "Jacobian of slice_leg_lengths: d(rho2, rho3)/d(rho1, theta1, alpha).",
+            "Rows rho2, rho3; columns rho1 (dimensionless), theta1, alpha (length unit per rad).",
             (2, 3),
         ),
         _codegen.Kernel(
             "slice_alpha_fourier",
             (m.rho1, m.theta1) + m.GEOMETRY,
             s_alpha,
-            "S as a trig polynomial in alpha: (A0, A1, B1, A2, B2) with\n"
-            "S = A0 + A1 cos(alpha) + B1 sin(alpha) + A2 cos(2 alpha) + B2 sin(2 alpha).\n\n"
-            f"{geo_doc}  Returns shape (..., 5).",
+            "S(rho1, theta1, .) as a trigonometric polynomial of degree 2 in alpha.",
+            "(A0, A1, B1, A2, B2) with S = A0 + A1 cos(alpha) + B1 sin(alpha) + A2 cos(2 alpha)\n"
+            "+ B2 sin(2 alpha) (length unit^3): at most 4 singular alphas per (rho1, theta1).",
             (5,),
         ),
         _codegen.Kernel(
             "slice_alpha_fourier_dtheta1",
             (m.rho1, m.theta1) + m.GEOMETRY,
             [sp.diff(c, m.theta1) for c in s_alpha],
-            f"d/dtheta1 of slice_alpha_fourier.  {geo_doc}  Returns shape (..., 5).",
+            "Derivative of slice_alpha_fourier with respect to theta1.",
+            "d(A0, A1, B1, A2, B2)/dtheta1 (length unit^3 per rad).",
             (5,),
         ),
     ]
@@ -238,7 +240,6 @@ def dk_part():
         ),
     }
     rho_args = m.RHO + m.GEOMETRY
-    geo_doc = "Geometry as in rprsym.Manipulator.kernel_geometry."
     items = [
         _codegen.Constant(
             "RHO_MONOMIALS",
@@ -249,19 +250,19 @@ def dk_part():
             "dk_fourier_matrix",
             m.GEOMETRY,
             list(rmat),
-            "Matrix M, shape (..., 7, 10), of the direct-kinematics polynomial's Fourier coefficients:\n"
-            "(a0, a1, b1, a2, b2, a3, b3) = M @ prod((rho1^2, rho2^2, rho3^2) ** RHO_MONOMIALS, axis=-1), with\n"
-            "P(alpha) = X^2 + Y^2 - rho1^2 D^2 = a0 + sum_k a_k cos(k alpha) + b_k sin(k alpha).\n\n"
-            f"Depends on the geometry only: evaluate once per manipulator.  {geo_doc}",
+            "The direct-kinematics polynomial P(alpha) = X^2 + Y^2 - rho1^2 D^2 as a matrix of the geometry.",
+            "M with (a0, a1, b1, a2, b2, a3, b3) = M @ prod((rho1^2, rho2^2, rho3^2) ** RHO_MONOMIALS, axis=-1),\n"
+            "P(alpha) = a0 + sum_k a_k cos(k alpha) + b_k sin(k alpha).  Depends on the geometry only:\n"
+            "evaluate it once per manipulator.",
             (7, 10),
         ),
         _codegen.Kernel(
             "platform_position",
             (m.alpha,) + rho_args,
             [X, Y, D],
-            "(X, Y, D) with B1 = (X/D, Y/D) for a root alpha of the direct-kinematics polynomial.\n\n"
-            f"D = 0 where the linear system of F2 - F1, F3 - F1 degenerates.  {geo_doc}\n"
-            "Returns shape (..., 3).",
+            "Position of B1 for a root alpha of the direct-kinematics polynomial: B1 = (X/D, Y/D).",
+            "(X, Y, D) (length unit^3, ^3, ^2); D = 0 where the linear system of F2 - F1 = F3 - F1 = 0\n"
+            "degenerates.",
             (3,),
         ),
     ]

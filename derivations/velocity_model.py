@@ -2,9 +2,10 @@
 
 Constraint equations, Eq. (1): F_i(x, q) = |B_i - A_i|^2 - rho_i^2 = 0, i = 1, 2, 3,
 with the pose x = (x, y, alpha) of B1.  Differentiating in time with
-t = [w, c_dot] = [alpha_dot, x_dot, y_dot] (B1 the operational point) gives
+t = [x_dot, y_dot, w] (B1 the operational point; the paper writes t = [w, c_dot], the same
+vector reordered cyclically to the pose order, which leaves det(A) unchanged) gives
 
-    A = dF/d(alpha, x, y),   B = dF/dq = diag(-2 rho_i).
+    A = dF/d(x, y, alpha),   B = dF/dq = diag(-2 rho_i).
 
 Proved here by exact algebra (canonical polynomials in x, y, cos alpha, sin alpha):
 
@@ -12,7 +13,7 @@ Proved here by exact algebra (canonical polynomials in x, y, cos alpha, sin alph
 
 where theta_i is the direction of leg i, u_i = B_i - A_i = rho_i (cos theta_i,
 sin theta_i).  The factor -8 rho1 rho2 rho3 vanishes only when a leg length is zero
-(B_i = A_i); there theta_i is undefined and row i of A, which is 2 [(B_i - B1) x u_i,
+(B_i = A_i); there theta_i is undefined and row i of A, which is 2 [u_i, (B_i - B1) x
 u_i], is zero, so A is singular although Eq. (4) says nothing.  Everywhere else
 det(A) = 0 <=> Eq. (4).
 
@@ -42,7 +43,7 @@ def cross(a, b):
 
 def derive():
     F = constraints()
-    A = F.jacobian([m.alpha, m.x, m.y])
+    A = F.jacobian(list(POSE))  # columns in the pose order (x, y, alpha)
     B = F.jacobian(list(m.RHO))
     det_a = A.det(method="berkowitz")
     u = m.leg_vectors(*POSE)
@@ -52,12 +53,12 @@ def derive():
     c, s = sp.symbols("c1:4"), sp.symbols("s1:4")
     scaled = m.eq4([l * ci for l, ci in zip(lam, c)], [l * si for l, si in zip(lam, s)])
     rows_ok = all(
-        m.identical(A.row(i).T, 2 * sp.Matrix([cross(b[i] - b[0], u[i]), u[i][0], u[i][1]]), [m.alpha])
+        m.identical(A.row(i).T, 2 * sp.Matrix([u[i][0], u[i][1], cross(b[i] - b[0], u[i])]), [m.alpha])
         for i in range(3)
     )
     checks = {
         "B = dF/dq = diag(-2 rho_i)": B == sp.diag(*[-2 * r for r in m.RHO]),
-        "row i of A = 2 [(B_i - B1) x u_i, u_i] (zero when rho_i = 0)": rows_ok,
+        "row i of A = 2 [u_i, (B_i - B1) x u_i] (zero when rho_i = 0)": rows_ok,
         "Eq. (4) is trilinear: Eq4(u_1, u_2, u_3) = rho1 rho2 rho3 Eq4(theta)": sp.expand(
             scaled - lam[0] * lam[1] * lam[2] * m.eq4(c, s)
         )
@@ -66,48 +67,49 @@ def derive():
             det_a, -8 * eq4_of_u, [m.alpha]
         ),
     }
-    geo_doc = "geometry as in rprsym.Manipulator.kernel_geometry"
     kernels = [
         _codegen.Kernel(
             "leg_lengths",
             POSE + m.GEOMETRY,
             [sp.sqrt(ui.dot(ui)) for ui in u],
-            "Inverse kinematics: leg lengths (rho1, rho2, rho3) of the pose (x, y, alpha).\n\n"
-            f"x, y: position of B1 (length unit); alpha: angle of B1->B2, radians; {geo_doc}.\n"
-            "Broadcasts; returns shape (..., 3).",
+            "Inverse kinematics: the leg lengths of the pose (x, y, alpha).",
+            "(rho1, rho2, rho3) = (|B1 - A1|, |B2 - A2|, |B3 - A3|), length unit.",
             (3,),
         ),
         _codegen.Kernel(
             "constraint_residuals",
             POSE + m.RHO + m.GEOMETRY,
             list(F),
-            "Eq. (1): F_i = |B_i - A_i|^2 - rho_i^2 for i = 1, 2, 3 (length unit squared).\n\n"
-            f"Pose as in leg_lengths, rho the leg lengths; {geo_doc}.  Returns shape (..., 3).",
+            "The constraint equations F(x, q) of Eq. (1) at a pose and joint vector.",
+            "F_i = |B_i - A_i|^2 - rho_i^2, i = 1, 2, 3 (length unit squared); zero where the pose\n"
+            "assembles with leg lengths rho.",
             (3,),
         ),
         _codegen.Kernel(
             "jacobian_a",
             POSE + m.GEOMETRY,
             list(A),
-            "Matrix A of the velocity model A t + B qdot = 0, Eq. (2): A = dF/d(alpha, x, y).\n\n"
-            "Columns follow t = [w, x_dot, y_dot] (B1 the operational point); B = diag(-2 rho_i).\n"
-            f"{geo_doc}.  Returns shape (..., 3, 3).",
+            "Matrix A of the velocity model A t + B qdot = 0, Eq. (2), with B = diag(-2 rho_i).",
+            "A = dF/d(x, y, alpha): row i is 2 [u_i, (B_i - B1) x u_i] with u_i = B_i - A_i; columns in\n"
+            "the pose order (x, y, alpha), so t = (x_dot, y_dot, w), a cyclic permutation of the paper's\n"
+            "t = [w, c_dot] that leaves det(A) unchanged.",
             (3, 3),
         ),
         _codegen.Kernel(
             "det_a",
             POSE + m.GEOMETRY,
             [-8 * eq4_of_u],
-            "det(A) in pose coordinates, = -8 rho1 rho2 rho3 Eq4 (proved in derivations/velocity_model.py).\n\n"
-            f"Its sign is the aspect of the pose; zero on the singularity surface.  {geo_doc}.\n"
-            "Returns the broadcast shape.",
+            "det(A) of Eq. (2) in pose coordinates: -8 rho1 rho2 rho3 Eq. (4).",
+            "det(A) (length unit^4): its sign is the aspect of the pose, zero on the singularity surface.",
             (),
+            "Proved in derivations/velocity_model.py: det(A) = -8 rho1 rho2 rho3 Eq4(theta1, theta2, theta3).",
         ),
         _codegen.Kernel(
             "det_a_gradient",
             POSE + m.GEOMETRY,
             [sp.diff(-8 * eq4_of_u, v) for v in POSE],
-            f"Gradient of det(A) with respect to (x, y, alpha).  {geo_doc}.  Returns shape (..., 3).",
+            "Gradient of det(A) with respect to the pose.",
+            "(d/dx, d/dy, d/dalpha) of det_a: length unit^3, length unit^3, length unit^4 per rad.",
             (3,),
         ),
     ]
@@ -116,9 +118,10 @@ def derive():
         " d_3(\\cos\\beta, \\sin\\beta)$:\n"
         + "".join(_codegen.latex_equation(f"F{i + 1}", f) for i, f in enumerate(F))
         + "Differentiating gives $\\mathbf{A}\\mathbf{t} + \\mathbf{B}\\dot{\\mathbf{q}} = 0$ with"
-        " $\\mathbf{t} = [\\omega, \\dot{x}, \\dot{y}]^T$ and $\\mathbf{B} = "
+        " $\\mathbf{t} = [\\dot{x}, \\dot{y}, \\omega]^T$ (the paper's $[\\omega, \\dot{\\mathbf{c}}]$ reordered"
+        " cyclically to the pose order $(x, y, \\alpha)$, which leaves $\\det\\mathbf{A}$ unchanged) and $\\mathbf{B} = "
         + _codegen.latex(B)
-        + "$; row $i$ of $\\mathbf{A}$ is $2\\,[(B_i - B_1)\\times u_i,\\; u_i^T]$, $u_i = B_i - A_i$.\n"
+        + "$; row $i$ of $\\mathbf{A}$ is $2\\,[u_i^T,\\; (B_i - B_1)\\times u_i]$, $u_i = B_i - A_i$.\n"
         "Exact algebra proves\n"
         + _codegen.latex_equation("detA", DET_A, -8 * m.rho1 * m.rho2 * m.rho3 * m.paper_eq4())
         +         "the factor vanishing only where a leg length is zero ($B_i = A_i$, $\\theta_i$ undefined,"

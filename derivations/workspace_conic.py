@@ -41,9 +41,9 @@ def derive():
         "singularity_conic",
         (m.alpha,) + m.GEOMETRY,
         [sp.factor(c) for c in coeffs],
-        "Coefficients (c_xx, c_xy, c_yy, c_x, c_y, c_1) of det(A) as a conic in the position (x, y)\n"
-        "of B1 at platform angle alpha (radians).  Geometry as in rprsym.Manipulator.kernel_geometry.\n"
-        "Returns shape (..., 6).",
+        "det(A) as a conic in the position (x, y) of B1 at a fixed platform angle alpha.",
+        "(c_xx, c_xy, c_yy, c_x, c_y, c_1) with det(A) = c_xx x^2 + c_xy x y + c_yy y^2 + c_x x + c_y y + c_1\n"
+        "(length unit^2, ^2, ^2, ^3, ^3, ^4).",
         (6,),
     )
     names = sp.symbols("c_xx c_xy c_yy c_x c_y c_1")

@@ -1,19 +1,15 @@
-"""Generated kernels against SymPy at 30 digits, gradients against central differences, identities."""
+"""The public kernels (rprsym.kernels): against SymPy at 30 digits, every Jacobian against central
+differences, identities between them, and their documentation."""
+
+import inspect
 
 import numpy as np
-import sympy as sp
+import pytest
 
-from rprsym import Manipulator, kinematics, trigpoly
-from rprsym._generated import concurrence, direct_kinematics, pose, slice as slice_kernels, workspace
+from rprsym import Manipulator, Robot, kernels, trigpoly
 
 ANGLES = {"alpha", "theta1", "theta2", "theta3"}
-KERNEL_MODULES = {
-    "concurrence.py": concurrence,
-    "pose.py": pose,
-    "slice.py": slice_kernels,
-    "direct_kinematics.py": direct_kinematics,
-    "workspace.py": workspace,
-}
+G = Manipulator.paper().kernel_geometry
 
 
 def random_arguments(rng, symbols, n):
@@ -35,23 +31,41 @@ def random_arguments(rng, symbols, n):
     return values
 
 
-def kernels(derivations):
+def derived_kernels(derivations):
     for d in derivations.values():
-        for file, (_, items) in d.modules.items():
-            for item in items:
-                if hasattr(item, "outputs"):
-                    yield KERNEL_MODULES[file], item
+        for _, items in d.modules.values():
+            yield from (item for item in items if hasattr(item, "outputs"))
 
 
+@pytest.mark.slow
+def test_every_generated_kernel_is_public(derivations):
+    assert {k.name for k in derived_kernels(derivations)} <= set(kernels.__all__)
+    assert all(hasattr(kernels, n) for n in kernels.__all__)
+
+
+KERNELS = [n for n in kernels.__all__ if inspect.isfunction(getattr(kernels, n)) and getattr(kernels, n).__module__.startswith("rprsym._generated")]
+
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_kernels_have_numpydoc_docstrings_naming_every_argument(name):
+    doc = inspect.getdoc(getattr(kernels, name))
+    assert "Parameters\n----------" in doc and "Returns\n-------" in doc and "arb" in doc and "broadcast" in doc
+    for parameter in inspect.signature(getattr(kernels, name)).parameters:
+        assert parameter in doc.split("Returns")[0], f"{name}: {parameter} undocumented"
+
+
+@pytest.mark.slow
 def test_kernels_agree_with_sympy_at_30_digits(derivations):
     """Relative error <= 1e-12 against evalf(30); the scale is the output's largest sampled magnitude
     where the value itself cancels to near zero (then only absolute accuracy is meaningful)."""
+    import sympy as sp
+
     rng = np.random.default_rng(7)
     n = 12
     checked = 0
-    for module, kernel in kernels(derivations):
+    for kernel in derived_kernels(derivations):
         args = random_arguments(rng, kernel.args, n)
-        numeric = getattr(module, kernel.name)(**args).reshape(n, -1)
+        numeric = getattr(kernels, kernel.name)(**args).reshape(n, -1)
         exact = np.array(
             [
                 [float(e.evalf(30, subs={s: sp.Float(float(args[str(s)][i]), 30) for s in kernel.args})) for e in kernel.outputs]
@@ -65,35 +79,62 @@ def test_kernels_agree_with_sympy_at_30_digits(derivations):
     assert checked >= 10
 
 
-def central_difference(f, x, h):
-    """Gradient of f at x (..., 3) by central differences, one column per variable."""
+def central_difference(f, x, steps):
+    """Derivatives of f at points x (n, k) by central differences along the variables with a step
+    (None: skipped): shape (n, ...) + (number of stepped variables,)."""
     cols = []
-    for k in range(3):
-        e = np.zeros(3)
-        e[k] = h[k]
-        cols.append((f(x + e) - f(x - e)) / (2 * h[k]))
+    for j, h in enumerate(steps):
+        if h is None:
+            continue
+        e = np.zeros(x.shape[1])
+        e[j] = h
+        cols.append((f(x + e) - f(x - e)) / (2 * h))
     return np.stack(cols, axis=-1)
 
 
-def test_det_a_gradient_matches_central_differences():
-    m = Manipulator.paper()
-    rng = np.random.default_rng(1)
-    p = np.column_stack([rng.uniform(-20, 30, 50), rng.uniform(-20, 30, 50), rng.uniform(-3, 3, 50)])
-    g = m.kernel_geometry
-    grad = pose.det_a_gradient(p[:, 0], p[:, 1], p[:, 2], **g)
-    fd = central_difference(lambda q: pose.det_a(q[:, 0], q[:, 1], q[:, 2], **g), p, [1e-5, 1e-5, 1e-6])
-    # Truncation O(h^2 f''') and rounding O(eps f / h) are both below 1e-7 of the gradient's scale here.
-    assert np.max(np.abs(grad - fd)) <= 1e-7 * np.max(np.abs(grad))
+def random_poses(rng, n=50):
+    return np.column_stack([rng.uniform(-20, 30, n), rng.uniform(-20, 30, n), rng.uniform(-3, 3, n)])
 
 
-def test_slice_gradient_matches_central_differences():
-    m = Manipulator.paper()
-    rng = np.random.default_rng(2)
-    q = np.column_stack([rng.uniform(2, 45, 50), rng.uniform(-3, 3, 50), rng.uniform(-3, 3, 50)])
-    g = m.kernel_geometry
-    grad = slice_kernels.slice_function_gradient(q[:, 0], q[:, 1], q[:, 2], **g)
-    fd = central_difference(lambda v: slice_kernels.slice_function(v[:, 0], v[:, 1], v[:, 2], **g), q, [1e-5, 1e-6, 1e-6])
-    assert np.max(np.abs(grad - fd)) <= 1e-7 * np.max(np.abs(grad))
+def random_configs(rng, n=50):
+    return np.column_stack([rng.uniform(2, 45, n), rng.uniform(-3, 3, n), rng.uniform(-3, 3, n)])
+
+
+RHO = (20.0, 25.0, 30.0)
+# Every generated derivative: (name, the function of points (n, k), its derivative kernel giving
+# (n, ..., stepped variables), the points, the steps).  The steps keep truncation O(h^2 f''') and
+# rounding O(eps f / h) below 1e-7 of the derivative's scale.
+JACOBIANS = [
+    ("jacobian_a", lambda p: kernels.constraint_residuals(*p.T, *RHO, **G), lambda p: kernels.jacobian_a(*p.T, **G),
+     random_poses, (1e-5, 1e-5, 1e-6)),
+    ("det_a_gradient", lambda p: kernels.det_a(*p.T, **G), lambda p: kernels.det_a_gradient(*p.T, **G),
+     random_poses, (1e-5, 1e-5, 1e-6)),
+    ("slice_function_gradient", lambda c: kernels.slice_function(*c.T, **G), lambda c: kernels.slice_function_gradient(*c.T, **G),
+     random_configs, (1e-5, 1e-6, 1e-6)),
+    ("slice_leg_lengths_jacobian", lambda c: kernels.slice_leg_lengths(*c.T, **G),
+     lambda c: kernels.slice_leg_lengths_jacobian(*c.T, **G), random_configs, (1e-5, 1e-6, 1e-6)),
+    ("slice_alpha_fourier_dtheta1", lambda c: kernels.slice_alpha_fourier(c[:, 0], c[:, 1], **G),
+     lambda c: kernels.slice_alpha_fourier_dtheta1(c[:, 0], c[:, 1], **G)[..., None], random_configs, (None, 1e-6, None)),
+]
+
+
+@pytest.mark.parametrize("name, f, derivative, points, steps", JACOBIANS, ids=[j[0] for j in JACOBIANS])
+def test_every_generated_jacobian_matches_central_differences(name, f, derivative, points, steps):
+    x = points(np.random.default_rng(2))
+    exact = derivative(x)
+    fd = central_difference(f, x, steps)
+    assert exact.shape == fd.shape
+    assert np.max(np.abs(exact - fd)) <= 1e-7 * np.max(np.abs(exact))
+
+
+def test_jacobian_a_columns_follow_the_pose_order():
+    """A = dF/d(x, y, alpha): row 1 is 2 [u_1, (B_1 - B1) x u_1] = 2 [x, y, 0], and det A is det_a."""
+    p = random_poses(np.random.default_rng(8), 20)
+    A = kernels.jacobian_a(*p.T, **G)
+    np.testing.assert_allclose(A[:, 0, :2], 2 * p[:, :2], rtol=1e-14)
+    np.testing.assert_array_equal(A[:, 0, 2], 0.0)
+    det = kernels.det_a(*p.T, **G)
+    np.testing.assert_allclose(np.linalg.det(A), det, rtol=1e-9, atol=1e-9 * np.abs(det).max())
 
 
 def leg_angles(m, p):
@@ -108,44 +149,61 @@ def leg_angles(m, p):
 
 def test_det_a_is_minus_8_rho_product_times_eq4_numerically():
     m = Manipulator(12.0, 3.0, 9.0, 10.0, 7.0, 8.0)
-    rng = np.random.default_rng(3)
-    p = np.column_stack([rng.uniform(-15, 25, 200), rng.uniform(-15, 25, 200), rng.uniform(-3, 3, 200)])
+    p = np.column_stack([np.random.default_rng(3).uniform(-15, 25, (200, 2)), np.random.default_rng(4).uniform(-3, 3, 200)])
     g = m.kernel_geometry
     theta = leg_angles(m, p)
-    rho = pose.leg_lengths(p[:, 0], p[:, 1], p[:, 2], **g)
-    eq4 = concurrence.concurrence(theta[:, 0], theta[:, 1], theta[:, 2], **g)
-    det = pose.det_a(p[:, 0], p[:, 1], p[:, 2], **g)
+    rho = kernels.leg_lengths(*p.T, **g)
+    eq4 = kernels.concurrence(*theta.T, **g)
+    det = kernels.det_a(*p.T, **g)
     np.testing.assert_allclose(det, -8 * rho.prod(axis=1) * eq4, rtol=1e-10, atol=1e-10 * np.abs(det).max())
 
 
 def test_slice_kernels_agree_with_the_pose_kernels():
-    m = Manipulator.paper()
     rng = np.random.default_rng(4)
     r1, t1, a = rng.uniform(1, 45, 100), rng.uniform(-3, 3, 100), rng.uniform(-3, 3, 100)
-    g = m.kernel_geometry
     x, y = r1 * np.cos(t1), r1 * np.sin(t1)
-    rho = pose.leg_lengths(x, y, a, **g)
-    np.testing.assert_allclose(slice_kernels.slice_leg_lengths(r1, t1, a, **g), rho[:, 1:], rtol=1e-13)
-    det = pose.det_a(x, y, a, **g)
-    np.testing.assert_allclose(slice_kernels.slice_function(r1, t1, a, **g), -det / (8 * r1), rtol=1e-9, atol=1e-9 * np.abs(det / r1).max())
+    rho = kernels.leg_lengths(x, y, a, **G)
+    np.testing.assert_allclose(kernels.slice_leg_lengths(r1, t1, a, **G), rho[:, 1:], rtol=1e-13)
+    np.testing.assert_allclose(kernels.slice_leg_lengths_squared(r1, t1, a, **G), rho[:, 1:] ** 2, rtol=1e-12)
+    det = kernels.det_a(x, y, a, **G)
+    np.testing.assert_allclose(kernels.slice_function(r1, t1, a, **G), -det / (8 * r1), rtol=1e-9, atol=1e-9 * np.abs(det / r1).max())
+    coeffs = kernels.slice_alpha_fourier(r1, t1, **G)
+    np.testing.assert_allclose(trigpoly.evaluate(coeffs, a), kernels.slice_function(r1, t1, a, **G), rtol=1e-9,
+                               atol=1e-9 * np.abs(coeffs).max())
 
 
 def test_dk_polynomial_vanishes_at_the_pose_it_came_from():
     m = Manipulator.paper()
-    rng = np.random.default_rng(6)
-    p = np.column_stack([rng.uniform(-20, 30, 100), rng.uniform(-20, 30, 100), rng.uniform(-3, 3, 100)])
-    rho = pose.leg_lengths(p[:, 0], p[:, 1], p[:, 2], **m.kernel_geometry)
-    coeffs = kinematics.fourier_coefficients(m, rho)
+    p = random_poses(np.random.default_rng(6), 100)
+    rho = kernels.leg_lengths(*p.T, **m.kernel_geometry)
+    coeffs = Robot(m).dk_coefficients(rho)
     value = trigpoly.evaluate(coeffs, p[:, 2])
     assert np.max(np.abs(value) / np.abs(coeffs).max(axis=1)) <= 1e-12
-    X, Y, D = np.moveaxis(direct_kinematics.platform_position(p[:, 2], *rho.T, **m.kernel_geometry), -1, 0)
+    X, Y, D = np.moveaxis(kernels.platform_position(p[:, 2], *rho.T, **m.kernel_geometry), -1, 0)
     np.testing.assert_allclose(np.column_stack([X / D, Y / D]), p[:, :2], rtol=1e-9, atol=1e-9)
 
 
 def test_kernels_broadcast():
-    g = Manipulator.paper().kernel_geometry
-    out = pose.leg_lengths(np.zeros((4, 1)), np.ones((1, 5)), 0.3, **g)
+    out = kernels.leg_lengths(np.zeros((4, 1)), np.ones((1, 5)), 0.3, **G)
     assert out.shape == (4, 5, 3)
-    assert pose.jacobian_a(1.0, 2.0, 0.1, **g).shape == (3, 3)
-    assert pose.det_a(np.ones(7), 2.0, 0.1, **g).shape == (7,)
-    assert direct_kinematics.dk_fourier_matrix(**g).shape == (7, 10)
+    assert kernels.jacobian_a(1.0, 2.0, 0.1, **G).shape == (3, 3)
+    assert kernels.det_a(np.ones(7), 2.0, 0.1, **G).shape == (7,)
+    assert kernels.dk_fourier_matrix(**G).shape == (7, 10)
+
+
+def test_kernels_accept_python_flint_balls():
+    """An object array of arb balls gives a ball that contains the float result."""
+    flint = pytest.importorskip("flint")
+    x, y, a = 10.0, 12.0, 0.7
+    ball = kernels.det_a(np.array([flint.arb(x)], dtype=object), np.array([flint.arb(y)], dtype=object),
+                         np.array([flint.arb(a)], dtype=object), **G)[0]
+    value = float(kernels.det_a(x, y, a, **G))
+    assert ball.contains(flint.arb(value, 1e-9 * abs(value)).mid()) and ball.rad() < 1e-9 * abs(value)
+
+
+def test_robot_kernels_are_the_kernels_with_the_geometry_bound():
+    robot = Robot(Manipulator(12.0, 3.0, 9.0, 10.0, 7.0, 8.0))
+    p = random_poses(np.random.default_rng(9), 10)
+    g = robot.manipulator.kernel_geometry
+    np.testing.assert_array_equal(robot.kernels.det_a(*p.T), kernels.det_a(*p.T, **g))
+    np.testing.assert_array_equal(robot.kernels.dk_fourier_matrix(), kernels.dk_fourier_matrix(**g))

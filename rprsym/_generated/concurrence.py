@@ -14,10 +14,28 @@ def _stack(*outputs):
 
 
 def concurrence(theta1, theta2, theta3, a2x, a3x, a3y, d1, b3x, b3y):
-    """Eq. (4): A2x s2 s31 + (A3x s3 - A3y c3) s12; zero iff the leg axes are concurrent.
+    """Eq. (4): A2x s2 s31 + (A3x s3 - A3y c3) s12, zero iff the three leg axes are concurrent.
 
-    theta_i: angle of leg i (A_i -> B_i) from the x-axis, radians; geometry as in
-    rprsym.Manipulator.kernel_geometry.  Broadcasts; returns an array of the broadcast shape.
+    Parameters
+    ----------
+    theta1, theta2, theta3 : array_like
+        Direction(s) of the leg(s) A_i -> B_i from the x-axis (rad); B1 = rho1 (cos theta1, sin theta1).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Eq. (4) at the leg directions (length unit), with s_i = sin(theta_i), s_ij = sin(theta_i - theta_j);
+        zero iff the leg axes meet in one point, possibly at infinity (parallel axes).
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 14 operations after common-subexpression elimination.
     """

@@ -18,11 +18,27 @@ RHO_MONOMIALS = numpy.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 
 
 
 def dk_fourier_matrix(a2x, a3x, a3y, d1, b3x, b3y):
-    """Matrix M, shape (..., 7, 10), of the direct-kinematics polynomial's Fourier coefficients:
-    (a0, a1, b1, a2, b2, a3, b3) = M @ prod((rho1^2, rho2^2, rho3^2) ** RHO_MONOMIALS, axis=-1), with
-    P(alpha) = X^2 + Y^2 - rho1^2 D^2 = a0 + sum_k a_k cos(k alpha) + b_k sin(k alpha).
+    """The direct-kinematics polynomial P(alpha) = X^2 + Y^2 - rho1^2 D^2 as a matrix of the geometry.
 
-    Depends on the geometry only: evaluate once per manipulator.  Geometry as in rprsym.Manipulator.kernel_geometry.
+    Parameters
+    ----------
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 7, 10)
+        M with (a0, a1, b1, a2, b2, a3, b3) = M @ prod((rho1^2, rho2^2, rho3^2) ** RHO_MONOMIALS, axis=-1),
+        P(alpha) = a0 + sum_k a_k cos(k alpha) + b_k sin(k alpha).  Depends on the geometry only:
+        evaluate it once per manipulator.
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 1263 operations after common-subexpression elimination.
     """
@@ -209,10 +225,30 @@ def dk_fourier_matrix(a2x, a3x, a3y, d1, b3x, b3y):
 
 
 def platform_position(alpha, rho1, rho2, rho3, a2x, a3x, a3y, d1, b3x, b3y):
-    """(X, Y, D) with B1 = (X/D, Y/D) for a root alpha of the direct-kinematics polynomial.
+    """Position of B1 for a root alpha of the direct-kinematics polynomial: B1 = (X/D, Y/D).
 
-    D = 0 where the linear system of F2 - F1, F3 - F1 degenerates.  Geometry as in rprsym.Manipulator.kernel_geometry.
-    Returns shape (..., 3).
+    Parameters
+    ----------
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    rho1, rho2, rho3 : array_like
+        Leg length(s) |A_i B_i| (length unit), > 0.
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        (X, Y, D) (length unit^3, ^3, ^2); D = 0 where the linear system of F2 - F1 = F3 - F1 = 0
+        degenerates.
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 39 operations after common-subexpression elimination.
     """

@@ -14,10 +14,29 @@ def _stack(*outputs):
 
 
 def leg_lengths(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
-    """Inverse kinematics: leg lengths (rho1, rho2, rho3) of the pose (x, y, alpha).
+    """Inverse kinematics: the leg lengths of the pose (x, y, alpha).
 
-    x, y: position of B1 (length unit); alpha: angle of B1->B2, radians; geometry as in rprsym.Manipulator.kernel_geometry.
-    Broadcasts; returns shape (..., 3).
+    Parameters
+    ----------
+    x, y : array_like
+        Position of B1 in the base frame (length unit).
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        (rho1, rho2, rho3) = (|B1 - A1|, |B2 - A2|, |B3 - A3|), length unit.
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 32 operations after common-subexpression elimination.
     """
@@ -27,9 +46,32 @@ def leg_lengths(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
 
 
 def constraint_residuals(x, y, alpha, rho1, rho2, rho3, a2x, a3x, a3y, d1, b3x, b3y):
-    """Eq. (1): F_i = |B_i - A_i|^2 - rho_i^2 for i = 1, 2, 3 (length unit squared).
+    """The constraint equations F(x, q) of Eq. (1) at a pose and joint vector.
 
-    Pose as in leg_lengths, rho the leg lengths; geometry as in rprsym.Manipulator.kernel_geometry.  Returns shape (..., 3).
+    Parameters
+    ----------
+    x, y : array_like
+        Position of B1 in the base frame (length unit).
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    rho1, rho2, rho3 : array_like
+        Leg length(s) |A_i B_i| (length unit), > 0.
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        F_i = |B_i - A_i|^2 - rho_i^2, i = 1, 2, 3 (length unit squared); zero where the pose
+        assembles with leg lengths rho.
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 32 operations after common-subexpression elimination.
     """
@@ -39,35 +81,77 @@ def constraint_residuals(x, y, alpha, rho1, rho2, rho3, a2x, a3x, a3y, d1, b3x, 
 
 
 def jacobian_a(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
-    """Matrix A of the velocity model A t + B qdot = 0, Eq. (2): A = dF/d(alpha, x, y).
+    """Matrix A of the velocity model A t + B qdot = 0, Eq. (2), with B = diag(-2 rho_i).
 
-    Columns follow t = [w, x_dot, y_dot] (B1 the operational point); B = diag(-2 rho_i).
-    geometry as in rprsym.Manipulator.kernel_geometry.  Returns shape (..., 3, 3).
+    Parameters
+    ----------
+    x, y : array_like
+        Position of B1 in the base frame (length unit).
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        A = dF/d(x, y, alpha): row i is 2 [u_i, (B_i - B1) x u_i] with u_i = B_i - A_i; columns in
+        the pose order (x, y, alpha), so t = (x_dot, y_dot, w), a cyclic permutation of the paper's
+        t = [w, c_dot] that leaves det(A) unchanged.
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 48 operations after common-subexpression elimination.
     """
     _c0 = 2*x
     _c1 = 2*y
-    _c2 = numpy.sin(alpha)
+    _c2 = numpy.cos(alpha)
     _c3 = _c2*d1
-    _c4 = numpy.cos(alpha)
-    _c5 = _c4*d1
-    _c6 = 2*_c5
-    _c7 = 2*_c3
-    _c8 = _c2*b3y
+    _c4 = 2*_c3
+    _c5 = numpy.sin(alpha)
+    _c6 = _c5*d1
+    _c7 = 2*_c6
+    _c8 = _c5*b3y
     _c9 = 2*_c8
-    _c10 = _c2*b3x
-    _c11 = _c4*b3y
+    _c10 = _c5*b3x
+    _c11 = _c2*b3y
     _c12 = 2*_c10 + 2*_c11
-    out = _stack(0, _c0, _c1, _c6*(_c3 + y) - _c7*(_c5 - a2x + x), _c0 + _c6 - 2*a2x, _c1 + _c7, -_c12*(_c4*b3x - _c8 - a3x + x) + (2*_c4*b3x - _c9)*(_c10 + _c11 - a3y + y), 2*_c4*b3x - _c9 - 2*a3x + 2*x, _c1 + _c12 - 2*a3y)
+    out = _stack(_c0, _c1, 0, _c0 + _c4 - 2*a2x, _c1 + _c7, _c4*(_c6 + y) - _c7*(_c3 - a2x + x), 2*_c2*b3x - _c9 - 2*a3x + 2*x, _c1 + _c12 - 2*a3y, -_c12*(_c2*b3x - _c8 - a3x + x) + (2*_c2*b3x - _c9)*(_c10 + _c11 - a3y + y))
     return out.reshape(out.shape[:-1] + (3, 3))
 
 
 def det_a(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
-    """det(A) in pose coordinates, = -8 rho1 rho2 rho3 Eq4 (proved in derivations/velocity_model.py).
+    """det(A) of Eq. (2) in pose coordinates: -8 rho1 rho2 rho3 Eq. (4).
 
-    Its sign is the aspect of the pose; zero on the singularity surface.  geometry as in rprsym.Manipulator.kernel_geometry.
-    Returns the broadcast shape.
+    Proved in derivations/velocity_model.py: det(A) = -8 rho1 rho2 rho3 Eq4(theta1, theta2, theta3).
+
+    Parameters
+    ----------
+    x, y : array_like
+        Position of B1 in the base frame (length unit).
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        det(A) (length unit^4): its sign is the aspect of the pose, zero on the singularity surface.
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 33 operations after common-subexpression elimination.
     """
@@ -80,7 +164,29 @@ def det_a(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
 
 
 def det_a_gradient(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
-    """Gradient of det(A) with respect to (x, y, alpha).  geometry as in rprsym.Manipulator.kernel_geometry.  Returns shape (..., 3).
+    """Gradient of det(A) with respect to the pose.
+
+    Parameters
+    ----------
+    x, y : array_like
+        Position of B1 in the base frame (length unit).
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        (d/dx, d/dy, d/dalpha) of det_a: length unit^3, length unit^3, length unit^4 per rad.
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 67 operations after common-subexpression elimination.
     """

@@ -14,11 +14,34 @@ def _stack(*outputs):
 
 
 def slice_function(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
-    """Slice singularity function S(rho1, theta1, alpha) = rho2 rho3 Eq4 = -det(A)/(8 rho1).
+    """The slice singularity function S(rho1, theta1, alpha) = rho2 rho3 Eq. (4) = -det(A)/(8 rho1).
 
-    rho1: leg 1 length; theta1: direction of leg 1 (B1 = rho1 (cos, sin)), radians; alpha:
-    platform angle, radians.  Zero exactly on the singular set when rho2 rho3 > 0.  Geometry as in rprsym.Manipulator.kernel_geometry.
-    Returns the broadcast shape (length unit squared).
+    Eq. (4) with the leg directions of Eq. (5) substituted and multiplied by rho2 rho3, which
+    removes every square root (Section IV, Step 1).
+
+    Parameters
+    ----------
+    rho1 : array_like
+        Leg length(s) |A_i B_i| (length unit), > 0.
+    theta1 : array_like
+        Direction(s) of the leg(s) A_i -> B_i from the x-axis (rad); B1 = rho1 (cos theta1, sin theta1).
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        S at the configuration (rho1, theta1, alpha): B1 = rho1 (cos theta1, sin theta1), platform angle alpha (length unit^3); zero exactly on the singular set where rho2 rho3 > 0.
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 35 operations after common-subexpression elimination.
     """
@@ -34,8 +57,31 @@ def slice_function(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
 
 
 def slice_function_gradient(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
-    """Gradient of slice_function with respect to (rho1, theta1, alpha).  Geometry as in rprsym.Manipulator.kernel_geometry.
-    Returns shape (..., 3).
+    """Gradient of slice_function with respect to the configuration (rho1, theta1, alpha).
+
+    Parameters
+    ----------
+    rho1 : array_like
+        Leg length(s) |A_i B_i| (length unit), > 0.
+    theta1 : array_like
+        Direction(s) of the leg(s) A_i -> B_i from the x-axis (rad); B1 = rho1 (cos theta1, sin theta1).
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        (dS/drho1, dS/dtheta1, dS/dalpha): length unit^2, then length unit^3 per rad twice.
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 82 operations after common-subexpression elimination.
     """
@@ -64,8 +110,31 @@ def slice_function_gradient(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
 
 
 def slice_leg_lengths(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
-    """Eq. (6): (rho2, rho3) of the configuration (rho1, theta1, alpha).  Geometry as in rprsym.Manipulator.kernel_geometry.
-    Returns shape (..., 2).
+    """Eq. (6): the leg lengths rho2, rho3 of a configuration (rho1, theta1, alpha).
+
+    Parameters
+    ----------
+    rho1 : array_like
+        Leg length(s) |A_i B_i| (length unit), > 0.
+    theta1 : array_like
+        Direction(s) of the leg(s) A_i -> B_i from the x-axis (rad); B1 = rho1 (cos theta1, sin theta1).
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+        (rho2, rho3) at the configuration (rho1, theta1, alpha): B1 = rho1 (cos theta1, sin theta1), platform angle alpha (length unit).
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 32 operations after common-subexpression elimination.
     """
@@ -77,7 +146,31 @@ def slice_leg_lengths(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
 
 
 def slice_leg_lengths_squared(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
-    """(rho2^2, rho3^2) of Eq. (6), without the square roots.  Geometry as in rprsym.Manipulator.kernel_geometry.  Returns shape (..., 2).
+    """Eq. (6) squared: (rho2^2, rho3^2), without square roots (valid on balls around rho = 0).
+
+    Parameters
+    ----------
+    rho1 : array_like
+        Leg length(s) |A_i B_i| (length unit), > 0.
+    theta1 : array_like
+        Direction(s) of the leg(s) A_i -> B_i from the x-axis (rad); B1 = rho1 (cos theta1, sin theta1).
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+        (rho2^2, rho3^2) (length unit squared).
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 28 operations after common-subexpression elimination.
     """
@@ -89,8 +182,31 @@ def slice_leg_lengths_squared(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
 
 
 def slice_leg_lengths_jacobian(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
-    """d(rho2, rho3)/d(rho1, theta1, alpha) of Eq. (6), rows rho2, rho3.  Geometry as in rprsym.Manipulator.kernel_geometry.
-    Returns shape (..., 2, 3).
+    """Jacobian of slice_leg_lengths: d(rho2, rho3)/d(rho1, theta1, alpha).
+
+    Parameters
+    ----------
+    rho1 : array_like
+        Leg length(s) |A_i B_i| (length unit), > 0.
+    theta1 : array_like
+        Direction(s) of the leg(s) A_i -> B_i from the x-axis (rad); B1 = rho1 (cos theta1, sin theta1).
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 2, 3)
+        Rows rho2, rho3; columns rho1 (dimensionless), theta1, alpha (length unit per rad).
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 69 operations after common-subexpression elimination.
     """
@@ -116,10 +232,30 @@ def slice_leg_lengths_jacobian(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y)
 
 
 def slice_alpha_fourier(rho1, theta1, a2x, a3x, a3y, d1, b3x, b3y):
-    """S as a trig polynomial in alpha: (A0, A1, B1, A2, B2) with
-    S = A0 + A1 cos(alpha) + B1 sin(alpha) + A2 cos(2 alpha) + B2 sin(2 alpha).
+    """S(rho1, theta1, .) as a trigonometric polynomial of degree 2 in alpha.
 
-    Geometry as in rprsym.Manipulator.kernel_geometry.  Returns shape (..., 5).
+    Parameters
+    ----------
+    rho1 : array_like
+        Leg length(s) |A_i B_i| (length unit), > 0.
+    theta1 : array_like
+        Direction(s) of the leg(s) A_i -> B_i from the x-axis (rad); B1 = rho1 (cos theta1, sin theta1).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 5)
+        (A0, A1, B1, A2, B2) with S = A0 + A1 cos(alpha) + B1 sin(alpha) + A2 cos(2 alpha)
+        + B2 sin(2 alpha) (length unit^3): at most 4 singular alphas per (rho1, theta1).
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 97 operations after common-subexpression elimination.
     """
@@ -145,7 +281,29 @@ def slice_alpha_fourier(rho1, theta1, a2x, a3x, a3y, d1, b3x, b3y):
 
 
 def slice_alpha_fourier_dtheta1(rho1, theta1, a2x, a3x, a3y, d1, b3x, b3y):
-    """d/dtheta1 of slice_alpha_fourier.  Geometry as in rprsym.Manipulator.kernel_geometry.  Returns shape (..., 5).
+    """Derivative of slice_alpha_fourier with respect to theta1.
+
+    Parameters
+    ----------
+    rho1 : array_like
+        Leg length(s) |A_i B_i| (length unit), > 0.
+    theta1 : array_like
+        Direction(s) of the leg(s) A_i -> B_i from the x-axis (rad); B1 = rho1 (cos theta1, sin theta1).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 5)
+        d(A0, A1, B1, A2, B2)/dtheta1 (length unit^3 per rad).
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 119 operations after common-subexpression elimination.
     """

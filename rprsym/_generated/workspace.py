@@ -14,9 +14,28 @@ def _stack(*outputs):
 
 
 def singularity_conic(alpha, a2x, a3x, a3y, d1, b3x, b3y):
-    """Coefficients (c_xx, c_xy, c_yy, c_x, c_y, c_1) of det(A) as a conic in the position (x, y)
-    of B1 at platform angle alpha (radians).  Geometry as in rprsym.Manipulator.kernel_geometry.
-    Returns shape (..., 6).
+    """det(A) as a conic in the position (x, y) of B1 at a fixed platform angle alpha.
+
+    Parameters
+    ----------
+    alpha : array_like
+        Platform angle: the angle of B1->B2 from the x-axis (rad).
+    a2x, a3x, a3y, d1, b3x, b3y : float or array_like
+        The geometry, ``Manipulator.kernel_geometry``: A2 = (a2x, 0), A3 = (a3x, a3y),
+        d1 = |B1B2| and B3 = (b3x, b3y) = d3 (cos beta, sin beta) in the platform frame.
+
+    Returns
+    -------
+    ndarray, shape (..., 6)
+        (c_xx, c_xy, c_yy, c_x, c_y, c_1) with det(A) = c_xx x^2 + c_xy x y + c_yy y^2 + c_x x + c_y y + c_1
+        (length unit^2, ^2, ^2, ^3, ^3, ^4).
+
+    Notes
+    -----
+    All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
+    and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
+    rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
+    a valid ball).
 
     Generated: 90 operations after common-subexpression elimination.
     """

@@ -1,0 +1,100 @@
+"""The generated numeric kernels, the public face of rprsym/_generated.
+
+Every kernel is a plain NumPy function generated from the SymPy derivations in
+derivations/ (never edited by hand; tests/test_derivations.py regenerates them and
+compares bytes).  Each takes its coordinates and then the geometry as keyword arguments,
+``**manipulator.kernel_geometry`` (a2x, a3x, a3y, d1, b3x, b3y); all arguments broadcast;
+lengths share the robot's unit, angles are radians; object arrays of python-flint ``arb``
+balls are accepted and give rigorous enclosures.  Poses are (x, y, alpha) in that order
+everywhere (B1 and the angle of B1->B2); configurations of a slice are (rho1, theta1, alpha)
+with B1 = rho1 (cos theta1, sin theta1).
+
+=============================  ===========================================================
+kernel                         what it computes (paper equation)
+=============================  ===========================================================
+concurrence                    Eq. (4) of the leg directions theta1, theta2, theta3
+leg_lengths                    inverse kinematics (rho1, rho2, rho3) of a pose
+constraint_residuals           Eq. (1), F_i = |B_i - A_i|^2 - rho_i^2
+jacobian_a                     A = dF/d(x, y, alpha) of Eq. (2)
+det_a, det_a_gradient          det(A) = -8 rho1 rho2 rho3 Eq. (4) and its pose gradient
+slice_function                 S(rho1, theta1, alpha) = rho2 rho3 Eq. (4) (Section IV)
+slice_function_gradient        dS/d(rho1, theta1, alpha)
+slice_leg_lengths              Eq. (6): (rho2, rho3) of a configuration
+slice_leg_lengths_squared      Eq. (6) squared (no square roots: safe on balls near 0)
+slice_leg_lengths_jacobian     d(rho2, rho3)/d(rho1, theta1, alpha)
+slice_alpha_fourier            S as a trigonometric polynomial of degree 2 in alpha
+slice_alpha_fourier_dtheta1    its theta1-derivative
+dk_fourier_matrix              direct kinematics: P(alpha) as a 7 x 10 matrix (RHO_MONOMIALS)
+platform_position              B1 = (X/D, Y/D) at a root of P
+singularity_conic              det(A) as a conic in (x, y) at fixed alpha
+=============================  ===========================================================
+
+`DERIVATIONS` names the derivation scripts; `derivation_checks()` and `latex_fragments()`
+return what they recorded when they generated these kernels (the exact checks, and the
+equations as LaTeX for the report).
+"""
+
+import json
+import pathlib
+
+from ._generated.concurrence import concurrence
+from ._generated.direct_kinematics import RHO_MONOMIALS, dk_fourier_matrix, platform_position
+from ._generated.pose import constraint_residuals, det_a, det_a_gradient, jacobian_a, leg_lengths
+from ._generated.slice import (
+    slice_alpha_fourier,
+    slice_alpha_fourier_dtheta1,
+    slice_function,
+    slice_function_gradient,
+    slice_leg_lengths,
+    slice_leg_lengths_jacobian,
+    slice_leg_lengths_squared,
+)
+from ._generated.workspace import singularity_conic
+
+# The derivation scripts (derivations/<name>.py), in the order they build on each other.
+DERIVATIONS = ("concurrence", "velocity_model", "elimination", "workspace_conic")
+GENERATED = pathlib.Path(__file__).resolve().parent / "_generated"
+_TEX = GENERATED / "tex"
+
+RHO_MONOMIALS.setflags(write=False)
+
+
+def derivation_checks():
+    """{script: {check: passed}}: the exact checks each derivation recorded when it ran."""
+    return {name: json.loads((_TEX / f"{name}.json").read_text())["checks"] for name in DERIVATIONS}
+
+
+def latex_fragments():
+    """{script: LaTeX text}: each derivation's equations, printed by sympy.latex."""
+    return {name: (_TEX / f"{name}.tex").read_text() for name in DERIVATIONS}
+
+
+def sympy_version():
+    """The SymPy version that generated the kernels (from their headers)."""
+    header = (GENERATED / "pose.py").read_text().splitlines()[:6]
+    return next((line.split("SymPy ")[1].split(";")[0] for line in header if "SymPy " in line), None)
+
+
+__all__ = [
+    "DERIVATIONS",
+    "RHO_MONOMIALS",
+    "concurrence",
+    "constraint_residuals",
+    "derivation_checks",
+    "det_a",
+    "det_a_gradient",
+    "dk_fourier_matrix",
+    "jacobian_a",
+    "latex_fragments",
+    "leg_lengths",
+    "platform_position",
+    "singularity_conic",
+    "slice_alpha_fourier",
+    "slice_alpha_fourier_dtheta1",
+    "slice_function",
+    "slice_function_gradient",
+    "slice_leg_lengths",
+    "slice_leg_lengths_jacobian",
+    "slice_leg_lengths_squared",
+    "sympy_version",
+]
