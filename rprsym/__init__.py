@@ -1,19 +1,22 @@
 """rprsym: singularities of planar 3-RPR parallel manipulators (Zein, Wenger, Chablat).
 
-The numeric code runs on kernels generated from the SymPy derivations in
-derivations/ (rprsym/_generated); it never imports SymPy.
+The numeric code runs on kernels generated from the SymPy derivations in derivations/
+(rprsym.kernels); it never imports SymPy.  `Robot` binds them to one geometry and keeps
+its caches; every function taking a robot also accepts a `Manipulator`.
 """
 
+from . import kernels, trigpoly
 from .errors import (
     GeometryFileError,
     InvalidGeometryError,
     InvalidJointVectorError,
+    InvalidLengthError,
     InvalidPoseError,
     RprsymError,
 )
-from . import trigpoly
 from .geometry import Manipulator
 from .kinematics import AssemblyMode, aspect, det_a, direct_kinematics, direct_kinematics_batch, leg_lengths
+from .model import Robot
 
 __version__ = "0.1.0"
 __all__ = [
@@ -21,13 +24,16 @@ __all__ = [
     "GeometryFileError",
     "InvalidGeometryError",
     "InvalidJointVectorError",
+    "InvalidLengthError",
     "InvalidPoseError",
     "Manipulator",
+    "Robot",
     "RprsymError",
     "aspect",
     "det_a",
     "direct_kinematics",
     "direct_kinematics_batch",
+    "kernels",
     "leg_lengths",
     "trigpoly",
 ]

@@ -25,13 +25,12 @@ silently.
 """
 
 import dataclasses
-import math
 
 import numpy as np
 
-from ._generated import slice as _slice
 from .errors import RprsymError
 from .kinematics import direct_kinematics
+from .model import Robot
 
 INITIAL_SPLITS = 48  # of theta1 and of alpha
 MAX_BOXES = 400_000
@@ -45,7 +44,8 @@ class InvalidBoxError(RprsymError, ValueError):
 class Certificate:
     """Result of `box`.
 
-    status : "certified" | "refuted" | "undecided"
+    status : "certified" (no singular pose in the box, proved), "refuted" (a verified
+        singular pose in it: the witness) or "undecided" (the budget ran out)
     boxes : number of sub-boxes examined
     witness : joint vector (rho1, rho2, rho3) of a verified singular pose in the box, or None
     witness_pose : its pose (x, y, alpha), or None
@@ -106,12 +106,14 @@ def _certain(balls, op):
 
 
 class _Problem:
-    def __init__(self, manipulator, lo, hi):
-        self.m, self.geo, self.lo, self.hi = manipulator, manipulator.kernel_geometry, lo, hi
+    def __init__(self, robot, lo, hi):
+        self.k, self.lo, self.hi = robot.kernels, lo, hi
+        # config-space distances: rho1 in units of L, angles in rad
+        self.units = np.array([robot.length_scale, 1.0, 1.0])
 
     def legs_outside(self, X):
         """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously)."""
-        r = _slice.slice_leg_lengths_squared(*X, **self.geo)  # no square roots: valid balls near rho = 0
+        r = self.k.slice_leg_lengths_squared(*X)  # no square roots: valid balls near rho = 0
         out = np.zeros(len(X[0]), dtype=bool)
         for k, i in ((0, 1), (1, 2)):
             b = r[:, k]
@@ -120,24 +122,24 @@ class _Problem:
 
     def singular_free(self, X, mids, widths):
         """Sub-boxes where S certainly has no zero; also the split scores |grad S| * width."""
-        naive = _slice.slice_function(*X, **self.geo)
-        grad = _slice.slice_function_gradient(*X, **self.geo)
-        at_mid = _slice.slice_function(*[_points(m) for m in mids], **self.geo)
+        naive = self.k.slice_function(*X)
+        grad = self.k.slice_function_gradient(*X)
+        at_mid = self.k.slice_function(*[_points(m) for m in mids])
         offsets = [_balls(-w / 2, w / 2) for w in widths]
         mv = at_mid + sum(grad[:, j] * offsets[j] for j in range(3))
         free = np.zeros(len(naive), dtype=bool)
         for s in (naive, mv):
             free |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
         # Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j.
-        J = np.abs(_slice.slice_leg_lengths_jacobian(*mids, **self.geo)).sum(axis=1)
+        J = np.abs(self.k.slice_leg_lengths_jacobian(*mids)).sum(axis=1)
         J[:, 0] += 1.0
         return free, J * np.column_stack(widths)
 
     def float_state(self, points):
         """S and 'leg lengths in the box' at float points (n, 3)."""
         r1, t1, a = points.T
-        s = _slice.slice_function(r1, t1, a, **self.geo)
-        legs = _slice.slice_leg_lengths(r1, t1, a, **self.geo)
+        s = self.k.slice_function(r1, t1, a)
+        legs = self.k.slice_leg_lengths(r1, t1, a)
         inside = (r1 >= self.lo[0]) & (r1 <= self.hi[0])
         for k, i in ((0, 1), (1, 2)):
             inside &= (legs[:, k] >= self.lo[i]) & (legs[:, k] <= self.hi[i])
@@ -157,29 +159,29 @@ class _Problem:
             else:
                 q = mid
         # verify: certain opposite signs at the ends of a tiny segment whose enclosure is in the box
-        d = q - p
+        d = (q - p) / self.units
         unit = d / np.max(np.abs(d)) if np.any(d) else np.array([0.0, 1.0, 0.0])
-        a_end, b_end = p - 1e-9 * unit, q + 1e-9 * unit
-        s_a, s_b = (_slice.slice_function(*_points(e), **self.geo).item() for e in (a_end, b_end))
+        a_end, b_end = p - 1e-9 * unit * self.units, q + 1e-9 * unit * self.units
+        s_a, s_b = (self.k.slice_function(*_points(e)).item() for e in (a_end, b_end))
         if not ((s_a > 0 and s_b < 0) or (s_a < 0 and s_b > 0)):
             return None
         X = [_balls(np.array([min(u, v)]), np.array([max(u, v)])) for u, v in zip(a_end, b_end)]
         if not (X[0][0] >= self.lo[0] and X[0][0] <= self.hi[0]):
             return None
-        legs = _slice.slice_leg_lengths_squared(*X, **self.geo)[0]
+        legs = self.k.slice_leg_lengths_squared(*X)[0]
         if not all(legs[k] >= self.lo[i] ** 2 and legs[k] <= self.hi[i] ** 2 for k, i in ((0, 1), (1, 2))):
             return None
         z = 0.5 * (p + q)
-        legs = _slice.slice_leg_lengths(*z, **self.geo)
+        legs = self.k.slice_leg_lengths(*z)
         return z, (float(z[0]), float(legs[0]), float(legs[1]))
 
 
-def box(manipulator, center, half_widths, max_boxes=MAX_BOXES):
+def box(robot, center, half_widths, max_boxes=MAX_BOXES):
     """Certify, refute or leave undecided that the box center +/- half_widths is singularity-free.
 
     Parameters
     ----------
-    manipulator : Manipulator
+    robot : Robot or Manipulator
     center, half_widths : sequences of 3 floats
         The joint-space box prod [c_i - h_i, c_i + h_i] (length unit), inside rho_i > 0.
     max_boxes : int
@@ -189,9 +191,10 @@ def box(manipulator, center, half_widths, max_boxes=MAX_BOXES):
     -------
     Certificate
     """
+    robot = Robot.of(robot)
     c, h = check_box(center, half_widths)
     lo, hi = c - h, c + h
-    problem = _Problem(manipulator, lo, hi)
+    problem = _Problem(robot, lo, hi)
     edges = np.linspace(-np.pi, np.pi, INITIAL_SPLITS + 1)
     T0, A0 = np.meshgrid(np.arange(INITIAL_SPLITS), np.arange(INITIAL_SPLITS), indexing="ij")
     box_lo = np.column_stack([np.full(T0.size, lo[0]), edges[T0.ravel()], edges[A0.ravel()]])
@@ -214,10 +217,10 @@ def box(manipulator, center, half_widths, max_boxes=MAX_BOXES):
         found = _refute(problem, box_lo, box_hi, mids)
         if found is not None:
             z, rho = found
-            pose = (float(z[0] * math.cos(z[1])), float(z[0] * math.sin(z[1])), float(np.mod(z[2] + np.pi, 2 * np.pi) - np.pi))
+            pose = tuple(map(float, robot.pose_of(z)))
             return Certificate("refuted", examined, rho, pose, None, tuple(c), tuple(h))
         box_lo, box_hi = _split(box_lo, box_hi, np.argmax(score, axis=1) if len(score) else np.zeros(0, int))
-    modes = len(direct_kinematics(manipulator, c))
+    modes = len(direct_kinematics(robot, c))
     return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h))
 
 

@@ -6,19 +6,18 @@ derivation check exits with code 1.
 """
 
 import argparse
-import importlib
 import json
 import math
-import pathlib
 import sys
 
 import numpy as np
 
 from .errors import RprsymError
 from .geometry import Manipulator
+from .jsonable import plain
 from .kinematics import aspect, det_a, direct_kinematics, leg_lengths
-
-DERIVATIONS = ("concurrence", "velocity_model", "elimination", "workspace_conic")
+from .markup import to_text
+from .model import Robot
 
 
 class UsageError(RprsymError):
@@ -52,37 +51,25 @@ def table(headers, rows):
     return "\n".join([line(headers), line(["-" * w for w in widths])] + [line(r) for r in cells])
 
 
-def _geometry(args):
-    return Manipulator.from_toml(args.geometry) if args.geometry else Manipulator.paper()
+def _robot(args):
+    """The robot of --geometry (default: the paper's)."""
+    return Robot(Manipulator.from_toml(args.geometry) if args.geometry else Manipulator.paper())
 
 
 def _emit(args, payload, text):
     print(json.dumps(payload, indent=2, sort_keys=True) if args.json else text)
 
 
-def _derivations_dir():
-    path = pathlib.Path(__file__).resolve().parent.parent / "derivations"
-    if not path.is_dir():
-        raise RprsymError(f"rprsym derive needs the source checkout: no derivations/ at {path}")
-    return path
-
-
 def cmd_derive(args):
-    try:
-        import sympy
-    except ImportError:
-        raise RprsymError("rprsym derive needs SymPy: pip install 'rprsym[derive]'") from None
-    path = _derivations_dir()
-    sys.path.insert(0, str(path))
-    try:
-        results = {}
-        for name in DERIVATIONS:
-            derivation = importlib.import_module(name).derive()
-            results[name] = derivation.checks
-            if args.write:
-                derivation.write()
-    finally:
-        sys.path.remove(str(path))
+    from .derive import run
+
+    results = {}
+    for name, derivation in run().items():  # RprsymError without SymPy
+        results[name] = derivation.checks
+        if args.write:
+            derivation.write()
+    import sympy
+
     flat = {check: ok for checks in results.values() for check, ok in checks.items()}
     payload = {"checks": flat, "derivations": results, "sympy": sympy.__version__, "passed": all(flat.values())}
     rows = [(name, "PASS" if ok else "FAIL", check) for name, checks in results.items() for check, ok in checks.items()]
@@ -91,23 +78,23 @@ def cmd_derive(args):
 
 
 def cmd_ik(args):
-    m = _geometry(args)
+    m = _robot(args)
     pose = [args.x, args.y, args.alpha]
     rho = leg_lengths(m, pose)
     det = float(det_a(m, pose))
     sign = int(aspect(m, pose))
-    payload = {"pose": pose, "rho": rho.tolist(), "det_a": det, "det_sign": sign, "geometry": m.name}
+    payload = {"pose": pose, "rho": rho.tolist(), "det_a": det, "det_sign": sign, "geometry": m.manipulator.name}
     text = table(["rho1", "rho2", "rho3", "det A", "aspect"], [(*map(float, rho), det, f"{sign:+d}")])
     _emit(args, payload, text)
     return 0
 
 
 def cmd_dk(args):
-    m = _geometry(args)
+    m = _robot(args)
     rho = [args.rho1, args.rho2, args.rho3]
     modes = direct_kinematics(m, rho)
     solutions = [{"x": s.x, "y": s.y, "alpha": s.alpha, "det_sign": s.det_sign} for s in modes]
-    payload = {"rho": rho, "solutions": solutions, "geometry": m.name}
+    payload = {"rho": rho, "solutions": solutions, "geometry": m.manipulator.name}
     rows = [(i + 1, s.x, s.y, s.alpha, math.degrees(s.alpha), f"{s.det_sign:+d}") for i, s in enumerate(modes)]
     text = f"{len(modes)} assembly mode(s) at rho = {rho}\n" + table(
         ["#", "x", "y", "alpha [rad]", "alpha [deg]", "aspect"], rows
@@ -129,14 +116,14 @@ def _positive_int(text):
 def cmd_slice(args):
     from . import plots, slices
 
-    m = _geometry(args)
+    m = _robot(args)
     if args.plot:
         plots.check_path(args.plot)
     s = slices.trace(m, args.rho1)
     regions = slices.regions(s, resolution=args.resolution)
     payload = {
         "rho1": s.rho1,
-        "geometry": m.name,
+        "geometry": m.manipulator.name,
         "branches": [b.points.tolist() for b in s.branches],
         "cusps": [list(c.rho[1:]) for c in s.cusps],
         "turning_points": s.turning_points.tolist(),
@@ -160,12 +147,13 @@ def cmd_slice(args):
 def cmd_surface(args):
     from . import plots, surface
 
-    m = _geometry(args)
+    m = _robot(args)
     if args.mesh:
         surface.check_mesh_path(args.mesh)
     if args.plot:
         plots.check_path(args.plot)
-    surf = surface.build(m, (args.rho1_min, args.rho1_max), slices=args.slices, levels=args.levels, progress=not args.json)
+    rho1_max = args.rho1_max if args.rho1_max is not None else surface.DEFAULT_RANGE * m.length_scale
+    surf = surface.build(m, (args.rho1_min, rho1_max), slices=args.slices, levels=args.levels, progress=not args.json)
     residual = float(surface.residuals(surf).max()) if len(surf.vertices) else 0.0
     written = {}
     if args.mesh:
@@ -176,9 +164,9 @@ def cmd_surface(args):
         written["plot"] = str(plots.save(plots.surface_figure(surf), args.plot))
     payload = {
         "rho1_range": list(surf.rho1_range),
-        "geometry": m.name,
+        "geometry": m.manipulator.name,
         "slices": len(surf.slices),
-        "points": int(len(surf.points())),
+        "points": int(len(surf.points)),
         "cusps": [list(c.rho) for s in surf.slices for c in s.cusps],
         "vertices": int(len(surf.vertices)),
         "faces": int(len(surf.faces)),
@@ -198,41 +186,39 @@ def cmd_surface(args):
     return 0
 
 
-def _distance_payload(d):
-    return {"center": list(d.center), "distance": d.distance, "witness": list(d.witness), "contact": d.contact, "method": d.method, "certified": d.certified, "witness_pose": list(d.pose)}
+def _vector(v, digits=9):
+    return str([round(float(x), digits) for x in v])
 
 
 def cmd_distance(args):
-    from . import boxes
+    from . import distance
 
-    m = _geometry(args)
-    d = boxes.distance(m, [args.q1, args.q2, args.q3], method=args.method, resolution=args.resolution)
-    rows = [("centre", str(list(d.center))), ("distance", d.distance), ("witness (rho)", str([round(v, 9) for v in d.witness])),
-            ("witness pose (x, y, alpha)", str([round(v, 9) for v in d.pose])), ("contact", d.contact), ("method", d.method),
-            ("certified (exact to 1e-6)", str(d.certified))]
-    _emit(args, _distance_payload(d), table(["quantity", "value"], rows))
+    m = _robot(args)
+    d = distance.distance(m, [args.q1, args.q2, args.q3], method=args.method, resolution=args.resolution)
+    rows = [("centre", _vector(d.center)), ("distance", d.distance), ("witness (rho)", _vector(d.witness)),
+            ("witness pose (x, y, alpha)", _vector(d.pose)), ("contact", d.contact), ("method", d.method),
+            (f"proof that d is exact to {distance.CERTIFY_GAP:g}", d.status)]
+    _emit(args, plain(d), table(["quantity", "value"], rows))
     return 0
 
 
 def cmd_box(args):
     from . import boxes
 
-    m = _geometry(args)
+    m = _robot(args)
     start = [args.q1, args.q2, args.q3]
     if args.shape == "cube":
         b = boxes.optimize_cube(m, start, optimizer=args.optimizer, method=args.method, margin=args.margin,
                                 step=args.step, reduction=args.reduction, final_step=args.final_step)
     else:
-        b = boxes.optimize_box(m, start, free_center=args.optimizer == "global", margin=args.margin, final_step=args.final_step)
-    payload = {"start": list(b.start), "center": list(b.center), "distance": b.distance.distance, "half_widths": list(b.half_widths),
-               "joint_limits": [list(l) for l in b.joint_limits], "certified": b.certified, "contact": b.distance.contact,
-               "witness": list(b.distance.witness), "shape": b.shape, "optimizer": b.optimizer, "margin": b.margin,
-               "modes": b.certificate.modes if b.certificate else None}
-    rows = [("start", str(list(b.start))), ("optimized centre", str([round(v, 6) for v in b.center])),
+        b = boxes.optimize_box(m, start, free_center=args.optimizer == "global", margin=args.margin)
+    payload = plain(b)
+    rows = [("start", _vector(b.start, 6)), ("optimized centre", _vector(b.center, 6)),
             ("exact distance d (before margin)", b.distance.distance), ("contact", b.distance.contact),
-            ("half-widths (d - s) w", str([round(v, 6) for v in b.half_widths]))]
+            ("margin s", b.margin), ("half-widths (d - s) w", _vector(b.half_widths, 6))]
     rows += [(f"rho{i + 1} limits", f"[{lo:.6f}, {hi:.6f}]") for i, (lo, hi) in enumerate(b.joint_limits)]
-    rows += [("certified", str(b.certified)), ("assembly modes in the box", str(payload["modes"]))]
+    rows += [("certificate", f"{b.certificate.status} ({b.certificate.boxes} sub-boxes)"),
+             ("assembly modes in the box", str(b.certificate.modes) if b.certificate.modes is not None else "-")]
     _emit(args, payload, table(["quantity", "value"], rows))
     return 0
 
@@ -240,57 +226,29 @@ def cmd_box(args):
 def cmd_certify(args):
     from . import certify
 
-    m = _geometry(args)
+    m = _robot(args)
     c = certify.box(m, args.center, args.half_widths, max_boxes=args.budget)
-    payload = {"status": c.status, "witness": list(c.witness) if c.witness else None, "boxes": c.boxes, "modes": c.modes,
-               "witness_pose": list(c.witness_pose) if c.witness_pose else None, "center": list(c.center), "half_widths": list(c.half_widths)}
-    rows = [("status", c.status), ("sub-boxes examined", c.boxes), ("witness (rho)", str(payload["witness"])),
-            ("witness pose", str(payload["witness_pose"])), ("assembly modes", str(c.modes))]
-    _emit(args, payload, table(["quantity", "value"], rows))
+    rows = [("status", c.status), ("sub-boxes examined", c.boxes),
+            ("witness (rho)", _vector(c.witness) if c.witness else "-"),
+            ("witness pose", _vector(c.witness_pose) if c.witness_pose else "-"),
+            ("assembly modes", str(c.modes) if c.modes is not None else "-")]
+    _emit(args, plain(c), table(["quantity", "value"], rows))
     return 0
 
 
-def _example_rows(name, rows):
-    """Table rows (method, centre, distance, contact, certified) of one example, paper first."""
-    from .paper import PAPER
-
-    def fmt(c):
-        return "(" + ", ".join(f"{v:.4f}" for v in c) + ")"
-
-    hj_s, hj_s_exact = rows["hooke_jeeves_sampled"]
-    out = [
-        ("paper, at Q0", fmt(PAPER[f"{name}.Q0"]), PAPER[f"{name}.dmin_at_Q0"], "", ""),
-        ("sampled (res. 1), at Q0", fmt(rows["sampled_at_q0"].center), rows["sampled_at_q0"].distance, "", ""),
-        ("exact, at Q0", fmt(rows["exact_at_q0"].center), rows["exact_at_q0"].distance, rows["exact_at_q0"].contact, str(rows["exact_at_q0"].certified)),
-        ("paper, optimized", fmt(PAPER[f"{name}.center_optimized"]), PAPER[f"{name}.dmin_optimized"], "", ""),
-        ("exact at the paper's centre", fmt(rows["exact_at_published_center"].center), rows["exact_at_published_center"].distance,
-         rows["exact_at_published_center"].contact, str(rows["exact_at_published_center"].certified)),
-        ("paper's cube (d - s) certifies?", fmt(PAPER[f"{name}.center_optimized"]), PAPER[f"{name}.dmin_after_margin"], "",
-         rows["published_cube"].status),
-        ("Hooke-Jeeves, sampled (its value)", fmt(hj_s.x), hj_s.value, "", ""),
-        ("  exact distance of that centre", fmt(hj_s.x), hj_s_exact.distance, hj_s_exact.contact, str(hj_s_exact.certified)),
-        ("Hooke-Jeeves, exact", fmt(rows["hooke_jeeves_exact"].center), rows["hooke_jeeves_exact"].distance.distance,
-         rows["hooke_jeeves_exact"].distance.contact, str(rows["hooke_jeeves_exact"].certified)),
-        ("global (DE + Hooke-Jeeves)", fmt(rows["global"].center), rows["global"].distance.distance,
-         rows["global"].distance.contact, str(rows["global"].certified)),
-    ]
-    return out
-
-
 def cmd_examples(args):
-    from . import boxes
-    from .paper import PAPER
-
     from tqdm import tqdm
 
-    m = Manipulator.paper()
+    from . import examples
+
+    m = _robot(args)
+    settings = examples.Settings.scaled(m)
     payload, text = {}, []
-    for name in tqdm(("ex1", "ex2"), desc="examples", unit="example", disable=args.json):
-        rows = boxes.example(m, PAPER[f"{name}.Q0"], published=(PAPER[f"{name}.center_optimized"], PAPER[f"{name}.dmin_optimized"]))
-        table_rows = _example_rows(name, rows)
-        payload[name] = [dict(zip(["method", "center", "distance", "contact", "certified"], r)) for r in table_rows]
-        payload[name + "_published_cube_witness"] = list(rows["published_cube"].witness or [])
-        text.append(f"Example {name[-1]}: Q0 = {PAPER[f'{name}.Q0']}\n" + table(["method", "centre", "d", "contact", "certified"], table_rows))
+    for e in tqdm(examples.paper_examples(m), desc="examples", unit="example", disable=args.json):
+        summary = examples.summary(e, examples.run(m, e, settings))
+        payload[e.name] = summary
+        rows = [[to_text(c) for c in row] for row in examples.comparison(summary, settings.resolution)]
+        text.append(f"Example {e.name[2:]}: Q0 = {_vector(e.q0, 6)}\n" + table([to_text(c) for c in examples.COLUMNS], rows))
     _emit(args, payload, "\n\n".join(text))
     return 0
 
@@ -301,7 +259,7 @@ def cmd_reproduce(args):
     q0s = [args.q0[i:i + 3] for i in range(0, len(args.q0), 3)] if args.q0 else None
     if args.q0 and len(args.q0) % 3:
         raise UsageError(f"--q0 takes 3 numbers per centre, got {len(args.q0)}")
-    outcome = reproduce(_geometry(args), args.out, q0s, progress=not args.json, pdf=not args.no_pdf)
+    outcome = reproduce(_robot(args), args.out, q0s, progress=not args.json, pdf=not args.no_pdf)
     res, t = outcome.results, outcome.timings
     rows = []
     for name, e in res["examples"].items():
@@ -327,7 +285,7 @@ def _fmt_vec(v):
 def cmd_workspace(args):
     from . import plots, workspace
 
-    m = _geometry(args)
+    m = _robot(args)
     if args.plot:
         plots.check_path(args.plot)
     im = workspace.image(m, args.center, args.half_widths, grid=args.grid)
@@ -359,13 +317,13 @@ def cmd_sweep(args):
     params = dict(design.parse_param(p) for p in args.param)
     if len(params) != len(args.param):
         raise RprsymError("a parameter is given twice")
-    base = _geometry(args)
-    settings = design.Settings(margin=args.margin)
+    base = _robot(args).manipulator
+    settings = design.Settings(margin=args.margin_fraction)
     rows = design.sweep(params, settings, backend=args.backend, out_dir=args.out, workers=args.workers,
                         scheduler=args.scheduler, progress=not args.json, base=base)
     if args.out and len(params) == 2:
         x, y = list(params)
-        plots.save(design.map_figure(rows, x, y, base=base), f"{args.out}/sweep_map.png")
+        plots.save(plots.sweep_map(rows, x, y, base), f"{args.out}/sweep_map.png")
     names = list(params)
     table_rows = [tuple(r[n] for n in names) + (r["status"], r["half_width"] if r["half_width"] != "" else "",
                   float(r["seconds"]), r["reason"][:60]) for r in rows]
@@ -403,7 +361,7 @@ def build_parser():
 
     p = sub.add_parser("surface", parents=[common], help="the joint-space singularity surface for rho1 in (A, B]")
     p.add_argument("--rho1-min", type=_number, default=0.0)
-    p.add_argument("--rho1-max", type=_number, default=50.0)
+    p.add_argument("--rho1-max", type=_number, help="default 2.4 L, L the robot's length scale (50 for the paper's robot)")
     p.add_argument("--slices", type=_positive_int, default=50, help="traced slices (default 50)")
     p.add_argument("--levels", type=_positive_int, default=100, help="rho1 levels of the mesh (default 100)")
     p.add_argument("--mesh", metavar="FILE", help="write the mesh (.ply, .stl, .obj)")
@@ -415,7 +373,7 @@ def build_parser():
     for name in ("q1", "q2", "q3"):
         p.add_argument(name, type=_number)
     p.add_argument("--method", choices=["exact", "sampled"], default="exact")
-    p.add_argument("--resolution", type=_number, default=0.5, help="sampled surface spacing (default 0.5)")
+    p.add_argument("--resolution", type=_number, help="sampled surface spacing (default L / 40, L the robot's length scale)")
     p.set_defaults(func=cmd_distance)
 
     p = sub.add_parser("box", parents=[common], help="maximal singularity-free cube or box and its joint limits")
@@ -424,10 +382,10 @@ def build_parser():
     p.add_argument("--optimizer", choices=["hooke-jeeves", "global"], default="hooke-jeeves")
     p.add_argument("--shape", choices=["cube", "box"], default="cube")
     p.add_argument("--method", choices=["exact", "sampled"], default="exact", help="distance for Hooke-Jeeves")
-    p.add_argument("--margin", type=_number, default=0.1, help="security value s of Eq. (9) (default 0.1)")
-    p.add_argument("--step", type=_number, default=1.0, help="Hooke-Jeeves initial step")
-    p.add_argument("--reduction", type=_number, default=0.5, help="Hooke-Jeeves step reduction factor")
-    p.add_argument("--final-step", type=_number, default=1e-3, help="Hooke-Jeeves final step")
+    p.add_argument("--margin", type=_number, help="security value s of Eq. (9) (default L / 200, L the robot's length scale)")
+    p.add_argument("--step", type=_number, help="Hooke-Jeeves initial step (default L / 20)")
+    p.add_argument("--reduction", type=_number, default=0.5, help="Hooke-Jeeves step reduction factor (default 0.5)")
+    p.add_argument("--final-step", type=_number, help="Hooke-Jeeves final step (default L / 20000)")
     p.set_defaults(func=cmd_box)
 
     p = sub.add_parser("workspace", parents=[common], help="DK images of a joint-space box: components, aspects, regular workspace")
@@ -443,11 +401,12 @@ def build_parser():
     p.add_argument("--backend", choices=["serial", "processes", "dask"], default="serial")
     p.add_argument("--scheduler", metavar="ADDRESS", help="dask scheduler address (default: a local cluster)")
     p.add_argument("--workers", type=_positive_int, default=2)
-    p.add_argument("--margin", type=_number, default=0.1)
+    p.add_argument("--margin-fraction", type=_number, default=0.005,
+                   help="security value s of Eq. (9) as a fraction of each robot's length scale L (default 0.005)")
     p.add_argument("--out", metavar="DIR", help="write sweep.csv, sweep.jsonl (resumable) and the map")
     p.set_defaults(func=cmd_sweep)
 
-    p = sub.add_parser("examples", parents=[common], help="Examples 1 and 2 of Section V.B, paper vs computed")
+    p = sub.add_parser("examples", parents=[common], help="Examples 1 and 2 of Section V.B, paper vs computed (Q0 scaled to another robot)")
     p.set_defaults(func=cmd_examples)
 
     p = sub.add_parser("reproduce", parents=[common], help="the whole paper: report.tex/pdf, offline index.html, results.json, figures")

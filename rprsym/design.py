@@ -8,8 +8,10 @@ range [0.2 L, 2.5 L]^3 (L the robot's size), by rprsym.boxes.optimize_cube with 
 the exact one) and its certificate.  A geometry that is invalid, or whose
 computation fails, becomes a row with the reason; the sweep never crashes on one.
 
-Back-ends: "serial"; "processes" (concurrent.futures); "dask" (dask.distributed:
-a LocalCluster, or a scheduler address for a real cluster).  Rows are written to
+Every length setting is a fraction of each geometry's L, so a sweep over `scale` compares
+like with like.  Back-ends: "serial"; "processes" (concurrent.futures); "dask"
+(dask.distributed: a LocalCluster, or a scheduler address for a real cluster); each
+geometry runs with one thread (rprsym.threads.single).  Rows are written to
 `sweep.csv` and `sweep.jsonl` in the output folder; a rerun skips the geometries
 already there (resumable).  Every number a row holds except its timing depends only
 on the geometry and the settings, so all back-ends give the same table.
@@ -25,6 +27,7 @@ import time
 
 import numpy as np
 
+from . import boxes, threads
 from .errors import RprsymError
 from .geometry import LENGTH_FIELDS, Manipulator
 
@@ -38,11 +41,15 @@ class InvalidSweepError(RprsymError, ValueError):
 
 @dataclasses.dataclass(frozen=True)
 class Settings:
-    """Per-geometry computation settings (all of them enter the result)."""
+    """Per-geometry computation settings (all of them enter the result).
 
-    margin: float = 0.1
-    resolution: float = 1.0  # sampled surface for the global search
-    final_step: float = 0.05  # Hooke-Jeeves polish on the exact distance
+    margin, resolution, final_step : fractions of each geometry's length scale L (for the
+    paper's robot, L = 20.84: margin 0.104, resolution 1.04, final step 0.052).
+    """
+
+    margin: float = 0.005  # security value s of Eq. (9)
+    resolution: float = 0.05  # sampled surface for the global search
+    final_step: float = 0.0025  # Hooke-Jeeves polish on the exact distance
     seed: int = 0
     starts: int = 1  # polished starts besides the initial centre
     generations: int = 12  # differential evolution
@@ -99,19 +106,15 @@ def geometry(point, base=None):
 def evaluate(point, settings=Settings(), base=None):
     """One result row for a grid point (never raises).
 
-    BLAS runs on one thread here, as in a dask worker: a threaded BLAS may round a
-    matrix product differently with the thread count, and the table must not depend
-    on the back-end.
+    It runs with one thread (rprsym.threads.single), as every back-end's worker does: a
+    threaded BLAS may round a matrix product differently with the thread count, and the
+    table must not depend on the back-end.
     """
-    from threadpoolctl import threadpool_limits
-
-    with threadpool_limits(limits=1, user_api="blas"):
+    with threads.single():
         return _evaluate(point, settings, base)
 
 
 def _evaluate(point, settings, base):
-    from . import boxes
-
     row = {k: point.get(k, "") for k in PARAMETERS}
     start = time.perf_counter()
     try:
@@ -120,8 +123,8 @@ def _evaluate(point, settings, base):
         bounds = [(0.2 * L, 2.5 * L)] * 3
         centre = [1.35 * L] * 3
         search = {"starts": settings.starts, "maxiter": settings.generations, "popsize": settings.population}
-        b = boxes.optimize_cube(m, centre, "global", margin=settings.margin, resolution=settings.resolution,
-                                final_step=settings.final_step, bounds=bounds, seed=settings.seed, search=search)
+        b = boxes.optimize_cube(m, centre, "global", margin=settings.margin * L, resolution=settings.resolution * L,
+                                final_step=settings.final_step * L, bounds=bounds, seed=settings.seed, search=search)
         row.update(status=b.certificate.status, reason="", center1=b.center[0], center2=b.center[1], center3=b.center[2],
                    distance=b.distance.distance, half_width=b.half_widths[0], modes=b.certificate.modes if b.certificate.modes is not None else "")
     except RprsymError as exc:
@@ -232,29 +235,3 @@ def optimize(bounds, settings=Settings(), maxiter=5, popsize=6, seed=0, base=Non
 
     res = differential_evolution(score, [bounds[n] for n in names], maxiter=maxiter, popsize=popsize, seed=seed, polish=False, init="sobol")
     return cache[tuple(res.x)]
-
-
-def map_figure(rows, x, y, value="half_width", base=None):
-    """Objective over two swept parameters, the base (paper) robot marked."""
-    import matplotlib.pyplot as plt
-
-    from . import plots  # noqa: F401  (selects the headless backend)
-
-    xs = sorted({float(r[x]) for r in rows})
-    ys = sorted({float(r[y]) for r in rows})
-    Z = np.full((len(ys), len(xs)), np.nan)
-    for r in rows:
-        if r["status"] == "certified":
-            Z[ys.index(float(r[y])), xs.index(float(r[x]))] = float(r[value])
-    fig, ax = plt.subplots(figsize=(6.4, 5.2))
-    dx = (xs[1] - xs[0]) / 2 if len(xs) > 1 else 0.5
-    dy = (ys[1] - ys[0]) / 2 if len(ys) > 1 else 0.5
-    im = ax.imshow(Z, origin="lower", extent=(xs[0] - dx, xs[-1] + dx, ys[0] - dy, ys[-1] + dy), aspect="auto", cmap="viridis")
-    fig.colorbar(im, ax=ax, label="certified cube half-width" if value == "half_width" else value)
-    base = base or Manipulator.paper()
-    ax.plot([getattr(base, x)], [getattr(base, y)], "r*", ms=14, label="the paper's robot")
-    ax.set_xlabel(x)
-    ax.set_ylabel(y)
-    ax.legend(loc="upper left")
-    ax.set_title("Largest certified singularity-free cube over the sweep")
-    return fig

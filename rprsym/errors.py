@@ -19,3 +19,7 @@ class InvalidPoseError(RprsymError, ValueError):
 
 class InvalidJointVectorError(RprsymError, ValueError):
     """A joint vector (rho1, rho2, rho3) that is not finite, not positive, or has the wrong shape."""
+
+
+class InvalidLengthError(RprsymError, ValueError):
+    """A length setting (resolution, step, margin, ...) that is not a finite number > 0."""

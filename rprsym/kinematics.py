@@ -22,20 +22,21 @@ with B1 = (X/D, Y/D).  Its real roots are isolated without a chart singularity:
 import concurrent.futures
 import dataclasses
 import functools
-import os
 
 import numpy as np
 
-from ._generated import direct_kinematics as _dk
-from ._generated import pose as _pose
-from .errors import InvalidJointVectorError, InvalidPoseError
+from . import threads as _threads
+from .angles import wrap
+from .errors import InvalidJointVectorError
 from .evaluate import evaluate
+from .model import Robot, check_joint_vectors, check_poses
 from .trigpoly import real_roots_batch
 
 MAX_MODES = 6
-# A solution is kept when |IK(pose) - rho| <= DK_TOLERANCE * max(1, max rho).  Newton on
-# Eq. (1) reaches ~1e-14 at regular poses; 1e-9 leaves room near double roots, where
-# the pose is only determined to sqrt(rounding) but its leg lengths still match.
+# A solution is kept when |IK(pose) - rho| <= DK_TOLERANCE * max(L, max rho), L the robot's
+# length scale.  Newton on Eq. (1) reaches ~1e-14 at regular poses; 1e-9 leaves room near
+# double roots, where the pose is only determined to sqrt(rounding) but its leg lengths
+# still match.
 DK_TOLERANCE = 1e-9
 # A critical point of P with |P| below this fraction of its largest coefficient is tried
 # as a double root; the leg-length test (DK_TOLERANCE) then keeps it or not.  Joint
@@ -46,45 +47,24 @@ DUPLICATE_RTOL = 1e-7
 CHUNK = 8192
 
 
-def _as_array(values, error, what):
-    arr = np.asarray(values, dtype=float)
-    if arr.shape[-1:] != (3,):
-        raise error(f"{what} must have a last axis of length 3, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        bad = arr[~np.all(np.isfinite(arr), axis=-1)][0] if arr.ndim > 1 else arr
-        raise error(f"{what} {bad.tolist()} is not finite")
-    return arr
+def leg_lengths(robot, poses, threads=None):
+    """Inverse kinematics: leg lengths (..., 3) of poses (..., 3) = (x, y, alpha).
+
+    robot : Robot or Manipulator; threads : see rprsym.evaluate.  InvalidPoseError on bad poses.
+    """
+    robot, p = Robot.of(robot), check_poses(poses)
+    return evaluate(robot.kernels.leg_lengths, p[..., 0], p[..., 1], p[..., 2], threads=threads)
 
 
-def check_poses(poses):
-    """Poses as a float array (..., 3); InvalidPoseError if not finite or of the wrong shape."""
-    return _as_array(poses, InvalidPoseError, "pose (x, y, alpha)")
-
-
-def check_joint_vectors(rho):
-    """Joint vectors as a float array (..., 3); InvalidJointVectorError unless finite and > 0."""
-    arr = _as_array(rho, InvalidJointVectorError, "joint vector (rho1, rho2, rho3)")
-    bad = np.any(arr <= 0, axis=-1)
-    if np.any(bad):
-        raise InvalidJointVectorError(f"joint vector {arr[bad][0].tolist() if arr.ndim > 1 else arr.tolist()} has a leg length <= 0")
-    return arr
-
-
-def leg_lengths(manipulator, poses):
-    """Inverse kinematics: leg lengths (..., 3) of poses (..., 3) = (x, y, alpha)."""
-    p = check_poses(poses)
-    return evaluate(_pose.leg_lengths, p[..., 0], p[..., 1], p[..., 2], **manipulator.kernel_geometry)
-
-
-def det_a(manipulator, poses):
+def det_a(robot, poses, threads=None):
     """det(A) of Eq. (2) at poses (..., 3), length unit^4 ((-8 rho1 rho2 rho3) x Eq. (4)); zero on singular poses."""
-    p = check_poses(poses)
-    return evaluate(_pose.det_a, p[..., 0], p[..., 1], p[..., 2], **manipulator.kernel_geometry)
+    robot, p = Robot.of(robot), check_poses(poses)
+    return evaluate(robot.kernels.det_a, p[..., 0], p[..., 1], p[..., 2], threads=threads)
 
 
-def aspect(manipulator, poses):
+def aspect(robot, poses, threads=None):
     """Sign of det(A), +1 or -1 (0 only on an exactly singular pose): the aspect of each pose."""
-    return np.sign(det_a(manipulator, poses)).astype(int)
+    return np.sign(det_a(robot, poses, threads)).astype(int)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,7 +89,7 @@ class DirectKinematicsBatch:
     ----------
     rho : ndarray (N, 3)
     poses : ndarray (N, 6, 3)
-        Solutions (x, y, alpha) sorted by alpha in (-pi, pi]; rows past count[i] are NaN.
+        Solutions (x, y, alpha) sorted by alpha in [-pi, pi); rows past count[i] are NaN.
     det_sign : ndarray (N, 6) of int
         Aspect of each solution; 0 past count[i].
     count : ndarray (N,) of int
@@ -126,24 +106,26 @@ class DirectKinematicsBatch:
         return [AssemblyMode(*map(float, self.poses[i, k]), int(self.det_sign[i, k])) for k in range(self.count[i])]
 
 
-def direct_kinematics(manipulator, rho):
-    """All real assembly modes of one joint vector (rho1, rho2, rho3), sorted by alpha."""
+def direct_kinematics(robot, rho):
+    """All real assembly modes of one joint vector (rho1, rho2, rho3), sorted by alpha (mode 1 first)."""
     rho = check_joint_vectors(rho)
     if rho.shape != (3,):
         raise InvalidJointVectorError(f"expected one joint vector of 3 leg lengths, got shape {rho.shape}")
-    return direct_kinematics_batch(manipulator, rho[None, :]).modes(0)
+    return direct_kinematics_batch(robot, rho[None, :], threads=1).modes(0)
 
 
-def direct_kinematics_batch(manipulator, rho, workers=None):
+def direct_kinematics_batch(robot, rho, threads=None):
     """All real assembly modes of joint vectors rho (N, 3); see the module docstring.
 
-    Chunks run on `workers` threads (default: the CPU count); NumPy's batched
-    eigenvalue and array kernels release the GIL.
+    Chunks of CHUNK joint vectors run on `threads` threads (rprsym.threads.count());
+    NumPy's batched eigenvalue and array kernels release the GIL.  Chunks are
+    independent: the result does not depend on the thread count.
     """
+    robot = Robot.of(robot)
     rho = check_joint_vectors(rho).reshape(-1, 3)
     chunks = [rho[i : i + CHUNK] for i in range(0, len(rho), CHUNK)] or [rho]
-    solve = functools.partial(_solve_chunk, manipulator)
-    workers = workers or os.cpu_count() or 1
+    solve = functools.partial(_solve_chunk, robot)
+    workers = _threads.count(threads)
     if len(chunks) == 1 or workers == 1:
         parts = [solve(c) for c in chunks]
     else:
@@ -153,29 +135,21 @@ def direct_kinematics_batch(manipulator, rho, workers=None):
     return DirectKinematicsBatch(rho, poses, signs, counts)
 
 
-@functools.lru_cache(maxsize=64)
-def _fourier_matrix(manipulator):
-    return _dk.dk_fourier_matrix(**manipulator.kernel_geometry)
+def _tolerance(robot, rho):
+    """DK_TOLERANCE in length units for joint vectors rho (n, 3): relative to max(L, max rho)."""
+    return DK_TOLERANCE * np.maximum(robot.length_scale, rho.max(axis=-1))
 
 
-def fourier_coefficients(manipulator, rho):
-    """Fourier coefficients (..., 7) = (a0, a1, b1, a2, b2, a3, b3) of P(alpha) at joint vectors rho."""
-    r2 = np.asarray(rho, dtype=float) ** 2
-    monomials = np.prod(r2[..., None, :] ** _dk.RHO_MONOMIALS, axis=-1)
-    # einsum, not @: BLAS may split a matrix product by its thread count, which would make
-    # results depend on the process (dask workers run with one BLAS thread)
-    return np.einsum("...j,kj->...k", monomials, _fourier_matrix(manipulator))
-
-
-def _circle_fallback(manipulator, alpha, rho):
+def _circle_fallback(robot, alpha, rho):
     """Poses at angle alpha from circle 1 (|B1| = rho1) and circle 2 (|B1 + d1 e - A2| = rho2)."""
-    centre = np.array([manipulator.a2x - manipulator.d1 * np.cos(alpha), -manipulator.d1 * np.sin(alpha)])
+    m = robot.manipulator
+    centre = np.array([m.a2x - m.d1 * np.cos(alpha), -m.d1 * np.sin(alpha)])
     dist = np.hypot(*centre)
     if dist == 0:
         return []
     along = (rho[0] ** 2 - rho[1] ** 2 + dist**2) / (2 * dist)
     h2 = rho[0] ** 2 - along**2
-    if h2 < -(DK_TOLERANCE * max(1.0, rho.max())) ** 2:
+    if h2 < -_tolerance(robot, rho) ** 2:
         return []
     h = np.sqrt(max(h2, 0.0))
     u = centre / dist
@@ -184,18 +158,18 @@ def _circle_fallback(manipulator, alpha, rho):
     return [(*(foot + s * h * normal), alpha) for s in (1.0, -1.0)]
 
 
-def _newton_polish(manipulator, poses, rho, max_steps=8):
+def _newton_polish(robot, poses, rho, max_steps=8):
     """Newton on Eq. (1) with J = A, until |IK - rho| meets DK_TOLERANCE or max_steps.
 
     A step is kept only where it lowers the residual, so a near-singular J (near a
     double root) cannot throw a good pose away.  Returns (poses, residual).
     """
-    geo = manipulator.kernel_geometry
+    k = robot.kernels
     p = poses.copy()
-    goal = 1e-14 * np.maximum(1.0, rho.max(axis=1))  # rounding level: stop early where reached
+    goal = 1e-5 * _tolerance(robot, rho)  # rounding level (1e-14 relative): stop early where reached
 
     def residual(q, r):
-        return np.max(np.abs(_pose.leg_lengths(q[:, 0], q[:, 1], q[:, 2], **geo) - r), axis=1)
+        return np.max(np.abs(k.leg_lengths(q[:, 0], q[:, 1], q[:, 2]) - r), axis=1)
 
     res = residual(p, rho)
     active = np.flatnonzero(res > goal)
@@ -203,13 +177,13 @@ def _newton_polish(manipulator, poses, rho, max_steps=8):
         if active.size == 0:
             break
         q, r = p[active], rho[active]
-        F = _pose.constraint_residuals(q[:, 0], q[:, 1], q[:, 2], r[:, 0], r[:, 1], r[:, 2], **geo)
-        J = _pose.jacobian_a(q[:, 0], q[:, 1], q[:, 2], **geo)
+        F = k.constraint_residuals(q[:, 0], q[:, 1], q[:, 2], r[:, 0], r[:, 1], r[:, 2])
+        J = k.jacobian_a(q[:, 0], q[:, 1], q[:, 2])
         regular = np.abs(np.linalg.det(J)) > 1e-300
         J[~regular] = np.eye(3)
-        step = np.linalg.solve(J, -F[..., None])[..., 0]  # (d alpha, dx, dy)
+        step = np.linalg.solve(J, -F[..., None])[..., 0]  # (dx, dy, d alpha)
         step[~regular] = 0.0
-        trial = q + step[:, [1, 2, 0]]
+        trial = q + step
         trial_res = residual(trial, r)
         better = trial_res < res[active]
         p[active[better]], res[active[better]] = trial[better], trial_res[better]
@@ -217,37 +191,36 @@ def _newton_polish(manipulator, poses, rho, max_steps=8):
     return p, res
 
 
-def _solve_chunk(manipulator, rho):
+def _solve_chunk(robot, rho):
     n = len(rho)
     if n == 0:
         return np.zeros((0, MAX_MODES, 3)), np.zeros((0, MAX_MODES), dtype=int), np.zeros(0, dtype=int)
-    coefficients = fourier_coefficients(manipulator, rho)
+    coefficients = robot.dk_coefficients(rho)
     row, alpha = real_roots_batch(coefficients, touch=DOUBLE_ROOT_CANDIDATE)
-    geo = manipulator.kernel_geometry
     r = rho[row]
-    X, Y, D = np.moveaxis(_dk.platform_position(alpha, r[:, 0], r[:, 1], r[:, 2], **geo), -1, 0)
+    X, Y, D = np.moveaxis(robot.kernels.platform_position(alpha, r[:, 0], r[:, 1], r[:, 2]), -1, 0)
     # Near D = 0 the quotient X/D loses digits (X, Y -> 0 too): intersect circles instead.
-    degenerate = np.abs(D) <= 1e-6 * manipulator.scale**2
+    degenerate = np.abs(D) <= 1e-6 * robot.length_scale**2
     with np.errstate(divide="ignore", invalid="ignore"):
         poses = np.stack([X / D, Y / D, alpha], axis=1)
     extra_rows, extra = [], []
     for i in np.flatnonzero(degenerate):
-        for pose in _circle_fallback(manipulator, alpha[i], r[i]):
+        for pose in _circle_fallback(robot, alpha[i], r[i]):
             extra_rows.append(row[i])
             extra.append(pose)
     poses, row = poses[~degenerate], row[~degenerate]
     if extra:
         poses = np.concatenate([poses, np.array(extra)])
         row = np.concatenate([row, np.array(extra_rows, dtype=int)])
-    poses, res = _newton_polish(manipulator, poses, rho[row])
-    good = res <= DK_TOLERANCE * np.maximum(1.0, rho[row].max(axis=1))
-    return _collect(manipulator, n, row[good], poses[good])
+    poses, res = _newton_polish(robot, poses, rho[row])
+    good = res <= _tolerance(robot, rho[row])
+    return _collect(robot, n, row[good], poses[good])
 
 
-def _collect(manipulator, n, row, poses):
+def _collect(robot, n, row, poses):
     """Group solutions per joint vector, merge duplicates, sort by alpha, attach aspects."""
     poses = poses.copy()
-    poses[:, 2] = np.mod(poses[:, 2] + np.pi, 2 * np.pi) - np.pi
+    poses[:, 2] = wrap(poses[:, 2])
     order = np.lexsort((poses[:, 2], row))
     row, poses = row[order], poses[order]
     starts = np.searchsorted(row, np.arange(n + 1))
@@ -257,11 +230,13 @@ def _collect(manipulator, n, row, poses):
     grid[row, slot] = poses
     # Sorted by alpha, a duplicate sits right after its twin, or is the last solution
     # twinned with the first across alpha = +-pi.
+    L = robot.length_scale
+
     def same(a, b):
         gap = np.abs(a - b)
-        gap[..., 2] = manipulator.scale * np.abs(np.mod(gap[..., 2] + np.pi, 2 * np.pi) - np.pi)
         with np.errstate(invalid="ignore"):
-            return np.max(gap, axis=-1) <= DUPLICATE_RTOL * manipulator.scale  # NaN (empty slot): never
+            gap[..., 2] = L * np.abs(wrap(gap[..., 2]))
+            return np.max(gap, axis=-1) <= DUPLICATE_RTOL * L  # NaN (empty slot): never
 
     duplicate = np.zeros(grid.shape[:2], dtype=bool)
     duplicate[:, 1:] = same(grid[:, 1:], grid[:, :-1])
@@ -276,5 +251,5 @@ def _collect(manipulator, n, row, poses):
     out[np.nonzero(take)[0], rank[take]] = grid[take]
     signs = np.zeros((n, MAX_MODES), dtype=int)
     filled = ~np.isnan(out[..., 0])
-    signs[filled] = aspect(manipulator, out[filled])
+    signs[filled] = np.sign(robot.kernels.det_a(*out[filled].T)).astype(int)
     return out, signs, count

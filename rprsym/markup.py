@@ -1,16 +1,17 @@
-"""The report's text markup, one source for both outputs.
+"""The text markup of the report and of the command line's tables: one source, three outputs.
 
-Report text is written in a small subset of LaTeX: inline math `$...$`, `\\emph{}`,
-`\\textbf{}`, `\\texttt{}`, `~`, `--`, `\\%`, `\\&`, `\\_`, and (in the derivation fragments)
-`equation` environments.  `to_latex` makes it safe for pdflatex (long formulas breakable);
-`to_html` turns it into HTML with the math as MathML (latex2mathml), so the HTML report needs
-no script and no font from anywhere.
+Text is written in a small subset of LaTeX: inline math `$...$`, `\\emph{}`, `\\textbf{}`,
+`\\texttt{}`, `~`, `--`, `\\%`, `\\&`, `\\_`, and (in the derivation fragments) `equation`
+environments.  `to_latex` makes it safe for pdflatex (long formulas breakable); `to_html`
+turns it into HTML with the math as MathML (latex2mathml, of the report extra), so the HTML
+report needs no script and no font from anywhere; `to_text` gives plain text for a terminal
+or a window title.
 """
 
 import html
 import re
 
-from latex2mathml.converter import convert
+from .errors import RprsymError
 
 MATH = re.compile(r"\$([^$]+)\$")
 EQUATION = re.compile(r"\\begin\{equation\}(?:\\label\{[^}]*\})?\s*(.*?)\s*\\end\{equation\}", re.S)
@@ -18,6 +19,16 @@ COMMANDS = {"emph": "em", "textbf": "strong", "texttt": "code"}
 LONG_FORMULA = 160  # characters of LaTeX beyond which a display formula is set as breakable text math
 TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_", "{": r"\{", "}": r"\}",
                "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
+
+
+def vector(v, digits=4):
+    """A vector as text: (1.2346, 2.0000)."""
+    return "(" + ", ".join(f"{x:.{digits}f}" for x in v) + ")"
+
+
+def printed(v):
+    """A value of the paper with the digits the paper prints: 7.175, (41.625, 24.875, 44.125)."""
+    return "(" + ", ".join(f"{x:g}" for x in v) + ")" if isinstance(v, (list, tuple)) else f"{v:g}"
 
 
 def escape_tex(text):
@@ -54,6 +65,10 @@ def _text_to_html(text):
 
 
 def _math_to_html(formula, display=False):
+    try:
+        from latex2mathml.converter import convert
+    except ImportError:
+        raise RprsymError("the HTML report needs latex2mathml: pip install 'rprsym[report]'") from None
     # plain parentheses: MathML's stretchy fences space every sin( ) apart
     return convert(_breakable(formula.strip()), display="block" if display else "inline")
 
@@ -80,3 +95,19 @@ def _inline_to_html(text):
         pos = m.end()
     parts.append(_text_to_html(text[pos:]))
     return "".join(parts)
+
+
+def _math_to_text(match):
+    formula = re.sub(r"\\(?:quad|,|;|!)\s?", " ", match.group(1))
+    formula = re.sub(r"\\([a-zA-Z]+)\s?", r"\1", formula)  # \rho_1 -> rho1, \det A -> detA
+    return formula.replace("_", "").replace("{", "").replace("}", "")
+
+
+def to_text(text):
+    """Markup -> plain text: math without its markup ($Q_0$ -> Q0), commands dropped, ASCII quotes."""
+    out = MATH.sub(_math_to_text, text)
+    out = re.sub(r"\\(?:" + "|".join(COMMANDS) + r")\{([^{}]*)\}", r"\1", out)
+    for tex, char in ((r"\quad ", "  "), ("---", "-"), ("--", "-"), ("~", " "), (r"\%", "%"), (r"\&", "&"), (r"\_", "_"),
+                      (r"\#", "#"), (r"\$", "$"), ("``", '"'), ("''", '"')):
+        out = out.replace(tex, char)
+    return re.sub(r"\\[a-zA-Z]+\s?", "", out).replace("{", "").replace("}", "")

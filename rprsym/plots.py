@@ -1,23 +1,24 @@
-"""Figures (matplotlib, headless): the Fig. 3 and Fig. 4 equivalents.
+"""Figures: each function draws what it is given (traced slices, meshes, boxes) and computes nothing.
 
-Files are written reproducibly: no creation date in PDF or PNG metadata, so the
-same data give the same bytes.
+Figures are matplotlib `Figure` objects built without pyplot, so no backend is selected and
+no global state is touched: importing this module changes nothing, and figures can be drawn
+in any thread or process.  `save` writes them reproducibly (no dates in PDF or PNG metadata,
+so the same data give the same bytes).
 """
 
 import pathlib
 
-import matplotlib
+import numpy as np
+from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.patches import Rectangle
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.colors import BoundaryNorm, ListedColormap  # noqa: E402
-
-from .errors import RprsymError  # noqa: E402
+from .errors import RprsymError
 
 FORMATS = {".png", ".pdf", ".svg"}
 # Number of assembly modes -> shade (the paper's figures are gray scale).
 MODE_COLOURS = ["#ffffff", "#d9d9d9", "#a6a6a6", "#6e6e6e"]
+ASPECT_COLOURS = {1: "#d95f02", -1: "#1b9e77"}
 
 
 def check_path(path):
@@ -29,20 +30,40 @@ def check_path(path):
 
 
 def save(fig, *paths):
-    """Save `fig` to each path (.png, .pdf or .svg) without time stamps, close it; returns the first."""
+    """Save `fig` to each path (.png, .pdf or .svg) without time stamps; returns the first path."""
     paths = [check_path(p) for p in paths]
     for path in paths:
         path.parent.mkdir(parents=True, exist_ok=True)
         suffix = path.suffix.lower()
         metadata = {"CreationDate": None} if suffix == ".pdf" else {"Date": None} if suffix == ".svg" else {}
         fig.savefig(path, dpi=150, metadata=metadata, bbox_inches="tight")
-    plt.close(fig)
     return paths[0]
+
+
+def cube_edges(center, half):
+    """The 12 edges of the box center +/- half, each a (2, 3) array of its end points."""
+    c, h = np.asarray(center), np.asarray(half)
+    corners = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], dtype=float)
+    pts = c + corners * h
+    return [pts[[a, b]] for a in range(8) for b in range(a + 1, 8) if np.sum(corners[a] != corners[b]) == 1]
+
+
+def _closed(points):
+    return np.vstack([points, points[:1]])
+
+
+def _joint_axes(ax):
+    """rho2, rho3 horizontal and rho1 vertical, as the paper's Figs. 4, 5 and 8."""
+    ax.set_xlabel(r"$\rho_2$")
+    ax.set_ylabel(r"$\rho_3$")
+    ax.zaxis.set_rotate_label(False)
+    ax.set_zlabel(r"$\rho_1$")
 
 
 def slice_figure(slice_, regions=None):
     """Fig. 3: singular curves of a slice in (rho2, rho3), cusps marked, regions shaded by mode count."""
-    fig, ax = plt.subplots(figsize=(6.4, 6.0))
+    fig = Figure(figsize=(6.4, 6.0))
+    ax = fig.add_subplot()
     if regions is not None:
         modes = np.where(regions.modes % 2 == 0, regions.modes, np.nan)
         cmap = ListedColormap(MODE_COLOURS)
@@ -53,7 +74,7 @@ def slice_figure(slice_, regions=None):
         bar = fig.colorbar(im, ax=ax, ticks=[0, 2, 4, 6], fraction=0.046, pad=0.04)
         bar.set_label("real assembly modes")
     for branch in slice_.branches:
-        closed = np.vstack([branch.points, branch.points[:1]])
+        closed = _closed(branch.points)
         ax.plot(closed[:, 0], closed[:, 1], "k-", lw=0.9)
     if slice_.cusps:
         c = np.array([cusp.rho[1:] for cusp in slice_.cusps])
@@ -69,39 +90,26 @@ def slice_figure(slice_, regions=None):
 
 
 def surface_figure(surface, elev=22, azim=-125):
-    """Fig. 4: the joint-space singularity surface (its mesh), rho1 vertical as in the paper."""
-    fig = plt.figure(figsize=(7.0, 6.4))
+    """Fig. 4: the joint-space singularity surface (its mesh) and its traced slices, rho1 vertical."""
+    fig = Figure(figsize=(7.0, 6.4))
     ax = fig.add_subplot(projection="3d")
     v, f = surface.vertices, surface.faces
     # Translucent, so the cuspidal inner sheets show through the outer (reach) sheet.
     ax.plot_trisurf(v[:, 1], v[:, 2], f, v[:, 0], cmap="viridis", linewidth=0, antialiased=False, alpha=0.3, rasterized=True)
     for s in surface.slices:
         for b in s.branches:
-            closed = np.vstack([b.points, b.points[:1]])
+            closed = _closed(b.points)
             ax.plot(closed[:, 0], closed[:, 1], np.full(len(closed), s.rho1), "k-", lw=0.3)
-    ax.set_xlabel(r"$\rho_2$")
-    ax.set_ylabel(r"$\rho_3$")
-    ax.zaxis.set_rotate_label(False)
-    ax.set_zlabel(r"$\rho_1$")
+    _joint_axes(ax)
     ax.view_init(elev=elev, azim=azim)
     lo, hi = surface.rho1_range
     ax.set_title(rf"Joint-space singularity surface, $\rho_1 \in ({lo:g}, {hi:g}]$")
     return fig
 
 
-def _cube_edges(center, half):
-    c, h = np.asarray(center), np.asarray(half)
-    corners = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], dtype=float)
-    pts = c + corners * h
-    for a in range(8):
-        for b in range(a + 1, 8):
-            if np.sum(corners[a] != corners[b]) == 1:
-                yield pts[[a, b]]
-
-
 def cube_figure(surface, box, elev=22, azim=-125, window=2.0):
     """Fig. 5 / Fig. 8: the singularity surface near a cube, the cube and its contact point."""
-    fig = plt.figure(figsize=(7.0, 6.4))
+    fig = Figure(figsize=(7.0, 6.4))
     ax = fig.add_subplot(projection="3d")
     c, h = np.asarray(box.center), np.asarray(box.half_widths)
     lo, hi = c - window * h, c + window * h
@@ -109,17 +117,14 @@ def cube_figure(surface, box, elev=22, azim=-125, window=2.0):
     near = np.all((v[f].mean(axis=1) >= lo) & (v[f].mean(axis=1) <= hi), axis=1)
     if np.any(near):
         ax.plot_trisurf(v[:, 1], v[:, 2], f[near], v[:, 0], color="#7aa6c2", linewidth=0, antialiased=False, alpha=0.35, rasterized=True)
-    for e in _cube_edges(c, h):
+    for e in cube_edges(c, h):
         ax.plot(e[:, 1], e[:, 2], e[:, 0], "k-", lw=1.2)
     w = box.distance.witness
     ax.plot([w[1]], [w[2]], [w[0]], "o", color="crimson", ms=6, label=f"closest singular point ({box.distance.contact} contact)")
     ax.set_xlim(lo[1], hi[1])
     ax.set_ylim(lo[2], hi[2])
     ax.set_zlim(lo[0], hi[0])
-    ax.set_xlabel(r"$\rho_2$")
-    ax.set_ylabel(r"$\rho_3$")
-    ax.zaxis.set_rotate_label(False)
-    ax.set_zlabel(r"$\rho_1$")
+    _joint_axes(ax)
     ax.view_init(elev=elev, azim=azim)
     ax.legend(loc="upper left")
     centre = ", ".join(f"{x:.3f}" for x in c)
@@ -127,35 +132,30 @@ def cube_figure(surface, box, elev=22, azim=-125, window=2.0):
     return fig
 
 
-def cube_slices_figure(manipulator, box, window=1.6):
-    """Slices rho1 = c1 - h1, c1, c1 + h1 through a box: singular curves and the box's section."""
-    from . import slices
-
+def cube_slices_figure(slices, box, window=1.6):
+    """Slices through a box (traced at its bottom, middle and top rho1): singular curves and the box's section."""
     c, h = np.asarray(box.center), np.asarray(box.half_widths)
-    fig, axes = plt.subplots(1, 3, figsize=(13.5, 4.6), sharey=True)
-    for ax, rho1 in zip(axes, (c[0] - h[0], c[0], c[0] + h[0])):
-        s = slices.trace(manipulator, rho1)
+    fig = Figure(figsize=(13.5, 4.6))
+    axes = fig.subplots(1, len(slices), sharey=True)
+    for ax, s in zip(np.atleast_1d(axes), slices):
         for b in s.branches:
-            p = np.vstack([b.points, b.points[:1]])
+            p = _closed(b.points)
             ax.plot(p[:, 0], p[:, 1], "k-", lw=0.9)
-        ax.add_patch(plt.Rectangle((c[1] - h[1], c[2] - h[2]), 2 * h[1], 2 * h[2], fill=False, ec="crimson", lw=1.5))
+        ax.add_patch(Rectangle((c[1] - h[1], c[2] - h[2]), 2 * h[1], 2 * h[2], fill=False, ec="crimson", lw=1.5))
         ax.set_xlim(c[1] - window * 2 * h[1], c[1] + window * 2 * h[1])
         ax.set_ylim(c[2] - window * 2 * h[2], c[2] + window * 2 * h[2])
         ax.set_aspect("equal")
-        ax.set_title(rf"$\rho_1 = {rho1:.3f}$")
+        ax.set_title(rf"$\rho_1 = {s.rho1:.3f}$")
         ax.set_xlabel(r"$\rho_2$")
-    axes[0].set_ylabel(r"$\rho_3$")
+    np.atleast_1d(axes)[0].set_ylabel(r"$\rho_3$")
     fig.suptitle("Slices through the box (red): no singular curve enters it")
     return fig
-
-
-ASPECT_COLOURS = {1: "#d95f02", -1: "#1b9e77"}
 
 
 def workspace_figure(image, elev=25, azim=-60):
     """Fig. 6 / Fig. 9: the DK images of a joint box (boundary meshes, black) and their
     projections onto the (x, y) plane (gray), drawn below them."""
-    fig = plt.figure(figsize=(7.2, 6.4))
+    fig = Figure(figsize=(7.2, 6.4))
     ax = fig.add_subplot(projection="3d")
     floor = min(c.bbox[2][0] for c in image.components) - 0.5 if image.components else -np.pi
     for comp in image.components:
@@ -172,30 +172,45 @@ def workspace_figure(image, elev=25, azim=-60):
     return fig
 
 
-def workspace_singularities_figure(manipulator, image, grid=90):
-    """Fig. 7: the workspace singularity surface det(A) = 0 in (x, y, alpha), coloured by
-    alpha, with the components of a box image coloured by aspect."""
-    from skimage.measure import marching_cubes
-
-    from .kinematics import det_a
-
-    x, y, a = image.grid
-    xs = np.linspace(x[0], x[-1], grid)
-    ys = np.linspace(y[0], y[-1], grid)
-    al = np.linspace(-np.pi, np.pi, grid)
-    X, Y, A = np.meshgrid(xs, ys, al, indexing="ij")
-    D = det_a(manipulator, np.stack([X, Y, A], axis=-1))
-    D = D / np.max(np.abs(D), axis=(0, 1), keepdims=True)
-    verts, faces, _, _ = marching_cubes(D, 0.0, spacing=(xs[1] - xs[0], ys[1] - ys[0], al[1] - al[0]))
-    verts += np.array([xs[0], ys[0], al[0]])
-    fig = plt.figure(figsize=(7.2, 6.4))
+def workspace_singularities_figure(image, singularities):
+    """Fig. 7: the workspace singularity surface det(A) = 0 (`singularities`: vertices (n, 3) of
+    (x, y, alpha) and faces, rprsym.workspace.singularity_mesh), coloured by alpha, with the
+    components of a box image coloured by aspect."""
+    verts, faces = singularities
+    fig = Figure(figsize=(7.2, 6.4))
     ax = fig.add_subplot(projection="3d")
     ax.plot_trisurf(verts[:, 0], verts[:, 1], faces, verts[:, 2], cmap="plasma", linewidth=0, alpha=0.18, antialiased=False, rasterized=True)
     for comp in image.components:
         v, f = comp.mesh
-        ax.plot_trisurf(v[:, 0], v[:, 1], f, v[:, 2], color=ASPECT_COLOURS.get(comp.aspect, "k"), linewidth=0, alpha=0.9, antialiased=False, rasterized=True)
+        ax.plot_trisurf(v[:, 0], v[:, 1], f, v[:, 2], color=ASPECT_COLOURS.get(comp.aspect, "k"), linewidth=0, alpha=0.9,
+                        antialiased=False, rasterized=True)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel(r"$\alpha$ [rad]")
     ax.set_title("Workspace singularities (det A = 0) and the two components\n(orange: det A > 0, green: det A < 0)")
+    return fig
+
+
+def sweep_map(rows, x, y, base, value="half_width"):
+    """A design sweep's objective over two swept parameters, the base robot (a Manipulator) marked."""
+    xs = sorted({float(r[x]) for r in rows})
+    ys = sorted({float(r[y]) for r in rows})
+    Z = np.full((len(ys), len(xs)), np.nan)
+    for r in rows:
+        if r["status"] == "certified":
+            Z[ys.index(float(r[y])), xs.index(float(r[x]))] = float(r[value])
+    fig = Figure(figsize=(6.4, 5.2))
+    ax = fig.add_subplot()
+    dx = (xs[1] - xs[0]) / 2 if len(xs) > 1 else 0.5
+    dy = (ys[1] - ys[0]) / 2 if len(ys) > 1 else 0.5
+    im = ax.imshow(Z, origin="lower", extent=(xs[0] - dx, xs[-1] + dx, ys[0] - dy, ys[-1] + dy), aspect="auto", cmap="viridis")
+    fig.colorbar(im, ax=ax, label="certified cube half-width" if value == "half_width" else value)
+    def at_base(name):  # `scale` multiplies every length of the base: 1 there
+        return 1.0 if name == "scale" else getattr(base, name)
+
+    ax.plot([at_base(x)], [at_base(y)], "r*", ms=14, label="the base robot")
+    ax.set_xlabel(x)
+    ax.set_ylabel(y)
+    ax.legend(loc="upper left")
+    ax.set_title("Largest certified singularity-free cube over the sweep")
     return fig

@@ -18,12 +18,15 @@ found exactly (rprsym.trigpoly).  The tracer is a sweep in theta1:
 3. Tracks join at turning points (the merging pair) or pass across them; the
    result is a set of closed curves on the torus, each a branch.
 4. Every segment whose image in (rho2, rho3) deviates from its chord by more than
-   CHORD_TOLERANCE is split at its midpoint, projected onto S = 0 by Newton.
+   CHORD_RTOL x L (L the robot's length scale) is split at its midpoint, projected onto
+   S = 0 (Robot.project).
 5. Cusps (three assembly modes coalesce, a triple root of the DK polynomial) are
    where the image velocity J T (T the tangent of the curve, J = d(rho2, rho3)/
    d(theta1, alpha)) vanishes and reverses: sign changes of J T . J T_previous.
 
-Units: lengths in the robot's unit, angles in radians.
+Units: lengths in the robot's unit, angles in radians.  Traced slices are kept by the
+robot (`Robot.cached`): tracing the same slice of the same Robot twice costs nothing, and
+the arrays of a Slice are read-only.
 """
 
 import dataclasses
@@ -32,13 +35,16 @@ import math
 import numpy as np
 
 from . import trigpoly
-from ._generated import slice as _slice
+from .angles import wrap
 from .errors import RprsymError
 from .geometry import Manipulator
-from .kinematics import fourier_coefficients
+from .kinematics import direct_kinematics_batch
+from .model import Robot
 
 SAMPLES = 360  # initial theta1 samples over the circle
-CHORD_TOLERANCE = 1e-3  # max distance of a curve point from its polyline chord, in (rho2, rho3)
+# Max distance of a curve point from its polyline chord in (rho2, rho3), as a fraction of L
+# (about 1e-3 for the paper's robot, L = 20.84).
+CHORD_RTOL = 5e-5
 RESIDUAL_RTOL = 1e-10  # |S| / (coefficient scale of S) on every vertex
 ROOT_MERGE = 1e-9  # alpha-roots closer than this (rad) are one (double) root
 TURNING_WIDTH = 2e-3  # theta1-bracket width at which bisection hands over to Newton on (S, S_alpha)
@@ -58,6 +64,7 @@ class Branch:
     configs : (n, 2) array of (theta1, alpha), radians, alpha unwrapped along the curve.
     points : (n, 2) array of (rho2, rho3), the image by Eq. (6); the polyline closes
         from the last vertex back to the first.
+    closed : always True (every singular curve of a slice is closed on the torus).
     """
 
     configs: np.ndarray
@@ -82,13 +89,17 @@ class Cusp:
 
 @dataclasses.dataclass(frozen=True)
 class Slice:
-    """All singular curves of the slice rho1 = const of a manipulator."""
+    """All singular curves of the slice rho1 = const of a manipulator.
+
+    branches : tuple of Branch; cusps : tuple of Cusp; turning_points : (k, 2) array of
+    (theta1, alpha) where the curve folds back in theta1.
+    """
 
     manipulator: Manipulator
     rho1: float
-    branches: list
-    cusps: list
-    turning_points: np.ndarray  # (k, 2) of (theta1, alpha)
+    branches: tuple
+    cusps: tuple
+    turning_points: np.ndarray
 
     @property
     def points(self):
@@ -107,18 +118,17 @@ def check_rho1(rho1):
 
 
 class _SliceFunction:
-    """S(theta1, alpha) at fixed rho1 with its derivatives, from the generated kernels."""
+    """S(theta1, alpha) at fixed rho1 with its derivatives, for the tracer's sweeps."""
 
-    def __init__(self, manipulator, rho1):
-        self.m, self.rho1, self.geo = manipulator, rho1, manipulator.kernel_geometry
-        probe = self.alpha_coefficients(np.linspace(-np.pi, np.pi, 64, endpoint=False))
-        self.scale = float(np.max(trigpoly.coefficient_scale(probe)))
+    def __init__(self, robot, rho1):
+        self.robot, self.rho1, self.k = robot, rho1, robot.kernels
+        self.scale = robot.slice_scale(rho1)
 
     def alpha_coefficients(self, theta1):
-        return _slice.slice_alpha_fourier(self.rho1, np.asarray(theta1, dtype=float), **self.geo)
+        return self.k.slice_alpha_fourier(self.rho1, np.asarray(theta1, dtype=float))
 
     def alpha_coefficients_dtheta(self, theta1):
-        return _slice.slice_alpha_fourier_dtheta1(self.rho1, np.asarray(theta1, dtype=float), **self.geo)
+        return self.k.slice_alpha_fourier_dtheta1(self.rho1, np.asarray(theta1, dtype=float))
 
     def derivatives(self, theta1, alpha):
         """S, S_theta, S_alpha, S_theta_alpha, S_alpha_alpha at arrays of points."""
@@ -141,19 +151,11 @@ class _SliceFunction:
         d = trigpoly.derivative(self.alpha_coefficients(theta1))
         return _grouped(len(theta1), *trigpoly.real_roots_batch(d))
 
-    def project(self, theta1, alpha, steps=6):
-        """Newton projection of points onto S = 0 along grad S."""
-        for _ in range(steps):
-            s, st, sa = self.gradient(theta1, alpha)
-            g2 = st**2 + sa**2
-            step = np.where(g2 > 0, s / np.where(g2 > 0, g2, 1.0), 0.0)
-            theta1, alpha = theta1 - step * st, alpha - step * sa
-            if np.max(np.abs(s), initial=0.0) <= 1e-3 * RESIDUAL_RTOL * self.scale:
-                break
-        return theta1, alpha
+    def project(self, theta1, alpha):
+        return self.robot.project(self.rho1, theta1, alpha)
 
     def image(self, theta1, alpha):
-        return _slice.slice_leg_lengths(self.rho1, theta1, alpha, **self.geo)
+        return self.k.slice_leg_lengths(self.rho1, theta1, alpha)
 
 
 def _grouped(n, row, x):
@@ -171,10 +173,6 @@ def _grouped(n, row, x):
     keep = np.ones(len(x), dtype=bool)
     keep[first[wrap]] = False
     return np.split(x[keep], np.searchsorted(row[keep], np.arange(1, n)))
-
-
-def _circular(a):
-    return np.mod(a + np.pi, 2 * np.pi) - np.pi
 
 
 def _padded(groups, width=4):
@@ -196,7 +194,7 @@ def _critical_thetas(f, theta):
     theta_next = theta[nxt] + np.where(nxt == 0, 2 * np.pi, 0.0)
     ok = ~np.isnan(crit)
     st = np.where(ok, f.derivatives(np.repeat(theta[:, None], 4, axis=1), np.nan_to_num(crit))[1], np.nan)
-    gap = np.abs(_circular(crit[:, :, None] - crit[nxt][:, None, :]))
+    gap = np.abs(wrap(crit[:, :, None] - crit[nxt][:, None, :]))
     gap = np.where(np.isnan(gap), np.inf, gap)
     partner = np.argmin(gap, axis=2)
     st_next = np.take_along_axis(st[nxt], partner, axis=1)
@@ -204,7 +202,7 @@ def _critical_thetas(f, theta):
         flips = ok & np.isfinite(np.min(gap, axis=2)) & (np.sign(st) != np.sign(st_next))
     i, k = np.nonzero(flips)
     tc, _, ok = _newton_critical(f, 0.5 * (theta[i] + theta_next[i]), crit[i, k])
-    return _circular(tc[ok])
+    return wrap(tc[ok])
 
 
 def _newton_critical(f, theta1, alpha, steps=20):
@@ -239,7 +237,7 @@ def _bisect_counts(f, a, b, ca, cb, width):
     half in which the count still changes (a bracket may hold several turning points)."""
     while a.size and np.max(b - a) > width:
         mid = 0.5 * (a + b)
-        cm = np.array([len(r) for r in f.roots(_circular(mid))])
+        cm = np.array([len(r) for r in f.roots(wrap(mid))])
         lo, hi = cm != ca, cm != cb  # change in the left half, in the right half
         a, b, ca, cb = (
             np.concatenate([a[lo], mid[hi]]),
@@ -253,7 +251,7 @@ def _bisect_counts(f, a, b, ca, cb, width):
 def _polish_folds(f, a, b):
     """Newton on (S, S_alpha) from each bracket's midpoint and its alpha-critical point of least
     |S|; returns (points (k, 2), converged inside its bracket (k,))."""
-    mid = _circular(0.5 * (a + b))
+    mid = wrap(0.5 * (a + b))
     crit = f.alpha_critical(mid)
     keep = np.array([c.size > 0 for c in crit], dtype=bool)
     a0 = np.array([c[np.argmin(np.abs(trigpoly.evaluate(f.alpha_coefficients(t), c)))] for t, c in zip(mid, crit) if c.size])
@@ -261,7 +259,7 @@ def _polish_folds(f, a, b):
         return np.zeros((0, 2)), np.zeros(0, dtype=bool), keep
     t, al = _newton_fold(f, mid[keep], a0)
     s, _, sa = f.gradient(t, al)
-    offset = _circular(t - a[keep])
+    offset = wrap(t - a[keep])
     inside = (offset >= -1e-9) & (offset <= (b - a)[keep] + 1e-9)
     ok = inside & (np.abs(s) <= 1e-10 * f.scale) & (np.abs(sa) <= 1e-8 * f.scale)
     # where Newton left the bracket, the bracket itself (narrow by then) locates the fold
@@ -304,7 +302,7 @@ def _newton_fold(f, theta1, alpha, steps=8):
         theta1, alpha = theta1 - d_theta, alpha - d_alpha
         if np.max(np.abs(np.concatenate([d_theta, d_alpha]))) < 1e-14:
             break
-    return _circular(theta1), _circular(alpha)
+    return wrap(theta1), wrap(alpha)
 
 
 def _interval_tracks(f, a, b, count, per_radian=60):
@@ -313,14 +311,14 @@ def _interval_tracks(f, a, b, count, per_radian=60):
     u = np.linspace(0, 1, m + 2)[1:-1]
     u = np.concatenate([[2e-3], u, [1 - 2e-3]])
     theta = a + (b - a) * (1 - np.cos(np.pi * u)) / 2  # clustered towards both turning points
-    roots = f.roots(_circular(theta))
+    roots = f.roots(wrap(theta))
     keep = [i for i, r in enumerate(roots) if len(r) == count]
     if count == 0 or not keep:
         return []
     theta = theta[keep]
     R = np.array([roots[i] for i in keep])  # (m, count), each row sorted
     # Between samples the roots keep their cyclic order: position p continues at (p + shift) % count.
-    costs = np.stack([np.sum(np.abs(_circular(np.roll(R[1:], -s, axis=1) - R[:-1])), axis=1) for s in range(count)], axis=1)
+    costs = np.stack([np.sum(np.abs(wrap(np.roll(R[1:], -s, axis=1) - R[:-1])), axis=1) for s in range(count)], axis=1)
     shift = np.concatenate([[0], np.cumsum(np.argmin(costs, axis=1))])
     labels = (np.arange(count)[None, :] + shift[:, None]) % count
     tracks = []
@@ -355,7 +353,7 @@ def _join(tracks_by_interval, turning, intervals):
         right_ends = sorted(right_ends, key=alpha_at)
         if fold is not None and len(left_ends) != len(right_ends):
             bigger = left_ends if len(left_ends) > len(right_ends) else right_ends
-            gaps = np.abs(_circular(np.array([alpha_at(e) for e in bigger]) - fold[1]))
+            gaps = np.abs(wrap(np.array([alpha_at(e) for e in bigger]) - fold[1]))
             pair = [bigger[i] for i in np.argsort(gaps)[:2]]
             link[pair[0]], link[pair[1]] = pair[1], pair[0]
             fold_vertex[pair[0]] = fold_vertex[pair[1]] = tuple(fold)
@@ -366,7 +364,7 @@ def _join(tracks_by_interval, turning, intervals):
             options = [r for r in right_ends if r not in used]
             if not options:
                 break
-            r = min(options, key=lambda r: abs(_circular(alpha_at(r) - a)))
+            r = min(options, key=lambda r: abs(wrap(alpha_at(r) - a)))
             used.add(r)
             link[e], link[r] = r, e
     return tracks, link, fold_vertex
@@ -400,22 +398,23 @@ def _walk(tracks, link, fold_vertex):
 
 
 def _refine(f, curve):
-    """Insert projected midpoints until every image chord is within CHORD_TOLERANCE.
+    """Insert projected midpoints until every image chord is within CHORD_RTOL x L.
 
     Only the segments split in the previous round (the new halves) are examined again.
     """
+    tolerance = CHORD_RTOL * f.robot.length_scale
     active = np.ones(len(curve), dtype=bool)  # segment i runs from vertex i to vertex i+1
     for _ in range(30):
         idx = np.flatnonzero(active)
         if idx.size == 0:
             break
         a, b = curve[idx], curve[(idx + 1) % len(curve)]
-        mt, ma = f.project(*(a + _circular(b - a) / 2).T)
+        mt, ma = f.project(*(a + wrap(b - a) / 2).T)
         p, q, r = f.image(a[:, 0], a[:, 1]), f.image(b[:, 0], b[:, 1]), f.image(mt, ma)
         chord = q - p
         length2 = np.sum(chord**2, axis=1)
         along = np.clip(np.sum((r - p) * chord, axis=1) / np.where(length2 > 0, length2, 1.0), 0, 1)
-        bad = np.hypot(*(r - p - along[:, None] * chord).T) > CHORD_TOLERANCE
+        bad = np.hypot(*(r - p - along[:, None] * chord).T) > tolerance
         split = np.zeros(len(curve), dtype=bool)
         split[idx[bad]] = True
         inserted = np.full((len(curve), 2), np.nan)
@@ -431,7 +430,7 @@ def _refine(f, curve):
 def _image_velocity(f, theta1, alpha):
     """J T: the image in (rho2, rho3) of the curve tangent T = (-S_alpha, S_theta)."""
     _, st, sa = f.gradient(theta1, alpha)
-    J = _slice.slice_leg_lengths_jacobian(f.rho1, theta1, alpha, **f.geo)[..., 1:]
+    J = f.k.slice_leg_lengths_jacobian(f.rho1, theta1, alpha)[..., 1:]
     T = np.stack([-sa, st], axis=-1)
     return np.einsum("...ij,...j->...i", J, T)
 
@@ -447,10 +446,10 @@ def _cusps(f, curve):
     # The fold of rho_i = |u_i| where the curve passes through u_i = 0 also reverses the
     # image: there rho_i at an end of the segment is within the segment's image length.
     ends_a, ends_b = f.image(*curve[flips].T), f.image(*curve[nxt[flips]].T)
-    reach = np.hypot(*(ends_b - ends_a).T) + AXIS_GAP * f.m.scale
+    reach = np.hypot(*(ends_b - ends_a).T) + AXIS_GAP * f.robot.length_scale
     flips = flips[np.minimum(ends_a, ends_b).min(axis=1) > reach]
     p, w0 = curve[flips], w[flips]
-    delta = _circular(curve[nxt[flips]] - p)
+    delta = wrap(curve[nxt[flips]] - p)
 
     def point(s):
         return f.project(p[:, 0] + s * delta[:, 0], p[:, 1] + s * delta[:, 1])
@@ -478,21 +477,21 @@ def _cusps(f, curve):
 
 
 def _cusp_record(f, theta1, alpha):
-    rho2, rho3 = (float(v) for v in f.image(theta1, alpha))
-    rho = (f.rho1, rho2, rho3)
-    coeffs = fourier_coefficients(f.m, np.array(rho))
+    config = np.array([f.rho1, theta1, alpha])
+    rho = tuple(map(float, f.robot.joints_of(config)))
+    coeffs = f.robot.dk_coefficients(np.array(rho))
     scale = trigpoly.coefficient_scale(coeffs)
-    residual = tuple(float(abs(trigpoly.evaluate(coeffs, _circular(alpha), k)) / scale) for k in range(3))
-    pose = (f.rho1 * math.cos(theta1), f.rho1 * math.sin(theta1), float(_circular(alpha)))
-    return Cusp(rho, float(_circular(theta1)), float(_circular(alpha)), pose, residual)
+    pose = tuple(map(float, f.robot.pose_of(config)))
+    residual = tuple(float(abs(trigpoly.evaluate(coeffs, pose[2], k)) / scale) for k in range(3))
+    return Cusp(rho, float(wrap(theta1)), pose[2], pose, residual)
 
 
-def trace(manipulator, rho1):
+def trace(robot, rho1):
     """All singular curves of the slice rho1 = const, their turning points and cusps.
 
     Parameters
     ----------
-    manipulator : Manipulator
+    robot : Robot or Manipulator
     rho1 : float
         Length of leg 1, > 0.
 
@@ -500,10 +499,15 @@ def trace(manipulator, rho1):
     -------
     Slice
         branches: closed polylines in (rho2, rho3) (and their (theta1, alpha)), every
-        vertex on S = 0 to RESIDUAL_RTOL and chords within CHORD_TOLERANCE; cusps.
+        vertex on S = 0 to RESIDUAL_RTOL and chords within CHORD_RTOL x L; cusps.
+        Kept by the robot: the same Robot returns the same (read-only) Slice again.
     """
-    rho1 = check_rho1(rho1)
-    f = _SliceFunction(manipulator, rho1)
+    robot, rho1 = Robot.of(robot), check_rho1(rho1)
+    return robot.cached("slice", rho1, lambda: _trace(robot, rho1))
+
+
+def _trace(robot, rho1):
+    f = _SliceFunction(robot, rho1)
     theta = np.linspace(-np.pi, np.pi, SAMPLES, endpoint=False)
     extra = _critical_thetas(f, theta)
     theta = np.unique(np.concatenate([theta, extra])) if extra.size else theta
@@ -515,7 +519,7 @@ def trace(manipulator, rho1):
         edges = np.concatenate([turning[:, 0], turning[:1, 0] + 2 * np.pi])
         intervals = list(zip(edges[:-1], edges[1:]))
         mids = np.array([0.5 * (a + b) for a, b in intervals])
-        interval_counts = [len(r) for r in f.roots(_circular(mids))]
+        interval_counts = [len(r) for r in f.roots(wrap(mids))]
         tracks = [_interval_tracks(f, a, b, c) for (a, b), c in zip(intervals, interval_counts)]
         folds = turning
     else:
@@ -529,18 +533,18 @@ def trace(manipulator, rho1):
         for t, a in _cusps(f, c):
             cusps.append(_cusp_record(f, t, a))
         branches.append(Branch(c, f.image(c[:, 0], c[:, 1])))
-    return Slice(manipulator, rho1, branches, cusps, turning)
+    return Slice(robot.manipulator, rho1, tuple(branches), tuple(cusps), turning)
 
 
-def grid_sample(manipulator, rho1, n=1200):
+def grid_sample(robot, rho1, n=1200):
     """Brute-force singular points of a slice, independent of the tracer: sign changes of S
     between neighbours of an n x n (theta1, alpha) grid, linearly interpolated and mapped
     by Eq. (6).  Returns (k, 2) points (rho2, rho3).  The reference for completeness tests
     and the baseline of benchmarks/run.py."""
-    rho1 = check_rho1(rho1)
+    robot, rho1 = Robot.of(robot), check_rho1(rho1)
     grid = np.linspace(-np.pi, np.pi, n, endpoint=False)
     T, A = np.meshgrid(grid, grid, indexing="ij")
-    S = _slice.slice_function(rho1, T, A, **manipulator.kernel_geometry)
+    S = robot.kernels.slice_function(rho1, T, A)
     points = []
     for axis in (0, 1):
         S2 = np.roll(S, -1, axis=axis)
@@ -548,16 +552,16 @@ def grid_sample(manipulator, rho1, n=1200):
         w = S[i, j] / (S[i, j] - S2[i, j]) * (2 * np.pi / n)
         points.append(np.column_stack([grid[i] + w * (axis == 0), grid[j] + w * (axis == 1)]))
     c = np.concatenate(points)
-    return _slice.slice_leg_lengths(rho1, c[:, 0], c[:, 1], **manipulator.kernel_geometry)
+    return robot.kernels.slice_leg_lengths(rho1, c[:, 0], c[:, 1])
 
 
 def residuals(slice_):
     """|S| / scale on every vertex of every branch (the tracer's RESIDUAL_RTOL check)."""
-    f = _SliceFunction(slice_.manipulator, slice_.rho1)
+    robot = Robot(slice_.manipulator)
     if not slice_.branches:
         return np.zeros(0)
     c = np.concatenate([b.configs for b in slice_.branches])
-    return np.abs(f.derivatives(c[:, 0], c[:, 1])[0]) / f.scale
+    return np.abs(robot.kernels.slice_function(slice_.rho1, c[:, 0], c[:, 1])) / robot.slice_scale(slice_.rho1)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -576,17 +580,16 @@ class Regions:
     regions: list
 
 
-def regions(slice_, resolution=200, extent=None):
+def regions(slice_, resolution=200, extent=None, threads=None):
     """Label the regions of a slice by their number of real assembly modes (0, 2, 4, 6).
 
     The DK of the foundation counts modes on a resolution x resolution grid over
     `extent` ((rho2_max, rho3_max); default: the branches' bounding box plus 10%);
     connected cells of equal count form a region (scipy.ndimage.label).  Cells the
-    curves cross may carry an odd count; they are left out of the regions.
+    curves cross may carry an odd count; they are left out of the regions.  threads: of the
+    direct kinematics (rprsym.threads.count()).
     """
     from scipy import ndimage
-
-    from .kinematics import direct_kinematics_batch
 
     if extent is None:
         pts = slice_.points if len(slice_.points) else np.array([[slice_.manipulator.scale] * 2])
@@ -595,7 +598,7 @@ def regions(slice_, resolution=200, extent=None):
     rho3 = (np.arange(resolution) + 0.5) * extent[1] / resolution
     R2, R3 = np.meshgrid(rho2, rho3, indexing="ij")
     q = np.column_stack([np.full(R2.size, slice_.rho1), R2.ravel(), R3.ravel()])
-    modes = direct_kinematics_batch(slice_.manipulator, q).count.reshape(R2.shape)
+    modes = direct_kinematics_batch(slice_.manipulator, q, threads=threads).count.reshape(R2.shape)
     labels = np.full(modes.shape, -1)
     found = []
     cell = (extent[0] / resolution) * (extent[1] / resolution)

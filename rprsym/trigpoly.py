@@ -16,6 +16,8 @@ import functools
 
 import numpy as np
 
+from .angles import wrap
+
 # |f| at a critical point below this fraction of the coefficient size is a double root.
 DOUBLE_ROOT_RTOL = 1e-12
 
@@ -107,7 +109,7 @@ def half_angle_matrix(n):
 def half_angle_polynomial(coefficients, phi=0.0):
     """Polynomial S(t), ascending, with (1 + t^2)^n f(phi + 2 arctan t) = S(t)."""
     c = np.asarray(coefficients, dtype=float)
-    return np.einsum("...j,kj->...k", rotate(c, phi), half_angle_matrix(degree(c)))  # no BLAS: see kinematics
+    return np.einsum("...j,kj->...k", rotate(c, phi), half_angle_matrix(degree(c)))  # no BLAS: see Robot.dk_coefficients
 
 
 def _critical_points(coefficients):
@@ -125,7 +127,7 @@ def _critical_points(coefficients):
     companion[:, np.arange(1, 2 * n), np.arange(2 * n - 1)] = 1.0
     angles = phi[:, None] + 2 * np.arctan(np.linalg.eigvals(companion).real)
     angles[flat] = np.linspace(-np.pi, np.pi, 2 * n, endpoint=False)
-    return np.sort(np.mod(angles + np.pi, 2 * np.pi) - np.pi, axis=1)
+    return np.sort(wrap(angles), axis=1)
 
 
 def _bracketed(coefficients, left, right):
@@ -182,7 +184,7 @@ def real_roots_batch(coefficients, touch=DOUBLE_ROOT_RTOL):
     isolated = ~change & ~np.roll(change, 1, axis=1)
     row_t, col_t = np.nonzero((np.abs(f_crit) <= touch * scale) & isolated)
     x = np.concatenate([roots, crit[row_t, col_t]])
-    return np.concatenate([row_b, row_t]), np.mod(x + np.pi, 2 * np.pi) - np.pi
+    return np.concatenate([row_b, row_t]), wrap(x)
 
 
 def coefficient_scale(coefficients):

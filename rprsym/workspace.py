@@ -26,11 +26,14 @@ import math
 import numpy as np
 from scipy import ndimage
 
-from ._generated import pose as _pose
-from ._generated import workspace as _ws
-from . import certify as _certify
+from .angles import wrap
+from .boxes import check_margin
+from .certify import box as certify_box
 from .certify import check_box
-from .kinematics import leg_lengths
+from .distance import exact_distance
+from .kinematics import direct_kinematics, leg_lengths
+from .model import Robot
+from .pattern_search import hooke_jeeves
 
 CERTIFY_BUDGET = 100_000  # sub-boxes for the joint box's certificate
 GRID = 128  # voxels per axis: the mesh volume converges to the Monte Carlo one within 2% here
@@ -68,9 +71,9 @@ class Image:
     box_status: str  # the joint box's certificate: "certified", "refuted" or "undecided"
 
 
-def _g(manipulator, center, half, poses):
+def _g(robot, center, half, poses):
     """max_i |rho_i - c_i| / h_i - 1: <= 0 exactly on the image of the box."""
-    rho = leg_lengths(manipulator, poses)
+    rho = leg_lengths(robot, poses)
     return np.max(np.abs(rho - center) / half, axis=-1) - 1.0
 
 
@@ -105,18 +108,23 @@ def _label_periodic(mask):
     return remap[labels], len(unique)
 
 
-def image(manipulator, center, half_widths, grid=GRID, samples=200_000, seed=0):
-    """The components of the image of the box center +/- half_widths (see the module docstring)."""
+def image(robot, center, half_widths, grid=GRID, samples=200_000, seed=0):
+    """The components of the image of the box center +/- half_widths (see the module docstring).
+
+    robot : Robot or Manipulator; grid : voxels per axis; samples : Monte Carlo samples per
+    component; seed : of the Monte Carlo samples.
+    """
+    robot = Robot.of(robot)
     c, h = check_box(center, half_widths)
     x, y, a = _axes(c, h, grid)
     X, Y, A = np.meshgrid(x, y, a, indexing="ij")
     poses = np.stack([X, Y, A], axis=-1)
-    g = _g(manipulator, c, h, poses)
-    det = _pose.det_a(X, Y, A, **manipulator.kernel_geometry)
+    g = _g(robot, c, h, poses)
+    det = robot.kernels.det_a(X, Y, A)
     labels, n = _label_periodic(g <= 0)
-    free = _certify.box(manipulator, c, h, max_boxes=CERTIFY_BUDGET).status
+    free = certify_box(robot, c, h, max_boxes=CERTIFY_BUDGET).status
     if free == "certified":  # only then is the image one copy of the box per assembly mode
-        labels = _merge_to_branches(manipulator, c, labels, n, (x, y, a), det)
+        labels = _merge_to_branches(robot, c, labels, n, (x, y, a), det)
     rng = np.random.default_rng(seed)
     steps = (x[1] - x[0], y[1] - y[0], a[1] - a[0])
     comps, constant = [], True
@@ -124,12 +132,12 @@ def image(manipulator, center, half_widths, grid=GRID, samples=200_000, seed=0):
         cells = labels == k
         signs = np.unique(np.sign(det[cells]))
         constant &= len(signs) == 1
-        comps.append(_component(manipulator, c, h, g, cells, (x, y, a), steps, int(signs[0]), rng, samples))
+        comps.append(_component(robot, c, h, g, cells, (x, y, a), steps, int(signs[0]), rng, samples))
     comps.sort(key=lambda comp: -comp.volume)
     return Image(tuple(c), tuple(h), comps, bool(constant), (x, y, a), free)
 
 
-def _merge_to_branches(manipulator, center, labels, n, axes, det):
+def _merge_to_branches(robot, center, labels, n, axes, det):
     """One label per DK branch.
 
     Over a singularity-free box each assembly mode of the centre continues to a copy
@@ -137,15 +145,13 @@ def _merge_to_branches(manipulator, center, labels, n, axes, det):
     modes.  Voxel pieces that the grid cut off (thin parts) are given to the branch
     of the same aspect whose voxels are nearest.
     """
-    from .kinematics import direct_kinematics
-
     x, y, a = axes
     filled = np.argwhere(labels > 0)
     coords = np.column_stack([x[filled[:, 0]], y[filled[:, 1]], a[filled[:, 2]]])
     branch_of = {}
-    for k, mode in enumerate(direct_kinematics(manipulator, center), start=1):
+    for k, mode in enumerate(direct_kinematics(robot, center), start=1):
         d = np.abs(coords - mode.pose)
-        d[:, 2] = np.abs(np.mod(d[:, 2] + np.pi, 2 * np.pi) - np.pi) * manipulator.scale
+        d[:, 2] = np.abs(wrap(d[:, 2])) * robot.length_scale
         label = labels[tuple(filled[np.argmin(d.max(axis=1))])]
         branch_of.setdefault(label, k)
     if not branch_of:
@@ -164,7 +170,7 @@ def _merge_to_branches(manipulator, center, labels, n, axes, det):
     return out
 
 
-def _component(manipulator, c, h, g, cells, axes, steps, sign, rng, samples):
+def _component(robot, c, h, g, cells, axes, steps, sign, rng, samples):
     x, y, a = axes
     idx = np.argwhere(cells)
     lo = np.array([x[idx[:, 0].min()], y[idx[:, 1].min()], a[idx[:, 2].min()]]) - np.array(steps)
@@ -174,7 +180,7 @@ def _component(manipulator, c, h, g, cells, axes, steps, sign, rng, samples):
         lo[2], hi[2] = -np.pi, np.pi
     # Monte Carlo volume: uniform poses in the bounding box, members by IK and aspect
     pts = lo + rng.random((samples, 3)) * (hi - lo)
-    member = (_g(manipulator, c, h, pts) <= 0) & (np.sign(_pose.det_a(*pts.T, **manipulator.kernel_geometry)) == sign)
+    member = (_g(robot, c, h, pts) <= 0) & (np.sign(robot.kernels.det_a(*pts.T)) == sign)
     box_volume = float(np.prod(hi - lo))
     p = member.mean()
     volume, error = box_volume * p, box_volume * math.sqrt(p * (1 - p) / samples)
@@ -254,8 +260,9 @@ def _regular_disc(cells, axes):
     return {"center": centre, "radius": radius, "alpha_range": alpha_range}  # None where no disc fits
 
 
-def verify_regular(manipulator, center, half_widths, component, samples=5000, seed=1):
+def verify_regular(robot, center, half_widths, component, samples=5000, seed=1):
     """Fraction of sampled poses of the regular box and disc that map into the joint box with the aspect."""
+    robot = Robot.of(robot)
     c, h = check_box(center, half_widths)
     rng = np.random.default_rng(seed)
     lo = np.array([b[0] for b in component.regular_box])
@@ -268,14 +275,32 @@ def verify_regular(manipulator, center, half_widths, component, samples=5000, se
     disc_pts = np.column_stack([disc["center"][0] + r * np.cos(t), disc["center"][1] + r * np.sin(t), rng.uniform(a0, a1, samples)])
 
     def ok(p):
-        return (_g(manipulator, c, h, p) <= 0) & (np.sign(_pose.det_a(*p.T, **manipulator.kernel_geometry)) == component.aspect)
+        return (_g(robot, c, h, p) <= 0) & (np.sign(robot.kernels.det_a(*p.T)) == component.aspect)
 
     return float(ok(box_pts).mean()), float(ok(disc_pts).mean())
 
 
-def singularity_conic(manipulator, alpha):
-    """(c_xx, c_xy, c_yy, c_x, c_y, c_1) of det(A) = 0 in (x, y) at platform angle alpha."""
-    return _ws.singularity_conic(np.asarray(alpha, dtype=float), **manipulator.kernel_geometry)
+def singularity_conic(robot, alpha):
+    """(c_xx, c_xy, c_yy, c_x, c_y, c_1) of det(A) = 0 in (x, y) at platform angle alpha (..., 6)."""
+    return Robot.of(robot).kernels.singularity_conic(np.asarray(alpha, dtype=float))
+
+
+def singularity_mesh(robot, bounds, grid=90):
+    """The workspace singularity surface det(A) = 0 over bounds ((x0, x1), (y0, y1)) and alpha in
+    [-pi, pi]: marching cubes on det(A) normalized per alpha level (grid samples per axis).
+
+    Returns (vertices (n, 3) of (x, y, alpha), faces (m, 3)).
+    """
+    from skimage.measure import marching_cubes
+
+    robot = Robot.of(robot)
+    (x0, x1), (y0, y1) = bounds
+    xs, ys, al = np.linspace(x0, x1, grid), np.linspace(y0, y1, grid), np.linspace(-np.pi, np.pi, grid)
+    X, Y, A = np.meshgrid(xs, ys, al, indexing="ij")
+    D = robot.kernels.det_a(X, Y, A)
+    D = D / np.max(np.abs(D), axis=(0, 1), keepdims=True)
+    verts, faces, _, _ = marching_cubes(D, 0.0, spacing=(xs[1] - xs[0], ys[1] - ys[0], al[1] - al[0]))
+    return verts + np.array([xs[0], ys[0], al[0]]), faces
 
 
 def regular_volume(component):
@@ -283,27 +308,35 @@ def regular_volume(component):
     return float(np.prod([hi - lo for lo, hi in component.regular_box]))
 
 
-def optimize_regular(manipulator, start, margin=0.1, step=2.0, final_step=0.5, grid=64):
+STEP = 0.1  # optimize_regular's initial Hooke-Jeeves step, a fraction of L
+FINAL_STEP = 0.025  # and its final step
+
+
+def optimize_regular(robot, start, margin=None, step=None, final_step=None, grid=64):
     """The paper's future work: the joint-space centre whose maximal cube has the largest
     regular box in one of its workspace components.
 
-    Hooke-Jeeves over the centre; at each centre the cube is the exact (uncertified)
-    distance minus the margin, its image is resolved on a grid x grid x grid voxel grid,
-    and the objective is the largest regular-box volume over the components.  The
-    result's image is on the same grid, so start and result compare like for like.
+    Hooke-Jeeves over the centre (steps default STEP x L down to FINAL_STEP x L); at each
+    centre the cube is the exact (uncertified) distance minus the margin (default
+    rprsym.boxes.MARGIN x L), its image is resolved on a grid x grid x grid voxel grid, and the
+    objective is the largest regular-box volume over the components.  The result's image
+    is on the same grid, so start and result compare like for like.
     Returns (centre, cube half-width, Image).
     """
-    from .boxes import exact_distance, hooke_jeeves
+    robot = Robot.of(robot)
+    margin = check_margin(robot, margin)
+    step = robot.length(step, STEP, "step")
+    final_step = robot.length(final_step, FINAL_STEP, "final step")
 
     def objective(c):
         if np.any(np.asarray(c) <= 0):
             return 0.0
-        h = exact_distance(manipulator, c, certify=False).distance - margin
+        h = exact_distance(robot, c, certify=False).distance - margin
         if h <= 0 or np.any(np.asarray(c) - h <= 0):
             return 0.0
-        im = image(manipulator, c, [h] * 3, grid=grid, samples=2000)
+        im = image(robot, c, [h] * 3, grid=grid, samples=2000)
         return max((regular_volume(comp) for comp in im.components), default=0.0)
 
     best = hooke_jeeves(objective, start, step=step, reduction=0.5, final_step=final_step).x
-    h = exact_distance(manipulator, best).distance - margin
-    return best, h, image(manipulator, best, [h] * 3, grid=grid)
+    h = exact_distance(robot, best).distance - margin
+    return best, h, image(robot, best, [h] * 3, grid=grid)

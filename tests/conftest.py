@@ -2,7 +2,6 @@
 
 import math
 import pathlib
-import sys
 
 import numpy as np
 import pytest
@@ -35,6 +34,13 @@ def manipulators(draw):
     return Manipulator(a2x=a2x, a3x=a3x, a3y=a3y, d1=d1, d2=d2, d3=d3, name="random")
 
 
+def scaled(manipulator, k):
+    """The same robot with every length multiplied by k (as if given in another unit)."""
+    from rprsym.geometry import LENGTH_FIELDS
+
+    return Manipulator(**{f: getattr(manipulator, f) * k for f in LENGTH_FIELDS}, name=f"{manipulator.name} x {k:g}")
+
+
 def random_poses(rng, n, manipulator):
     """n poses (x, y, alpha) around the base, over a box scaled to the robot."""
     s = manipulator.scale
@@ -43,10 +49,8 @@ def random_poses(rng, n, manipulator):
 
 @pytest.fixture(scope="session")
 def derivations():
-    """The three derivations, run once per session (about 30 s): name -> Derivation."""
+    """Every derivation, run once per session (about 20 s): name -> Derivation."""
     pytest.importorskip("sympy")
-    sys.path.insert(0, str(ROOT / "derivations"))
-    import importlib
+    from rprsym import derive
 
-    names = ("concurrence", "velocity_model", "elimination", "workspace_conic")
-    return {name: importlib.import_module(name).derive() for name in names}
+    return derive.run()

@@ -81,6 +81,7 @@ def test_module_entry_point_has_no_traceback():
     assert "Traceback" not in result.stderr and result.stderr.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_derive_json_reports_all_checks_passing():
     result = subprocess.run([sys.executable, "-m", "rprsym", "derive", "--json"], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr

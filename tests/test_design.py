@@ -21,19 +21,21 @@ def serial_rows():
     return design.sweep(GRID, backend="serial", progress=False)
 
 
+@pytest.mark.slow
 def test_same_table_on_all_back_ends(serial_rows):
     assert [r["status"] for r in serial_rows] == ["certified", "certified"]
     assert strip(design.sweep(GRID, backend="processes", workers=2, progress=False)) == strip(serial_rows)
     assert strip(design.sweep(GRID, backend="dask", workers=2, progress=False)) == strip(serial_rows)
 
 
+@pytest.mark.slow
 def test_paper_robot_inside_the_sweep_reproduces_the_single_robot_result(serial_rows):
     row = serial_rows[1]
     assert row["d1"] == 17.04 and design.geometry({"d1": 17.04}) == design.geometry({}) == Manipulator(15.91, 0, 10, 17.04, 16.54, 20.84, "sweep")
     s = design.Settings()
     m = Manipulator.paper()
     L = m.scale
-    single = boxes.optimize_cube(m, [1.35 * L] * 3, "global", margin=s.margin, resolution=s.resolution, final_step=s.final_step,
+    single = boxes.optimize_cube(m, [1.35 * L] * 3, "global", margin=s.margin * L, resolution=s.resolution * L, final_step=s.final_step * L,
                                  bounds=[(0.2 * L, 2.5 * L)] * 3, seed=s.seed,
                                  search={"starts": s.starts, "maxiter": s.generations, "popsize": s.population})
     # equal to rounding: outside a sweep BLAS may use both cores and round a product differently
@@ -41,6 +43,7 @@ def test_paper_robot_inside_the_sweep_reproduces_the_single_robot_result(serial_
     assert (row["center1"], row["center2"], row["center3"]) == pytest.approx(single.center, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_sweep_is_resumable_and_writes_csv_and_jsonl(tmp_path, serial_rows):
     first = design.sweep({"d1": [17.04]}, out_dir=tmp_path, progress=False)
     again = design.sweep(GRID, out_dir=tmp_path, progress=False)
@@ -54,6 +57,7 @@ def test_sweep_is_resumable_and_writes_csv_and_jsonl(tmp_path, serial_rows):
     assert len(again) == 2
 
 
+@pytest.mark.slow
 def test_invalid_geometries_become_rows_with_the_reason():
     rows = design.sweep({"d3": [40.0, 20.84]}, progress=False)
     assert rows[0]["status"] == "invalid" and "triangle inequality" in rows[0]["reason"]
@@ -77,11 +81,13 @@ def test_parse_and_grid():
     assert m.d1 == 0.5 * 17.04 and m.a2x == 0.5 * 15.91
 
 
+@pytest.mark.slow
 def test_optimize_returns_a_certified_design():
     point, row = design.optimize({"d1": (15.0, 19.0)}, maxiter=1, popsize=2)
     assert 15.0 <= point["d1"] <= 19.0 and row["status"] == "certified"
 
 
+@pytest.mark.slow
 def test_sweep_cli(capsys, tmp_path):
     code = main(["sweep", "--param", "d1=16:17.04:2", "--param", "d3=20.84", "--out", str(tmp_path), "--json"])
     data = json.loads(capsys.readouterr().out)

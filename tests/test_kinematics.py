@@ -11,15 +11,16 @@ from rprsym import (
     InvalidJointVectorError,
     InvalidPoseError,
     Manipulator,
+    Robot,
     aspect,
     det_a,
     direct_kinematics,
     direct_kinematics_batch,
+    kernels,
     kinematics,
     leg_lengths,
     trigpoly,
 )
-from rprsym._generated import direct_kinematics as dk_kernels
 
 from conftest import manipulators, random_poses
 
@@ -114,7 +115,7 @@ def test_pose_with_alpha_pi_where_the_tan_half_sextic_degenerates():
     m = Manipulator.paper()
     pose = np.array([8.0, 21.0, np.pi])
     rho = leg_lengths(m, pose)
-    coeffs = kinematics.fourier_coefficients(m, rho)
+    coeffs = Robot(m).dk_coefficients(rho)
     sextic = trigpoly.half_angle_polynomial(coeffs)  # classical t = tan(alpha/2)
     assert abs(sextic[6]) <= 1e-12 * np.abs(sextic).max()  # alpha = pi is t = infinity: leading coefficient vanishes
     modes = direct_kinematics(m, rho)
@@ -141,7 +142,7 @@ def test_double_root_on_the_singularity_is_found(y, alpha):
     assert np.max(np.abs(leg_lengths(m, [s.pose for s in modes]) - rho)) <= 1e-9 * rho.max()
     # Crossing the singularity surface in joint space, two modes appear or vanish.  Its normal
     # there is B^T w, w the left null vector of A (A t + B qdot = 0 forces w^T B qdot = 0).
-    a = kinematics._pose.jacobian_a(*pose, **m.kernel_geometry)
+    a = kernels.jacobian_a(*pose, **m.kernel_geometry)
     w = np.linalg.svd(a)[0][:, -1]
     normal = w * rho / np.linalg.norm(w * rho)
     counts = {len(direct_kinematics(m, rho + s * 1e-4 * normal)) for s in (-1, 1)}
@@ -152,7 +153,7 @@ def test_pose_where_the_linear_elimination_degenerates():
     """D(alpha) = 0: the centres of the three leg circles are collinear, x = X/D is 0/0."""
     m = Manipulator.paper()
     rho_any = (20.0, 20.0, 20.0)  # D does not depend on rho
-    d = lambda a: float(dk_kernels.platform_position(a, *rho_any, **m.kernel_geometry)[2])
+    d = lambda a: float(kernels.platform_position(a, *rho_any, **m.kernel_geometry)[2])
     grid = np.linspace(-np.pi, np.pi, 721)
     vals = np.array([d(a) for a in grid])
     i = np.flatnonzero(np.sign(vals[:-1]) != np.sign(vals[1:]))[0]
@@ -174,7 +175,7 @@ def test_unreachable_joint_vector_has_no_mode():
 def test_batch_and_single_agree():
     m = Manipulator.paper()
     rho = leg_lengths(m, random_poses(np.random.default_rng(3), 50, m))
-    batch = direct_kinematics_batch(m, rho, workers=2)
+    batch = direct_kinematics_batch(m, rho, threads=2)
     for i in range(len(rho)):
         single = direct_kinematics(m, rho[i])
         assert len(single) == batch.count[i]
@@ -186,8 +187,8 @@ def test_batch_and_single_agree():
 def test_batch_of_many_chunks_on_threads_equals_serial():
     m = Manipulator.paper()
     rho = leg_lengths(m, random_poses(np.random.default_rng(4), 3 * kinematics.CHUNK + 17, m))
-    a = direct_kinematics_batch(m, rho, workers=1)
-    b = direct_kinematics_batch(m, rho, workers=2)
+    a = direct_kinematics_batch(m, rho, threads=1)
+    b = direct_kinematics_batch(m, rho, threads=2)
     assert np.array_equal(a.count, b.count)
     np.testing.assert_array_equal(a.poses, b.poses)
 

@@ -17,7 +17,10 @@ import pytest
 from rprsym import Manipulator, det_a, direct_kinematics, leg_lengths
 from rprsym.cli import main
 from rprsym.paper import PAPER
-from rprsym.report import markup, render, reproduce
+from rprsym import markup
+from rprsym.report import render, reproduce
+
+from headline import RECORDS, lookup
 
 REQUIRE_TOOLS = os.environ.get("RPRSYM_REQUIRE_TOOLS") == "1"
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -40,6 +43,7 @@ def runs(tmp_path_factory):
     return a, b, outcome
 
 
+@pytest.mark.slow
 def test_two_runs_give_the_same_bytes(runs):
     a, b, outcome = runs
     names = BYTE_IDENTICAL + sorted(str(p.relative_to(a)) for p in (a / "figures").iterdir())
@@ -50,6 +54,7 @@ def test_two_runs_give_the_same_bytes(runs):
     assert len(names) >= 20
 
 
+@pytest.mark.slow
 def test_the_pdf_is_built_when_tex_is_present(runs):
     _, b, outcome = runs
     need("pdflatex", render.tex_engine())
@@ -58,6 +63,7 @@ def test_the_pdf_is_built_when_tex_is_present(runs):
     assert not list(b.glob("report.aux")), "latexmk's auxiliary files are removed"
 
 
+@pytest.mark.slow
 def test_results_json_is_canonical_and_complete(runs):
     _, b, _ = runs
     text = (b / "results.json").read_text()
@@ -68,6 +74,7 @@ def test_results_json_is_canonical_and_complete(runs):
     assert data["paper_robot"] is True
 
 
+@pytest.mark.slow
 def test_the_report_numbers_come_from_results_json(runs):
     """The example tables print the exact distances of results.json, to 6 decimals."""
     _, b, _ = runs
@@ -78,6 +85,14 @@ def test_the_report_numbers_come_from_results_json(runs):
             assert f"{value:.6f}" in tex
 
 
+@pytest.mark.slow
+def test_the_readme_headline_numbers_are_those_of_results_json(runs):
+    data = json.loads((runs[1] / "results.json").read_text())
+    for name, (value, tolerance, path) in RECORDS.items():
+        np.testing.assert_allclose(lookup(data, path), value, rtol=0, atol=tolerance, err_msg=name)
+
+
+@pytest.mark.slow
 def test_the_reported_refutations_are_real_singular_points(runs):
     """Independent of the certifier: each witness of a refuted paper cube lies inside that cube,
     its pose reproduces the witness by IK, and det(A) vanishes there (relative to a nearby pose)."""
@@ -95,6 +110,7 @@ def test_the_reported_refutations_are_real_singular_points(runs):
         assert abs(det_a(m, pose)) <= 1e-8 * nearby
 
 
+@pytest.mark.slow
 def test_the_reported_cubes_are_certified_and_beat_the_sampled_values(runs):
     data = json.loads((runs[1] / "results.json").read_text())
     for name, e in data["examples"].items():
@@ -113,6 +129,7 @@ def test_the_reported_cubes_are_certified_and_beat_the_sampled_values(runs):
         assert len(modes) == best["certificate"]["modes"] == len(data["workspace"][name]["components"])
 
 
+@pytest.mark.slow
 def test_html_is_offline(runs):
     """No element refers outside the output directory (links inside the embedded plotly bundle,
     e.g. map attributions, are never fetched: the Chromium test checks requests), math as MathML."""
@@ -125,6 +142,7 @@ def test_html_is_offline(runs):
     assert page.count("<math") > 50 and "surface3d" in page and "Plotly.newPlot" in page
 
 
+@pytest.mark.slow
 def test_html_in_headless_chromium_makes_no_request_and_logs_no_error(runs):
     """Chromium loads index.html from disk; every request must stay in the report's directory."""
     need("chromium", CHROMIUM)
@@ -164,6 +182,7 @@ def other_robot(tmp_path_factory):
     return m, out, outcome
 
 
+@pytest.mark.slow
 def test_other_robot_report_leaves_out_the_paper(other_robot):
     m, out, outcome = other_robot
     data = json.loads((out / "results.json").read_text())
@@ -176,6 +195,7 @@ def test_other_robot_report_leaves_out_the_paper(other_robot):
     assert "paper, at" not in page and "Fig.\u00a03 equivalent" not in page and "test_robot #1" in page
 
 
+@pytest.mark.slow
 def test_other_robot_without_tex_says_how_to_get_it(other_robot):
     _, out, outcome = other_robot
     assert outcome.pdf is None and "apt-get install" in outcome.pdf_message

@@ -9,7 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
-from rprsym import Manipulator, direct_kinematics_batch, kinematics, slices, surface, trigpoly
+from rprsym import Manipulator, Robot, direct_kinematics_batch, kinematics, slices, surface, trigpoly
+from rprsym.angles import wrap
 from rprsym.cli import main
 
 from conftest import manipulators
@@ -47,18 +48,18 @@ def test_every_vertex_is_on_the_curve(paper_slice):
 
 
 def test_chords_are_within_tolerance(paper_slice):
-    """Midpoints of every chord, projected onto the curve, lie within 1e-3 of the chord."""
-    f = slices._SliceFunction(paper_slice.manipulator, paper_slice.rho1)
+    """Midpoints of every chord, projected onto the curve, lie within CHORD_RTOL x L of the chord."""
+    robot = Robot(paper_slice.manipulator)
     for b in paper_slice.branches:
         c = b.configs
         nxt = np.roll(c, -1, axis=0)
-        mid = c + slices._circular(nxt - c) / 2
-        mt, ma = f.project(mid[:, 0], mid[:, 1])
-        r = f.image(mt, ma)
+        mid = c + wrap(nxt - c) / 2
+        mt, ma = robot.project(paper_slice.rho1, mid[:, 0], mid[:, 1])
+        r = robot.kernels.slice_leg_lengths(paper_slice.rho1, mt, ma)
         p, q = b.points, np.roll(b.points, -1, axis=0)
         chord = q - p
         t = np.clip(np.sum((r - p) * chord, axis=1) / np.maximum(np.sum(chord**2, axis=1), 1e-300), 0, 1)
-        assert np.max(np.hypot(*(r - p - t[:, None] * chord).T)) <= slices.CHORD_TOLERANCE * 1.01
+        assert np.max(np.hypot(*(r - p - t[:, None] * chord).T)) <= slices.CHORD_RTOL * robot.length_scale * 1.01
 
 
 def test_traced_points_are_dk_double_roots(paper_slice):
@@ -68,8 +69,8 @@ def test_traced_points_are_dk_double_roots(paper_slice):
     pick = np.linspace(0, len(b.points) - 1, 60).astype(int)
     pick = pick[np.min(b.points[pick], axis=1) > 0.5]  # away from rho_i = 0, where the DK degenerates
     rho = np.column_stack([np.full(len(pick), paper_slice.rho1), b.points[pick]])
-    coeffs = kinematics.fourier_coefficients(m, rho)
-    alpha = slices._circular(b.configs[pick, 1])
+    coeffs = Robot(m).dk_coefficients(rho)
+    alpha = wrap(b.configs[pick, 1])
     scale = trigpoly.coefficient_scale(coeffs)
     assert np.max(np.abs(trigpoly.evaluate(coeffs, alpha)) / scale) <= 1e-10
     assert np.max(np.abs(trigpoly.evaluate(coeffs, alpha, 1)) / scale) <= 1e-8
@@ -77,7 +78,7 @@ def test_traced_points_are_dk_double_roots(paper_slice):
     batch = direct_kinematics_batch(m, rho)
     for i in range(len(rho)):
         found = batch.poses[i, : batch.count[i], 2]
-        assert np.min(np.abs(slices._circular(found - alpha[i]))) <= 1e-5
+        assert np.min(np.abs(wrap(found - alpha[i]))) <= 1e-5
 
 
 def test_paper_slice_is_complete(paper_slice):
@@ -106,7 +107,7 @@ def test_cusp_detector_rejects_an_ordinary_point(paper_slice):
     b = paper_slice.branches[0]
     i = len(b.points) // 3
     rho = np.array([paper_slice.rho1, *b.points[i]])
-    coeffs = kinematics.fourier_coefficients(m, rho)
+    coeffs = Robot(m).dk_coefficients(rho)
     assert abs(trigpoly.evaluate(coeffs, b.configs[i, 1], 2)) / trigpoly.coefficient_scale(coeffs) > 1e-6
 
 
@@ -122,9 +123,12 @@ def test_regions_have_even_mode_counts_and_include_six(paper_slice):
 
 def test_tracer_benchmark_geometry_has_turning_points(paper_slice):
     assert len(paper_slice.turning_points) >= 1
-    f = slices._SliceFunction(paper_slice.manipulator, paper_slice.rho1)
-    s, _, sa = f.derivatives(paper_slice.turning_points[:, 0], paper_slice.turning_points[:, 1])[:3]
-    assert np.max(np.abs(s)) / f.scale <= 1e-10 and np.max(np.abs(sa)) / f.scale <= 1e-8
+    robot = Robot(paper_slice.manipulator)
+    rho1, (t, a) = paper_slice.rho1, paper_slice.turning_points.T
+    s = robot.kernels.slice_function(rho1, t, a)
+    sa = robot.kernels.slice_function_gradient(rho1, t, a)[:, 2]
+    scale = robot.slice_scale(rho1)
+    assert np.max(np.abs(s)) / scale <= 1e-10 and np.max(np.abs(sa)) / scale <= 1e-8
 
 
 @pytest.mark.parametrize("rho1", [0.0, -3.0, float("nan"), float("inf")])

@@ -15,7 +15,8 @@ import pathlib
 import time
 
 from ..errors import RprsymError
-from ..geometry import Manipulator
+from ..jsonable import dumps
+from ..model import Robot
 from . import compute, document, figures, render, results
 
 
@@ -35,16 +36,17 @@ class Outcome:
     pdf_message: str
 
 
-def reproduce(manipulator=None, out="reports", q0s=None, workers=None, progress=True, pdf=True):
-    """Run every computation of the report for `manipulator` (default: the paper's robot) and write it to `out`.
+def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, pdf=True):
+    """Run every computation of the report for `robot` (Robot or Manipulator; default the paper's) and write it to `out`.
 
     q0s : optional initial centres of the cube searches (default: the paper's Q0 of Examples
-    1 and 2, scaled to the robot's size).  pdf : compile report.pdf when a TeX engine is present.
+    1 and 2, scaled to the robot's size).  workers : processes of the pool (rprsym.threads.count()).
+    pdf : compile report.pdf when a TeX engine is present.
     """
     start = time.perf_counter()
-    m = manipulator or Manipulator.paper()
+    robot = Robot.of(robot) if robot is not None else Robot.paper()
     out = pathlib.Path(out)
-    p = compute.plan(m, q0s)
+    p = compute.plan(robot, q0s)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -57,7 +59,7 @@ def reproduce(manipulator=None, out="reports", q0s=None, workers=None, progress=
     res = {**results.collect(p, raw, engine), "figures": sorted(drawer.names)}
     title = document.title(res)
     blocks = document.blocks(res)
-    (out / "results.json").write_text(results.dumps(res))
+    (out / "results.json").write_text(dumps(res))
     (out / "report.tex").write_text(render.latex(title, res, blocks))
     interactive = figures.interactive(p, raw)
     write_wall = time.perf_counter() - t

@@ -6,7 +6,8 @@ derivations/), table, figure, interactive (HTML only: the 3-D view), timings.  T
 markup of `rprsym.report.markup`.  Comparisons with the paper appear only for the paper's robot.
 """
 
-from .markup import escape_tex
+from .. import examples, kernels
+from ..markup import escape_tex, printed, vector as vec
 
 FIGURE_OF = {"slice": 3, "surface": 4, "cube_ex1": 5, "workspace_ex1": 6, "workspace_singularities_ex1": 7, "cube_ex2": 8, "workspace_ex2": 9}
 STEP_NAMES = {"hooke_jeeves_exact": "Hooke-Jeeves on the exact distance", "global": "global search (differential evolution + Hooke-Jeeves)"}
@@ -14,15 +15,6 @@ STEP_NAMES = {"hooke_jeeves_exact": "Hooke-Jeeves on the exact distance", "globa
 
 def f(x, digits=6):
     return f"{x:.{digits}f}"
-
-
-def vec(v, digits=4):
-    return "(" + ", ".join(f"{x:.{digits}f}" for x in v) + ")"
-
-
-def printed(v):
-    """A paper value with the digits the paper prints."""
-    return "(" + ", ".join(f"{x:g}" for x in v) + ")" if isinstance(v, (list, tuple)) else f"{v:g}"
 
 
 def table(caption, columns, rows, align=None):
@@ -81,7 +73,7 @@ def _derivations(results):
            para("Each equation below is printed by \\texttt{sympy.latex} from the derivation script that also generated "
                 "the numeric kernels (\\texttt{derivations/*.py}); every identity is proved by exact algebra "
                 "(canonical polynomials in the sines and cosines).")]
-    for name in ("concurrence", "velocity_model", "elimination", "workspace_conic"):
+    for name in kernels.DERIVATIONS:
         out.append({"kind": "derivation", "name": name})
     rows = [(f"\\texttt{{{escape_tex(name)}.py}}", escape_tex(check), "proved" if ok else "FAILED")
             for name, checks in results["derivations"].items() for check, ok in checks.items()]
@@ -127,40 +119,13 @@ def _surface(results):
             {"kind": "interactive"}]
 
 
-def _distance_row(label, d):
-    cert = "certified" if d["certified"] else "not certified" if d["certified"] is False else ""
-    return (label, vec(d["center"]), f(d["distance"]), d["contact"], cert)
-
-
-def _cube_row(label, cube):
-    c = cube["certificate"]
-    return (label, vec(cube["center"]), f(cube["distance"]["distance"]), cube["distance"]["contact"],
-            f"{c['status']} ({c['boxes']} boxes)")
-
-
 def _example(results, name):
     e = results["examples"][name]
-    paper = e.get("paper")
     number = name[2:]
     out = [section(f"Example {number}: $Q_0 = {printed(e['q0'])}$")]
-    rows = []
-    if paper:
-        rows.append(("paper, at $Q_0$", printed(paper["Q0"]), printed(paper["dmin_at_Q0"]), "", ""))
-    rows.append(_distance_row(f"sampled surface (res.~{results['settings']['paper_resolution']:g}), at $Q_0$", e["sampled_at_q0"]))
-    rows.append(_distance_row("exact, at $Q_0$", e["exact_at_q0"]))
-    if paper:
-        cube = e["published_cube"]
-        rows.append(("paper, optimized", printed(paper["center_optimized"]), printed(paper["dmin_optimized"]), "", ""))
-        rows.append(_distance_row("exact, at the paper's centre", e["exact_at_published_center"]))
-        rows.append((f"paper's cube, half-width {printed(paper['dmin_after_margin'])}", printed(paper["center_optimized"]), "", "",
-                     f"\\textbf{{{cube['status']}}}"))
-    hj = e["hooke_jeeves_sampled"]
-    rows.append(("Hooke-Jeeves, sampled (its value)", vec(hj["center"]), f(hj["value"]), "", ""))
-    rows.append(_distance_row("\\quad exact distance there", hj["exact"]))
-    rows.append(_cube_row("Hooke-Jeeves, exact", e["hooke_jeeves_exact"]))
-    rows.append(_cube_row("global (DE + Hooke-Jeeves)", e["global"]))
+    rows = examples.comparison(e, results["settings"]["paper_resolution"])
     out.append(table(f"Example {number}: distances $d$ from each centre to the singularity surface (Chebyshev, Eq.~(7)) and "
-                     "the certificates of the cubes.", ["method", "centre", "$d$", "contact", "certificate"], rows, "lllll"))
+                     "the certificates of the cubes.", list(examples.COLUMNS), rows, "lllll"))
     out.append(para(_example_explanation(results, name)))
     best = e["best"]
     if best is not None:

@@ -4,13 +4,27 @@ import time
 
 import numpy as np
 
-from .. import plots
-from . import compute
+from .. import plots, slices, workspace
+from .compute import best_cube
+
+
+def _cube_slices(robot, box):
+    """The slices at the bottom, middle and top rho1 of a box, traced."""
+    c, h = box.center[0], box.half_widths[0]
+    return [slices.trace(robot, rho1) for rho1 in (c - h, c, c + h)]
+
+
+def _singularities(robot, image):
+    """The workspace singularity surface over the (x, y) range of a box image's grid."""
+    x, y, _ = image.grid
+    return workspace.singularity_mesh(robot, ((x[0], x[-1]), (y[0], y[-1])))
 
 
 def specs(p):
     """Every figure of plan `p`: name -> (the task keys it needs, a function of the raw results
-    returning the matplotlib figure)."""
+    returning the matplotlib figure).  What a figure shows beyond the task results (the slices
+    through a cube, the workspace singularity surface) is computed here, then drawn by rprsym.plots."""
+    r = p.robot
     out = {
         "slice": ([("slice",)], lambda raw: plots.slice_figure(*raw[("slice",)][:2])),
         "surface": ([("surface",)], lambda raw: plots.surface_figure(raw[("surface",)][0])),
@@ -18,11 +32,12 @@ def specs(p):
     for i, e in enumerate(p.examples):
         n = e.name
         cubes = [("example", n, "hooke_jeeves_exact"), ("example", n, "global"), ("workspace", n)]
-        out[f"cube_{n}"] = ([("surface",), *cubes], lambda raw, n=n: plots.cube_figure(raw[("surface",)][0], _best(raw, n)))
-        out[f"cube_slices_{n}"] = (cubes, lambda raw, n=n: plots.cube_slices_figure(p.manipulator, _best(raw, n)))
+        out[f"cube_{n}"] = ([("surface",), *cubes], lambda raw, n=n: plots.cube_figure(raw[("surface",)][0], best_cube(raw, n)))
+        out[f"cube_slices_{n}"] = (cubes, lambda raw, n=n: plots.cube_slices_figure(_cube_slices(r, best_cube(raw, n)), best_cube(raw, n)))
         out[f"workspace_{n}"] = (cubes, lambda raw, n=n: plots.workspace_figure(raw[("workspace", n)][0]))
         if i == 0:  # Fig. 7 shows the first example only
-            out[f"workspace_singularities_{n}"] = (cubes, lambda raw, n=n: plots.workspace_singularities_figure(p.manipulator, raw[("workspace", n)][0]))
+            out[f"workspace_singularities_{n}"] = (cubes, lambda raw, n=n: plots.workspace_singularities_figure(
+                raw[("workspace", n)][0], _singularities(r, raw[("workspace", n)][0])))
     return out
 
 
@@ -50,14 +65,10 @@ class Drawer:
             self.names.append(name)
 
 
-def _best(raw, name):
-    return compute.best_cube({k: raw[("example", name, k)] for k in ("hooke_jeeves_exact", "global")})
-
-
 def _cube_lines(center, half):
     """The 12 edges of a cube as one polyline with None breaks, in plot axes (rho2, rho3, rho1)."""
     xs, ys, zs = [], [], []
-    for edge in plots._cube_edges(center, half):
+    for edge in plots.cube_edges(center, half):
         for point in edge:
             xs.append(float(point[1]))
             ys.append(float(point[2]))
@@ -78,7 +89,7 @@ def interactive(p, raw):
     data = [go.Mesh3d(x=v[:, 1], y=v[:, 2], z=v[:, 0], i=faces[:, 0], j=faces[:, 1], k=faces[:, 2], intensity=v[:, 0],
                       colorscale="Viridis", opacity=0.45, name="singularity surface", showscale=False, hoverinfo="skip")]
     for e, colour in zip(p.examples, ("crimson", "royalblue", "darkorange", "black")):
-        best = _best(raw, e.name)
+        best = best_cube(raw, e.name)
         if best is None:
             continue
         x, y, z = _cube_lines(best.center, best.half_widths)

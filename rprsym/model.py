@@ -1,0 +1,257 @@
+"""The per-robot model: one geometry bound to the generated kernels, its coordinates and its caches.
+
+A `Robot` is what every numeric module works on.  It holds
+
+- the geometry (a `Manipulator`) and its length scale L (`length_scale`): every default
+  length in rprsym is a fraction of L, so a robot given in metres behaves exactly as the
+  same robot in millimetres;
+- the kernels of rprsym.kernels with this geometry bound (`robot.kernels.det_a(x, y,
+  alpha)`), which broadcast, accept python-flint balls and, like the kernels, do not
+  check their input (the functions of rprsym.kinematics do);
+- what every module needs from the slice function S(rho1, theta1, alpha) of Section IV:
+  its scale and the projection of configurations onto S = 0;
+- the conversions between a configuration (rho1, theta1, alpha), a pose (x, y, alpha)
+  and a joint vector (rho1, rho2, rho3);
+- caches of what is costly and asked for again (the direct-kinematics Fourier matrix,
+  traced slices, sampled surfaces): state of the object, not of a module.  Every cached
+  array is read-only, so no caller can change what a later caller gets; `clear()`
+  empties them; a pickled robot (sent to a process pool or a Dask worker) carries its
+  geometry only and rebuilds its caches lazily.
+
+Two robots are equal when their geometries are (the name is a label and is ignored).
+"""
+
+import collections
+import dataclasses
+import functools
+import math
+import numbers
+import types
+
+import numpy as np
+
+from . import kernels
+from .angles import wrap
+from .errors import InvalidGeometryError, InvalidJointVectorError, InvalidLengthError, InvalidPoseError
+from .geometry import LENGTH_FIELDS, Manipulator
+
+# Newton steps of the projection onto S = 0 end when they are this small (rad): S is then
+# at rounding level relative to |grad S|.
+PROJECTION_STEP = 1e-13
+PROJECTION_STEPS = 8
+# theta1 samples over which the coefficient scale of S(rho1, ., .) is taken.
+SCALE_SAMPLES = 64
+SCALE_BLOCK = 4096
+KERNEL_NAMES = tuple(name for name in kernels.__all__ if callable(getattr(kernels, name)) and name not in
+                     ("derivation_checks", "latex_fragments", "sympy_version"))
+
+
+def freeze(value):
+    """Make every ndarray reachable from `value` (tuples, lists, dicts, dataclasses) read-only; returns value."""
+    if isinstance(value, np.ndarray):
+        value.setflags(write=False)
+    elif isinstance(value, (tuple, list)):
+        for item in value:
+            freeze(item)
+    elif isinstance(value, dict):
+        for item in value.values():
+            freeze(item)
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        for field in dataclasses.fields(value):
+            freeze(getattr(value, field.name))
+    return value
+
+
+class Robot:
+    """A planar 3-RPR manipulator bound to the generated kernels (see the module docstring).
+
+    Parameters
+    ----------
+    manipulator : Manipulator
+        The validated geometry.
+
+    Attributes
+    ----------
+    manipulator : Manipulator
+    kernels : namespace
+        Every kernel of rprsym.kernels with this geometry bound:
+        ``robot.kernels.NAME(*args) == rprsym.kernels.NAME(*args, **manipulator.kernel_geometry)``.
+    length_scale : float
+        L, the largest base or platform dimension (length unit).
+    """
+
+    def __init__(self, manipulator):
+        if not isinstance(manipulator, Manipulator):
+            raise InvalidGeometryError(f"a Robot is built from a Manipulator, got {type(manipulator).__name__}")
+        self.manipulator = manipulator
+        geometry = manipulator.kernel_geometry
+        self.kernels = types.SimpleNamespace(**{n: functools.partial(getattr(kernels, n), **geometry) for n in KERNEL_NAMES})
+        self.length_scale = manipulator.scale
+        self._caches = {}
+
+    @classmethod
+    def of(cls, robot):
+        """`robot` itself if it is a Robot, a new Robot of it if it is a Manipulator."""
+        if isinstance(robot, cls):
+            return robot
+        if isinstance(robot, Manipulator):
+            return cls(robot)
+        raise InvalidGeometryError(f"expected a Robot or a Manipulator, got {type(robot).__name__}")
+
+    @classmethod
+    def paper(cls):
+        """The robot of Zein, Wenger and Chablat (rprsym.Manipulator.paper)."""
+        return cls(Manipulator.paper())
+
+    def _key(self):
+        return tuple(getattr(self.manipulator, f) for f in LENGTH_FIELDS)
+
+    def __eq__(self, other):
+        return isinstance(other, Robot) and self._key() == other._key()
+
+    def __hash__(self):
+        return hash(self._key())
+
+    def __reduce__(self):
+        return (Robot, (self.manipulator,))
+
+    def __repr__(self):
+        return f"Robot({self.manipulator!r})"
+
+    def length(self, value, fraction, name):
+        """A length setting: `value` (length unit) if given, else `fraction` x L.
+
+        Raises InvalidLengthError, naming `name`, unless the result is a finite number > 0.
+        """
+        if value is None:
+            return fraction * self.length_scale
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value <= 0:
+            raise InvalidLengthError(f"{name} = {value!r} must be a finite length > 0")
+        return float(value)
+
+    # --- caches ------------------------------------------------------------------------------
+
+    def cached(self, kind, key, compute, limit=1024):
+        """The value of compute() for (kind, key), computed once and kept read-only.
+
+        At most `limit` values of one kind are kept (the least recently used go first).
+        Two threads asking at once may both compute; one result is kept.
+        """
+        store = self._caches.setdefault(kind, collections.OrderedDict())
+        try:
+            value = store[key]
+        except KeyError:
+            value = store.setdefault(key, freeze(compute()))
+            while len(store) > limit:
+                store.popitem(last=False)
+            return value
+        store.move_to_end(key)
+        return value
+
+    def clear(self):
+        """Forget every cached value."""
+        self._caches.clear()
+
+    # --- direct kinematics data --------------------------------------------------------------
+
+    @property
+    def fourier_matrix(self):
+        """The 7 x 10 matrix of the direct-kinematics polynomial (kernels.dk_fourier_matrix), read-only."""
+        return self.cached("fourier_matrix", None, self.kernels.dk_fourier_matrix)
+
+    def dk_coefficients(self, rho):
+        """Fourier coefficients (..., 7) = (a0, a1, b1, a2, b2, a3, b3) of P(alpha) at joint vectors (..., 3)."""
+        r2 = np.asarray(rho, dtype=float) ** 2
+        monomials = np.prod(r2[..., None, :] ** kernels.RHO_MONOMIALS, axis=-1)
+        # einsum, not @: BLAS may split a matrix product by its thread count, which would make
+        # results depend on the process (pool workers run with one BLAS thread)
+        return np.einsum("...j,kj->...k", monomials, self.fourier_matrix)
+
+    # --- the slice function S(rho1, theta1, alpha) -------------------------------------------
+
+    def slice_scale(self, rho1):
+        """The coefficient scale of S(rho1, ., .): max over theta1 of sum |alpha-Fourier coefficients|.
+
+        The scale of relative residuals |S| / scale (length unit^3); rho1 an array or a scalar.
+        """
+        r = np.asarray(rho1, dtype=float)
+        flat = r.reshape(-1)
+        theta = np.linspace(-np.pi, np.pi, SCALE_SAMPLES, endpoint=False)
+        out = np.empty(flat.shape)
+        for i in range(0, flat.size, SCALE_BLOCK):
+            c = self.kernels.slice_alpha_fourier(flat[i : i + SCALE_BLOCK, None], theta[None, :])
+            out[i : i + SCALE_BLOCK] = np.max(np.sum(np.abs(c), axis=-1), axis=-1)
+        return out.reshape(r.shape) if r.ndim else float(out[0])
+
+    def project(self, rho1, theta1, alpha, steps=PROJECTION_STEPS):
+        """Configurations moved onto S = 0 at fixed rho1, by Newton steps along grad_(theta1, alpha) S.
+
+        Each point stops when its step is below PROJECTION_STEP rad or after `steps` steps
+        (a point near a critical point of S may not converge: callers check residuals).
+
+        Returns
+        -------
+        theta1, alpha : ndarrays of the broadcast shape (rad)
+        """
+        r, t, a = (np.array(v, dtype=float) for v in np.broadcast_arrays(rho1, theta1, alpha))
+        shape = t.shape
+        r, t, a = r.reshape(-1), t.reshape(-1), a.reshape(-1)
+        active = np.arange(t.size)
+        for _ in range(steps):
+            if not active.size:
+                break
+            ra, ta, aa = r[active], t[active], a[active]
+            s = self.kernels.slice_function(ra, ta, aa)
+            g = self.kernels.slice_function_gradient(ra, ta, aa)
+            g2 = g[:, 1] ** 2 + g[:, 2] ** 2
+            step = np.where(g2 > 0, s / np.where(g2 > 0, g2, 1.0), 0.0)
+            dt, da = step * g[:, 1], step * g[:, 2]
+            t[active], a[active] = ta - dt, aa - da
+            active = active[np.hypot(dt, da) > PROJECTION_STEP]
+        return t.reshape(shape), a.reshape(shape)
+
+    # --- coordinates -------------------------------------------------------------------------
+
+    def pose_of(self, config):
+        """Poses (..., 3) = (x, y, alpha), alpha in [-pi, pi), of configurations (..., 3) = (rho1, theta1, alpha)."""
+        c = np.asarray(config, dtype=float)
+        return np.stack([c[..., 0] * np.cos(c[..., 1]), c[..., 0] * np.sin(c[..., 1]), wrap(c[..., 2])], axis=-1)
+
+    def config_of(self, pose):
+        """Configurations (..., 3) = (rho1, theta1, alpha), angles in [-pi, pi), of poses (..., 3)."""
+        p = np.asarray(pose, dtype=float)
+        return np.stack([np.hypot(p[..., 0], p[..., 1]), np.arctan2(p[..., 1], p[..., 0]), wrap(p[..., 2])], axis=-1)
+
+    def joints_of(self, config):
+        """Joint vectors (..., 3) = (rho1, rho2, rho3) of configurations (..., 3), by Eq. (6)."""
+        c = np.asarray(config, dtype=float)
+        legs = self.kernels.slice_leg_lengths(c[..., 0], c[..., 1], c[..., 2])
+        return np.concatenate([c[..., :1], legs], axis=-1)
+
+
+def _as_array(values, error, what):
+    try:
+        arr = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise error(f"{what} must be numbers, got {values!r}") from None
+    if arr.shape[-1:] != (3,):
+        raise error(f"{what} must have a last axis of length 3, got shape {arr.shape}")
+    finite = np.isfinite(arr)
+    if not finite.all():
+        bad = arr[~finite.all(axis=-1)][0] if arr.ndim > 1 else arr
+        raise error(f"{what} {bad.tolist()} is not finite")
+    return arr
+
+
+def check_poses(poses):
+    """Poses as a float array (..., 3); InvalidPoseError if not numbers, not finite or of the wrong shape."""
+    return _as_array(poses, InvalidPoseError, "pose (x, y, alpha)")
+
+
+def check_joint_vectors(rho):
+    """Joint vectors as a float array (..., 3); InvalidJointVectorError unless finite and > 0."""
+    arr = _as_array(rho, InvalidJointVectorError, "joint vector (rho1, rho2, rho3)")
+    bad = np.any(arr <= 0, axis=-1)
+    if np.any(bad):
+        raise InvalidJointVectorError(f"joint vector {arr[bad][0].tolist() if arr.ndim > 1 else arr.tolist()} has a leg length <= 0")
+    return arr

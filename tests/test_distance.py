@@ -1,0 +1,188 @@
+"""Distances and certificates (Section V.A), each checked by an independent computation."""
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rprsym import Manipulator, Robot, certify, direct_kinematics, distance, kinematics, slices, trigpoly
+from rprsym.cli import main
+from rprsym.paper import PAPER
+
+from conftest import manipulators
+
+PAPER_ROBOT = Robot.paper()
+
+
+def assert_singular(m, rho, pose):
+    """The joint vector is a DK double root at the pose: P and P' vanish at its alpha."""
+    np.testing.assert_allclose(kinematics.leg_lengths(m, pose), rho, rtol=1e-9)
+    c = Robot.of(m).dk_coefficients(np.array(rho))
+    scale = trigpoly.coefficient_scale(c)
+    assert abs(trigpoly.evaluate(c, pose[2])) / scale <= 1e-9
+    assert abs(trigpoly.evaluate(c, pose[2], 1)) / scale <= 1e-6
+
+
+def assert_exact(m, center, d):
+    """The cube slightly smaller certifies, slightly larger is refuted with a verified witness, and
+    dense sampling of the surface around the witness finds nothing closer."""
+    robot = Robot.of(m)
+    c = np.array(center)
+    assert certify.box(robot, c, [d.distance * (1 - 1e-4)] * 3).status == "certified"
+    over = certify.box(robot, c, [d.distance * (1 + 1e-3)] * 3)
+    assert over.status == "refuted"
+    assert np.max(np.abs(np.array(over.witness) - c)) <= d.distance * (1 + 1e-3)
+    assert_singular(robot, over.witness, over.witness_pose)
+    r1, t1, a1 = d.config
+    rng = np.random.default_rng(0)
+    for radius in (1e-3, 1e-2, 1e-1):
+        r = np.clip(r1 + radius * robot.length_scale * rng.uniform(-1, 1, 4000), 1e-3 * robot.length_scale, None)
+        t = t1 + rng.uniform(-radius, radius, 4000)
+        a = a1 + rng.uniform(-radius, radius, 4000)
+        tt, aa = robot.project(r, t, a)
+        on = np.abs(robot.kernels.slice_function(r, tt, aa)) <= 1e-10 * robot.slice_scale(r)
+        q = robot.joints_of(np.column_stack([r, tt, aa])[on])
+        assert on.mean() > 0.5
+        assert np.min(np.max(np.abs(q - c), axis=1)) >= d.distance - 1e-9 * robot.length_scale
+
+
+@pytest.mark.parametrize("example", ["ex1", "ex2"])
+def test_exact_distance_of_the_paper_examples(example):
+    q0 = PAPER[f"{example}.Q0"]
+    d = distance.exact_distance(PAPER_ROBOT, q0)
+    assert d.status == "certified" and d.contact in {"vertex", "edge", "face"}
+    assert_singular(PAPER_ROBOT, d.witness, d.pose)
+    assert abs(np.max(np.abs(np.array(d.witness) - q0)) - d.distance) <= 1e-9
+    assert_exact(PAPER_ROBOT, q0, d)
+    # the paper's sampled value is an upper bound of the exact one
+    assert d.distance <= PAPER[f"{example}.dmin_at_Q0"]
+
+
+@pytest.mark.slow
+@settings(max_examples=3)
+@given(manipulators(), st.floats(0.3, 1.0), st.floats(0.3, 1.0), st.floats(0.3, 1.0))
+def test_exact_distance_on_random_robots(m, f1, f2, f3):
+    center = np.array([f1, f2, f3]) * m.scale * 1.2 + 2.0
+    d = distance.exact_distance(m, center)
+    assert d.status == "certified"
+    assert_exact(m, center, d)
+    assert_singular(m, d.witness, d.pose)
+
+
+@pytest.mark.slow
+def test_sampled_distance_is_an_upper_bound_that_converges():
+    q0 = PAPER["ex1.Q0"]
+    exact = distance.exact_distance(PAPER_ROBOT, q0, certify=False).distance
+    coarse = distance.sampled_distance(PAPER_ROBOT, q0, resolution=1.0).distance
+    fine = distance.sampled_distance(PAPER_ROBOT, q0, resolution=0.1).distance
+    assert exact <= fine <= coarse
+    assert fine - exact < coarse - exact
+
+
+def test_distance_functions_take_the_same_keywords():
+    """weights and resolution are keyword-only in both, so they cannot be swapped by position."""
+    q0 = PAPER["ex2.Q0"]
+    w = (1.0, 2.0, 0.5)
+    a = distance.sampled_distance(PAPER_ROBOT, q0, weights=w, resolution=1.0)
+    b = distance.exact_distance(PAPER_ROBOT, q0, weights=w, resolution=1.0, certify=False)
+    assert a.weights == b.weights == w and b.distance <= a.distance
+    assert (a.status, b.status) == ("not tried", "not tried")
+    with pytest.raises(TypeError):
+        distance.exact_distance(PAPER_ROBOT, q0, w)
+
+
+def test_the_papers_published_cubes_contain_singular_points():
+    for example in ("ex1", "ex2"):
+        centre, d_min, s = PAPER[f"{example}.center_optimized"], PAPER[f"{example}.dmin_optimized"], PAPER[f"{example}.margin"]
+        cert = certify.box(PAPER_ROBOT, centre, [d_min - s] * 3)
+        assert cert.status == "refuted"
+        assert np.max(np.abs(np.array(cert.witness) - centre)) < d_min - s
+        assert_singular(PAPER_ROBOT, cert.witness, cert.witness_pose)
+
+
+def test_certifier_refutes_boxes_around_known_singular_points():
+    s = slices.trace(PAPER_ROBOT, 30.0)
+    rng = np.random.default_rng(3)
+    points = s.points[rng.choice(len(s.points), 8, replace=False)]
+    for p in points:
+        if p.min() < 2.0:
+            continue
+        c = certify.box(PAPER_ROBOT, [30.0, *p], [0.05, 0.05, 0.05])
+        assert c.status == "refuted"
+
+
+def test_certifier_certifies_clearly_regular_boxes_with_constant_modes():
+    c = np.array(PAPER["ex2.Q0"])
+    d = distance.exact_distance(PAPER_ROBOT, c, certify=False).distance
+    cert = certify.box(PAPER_ROBOT, c, [d / 2] * 3)
+    assert cert.status == "certified"
+    rng = np.random.default_rng(4)
+    inside = c + rng.uniform(-d / 2, d / 2, (30, 3))
+    assert {len(direct_kinematics(PAPER_ROBOT, q)) for q in inside} == {cert.modes}
+
+
+def test_certifier_budget_gives_undecided():
+    c = certify.box(PAPER_ROBOT, PAPER["ex1.Q0"], [5.2, 5.2, 5.2], max_boxes=3000)
+    assert c.status == "undecided" and c.witness is None
+
+
+@pytest.mark.slow
+def test_seven_unit_cube_with_a_tiny_margin_certifies():
+    b = distance.exact_distance(PAPER_ROBOT, (41.8457, 25.0, 44.3438))
+    assert b.distance > 7.0
+    cert = certify.box(PAPER_ROBOT, b.center, [b.distance * (1 - 1e-3)] * 3)
+    assert cert.status == "certified"
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: certify.box(PAPER_ROBOT, [35, 25, float("nan")], [1, 1, 1]), "not finite"),
+        (lambda: certify.box(PAPER_ROBOT, [35, -25, 45], [1, 1, 1]), "leg length <= 0"),
+        (lambda: certify.box(PAPER_ROBOT, [35, 25, 45], [1, 0, 1]), "must be > 0"),
+        (lambda: certify.box(PAPER_ROBOT, [3, 25, 45], [4, 1, 1]), "reaches a leg length <= 0"),
+        (lambda: distance.distance(PAPER_ROBOT, [35, 25, 45], method="guess"), "unknown distance method"),
+        (lambda: distance.exact_distance(PAPER_ROBOT, [0, 25, 45]), "leg length <= 0"),
+        (lambda: distance.sampled_distance(PAPER_ROBOT, [35, 25, 45], resolution=-1.0), "resolution = -1.0"),
+        (lambda: distance.sampled_distance(PAPER_ROBOT, [35, 25, 45], weights=[1, 1]), "weights"),
+    ],
+)
+def test_bad_input_is_rejected(call, message):
+    with pytest.raises((certify.InvalidBoxError, distance.InvalidCubeError, ValueError)) as info:
+        call()
+    assert message in str(info.value)
+
+
+def test_distance_and_certify_cli(capsys):
+    assert main(["distance", "30", "50", "35", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert set(data) >= {"center", "distance", "witness", "contact", "method", "status"} and data["method"] == "exact"
+    assert data["status"] == "certified"
+    assert main(["certify", "--center", "30", "50", "35", "--half-widths", "1", "1", "1", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["status"] == "certified" and data["witness"] is None and data["modes"] >= 2 and data["boxes"] > 0
+    assert main(["certify", "--center", "30", "50", "35", "--half-widths", "1", "1", "1"]) == 0
+    assert "certified" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["certify", "--center", "35", "25", "45", "--half-widths", "1", "-1", "1"], "must be > 0"),
+        (["distance", "35", "inf", "45"], "not a finite number"),
+        (["distance", "35", "25", "45", "--resolution", "0"], "resolution = 0.0 must be a finite length > 0"),
+    ],
+)
+def test_cli_errors(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+
+
+def test_a_manipulator_is_accepted_where_a_robot_is():
+    q0 = PAPER["ex2.Q0"]
+    a = distance.sampled_distance(Manipulator.paper(), q0, resolution=1.0)
+    b = distance.sampled_distance(PAPER_ROBOT, q0, resolution=1.0)
+    assert a == b

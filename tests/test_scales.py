@@ -1,0 +1,92 @@
+"""Unit-free: a robot given in another unit (every length times k) gives the same slices, modes,
+distances, certificates and cubes, up to the factor k.
+
+The tracer, the certifier and the optimizers make the same decisions at every scale (their
+tolerances and steps are fractions of the robot's length scale L, or angles), so results agree
+to rounding: 1e-9 relative is a wide margin over the ~1e-15 of rounding k x (not a power of two).
+"""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rprsym import Manipulator, Robot, boxes, certify, direct_kinematics, distance, leg_lengths, slices, surface
+from rprsym.paper import PAPER
+
+from conftest import manipulators, scaled
+
+SCALES = (1e-3, 1e3)
+RTOL = 1e-9
+PAPER_ROBOT = Robot.paper()
+
+
+def close(a, b, k):
+    np.testing.assert_allclose(np.asarray(a) / k, b, rtol=RTOL, atol=RTOL * 50)
+
+
+@settings(max_examples=8)
+@given(manipulators(), st.sampled_from(SCALES), st.floats(0.1, 1.5))
+def test_slices_scale(m, k, fraction):
+    rho1 = fraction * m.scale
+    ref, other = slices.trace(m, rho1), slices.trace(scaled(m, k), k * rho1)
+    assert [len(b.points) for b in other.branches] == [len(b.points) for b in ref.branches]
+    assert len(other.cusps) == len(ref.cusps)
+    for a, b in zip(other.branches, ref.branches):
+        close(a.points, b.points, k)
+        np.testing.assert_allclose(a.configs, b.configs, rtol=0, atol=1e-9)
+    for a, b in zip(other.cusps, ref.cusps):
+        close(a.rho, b.rho, k)
+
+
+@settings(max_examples=20)
+@given(manipulators(), st.sampled_from(SCALES), st.integers(0, 2**32 - 1))
+def test_assembly_modes_scale(m, k, seed):
+    rng = np.random.default_rng(seed)
+    pose = np.array([*rng.uniform(-1.5, 2, 2) * m.scale, rng.uniform(-np.pi, np.pi)])
+    rho = leg_lengths(m, pose)
+    ref, other = direct_kinematics(m, rho), direct_kinematics(scaled(m, k), k * rho)
+    assert len(other) == len(ref) and [s.det_sign for s in other] == [s.det_sign for s in ref]
+    for a, b in zip(other, ref):
+        np.testing.assert_allclose([a.x / k, a.y / k, a.alpha], b.pose, rtol=1e-7, atol=1e-7 * m.scale)
+
+
+@pytest.mark.parametrize("k", SCALES)
+def test_distances_and_certificates_scale(k):
+    robot = Robot(scaled(PAPER_ROBOT.manipulator, k))
+    q0 = np.array(PAPER["ex1.Q0"])
+    for method in ("sampled", "exact"):
+        ref, other = distance.distance(PAPER_ROBOT, q0, method), distance.distance(robot, k * q0, method)
+        assert other.distance / k == pytest.approx(ref.distance, rel=RTOL)
+        close(other.witness, ref.witness, k)
+        assert (other.status, other.contact) == (ref.status, ref.contact)
+    centre, half = np.array(PAPER["ex1.center_optimized"]), PAPER["ex1.dmin_after_margin"]
+    ref, other = certify.box(PAPER_ROBOT, centre, [half] * 3), certify.box(robot, k * centre, [k * half] * 3)
+    assert (other.status, other.boxes) == (ref.status, ref.boxes) == ("refuted", ref.boxes)
+    close(other.witness, ref.witness, k)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("k", SCALES)
+def test_optimized_cubes_and_surfaces_scale(k):
+    robot = Robot(scaled(PAPER_ROBOT.manipulator, k))
+    q0 = np.array(PAPER["ex2.Q0"])
+    kwargs = dict(final_step=0.01 * PAPER_ROBOT.length_scale)
+    ref = boxes.optimize_cube(PAPER_ROBOT, q0, **kwargs)
+    other = boxes.optimize_cube(robot, k * q0, final_step=kwargs["final_step"] * k)
+    close(other.center, ref.center, k)
+    close(other.half_widths, ref.half_widths, k)
+    assert other.margin / k == pytest.approx(ref.margin, rel=RTOL)
+    assert (other.certificate.status, other.certificate.boxes) == (ref.certificate.status, ref.certificate.boxes)
+    a, b = surface.mesh(robot, levels=20, grid=48), surface.mesh(PAPER_ROBOT, levels=20, grid=48)
+    assert a[1].shape == b[1].shape
+    close(a[0], b[0], k)
+
+
+def test_the_default_settings_are_fractions_of_the_length_scale():
+    for k in (1e-3, 1.0, 1e3):
+        robot = Robot(scaled(Manipulator.paper(), k))
+        assert robot.length_scale == pytest.approx(20.84 * k, rel=1e-15)
+        assert boxes.check_margin(robot, None) == pytest.approx(k * boxes.check_margin(PAPER_ROBOT, None), rel=1e-15)
+        lo, hi = surface.check_range(robot, None, 1)
+        assert (lo, hi / k) == pytest.approx((0.0, 2.4 * 20.84))
