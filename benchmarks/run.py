@@ -16,6 +16,11 @@
 5. Distance: exact (certified) vs the paper's sampled Eq. (7) on the same centres,
    and the certification time of a ~7-unit cube with a margin of 0.1%.
 6. Sweep: 4 geometries serially and on 2 local processes.
+7. Scales: the paper's robot given in three units (every length x 1e-3, 1, 1e3): the same
+   slice, distances, certificate and cube cost the same at every scale (ratios to x 1), and
+   give the same results up to the factor.
+
+Every timing starts from a new Robot (cold caches) unless it says "warm".
 
 Run: ``python benchmarks/run.py [--json] [--only NAME ...]`` (needs the bench extra:
 pip install -e '.[bench]').
@@ -36,8 +41,7 @@ sys.path.insert(0, str(ROOT / "derivations"))
 import _model  # noqa: E402
 import velocity_model  # noqa: E402
 
-from rprsym import Manipulator, direct_kinematics_batch, kinematics, leg_lengths, trigpoly  # noqa: E402
-from rprsym._generated import pose as pose_kernels  # noqa: E402
+from rprsym import Manipulator, Robot, direct_kinematics_batch, kernels, leg_lengths, trigpoly  # noqa: E402
 from rprsym.evaluate import evaluate  # noqa: E402
 
 
@@ -72,12 +76,13 @@ def kernel_benchmark(n=1_000_000):
             out[i] = scalar(x[i], y[i], a[i], a2x, a3x, a3y, d1, b3x, b3y)
         return out
 
-    ref = pose_kernels.det_a(x, y, a, **g)
+    ref = kernels.det_a(x, y, a, **g)
     for f in (naive, loop):  # also compiles numba
         np.testing.assert_allclose(f(x, y, a, *g.values()), ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
-    t_whole = best_of(lambda: pose_kernels.det_a(x, y, a, **g))
-    t_block = best_of(lambda: evaluate(pose_kernels.det_a, x, y, a, workers=1, **g))
-    t_threads = best_of(lambda: evaluate(pose_kernels.det_a, x, y, a, **g))
+    bound = Robot(m).kernels.det_a
+    t_whole = best_of(lambda: kernels.det_a(x, y, a, **g))
+    t_block = best_of(lambda: evaluate(bound, x, y, a, threads=1))
+    t_threads = best_of(lambda: evaluate(bound, x, y, a))
     t_naive = best_of(lambda: naive(x, y, a, *g.values()))
     t_loop = best_of(lambda: loop(x, y, a, *g.values()))
     return {
@@ -102,11 +107,11 @@ def dk_benchmark(n=100_000, n_baseline=2_000):
     rho = leg_lengths(m, poses)
     direct_kinematics_batch(m, rho[:1000])  # warm-up
     t_batch = best_of(lambda: direct_kinematics_batch(m, rho), repeat=3)
-    t_serial = best_of(lambda: direct_kinematics_batch(m, rho, workers=1), repeat=3)
+    t_serial = best_of(lambda: direct_kinematics_batch(m, rho, threads=1), repeat=3)
 
     def baseline():
         # roots of the tan(alpha/2) sextic, then B1 = (X/D, Y/D): no polish, no alpha = pi handling
-        coeffs = kinematics.fourier_coefficients(m, rho[:n_baseline])
+        coeffs = Robot(m).dk_coefficients(rho[:n_baseline])
         for c in trigpoly.half_angle_polynomial(coeffs):
             t = np.roots(c[::-1])
             t[np.abs(t.imag) < 1e-9 * (1 + abs(t))].real
@@ -129,7 +134,7 @@ def slice_benchmark(n_grid=1200):
 
     m = Manipulator.paper()
     traced = slices.trace(m, 17.0)
-    t_trace = best_of(lambda: slices.trace(m, 17.0), repeat=10)
+    t_trace = best_of(lambda: slices.trace(Robot(m), 17.0), repeat=10)
 
     def brute():
         return slices.grid_sample(m, 17.0, n_grid)
@@ -142,14 +147,15 @@ def slice_benchmark(n_grid=1200):
             k = max(1, int(np.hypot(*(c - a)) / 1e-3))
             curve.append(a + np.linspace(0, 1, k, endpoint=False)[:, None] * (c - a))
     brute_error = float(cKDTree(brute()).query(np.concatenate(curve))[0].max())
-    scale = brute_error / slices.CHORD_TOLERANCE
+    tolerance = slices.CHORD_RTOL * Robot(m).length_scale
+    scale = brute_error / tolerance
     return {
         "trace_s": t_trace,
         "trace_vertices": int(len(traced.points)),
         "brute_grid": n_grid,
         "brute_s": t_brute,
         "brute_distance_to_curve": brute_error,
-        "tracer_distance_bound": slices.CHORD_TOLERANCE,
+        "tracer_distance_bound": tolerance,
         "brute_s_at_tracer_accuracy": t_brute * scale**2,
         "speedup_at_equal_accuracy": t_brute * scale**2 / t_trace,
     }
@@ -159,11 +165,13 @@ def surface_benchmark(n=500):
     from rprsym import slices, surface
 
     m = Manipulator.paper()
+    levels = surface.slice_levels((0.0, 50.0), n)
     t0 = time.perf_counter()
-    for r in surface.slice_levels((0.0, 50.0), n):
-        slices.trace(m, r)
+    robot = Robot(m)
+    for r in levels:
+        slices.trace(robot, r)
     t_slices = time.perf_counter() - t0
-    t_parallel = best_of(lambda: surface._trace_all(m, surface.slice_levels((0.0, 50.0), n), 2, False), repeat=1)
+    t_parallel = best_of(lambda: surface.trace_levels(Robot(m), levels, workers=2), repeat=1)
     t_mesh = best_of(lambda: surface.mesh(m, (0.0, 50.0), levels=n), repeat=1)
     return {"slices": n, "traced_slices_s": t_slices, "per_slice_s": t_slices / n, "traced_slices_2_processes_s": t_parallel,
             "mesh_levels": n, "mesh_s": t_mesh}
@@ -176,29 +184,29 @@ def distance_benchmark():
     at each resolution its error against the certified exact value is reported, and
     the time the sampled method would need for the exact method's accuracy
     (CERTIFY_GAP) is extrapolated from the finest resolution measured (error ~ h,
-    time ~ 1/h^2: slices and points per slice both scale with 1/h).
+    time ~ 1/h^2: slices and points per slice both scale with 1/h).  Every timing is cold
+    (a new Robot); "warm" repeats on the robot that has its slices cached.
     """
-    from rprsym import boxes, certify
+    from rprsym import certify, distance
 
     m = Manipulator.paper()
     centres = [(35.0, 25.0, 45.0), (30.0, 50.0, 35.0), (41.8457, 25.0, 44.3438)]
     out = {}
     for c in centres:
-        boxes._slice_samples.cache_clear()
-        t_exact = best_of(lambda: boxes.exact_distance(m, c), repeat=1)
-        boxes._slice_samples.cache_clear()
-        t_local = best_of(lambda: boxes.exact_distance(m, c, certify=False), repeat=1)
-        d = boxes.exact_distance(m, c)
-        row = {"exact": d.distance, "exact_certified_s": t_exact, "exact_uncertified_s": t_local}
+        t_exact = best_of(lambda: distance.exact_distance(Robot(m), c), repeat=1)
+        t_local = best_of(lambda: distance.exact_distance(Robot(m), c, certify=False), repeat=1)
+        warm = Robot(m)
+        d = distance.exact_distance(warm, c)
+        t_warm = best_of(lambda: distance.exact_distance(warm, c, certify=False), repeat=3)
+        row = {"exact": d.distance, "exact_certified_s": t_exact, "exact_uncertified_s": t_local, "exact_uncertified_warm_s": t_warm}
         for h in (1.0, 0.25, 0.1):
-            boxes._slice_samples.cache_clear()
-            t = best_of(lambda: boxes.sampled_distance(m, c, resolution=h), repeat=1)
-            err = boxes.sampled_distance(m, c, resolution=h).distance - d.distance
+            t = best_of(lambda: distance.sampled_distance(Robot(m), c, resolution=h), repeat=1)
+            err = distance.sampled_distance(warm, c, resolution=h).distance - d.distance
             row[f"sampled_{h}_s"] = t
             row[f"sampled_{h}_error"] = err
-        row["sampled_s_at_exact_accuracy"] = row["sampled_0.1_s"] * (row["sampled_0.1_error"] / boxes.CERTIFY_GAP) ** 2
+        row["sampled_s_at_exact_accuracy"] = row["sampled_0.1_s"] * (row["sampled_0.1_error"] / distance.CERTIFY_GAP) ** 2
         row["speedup_at_equal_accuracy"] = row["sampled_s_at_exact_accuracy"] / t_exact
-        t_cert = best_of(lambda: certify.box(m, c, [d.distance * (1 - 1e-3)] * 3), repeat=1)
+        t_cert = best_of(lambda: certify.box(Robot(m), c, [d.distance * (1 - 1e-3)] * 3), repeat=1)
         row["certify_0.1%_margin_s"] = t_cert
         out[str(c)] = row
     return out
@@ -206,20 +214,62 @@ def distance_benchmark():
 
 def sweep_benchmark():
     """A 4-geometry sweep (d1 in 15..19) serial vs 2 local processes, and the time per geometry."""
-    from rprsym import boxes, design
+    from rprsym import design
 
     grid = {"d1": list(np.linspace(15.0, 19.0, 4))}
-    boxes._slice_samples.cache_clear()
     t0 = time.perf_counter()
     serial = design.sweep(grid, backend="serial", progress=False)
     t_serial = time.perf_counter() - t0
-    boxes._slice_samples.cache_clear()  # forked workers would inherit a warm cache
     t0 = time.perf_counter()
     design.sweep(grid, backend="processes", workers=2, progress=False)
     t_proc = time.perf_counter() - t0
     per = [float(r["seconds"]) for r in serial]
     return {"geometries": len(serial), "serial_s": t_serial, "processes_2_s": t_proc, "speedup_2_workers": t_serial / t_proc,
             "per_geometry_s_min": min(per), "per_geometry_s_max": max(per)}
+
+
+def scales_benchmark():
+    """The paper's robot in three units: costs as ratios to the robot in its own unit, and the
+    largest relative difference of the results divided by the scale."""
+    from rprsym import boxes, certify, distance, slices
+    from rprsym.geometry import LENGTH_FIELDS
+
+    paper = Manipulator.paper()
+    q0, cube = np.array([30.0, 50.0, 35.0]), (np.array([38.125, 50.0, 33.0]), 5.694)
+
+    def run(k):
+        m = Manipulator(**{f: getattr(paper, f) * k for f in LENGTH_FIELDS})
+        times, values = {}, {}
+        t = time.perf_counter()
+        values["slice points"] = slices.trace(Robot(m), 17.0 * k).points / k
+        times["slice"] = time.perf_counter() - t
+        t = time.perf_counter()
+        values["sampled distance"] = distance.sampled_distance(Robot(m), k * q0).distance / k
+        times["sampled distance"] = time.perf_counter() - t
+        t = time.perf_counter()
+        values["exact distance"] = distance.exact_distance(Robot(m), k * q0).distance / k
+        times["exact distance (certified)"] = time.perf_counter() - t
+        t = time.perf_counter()
+        c = certify.box(Robot(m), k * cube[0], [k * cube[1]] * 3)
+        values["certificate witness"] = np.array(c.witness) / k
+        times["certificate"] = time.perf_counter() - t
+        t = time.perf_counter()
+        b = boxes.optimize_cube(Robot(m), k * q0, step=k, final_step=k * 1e-2)
+        values["cube centre"] = np.array(b.center) / k
+        times["Hooke-Jeeves cube"] = time.perf_counter() - t
+        return times, values
+
+    base_times, base_values = run(1.0)
+    out = {"x1 seconds": base_times}
+    for k in (1e-3, 1e3):
+        times, values = run(k)
+        out[f"x{k:g} cost ratio"] = {name: times[name] / base_times[name] for name in times}
+        # relative to the value, or to L for the slice's vertices (some have a leg length near 0)
+        unit = {name: np.abs(base_values[name]) for name in values}
+        unit["slice points"] = np.full_like(unit["slice points"], paper.scale)
+        out[f"x{k:g} max relative difference"] = {name: float(np.max(np.abs(values[name] - base_values[name]) / unit[name]))
+                                                  for name in values}
+    return out
 
 
 def reproduce_benchmark():
@@ -244,6 +294,7 @@ BENCHMARKS = {
     "surface": surface_benchmark,
     "distance": distance_benchmark,
     "sweep": sweep_benchmark,
+    "scales": scales_benchmark,
     "reproduce": reproduce_benchmark,
 }
 

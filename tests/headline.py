@@ -1,0 +1,56 @@
+"""The README's headline numbers as ID'd records, with the digits the README prints.
+
+Each record: id -> (printed value, tolerance, where results.json holds it).  A tolerance is the
+README's rounding (half a unit of its last digit) plus the accuracy of the computation: 1e-6
+for certified exact distances (rprsym.distance.CERTIFY_GAP), nothing more for deterministic
+lattice searches (their centres are multiples of a power of 2 around Q0).  tests/test_headline.py
+recomputes the cheap ones and checks that the README prints every record; tests/test_report.py
+checks all of them against the results.json of a full `rprsym reproduce`.
+"""
+
+
+
+def rounding(decimals):
+    """Half a unit of the last printed decimal (a hair more: a value printed by rounding a tie)."""
+    return 0.5 * 10.0**-decimals * (1 + 1e-9)
+
+
+SIX, FOUR, THREE = rounding(6), rounding(4), rounding(3)
+EXACT = 1e-6 + SIX  # certified to 1e-6, printed to 6 decimals
+
+RECORDS = {
+    # the paper's sampled distance at Q0 (Eq. (7) on a surface sampled every 1 unit)
+    "ex1.sampled_at_q0": (5.561930, SIX, ("examples", "ex1", "sampled_at_q0", "distance")),
+    "ex2.sampled_at_q0": (4.000000, SIX, ("examples", "ex2", "sampled_at_q0", "distance")),
+    # exact, certified distances
+    "ex1.exact_at_q0": (5.234018, EXACT, ("examples", "ex1", "exact_at_q0", "distance")),
+    "ex2.exact_at_q0": (3.890692, EXACT, ("examples", "ex2", "exact_at_q0", "distance")),
+    "ex1.exact_at_paper_centre": (7.007157, EXACT, ("examples", "ex1", "exact_at_published_center", "distance")),
+    "ex2.exact_at_paper_centre": (5.627086, EXACT, ("examples", "ex2", "exact_at_published_center", "distance")),
+    # the singular points found inside the paper's cubes (each re-verified independently)
+    "ex1.paper_cube_witness": ((34.609, 31.885, 37.131), THREE, ("examples", "ex1", "published_cube", "witness")),
+    "ex2.paper_cube_witness": ((43.804, 44.348, 38.497), THREE, ("examples", "ex2", "published_cube", "witness")),
+    # the paper's procedure: Hooke-Jeeves on the sampled distance, and the exact distance there
+    "ex1.hooke_jeeves_sampled.centre": ((41.5, 24.75, 44.0), FOUR, ("examples", "ex1", "hooke_jeeves_sampled", "center")),
+    "ex2.hooke_jeeves_sampled.centre": ((31.0, 45.125, 30.75), FOUR, ("examples", "ex2", "hooke_jeeves_sampled", "center")),
+    "ex1.hooke_jeeves_sampled.exact": (7.006354, EXACT, ("examples", "ex1", "hooke_jeeves_sampled", "exact", "distance")),
+    "ex2.hooke_jeeves_sampled.exact": (5.313426, EXACT, ("examples", "ex2", "hooke_jeeves_sampled", "exact", "distance")),
+    # Hooke-Jeeves on the exact distance
+    "ex1.hooke_jeeves_exact.centre": ((41.8457, 25.0000, 44.3438), FOUR, ("examples", "ex1", "hooke_jeeves_exact", "center")),
+    "ex2.hooke_jeeves_exact.centre": ((34.0371, 47.5000, 32.4375), FOUR, ("examples", "ex2", "hooke_jeeves_exact", "center")),
+    "ex1.hooke_jeeves_exact.distance": (7.055144, EXACT, ("examples", "ex1", "hooke_jeeves_exact", "distance", "distance")),
+    "ex2.hooke_jeeves_exact.distance": (5.540845, EXACT, ("examples", "ex2", "hooke_jeeves_exact", "distance", "distance")),
+    # the global search (differential evolution + Hooke-Jeeves)
+    "ex1.global.centre": ((42.4507, 25.6513, 45.0000), FOUR, ("examples", "ex1", "global", "center")),
+    "ex2.global.centre": ((39.8746, 53.1260, 37.0840), FOUR, ("examples", "ex2", "global", "center")),
+    "ex1.global.distance": (7.049882, EXACT, ("examples", "ex1", "global", "distance", "distance")),
+    "ex2.global.distance": (5.743262, EXACT, ("examples", "ex2", "global", "distance", "distance")),
+    # the maximal box at Example 2's best centre (half-widths after the margin)
+    "ex2.box.half_widths": ((7.073, 4.030, 7.073), THREE, ("boxes", "ex2", "half_widths")),
+}
+
+
+def lookup(results, path):
+    for key in path:
+        results = results[key]
+    return results
