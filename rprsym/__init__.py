@@ -12,6 +12,7 @@ from .errors import (
     InvalidJointVectorError,
     InvalidLengthError,
     InvalidPoseError,
+    InvalidRangeError,
     RprsymError,
 )
 from .geometry import Manipulator
@@ -26,6 +27,7 @@ __all__ = [
     "InvalidJointVectorError",
     "InvalidLengthError",
     "InvalidPoseError",
+    "InvalidRangeError",
     "Manipulator",
     "Robot",
     "RprsymError",

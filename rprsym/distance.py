@@ -12,9 +12,10 @@ the paper's cube; other w: a box of shape w):
   a smooth form of min max_i |q_i - Q0_i| / w_i whose KKT points are exactly the face (one
   active bound), edge (two) and vertex (three) contacts of the growing box; the contact
   type is the number of active bounds.  That no contact anywhere is closer is then
-  *proved*: rprsym.certify.box certifies the box of half-widths (d - CERTIFY_GAP) w; if it
+  *proved*: rprsym.certify.box certifies the box of half-widths (d - CERTIFY_GAP L) w; if it
   finds a singular witness instead, the witness seeds a new refinement and the loop
-  repeats.  With status "certified" the distance is exact to CERTIFY_GAP and its witness
+  repeats.  With status "certified" the distance is exact to CERTIFY_GAP L (1.04e-6 for the
+  paper's robot) and its witness
   is a singular configuration at distance d.
 
 Lengths default to fractions of the robot's length scale L (`resolution` = L / 40, the seed
@@ -29,14 +30,16 @@ import math
 import numpy as np
 from scipy.optimize import minimize
 
+from . import surface_index
 from .certify import box as certify_box
 from .errors import RprsymError
 from .model import Robot
 
-CERTIFY_GAP = 1e-6  # the box certified to prove a distance d is (d - CERTIFY_GAP) w
+CERTIFY_GAP = 5e-8  # the box certified to prove a distance d is (d - CERTIFY_GAP x L) w
 ACTIVE_TOL = 1e-7  # a bound |q_i - Q0_i| <= r w_i is active within this (relative to d)
 RESOLUTION = 1 / 40  # default sampled-surface spacing, a fraction of L (0.521 for the paper's robot)
 SEED_SEPARATION = 1 / 20  # seeds of the exact distance are this far apart (fraction of L)
+SEED_WINDOW = 2  # seeds lie within the index's upper bound + this many index spacings
 SEEDS = 8
 STATUSES = ("certified", "refuted", "undecided", "not tried")
 
@@ -53,7 +56,7 @@ class Distance:
     (rho1, rho2, rho3) of the closest singular point found; config : its (rho1, theta1,
     alpha); pose : (x, y, alpha); contact : "vertex", "edge" or "face"; method : "sampled"
     or "exact"; weights : the box shape w; status : of the proof that the box (d -
-    CERTIFY_GAP) w is singularity-free: "certified", "refuted" (a closer singular point
+    CERTIFY_GAP L) w is singularity-free: "certified", "refuted" (a closer singular point
     exists: d is only an upper bound), "undecided" (the certifier's budget ran out) or
     "not tried" (a sampled distance, certify=False, or a box reaching rho <= 0).
     """
@@ -181,12 +184,42 @@ def _record(robot, c, w, d, q, cfg, method, status="not tried"):
                     tuple(map(float, w)), status)
 
 
-def _refine(robot, center, weights, config):
-    """Local minimum of the weighted Chebyshev distance on the surface from a seed config (SLSQP).
+@dataclasses.dataclass(frozen=True)
+class Contact:
+    """A local contact: the singular point nearest to a centre near a seed, and how its distance moves.
 
-    SLSQP works on z = (rho1 / L, theta1, alpha, r / L): the same problem for a robot in any
-    unit.  Returns (distance, joint vector, config).
+    distance : t, the weighted Chebyshev distance max_i |q_i - c_i| / w_i (length unit); witness :
+    q; config : its (rho1, theta1, alpha); active : the axes i with |q_i - c_i| = t w_i (1 a face,
+    2 an edge, 3 a vertex contact); signs : sign(q_i - c_i) on them; multipliers : the KKT
+    multipliers lambda_i of the active bounds (sum lambda_i w_i = 1); gradient : dt/dc (3,),
+    = -lambda_i s_i on the active axes; weight_gradient : dt/dw (3,), = -lambda_i t.
+    Where the contact is degenerate (the multipliers do not solve the KKT conditions), the
+    gradients are None.
     """
+
+    distance: float
+    witness: tuple
+    config: tuple
+    active: tuple
+    signs: tuple
+    multipliers: tuple
+    gradient: tuple
+    weight_gradient: tuple
+
+    @property
+    def kind(self):
+        return {1: "face", 2: "edge", 3: "vertex"}.get(len(self.active), "face")
+
+
+def local_contact(robot, center, config, weights=None):
+    """The local minimum of the weighted Chebyshev distance on the surface from a seed config (SLSQP),
+    with its KKT multipliers and the gradients of the distance in the centre and the weights.
+
+    SLSQP works on z = (rho1 / L, theta1, alpha, r / L): the same problem for a robot in any unit.
+    Returns a Contact.
+    """
+    robot = Robot.of(robot)
+    center, weights = np.asarray(center, dtype=float), check_weights(weights)
     k, L = robot.kernels, robot.length_scale
     units = np.array([L, 1.0, 1.0])
     c0 = center / L
@@ -225,20 +258,163 @@ def _refine(robot, center, weights, config):
     rho1 = float(res.x[0]) * L
     theta, alpha = robot.project(rho1, res.x[1], res.x[2])
     cfg = np.array([rho1, float(theta), float(alpha)])
+    return _contact(robot, center, weights, cfg)
+
+
+def _contact(robot, center, weights, cfg):
+    """The Contact at configuration cfg: active bounds, KKT multipliers, gradients."""
     q = robot.joints_of(cfg)
-    return float(np.max(np.abs(q - center) / weights)), q, cfg
+    gaps = np.abs(q - center) / weights
+    t = float(np.max(gaps))
+    active = np.flatnonzero(gaps >= t * (1 - ACTIVE_TOL))
+    signs = np.sign(q - center)[active]
+    # stationarity: sum_i lambda_i s_i grad_z q_i = mu grad_z S, and sum_i lambda_i w_i = 1, in the
+    # units of SLSQP (rho1 / L, theta1, alpha; q / L) so that its residual means the same at every scale
+    units = np.array([1.0, 1.0 / robot.length_scale, 1.0 / robot.length_scale])
+    dq = np.vstack([[1.0, 0.0, 0.0], robot.kernels.slice_leg_lengths_jacobian(*cfg)]) * units
+    ds = robot.kernels.slice_function_gradient(*cfg) * units
+    scale = np.linalg.norm(ds) or 1.0
+    M = np.vstack([np.column_stack([dq[active].T * signs, -ds / scale]), np.append(weights[active], 0.0)])
+    rhs = np.zeros(4)
+    rhs[3] = 1.0
+    solution, *_ = np.linalg.lstsq(M, rhs, rcond=None)
+    lam = solution[:-1]
+    residual = np.linalg.norm(M @ solution - rhs)
+    gradient = weight_gradient = None
+    if residual <= 1e-6 and np.all(lam >= -1e-9):
+        g, gw = np.zeros(3), np.zeros(3)
+        g[active], gw[active] = -lam * signs, -lam * t
+        gradient, weight_gradient = tuple(map(float, g)), tuple(map(float, gw))
+    return Contact(t, tuple(map(float, q)), tuple(map(float, cfg)), tuple(int(i) for i in active), tuple(float(x) for x in signs),
+                   tuple(float(x) for x in lam), gradient, weight_gradient)
 
 
-def _seeds(center, weights, pts, cfg, separation, count=SEEDS):
-    """Configs of the best sampled points of distinct regions (at least `separation` apart)."""
-    order = np.argsort(_scaled(pts, center, weights))
+def follow(robot, centers, contacts, steps=12):
+    """Singular points near known contacts, for many centres at once: upper bounds of the distance.
+
+    A contact found at centre c (witness q, distance t, active axes A with signs s) is followed to
+    a new centre c' along the same geometry: the singular point q' = c' + o + t' d, d = sum over A
+    of s_i e_i and o = q - c - t d (its offsets on the other axes, kept), found by Newton on
+    (rho1, theta1, alpha, t') from the contact's configuration, all pairs at once.  Then
+    max(|t'|, |o|) >= d(c') (q' is a singular point), and it is d(c') to second order in c' - c
+    for the contact that is closest.
+
+    Parameters
+    ----------
+    centers : (m, 3) joint vectors
+    contacts : sequence of K Contact (cubes: unit weights)
+
+    Returns
+    -------
+    bounds : (m, K) upper bounds of the distance (inf where Newton did not land on S = 0)
+    configs : (m, K, 3) the singular configurations
+    """
+    robot = Robot.of(robot)
+    c = np.atleast_2d(np.asarray(centers, dtype=float))
+    m, K = len(c), len(contacts)
+    if not K:
+        return np.zeros((m, 0)), np.zeros((m, 0, 3))
+    d, o = np.zeros((K, 3)), np.zeros((K, 3))
+    for k, ct in enumerate(contacts):
+        d[k, list(ct.active)] = ct.signs
+        free = np.ones(3, dtype=bool)
+        free[list(ct.active)] = False
+        centre = np.array(ct.witness) - ct.distance * d[k]  # the contact's own centre, on its active axes
+        o[k, free] = (np.array(ct.witness) - centre)[free]
+    z = np.tile(np.array([ct.config for ct in contacts]), (m, 1))
+    t = np.tile(np.array([ct.distance for ct in contacts]), m)
+    bound, configs = _newton_follow(robot, np.repeat(c, K, axis=0), np.tile(d, (m, 1)), np.tile(o, (m, 1)), z, t, steps)
+    return bound.reshape(m, K), configs.reshape(m, K, 3)
+
+
+def _newton_follow(robot, c, d, o, z, t, steps):
+    """Newton on q(rho1, theta1, alpha) = c + o + t d and S = 0, vectorized; (bounds, configs)."""
+    k, L = robot.kernels, robot.length_scale
+    units = np.array([L, 1.0, 1.0, L])
+    scale = np.linalg.norm(k.slice_function_gradient(*z.T) * units[:3], axis=1)
+    scale = np.where(scale > 0, scale, 1.0)
+    u = np.column_stack([z, t])
+    active = np.arange(len(u))
+    for _ in range(steps):
+        if not active.size:
+            break
+        ua, ca, da, oa = u[active], c[active], d[active], o[active]
+        legs = k.slice_leg_lengths(*ua[:, :3].T)
+        q = np.column_stack([ua[:, 0], legs])
+        F = np.column_stack([(q - ca - oa - ua[:, 3:] * da) / L, k.slice_function(*ua[:, :3].T) / scale[active]])
+        J = np.zeros((len(ua), 4, 4))
+        J[:, 0, 0] = 1.0
+        J[:, 1:3, :3] = k.slice_leg_lengths_jacobian(*ua[:, :3].T)
+        J[:, :3, 3] = -da
+        J[:, :3] /= L
+        J[:, 3, :3] = k.slice_function_gradient(*ua[:, :3].T) / scale[active, None]
+        J = J * units  # unknowns in units (rho1 / L, theta1, alpha, t / L)
+        ok = np.abs(np.linalg.det(J)) > 1e-14
+        J[~ok] = np.eye(4)
+        step = np.linalg.solve(J, -F[..., None])[..., 0]
+        step[~ok] = 0.0
+        u[active] = ua + step * units
+        active = active[ok & (np.max(np.abs(step), axis=1) > 1e-13)]
+    z, t = u[:, :3], u[:, 3]
+    residual = np.abs(k.slice_function(*z.T)) / robot.slice_scale(z[:, 0])
+    q = robot.joints_of(z)
+    landed = (residual <= 1e-10) & np.all(np.abs(q - c - o - t[:, None] * d) <= 1e-9 * L, axis=1)
+    return np.where(landed, np.max(np.abs(q - c), axis=1), np.inf), z
+
+
+def _seeds(robot, center, weights, spacing, upper):
+    """Configs of the index points that may lie near a closer contact than `upper`: within
+    upper + SEED_WINDOW x spacing (weighted), of distinct regions (SEED_SEPARATION x L apart),
+    nearest first, at most SEEDS."""
+    window = upper + SEED_WINDOW * spacing / weights.min()
+    pts, cfg = surface_index.neighbours(robot, center, window * weights.max(), spacing)
+    d = _scaled(pts, center, weights) if len(pts) else np.zeros(0)
+    order = np.argsort(d, kind="stable")
     chosen = []
-    for i in order[: 50 * count]:
+    separation = SEED_SEPARATION * robot.length_scale
+    for i in order:
+        if d[i] > window:
+            break
         if all(np.max(np.abs(pts[i] - pts[j])) > separation for j in chosen):
             chosen.append(i)
-        if len(chosen) == count:
+        if len(chosen) == SEEDS:
             break
     return [cfg[i] for i in chosen]
+
+
+def nearby_contacts(robot, center, *, weights=None, resolution=None, known=()):
+    """The distinct local contacts around a centre, nearest first: the seeds of the surface index
+    (rprsym.surface_index) refined by `local_contact`.  The first is the exact distance's contact.
+
+    known : contacts already solved at this centre; seeds within SEED_SEPARATION x L of their
+    witnesses are not refined again (they lead to them), and they join the result.
+    Returns a list of Contact (at least one); InvalidCubeError when the index holds no point.
+    """
+    robot = Robot.of(robot)
+    c, w = check_center(center), check_weights(weights)
+    spacing = robot.length(resolution, surface_index.SPACING, "resolution")
+    upper, point, config = surface_index.nearest(robot, c, spacing, w)
+    if not np.isfinite(upper[0]):
+        raise InvalidCubeError(f"no singular point found near {c.tolist()}")
+    found = list(known)
+    separation = SEED_SEPARATION * robot.length_scale
+    witnesses = [np.array(k.witness) for k in known]
+    for seed in _seeds(robot, c, w, spacing, min([k.distance for k in found] + [float(np.max(np.abs(point[0] - c) / w))])):
+        if any(np.max(np.abs(robot.joints_of(seed) - q)) <= separation for q in witnesses):
+            continue
+        contact = local_contact(robot, c, seed, w)
+        z = np.array(contact.config)
+        on_surface = abs(robot.kernels.slice_function(*z)) <= 1e-9 * robot.slice_scale(z[0])
+        if on_surface and not any(same_contact(contact, f, robot.length_scale) for f in found):
+            found.append(contact)
+    return sorted(found or [_contact(robot, c, w, config[0])], key=lambda k: k.distance)
+
+
+def same_contact(a, b, L):
+    """Two contacts at the same singular configuration (rho1 / L and the angles within 1e-6)."""
+    d = np.abs(np.array(a.config) - np.array(b.config)) / np.array([L, 1.0, 1.0])
+    d[1:] = np.abs(np.mod(d[1:] + np.pi, 2 * np.pi) - np.pi)
+    return float(d.max()) <= 1e-6
 
 
 def exact_distance(robot, center, *, weights=None, resolution=None, certify=True, max_rounds=6):
@@ -251,7 +427,8 @@ def exact_distance(robot, center, *, weights=None, resolution=None, certify=True
     weights : 3 values > 0, optional
         The box shape (default the cube, (1, 1, 1)).
     resolution : float, optional
-        Spacing of the sampled surface that seeds the refinement (default RESOLUTION x L).
+        Spacing of the surface index that seeds the refinement (default
+        rprsym.surface_index.SPACING x L).
     certify : bool
         Prove the result with rprsym.certify.box (status "certified"); False skips the
         proof (status "not tried"), for optimizers that only compare values.
@@ -264,34 +441,22 @@ def exact_distance(robot, center, *, weights=None, resolution=None, certify=True
     """
     robot = Robot.of(robot)
     c, w = check_center(center), check_weights(weights)
-    resolution = robot.length(resolution, RESOLUTION, "resolution")
-    first = sampled_distance(robot, c, weights=w, resolution=resolution)
-    reach = (first.distance + 2 * resolution) * w[0]
-    pts, cfg = sampled_surface(robot, (c[0] - reach, c[0] + reach), resolution)
-    seeds = _seeds(c, w, pts, cfg, SEED_SEPARATION * robot.length_scale)
-    best = (first.distance, np.array(first.witness), np.array(first.config))
+    best = nearby_contacts(robot, c, weights=w, resolution=resolution)[0]
+    best = (best.distance, np.array(best.witness), np.array(best.config))
     status = "not tried"
-    for _ in range(max_rounds):
-        for seed in seeds:
-            d, q, z = _refine(robot, c, w, seed)
-            on_surface = abs(robot.kernels.slice_function(*z)) <= 1e-9 * robot.slice_scale(z[0])
-            if d < best[0] and on_surface:
-                best = (d, q, z)
-        if not certify:
-            break
-        half = (best[0] - CERTIFY_GAP) * w
+    for _ in range(max_rounds if certify else 0):
+        half = (best[0] - CERTIFY_GAP * robot.length_scale) * w
         if np.any(c - half <= 0):
-            status = "not tried"
             break
         cert = certify_box(robot, c, half)
         status = cert.status
         if status != "refuted":
             break
         # a singular point inside the box: refine from it
-        seeds = [robot.config_of(cert.witness_pose)]
-        best = (float(np.max(np.abs(np.array(cert.witness) - c) / w)), np.array(cert.witness), seeds[0])
+        contact = local_contact(robot, c, robot.config_of(cert.witness_pose), w)
+        witness = (float(np.max(np.abs(np.array(cert.witness) - c) / w)), np.array(cert.witness), robot.config_of(cert.witness_pose))
+        best = min(witness, (contact.distance, np.array(contact.witness), np.array(contact.config)), key=lambda b: b[0])
     return _record(robot, c, w, *best, "exact", status)
-
 
 
 def distance(robot, center, method="exact", *, weights=None, resolution=None, certify=True):

@@ -23,3 +23,7 @@ class InvalidJointVectorError(RprsymError, ValueError):
 
 class InvalidLengthError(RprsymError, ValueError):
     """A length setting (resolution, step, margin, ...) that is not a finite number > 0."""
+
+
+class InvalidRangeError(RprsymError, ValueError):
+    """A joint range (actuator strokes) that is not 3 finite pairs 0 < lo < hi."""

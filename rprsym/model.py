@@ -15,10 +15,13 @@ A `Robot` is what every numeric module works on.  It holds
 - caches of what is costly and asked for again (the direct-kinematics Fourier matrix,
   traced slices, sampled surfaces): state of the object, not of a module.  Every cached
   array is read-only, so no caller can change what a later caller gets; `clear()`
-  empties them; a pickled robot (sent to a process pool or a Dask worker) carries its
-  geometry only and rebuilds its caches lazily.
+  empties them.
 
-Two robots are equal when their geometries are (the name is a label and is ignored).
+Two robots are equal when their geometries are (the name is a label and is ignored).  A pickled
+robot (sent to a process pool or a Dask worker) carries its geometry only; unpickling it gives the
+robot of that geometry this process already holds, if any (`share`), so the tasks a pool sends to
+one worker reuse what it has computed, and a worker forked after `share` starts with the parent's
+caches.  That set is bounded (SHARED robots) and, like every cache here, holds read-only arrays.
 """
 
 import collections
@@ -32,16 +35,20 @@ import numpy as np
 
 from . import kernels
 from .angles import wrap
-from .errors import InvalidGeometryError, InvalidJointVectorError, InvalidLengthError, InvalidPoseError
+from .errors import InvalidGeometryError, InvalidJointVectorError, InvalidLengthError, InvalidPoseError, InvalidRangeError
 from .geometry import LENGTH_FIELDS, Manipulator
 
 # Newton steps of the projection onto S = 0 end when they are this small (rad): S is then
 # at rounding level relative to |grad S|.
 PROJECTION_STEP = 1e-13
 PROJECTION_STEPS = 8
+# The default joint range (actuator strokes) of the searches for the largest cube: every leg
+# length in [0.2 L, 2.5 L].
+JOINT_RANGE = (0.2, 2.5)
 # theta1 samples over which the coefficient scale of S(rho1, ., .) is taken.
 SCALE_SAMPLES = 64
 SCALE_BLOCK = 4096
+SHARED = 8  # robots this process keeps for unpickling
 KERNEL_NAMES = tuple(name for name in kernels.__all__ if callable(getattr(kernels, name)) and name not in
                      ("derivation_checks", "latex_fragments", "sympy_version"))
 
@@ -113,7 +120,16 @@ class Robot:
         return hash(self._key())
 
     def __reduce__(self):
-        return (Robot, (self.manipulator,))
+        return (_unpickled, (self.manipulator,))
+
+    def share(self):
+        """Make this the robot that unpickling its geometry gives in this process (and in workers
+        forked after this call): a process pool's tasks then reuse its caches.  Returns self."""
+        _shared[self._key()] = self
+        _shared.move_to_end(self._key())
+        while len(_shared) > SHARED:
+            _shared.popitem(last=False)
+        return self
 
     def __repr__(self):
         return f"Robot({self.manipulator!r})"
@@ -128,6 +144,26 @@ class Robot:
         if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value <= 0:
             raise InvalidLengthError(f"{name} = {value!r} must be a finite length > 0")
         return float(value)
+
+    def joint_range(self, bounds=None):
+        """A joint range as a (3, 2) float array [[lo_i, hi_i]] (length unit): `bounds` checked, or
+        by default JOINT_RANGE x L for every leg.
+
+        Raises InvalidRangeError naming the value unless 3 finite pairs with 0 < lo < hi.
+        """
+        if bounds is None:
+            return np.array([[JOINT_RANGE[0] * self.length_scale, JOINT_RANGE[1] * self.length_scale]] * 3)
+        try:
+            b = np.array(bounds, dtype=float)
+        except (TypeError, ValueError):
+            raise InvalidRangeError(f"joint range must be 3 pairs (lo, hi), got {bounds!r}") from None
+        if b.shape != (3, 2) or not np.all(np.isfinite(b)):
+            raise InvalidRangeError(f"joint range must be 3 finite pairs (lo, hi), got {np.asarray(bounds).tolist()}")
+        if np.any(b[:, 0] <= 0):
+            raise InvalidRangeError(f"joint range {b.tolist()} reaches a leg length <= 0")
+        if np.any(b[:, 1] <= b[:, 0]):
+            raise InvalidRangeError(f"joint range {b.tolist()} is empty or inverted (each pair must have lo < hi)")
+        return b
 
     # --- caches ------------------------------------------------------------------------------
 
@@ -147,6 +183,10 @@ class Robot:
             return value
         store.move_to_end(key)
         return value
+
+    def is_cached(self, kind, key):
+        """True when the value of (kind, key) is kept."""
+        return key in self._caches.get(kind, ())
 
     def clear(self):
         """Forget every cached value."""
@@ -227,6 +267,16 @@ class Robot:
         c = np.asarray(config, dtype=float)
         legs = self.kernels.slice_leg_lengths(c[..., 0], c[..., 1], c[..., 2])
         return np.concatenate([c[..., :1], legs], axis=-1)
+
+
+_shared = collections.OrderedDict()
+
+
+def _unpickled(manipulator):
+    """The robot of this geometry that this process shares, or a new one (then shared)."""
+    key = tuple(getattr(manipulator, f) for f in LENGTH_FIELDS)
+    robot = _shared.get(key)
+    return robot.share() if robot is not None else Robot(manipulator).share()
 
 
 def _as_array(values, error, what):

@@ -1,0 +1,228 @@
+"""The surface index, the max-min ascent and the certified largest cube, each checked independently:
+index bounds against exact distances, the ascent's end against random directions, the branch and
+bound against a brute-force grid and against cubes found elsewhere, determinism, bad input."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rprsym import InvalidRangeError, Robot, ascent, boxes, certify, distance, kernels, optimum, surface_index
+from rprsym.cli import main
+from rprsym.paper import PAPER
+
+from conftest import ROOT, manipulators
+
+PAPER_ROBOT = Robot.paper()
+EX1_OPTIMUM = (41.6655, 24.8045, 44.1449)  # the ascent's end from Example 1's Q0, to 4 decimals
+
+
+def test_index_points_are_singular_and_their_bound_is_an_upper_bound():
+    robot = PAPER_ROBOT
+    t = surface_index.tile(robot, 3)
+    assert len(t.points) > 1000 and 0 < t.slack < 1e-7 * robot.length_scale
+    with pytest.raises(ValueError, match="read-only"):
+        t.points[0, 0] = 0.0
+    residual = np.abs(robot.kernels.slice_function(*t.configs.T)) / robot.slice_scale(t.configs[:, 0])
+    assert residual.max() <= 1e-10
+    np.testing.assert_allclose(robot.joints_of(t.configs), t.points, rtol=0, atol=1e-12 * robot.length_scale)
+    rng = np.random.default_rng(0)
+    centres = rng.uniform(15, 45, (40, 3))
+    upper, points, _ = surface_index.nearest(robot, centres)
+    for c, u, p in zip(centres, upper, points):
+        d = distance.exact_distance(robot, c, certify=False).distance
+        assert u >= d - 1e-9 and u == pytest.approx(np.max(np.abs(p - c)), abs=2 * t.slack + 1e-12)
+
+
+def test_verification_refuses_a_point_off_the_surface():
+    robot = PAPER_ROBOT
+    t = surface_index.tile(robot, 3)
+    moved = t.configs[:20].copy()
+    moved[:, 2] += 0.05  # off the curve
+    ok, _ = surface_index.verify(robot, moved)
+    assert not ok.any()
+    ok, slack = surface_index.verify(robot, t.configs[:20])
+    assert ok.all() and slack.max() < 1e-7 * robot.length_scale
+
+
+def test_contact_gradients_match_finite_differences():
+    c = np.array(PAPER["ex2.Q0"])
+    for w in (None, (1.2, 0.9, 1 / 1.08)):
+        d = distance.exact_distance(PAPER_ROBOT, c, weights=w, certify=False)
+        k = distance.local_contact(PAPER_ROBOT, c, d.config, w)
+        assert k.kind == "vertex" and k.gradient is not None
+        assert sum(abs(g) * (w or (1, 1, 1))[i] for i, g in enumerate(k.gradient)) == pytest.approx(1.0, rel=1e-9)
+        h = 1e-5
+        for i in range(3):
+            e = np.zeros(3)
+            e[i] = h
+            fd = (distance.local_contact(PAPER_ROBOT, c + e, k.config, w).distance
+                  - distance.local_contact(PAPER_ROBOT, c - e, k.config, w).distance) / (2 * h)
+            assert fd == pytest.approx(k.gradient[i], abs=1e-6)
+
+
+def test_followed_contacts_are_singular_points_near_the_exact_ones():
+    c = np.array(EX1_OPTIMUM)
+    contacts = distance.nearby_contacts(PAPER_ROBOT, c)[:4]
+    centres = c + np.random.default_rng(1).uniform(-0.2, 0.2, (30, 3))
+    bounds, configs = distance.follow(PAPER_ROBOT, centres, contacts)
+    assert np.isfinite(bounds).all()
+    for i, centre in enumerate(centres):
+        exact = [distance.local_contact(PAPER_ROBOT, centre, k.config).distance for k in contacts]
+        np.testing.assert_allclose(bounds[i], exact, rtol=0, atol=1e-8)
+    ok, _ = surface_index.verify(PAPER_ROBOT, configs.reshape(-1, 3))
+    assert ok.all()
+
+
+@pytest.fixture(scope="module")
+def ex1_ascent():
+    return ascent.ascend(PAPER_ROBOT, PAPER["ex1.Q0"])
+
+
+def test_the_ascent_ends_at_a_local_maximum(ex1_ascent):
+    """No random direction improves d beyond 1e-9: at a KKT point of the max-min, d falls (to
+    first order) in every direction."""
+    a = ex1_ascent
+    assert a.status == "kkt" and len(a.contacts) >= 4 and a.distance.status == "certified"
+    c = np.array(a.center)
+    rng = np.random.default_rng(2)
+    for u in rng.normal(size=(24, 3)):
+        u /= np.max(np.abs(u))
+        for h in (1e-3, 1e-5):
+            assert distance.exact_distance(PAPER_ROBOT, c + h * u, certify=False).distance <= a.distance.distance + 1e-9
+
+
+def test_the_ascent_is_the_same_under_tiny_perturbations_of_the_start(ex1_ascent):
+    b = ascent.ascend(PAPER_ROBOT, np.array(PAPER["ex1.Q0"]) * (1 + 1e-9), certify=False)
+    np.testing.assert_allclose(b.center, ex1_ascent.center, rtol=0, atol=1e-7)
+    assert b.distance.distance == pytest.approx(ex1_ascent.distance.distance, abs=1e-7)
+
+
+@pytest.mark.slow
+def test_the_ascent_and_the_search_do_not_depend_on_the_thread_count():
+    code = ("import json, numpy as np\n"
+            "from rprsym import Robot, ascent, optimum\n"
+            "r = Robot.paper()\n"
+            "a = ascent.ascend(r, (30, 50, 35), certify=False)\n"
+            "o = optimum.largest_cube(r, (41.6, 24.8, 44.1), bounds=[(41.1, 42.1), (24.3, 25.3), (43.6, 44.6)], tolerance=0.01)\n"
+            "print(json.dumps([list(a.center), a.distance.distance, list(o.center), o.objective, o.upper_bound, o.boxes]))\n")
+    out = []
+    for n in ("1", "2"):
+        env = {"OPENBLAS_NUM_THREADS": n, "OMP_NUM_THREADS": n, "MKL_NUM_THREADS": n, "RPRSYM_THREADS": n, "PATH": ""}
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=ROOT, check=True)
+        out.append(json.loads(done.stdout))
+    (a1, d1, c1, l1, u1, n1), (a2, d2, c2, l2, u2, n2) = out
+    np.testing.assert_allclose(a1, a2, rtol=0, atol=1e-7)
+    assert abs(d1 - d2) <= 1e-7 and n1 == n2
+    np.testing.assert_allclose(c1, c2, rtol=0, atol=1e-7)
+    assert abs(l1 - l2) <= 1e-7 and abs(u1 - u2) <= 1e-7
+
+
+def test_the_certified_search_agrees_with_a_brute_force_grid():
+    """A small range around Example 1's optimum: the grid's best exact distance lies between the
+    proved bounds, and the lower bound is within the tolerance of it."""
+    c, r, tol = np.array(EX1_OPTIMUM), 0.6, 0.01
+    bounds = [(v - r, v + r) for v in c]
+    o = optimum.largest_cube(PAPER_ROBOT, c, bounds=bounds, tolerance=tol)
+    assert o.status == "certified" and o.gap <= tol and o.objective <= o.upper_bound
+    grid = np.stack(np.meshgrid(*[np.linspace(v - r, v + r, 5) for v in c], indexing="ij"), axis=-1).reshape(-1, 3)
+    best = max(distance.exact_distance(PAPER_ROBOT, q, certify=False).distance for q in grid)
+    assert best <= o.upper_bound + 1e-9
+    assert o.objective >= best - tol
+    assert o.distance.status == "certified" and o.objective <= o.distance.distance
+
+
+@pytest.mark.slow
+def test_no_cube_found_independently_beats_the_proved_upper_bound():
+    """Hundreds of random centres over Example 1's range: none holds a cube above the upper bound."""
+    q0 = np.array(PAPER["ex1.Q0"])
+    bounds = [(v - 10, v + 10) for v in q0]
+    o = optimum.largest_cube(PAPER_ROBOT, q0, bounds=bounds)
+    assert o.status == "certified" and o.gap <= optimum.TOLERANCE * PAPER_ROBOT.length_scale
+    np.testing.assert_allclose(o.center, EX1_OPTIMUM, rtol=0, atol=5e-5)
+    rng = np.random.default_rng(5)
+    for q in q0 + rng.uniform(-10, 10, (300, 3)):
+        if boxes.objective(PAPER_ROBOT, "exact", None)(q) > 0:
+            assert distance.exact_distance(PAPER_ROBOT, q, certify=False).distance <= o.upper_bound + 1e-9
+
+
+@pytest.mark.slow
+@settings(max_examples=2)
+@given(manipulators(), st.floats(0.6, 1.1))
+def test_the_certified_search_on_random_robots(m, fraction):
+    """A random robot: the search over a small range ends certified or with both bounds, and the
+    lower bound's cube is proved free by the certifier."""
+    robot = Robot(m)
+    L = robot.length_scale
+    c = optimum.reachable_start(robot, robot.joint_range([(fraction * L, (fraction + 0.3) * L)] * 3))
+    bounds = [(v - 0.1 * L, v + 0.1 * L) for v in c]
+    o = optimum.largest_cube(robot, c, bounds=bounds, tolerance=1e-3 * L, budget=3000)
+    assert o.objective <= o.upper_bound and o.status in {"certified", "undecided"}
+    if o.status == "certified":
+        assert o.gap <= 1e-3 * L
+    assert certify.box(robot, o.center, [o.objective] * 3).status == "certified"
+
+
+def test_the_reachability_proof():
+    assert certify.unreachable(PAPER_ROBOT, (1.0, 1.0, 100.0))
+    assert certify.unreachable(PAPER_ROBOT, (10.0, 40.0, 10.0))
+    assert not certify.unreachable(PAPER_ROBOT, (35.0, 25.0, 45.0))  # it has two assembly modes
+
+
+def test_a_budget_that_runs_out_is_a_result_with_both_bounds():
+    c = np.array(EX1_OPTIMUM)
+    o = optimum.largest_cube(PAPER_ROBOT, c, bounds=[(v - 3, v + 3) for v in c], budget=50)
+    assert o.status == "undecided" and o.objective < o.upper_bound and o.gap == pytest.approx(o.upper_bound - o.objective)
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    ({"bounds": [(40, 30)] * 3}, InvalidRangeError, "empty or inverted"),
+    ({"bounds": [(-1, 30)] * 3}, InvalidRangeError, "leg length <= 0"),
+    ({"bounds": [(1, 2)]}, InvalidRangeError, "3 finite pairs"),
+    ({"tolerance": 0.0}, ValueError, "tolerance = 0.0"),
+    ({"budget": 0}, optimum.InvalidSearchError, "budget = 0"),
+])
+def test_bad_search_input_is_rejected(kwargs, error, message):
+    with pytest.raises(error, match=message):
+        optimum.largest_cube(PAPER_ROBOT, EX1_OPTIMUM, **kwargs)
+
+
+def test_a_start_without_assembly_mode_is_rejected():
+    with pytest.raises(distance.InvalidCubeError, match="no assembly mode"):
+        ascent.ascend(PAPER_ROBOT, (5.0, 50.0, 5.0))
+    with pytest.raises(distance.InvalidCubeError, match="no assembly mode"):
+        optimum.largest_cube(PAPER_ROBOT, (5.0, 50.0, 5.0))
+
+
+def test_box_cli_json_fields(capsys):
+    c = EX1_OPTIMUM
+    argv = ["box", *map(str, c), "--optimizer", "global", "--range", *[str(x) for v in c for x in (v - 0.5, v + 0.5)],
+            "--tolerance", "0.02", "--json"]
+    assert main(argv) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert {"center", "distance", "upper_bound", "gap", "status", "contacts", "half_widths", "joint_limits", "certificate"} <= set(data)
+    assert data["status"] == "certified" and data["gap"] <= 0.02 and data["certificate"]["status"] == "certified"
+    assert data["upper_bound"] >= data["distance"] - 2e-6 and all(k["kind"] in {"vertex", "edge", "face"} for k in data["contacts"])
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["box", "35", "25", "45", "--optimizer", "global", "--range", "40", "30"], "empty or inverted"),
+    (["box", "35", "25", "45", "--optimizer", "global", "--range", "-1", "60"], "leg length <= 0"),
+    (["box", "35", "25", "45", "--optimizer", "global", "--range", "1", "2", "3"], "--range takes 2 numbers"),
+    (["box", "35", "25", "45", "--optimizer", "global", "--tolerance", "0"], "tolerance = 0.0"),
+    (["box", "35", "25", "45", "--optimizer", "global", "--budget", "0"], "must be >= 1"),
+    (["box", "5", "50", "5"], "no assembly mode"),
+])
+def test_box_cli_errors(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+
+
+def test_kernels_documented_default_range():
+    assert PAPER_ROBOT.joint_range().tolist() == [[0.2 * 20.84, 2.5 * 20.84]] * 3
+    assert kernels.DERIVATIONS  # the index and the search use only public kernels
