@@ -1,29 +1,31 @@
 """Maximal singularity-free cubes and boxes in the joint space (Section V.A, Eqs. (8)-(9)).
 
-A cube of centre c is free of singularities up to the exact Chebyshev distance d(c) from c
-to the singularity surface (rprsym.distance); the paper optimizes c by Hooke and Jeeves'
-pattern search, subtracts a security margin s and takes the joint limits of Eq. (9).
-Here:
+A cube of centre c is free of singularities up to the exact Chebyshev distance d(c) from c to the
+singularity surface (rprsym.distance); the paper optimizes c by Hooke and Jeeves' pattern search,
+subtracts a security margin s and takes the joint limits of Eq. (9).  `optimize_cube` offers three
+optimizers of the centre:
 
-- `optimize_cube`: the paper's procedure ("hooke-jeeves", a local search), or a global
-  search (differential evolution on the sampled distance, polished by Hooke-Jeeves on the
-  exact one); the result's cube of half-width d - s is certified (rprsym.certify);
-- `optimize_box`: the box of largest volume with unequal half-widths, at a given centre or
-  with a free one.
+- "hooke-jeeves": the paper's local pattern search, on the exact or the sampled distance;
+- "ascent" (the default): the local max-min ascent (rprsym.ascent), which follows the ridges
+  where several contacts balance and stops at a KKT point;
+- "global": the certified largest cube over a joint range (rprsym.optimum), with its proved
+  upper bound and gap.
 
-Every length setting defaults to a fraction of the robot's length scale L: the margin
-MARGIN x L (0.104 for the paper's robot, whose paper value s = 0.1 the report passes
-explicitly), the steps STEP x L and FINAL_STEP x L.
+Then the cube of half-width d - s is certified (rprsym.certify).  `optimize_box` finds the box of
+largest volume with unequal half-widths by the same ascent over its centre and shape (a local
+result).  Every length setting defaults to a fraction of the robot's length scale L: the margin
+MARGIN x L (0.104 for the paper's robot, whose paper value s = 0.1 the report passes explicitly),
+the Hooke-Jeeves steps STEP x L and FINAL_STEP x L, the joint range rprsym.model.JOINT_RANGE x L.
 """
 
 import dataclasses
 import math
 
 import numpy as np
-from scipy.optimize import differential_evolution
 
+from . import ascent, optimum
 from .certify import box as certify_box
-from .distance import RESOLUTION, InvalidCubeError, check_center, exact_distance, sampled_distance
+from .distance import RESOLUTION, InvalidCubeError, check_center, exact_distance, nearby_contacts, sampled_distance
 from .kinematics import direct_kinematics
 from .model import Robot
 from .pattern_search import hooke_jeeves
@@ -31,24 +33,44 @@ from .pattern_search import hooke_jeeves
 MARGIN = 0.005  # security value s of Eq. (9), a fraction of L
 STEP = 0.05  # Hooke-Jeeves initial step, a fraction of L
 FINAL_STEP = 5e-5  # Hooke-Jeeves final step, a fraction of L
-POLISH_STEP = 0.025  # initial step of the global search's Hooke-Jeeves polish, a fraction of L
-CANDIDATE_SEPARATION = 0.05  # polished starts of the global search are this far apart (fraction of L)
 # A Hooke-Jeeves move must raise the distance by more than this fraction of L: far above the
 # exact distance's rounding (~1e-13 L), so ties on the plateaus of the max-min distance are
 # never decided by the last bits of the arithmetic.
 MIN_GAIN = 1e-9
-BOX_STEP = 0.2  # optimize_box: initial step in log(shape) (and in centre / L)
-BOX_FINAL_STEP = 1e-3
+OPTIMIZERS = ("hooke-jeeves", "ascent", "global")
+
+
+@dataclasses.dataclass(frozen=True)
+class Optimality:
+    """What is known of a box's optimality.
+
+    status : "certified" (the largest over the range, to `gap`), "undecided" (the search's budget
+    ran out; both bounds are proved) or "local" (a local optimizer: no claim); upper_bound, gap :
+    the proved upper bound of the largest cube's distance d over the range and upper_bound - d
+    (None where local); boxes : the certified search's boxes; detail : the local optimizer's
+    stop ("kkt", "trust region", "iterations", or "lattice" for Hooke-Jeeves); path : the
+    ascent's accepted steps ((centre, weights, t), ...), empty for the other optimizers; bounds :
+    the joint range of the centre ((lo, hi),) * 3 (None for Hooke-Jeeves without one).
+    """
+
+    status: str
+    upper_bound: object = None
+    gap: object = None
+    boxes: int = 0
+    detail: str = ""
+    path: tuple = ()
+    bounds: object = None
 
 
 @dataclasses.dataclass(frozen=True)
 class SafeBox:
     """A singularity-free box: centre, exact distance (shape-weighted), half-widths, joint limits.
 
-    start : the optimizer's initial centre; distance : the exact Distance at `center`
+    start : the optimizer's initial centre; distance : the exact, certified Distance at `center`
     (before the margin); half_widths : (d - s) w; joint_limits : Eq. (9); certificate :
     rprsym.certify.Certificate of the box (its status says whether it is proved free);
-    optimizer : "hooke-jeeves" or "global"; shape : "cube" or "box".
+    optimizer : one of OPTIMIZERS; shape : "cube" or "box"; optimality : Optimality; contacts :
+    the active contacts (rprsym.distance.Contact) at the centre.
     """
 
     start: tuple
@@ -60,6 +82,8 @@ class SafeBox:
     certificate: object
     optimizer: str
     shape: str
+    optimality: Optimality
+    contacts: tuple
 
 
 def joint_limits(center, half_widths):
@@ -77,7 +101,7 @@ def check_margin(robot, margin):
 
 
 def objective(robot, method, resolution, weights=None, bounds=None):
-    """The optimizers' objective: the (weighted) distance of a candidate centre by `method`
+    """Hooke-Jeeves' objective: the (weighted) distance of a candidate centre by `method`
     ("exact", uncertified, or "sampled"), and 0 where the centre leaves rho > 0 or `bounds`
     ([(lo, hi)] * 3), or has no assembly mode (an unreachable cube is trivially free of
     singularities and useless: the search would drift out of the reachable joint space)."""
@@ -90,57 +114,38 @@ def objective(robot, method, resolution, weights=None, bounds=None):
             return 0.0
         if method == "sampled":
             return sampled_distance(robot, c, weights=weights, resolution=resolution).distance
-        return exact_distance(robot, c, weights=weights, resolution=resolution, certify=False).distance
+        return exact_distance(robot, c, weights=weights, certify=False).distance
 
     return f
 
 
-def _finish(robot, start, center, weights, margin, optimizer, shape, resolution):
-    d = exact_distance(robot, center, weights=weights, resolution=resolution)
-    if margin >= d.distance:
-        raise InvalidCubeError(f"margin s = {margin} must be smaller than the distance d = {d.distance:.6g}")
-    half = (d.distance - margin) * np.asarray(weights)
-    cert = certify_box(robot, center, half)
-    return SafeBox(tuple(map(float, start)), tuple(map(float, center)), d, tuple(map(float, half)), margin,
-                   joint_limits(center, half), cert, optimizer, shape)
+def _finish(robot, start, center, weights, margin, optimizer, shape, optimality, limit=np.inf, d=None):
+    """The certified Distance (d if given), the box after the margin (its half-width at most `limit`
+    before the margin: the range's faces for a cube that must lie inside) and its certificate, the
+    active contacts."""
+    d = d or exact_distance(robot, center, weights=weights)
+    size = min(d.distance, limit)
+    if margin >= size:
+        raise InvalidCubeError(f"margin s = {margin} must be smaller than the distance d = {size:.6g}")
+    half_widths = (size - margin) * np.asarray(weights)
+    cert = certify_box(robot, center, half_widths)
+    active = tuple(k for k in nearby_contacts(robot, center, weights=weights) if k.distance <= d.distance * (1 + ascent.ACTIVE))
+    return SafeBox(tuple(map(float, start)), tuple(map(float, center)), d, tuple(map(float, half_widths)), margin,
+                   joint_limits(center, half_widths), cert, optimizer, shape, optimality, active)
 
 
-def _global_centre(robot, c0, bounds, resolution, reduction, final_step, seed, starts=3, maxiter=60, popsize=12):
-    """Differential evolution on the sampled distance over `bounds` (default c0 +- 50%;
-    `maxiter` generations of `popsize` x 3 members), then Hooke-Jeeves on the exact
-    distance from the best `starts` distinct members of the final population and from
-    c0; the best polished centre wins."""
-    L = robot.length_scale
-    bounds = bounds or [(0.5 * v, 1.5 * v) for v in c0]
-    sampled = objective(robot, "sampled", resolution, np.ones(3), bounds)
-    exact = objective(robot, "exact", resolution, np.ones(3), bounds)
-    de = differential_evolution(lambda c: -sampled(c), bounds, seed=seed, tol=1e-8, maxiter=maxiter, popsize=popsize,
-                                polish=False, init="sobol")
-    order = np.argsort(de.population_energies)
-    candidates = [c0]
-    for i in order:
-        if all(np.max(np.abs(de.population[i] - c)) > CANDIDATE_SEPARATION * L for c in candidates):
-            candidates.append(de.population[i])
-        if len(candidates) > starts:
-            break
-    polished = [hooke_jeeves(exact, c, step=POLISH_STEP * L, reduction=reduction, final_step=final_step, min_gain=MIN_GAIN * L)
-                for c in candidates]
-    return max(polished, key=lambda r: r.value).x
-
-
-def optimize_cube(robot, start, optimizer="hooke-jeeves", method="exact", *, margin=None, step=None, reduction=0.5,
-                  final_step=None, resolution=None, bounds=None, seed=0, search=None):
+def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=None, step=None, reduction=0.5,
+                  final_step=None, resolution=None, bounds=None, inside=False, tolerance=None, budget=optimum.BUDGET):
     """Maximal singularity-free cube: optimize the centre, subtract the margin, certify (Section V.A).
 
     Parameters
     ----------
     robot : Robot or Manipulator
-    start : 3 leg lengths, the initial centre Q0
-    optimizer : "hooke-jeeves" or "global"
-        "hooke-jeeves": the paper's local pattern search from `start` on the `method`
-        distance ("exact" or "sampled"); "global": differential evolution on the sampled
-        distance over `bounds` (default start +- 50%), polished by Hooke-Jeeves on the
-        exact distance (`search`: optional dict of starts, maxiter, popsize).
+    start : 3 leg lengths, the initial centre Q0 ("global": optional, default a reachable
+        centre of the range)
+    optimizer : "hooke-jeeves", "ascent" or "global" (see the module docstring)
+    method : "exact" or "sampled"
+        The distance Hooke-Jeeves climbs.
     margin : float, optional
         The security value s of Eq. (9) (default MARGIN x L).
     step, final_step : float, optional
@@ -148,60 +153,55 @@ def optimize_cube(robot, start, optimizer="hooke-jeeves", method="exact", *, mar
     reduction : float
         Hooke-Jeeves step reduction factor.
     resolution : float, optional
-        Sampled-surface spacing (default rprsym.distance.RESOLUTION x L).
-    seed : int
-        Seed of the differential evolution.
+        Hooke-Jeeves: the sampled distance's spacing (default rprsym.distance.RESOLUTION x L);
+        "global": the surface index's (default rprsym.surface_index.SPACING x L).
+    bounds : [(lo, hi)] * 3, optional
+        The joint range of the centre ("ascent", "global"; default rprsym.model.JOINT_RANGE x L).
+    inside : bool
+        "global": the whole cube must lie inside the range.
+    tolerance, budget :
+        "global": the gap to prove (default rprsym.optimum.TOLERANCE x L) and the boxes allowed.
 
     Returns
     -------
     SafeBox: the exact distance of the optimized centre before the margin, half-width d - s,
-    the joint limits of Eq. (9) and the cube's certificate.
+    the joint limits of Eq. (9), the cube's certificate and what is known of its optimality.
     """
     robot = Robot.of(robot)
-    c0 = check_center(start)
     margin = check_margin(robot, margin)
+    if start is None and optimizer == "global":
+        start = optimum.reachable_start(robot, robot.joint_range(bounds))
+    c0 = check_center(start)
+    w = np.ones(3)
+    if optimizer not in OPTIMIZERS:
+        raise InvalidCubeError(f"unknown optimizer {optimizer!r}: use one of {', '.join(OPTIMIZERS)}")
+    if method not in ("exact", "sampled"):
+        raise InvalidCubeError(f"unknown distance method {method!r}: use 'exact' or 'sampled'")
     step = robot.length(step, STEP, "step")
     final_step = robot.length(final_step, FINAL_STEP, "final step")
-    resolution = robot.length(resolution, RESOLUTION, "resolution")
-    w = np.ones(3)
     if optimizer == "hooke-jeeves":
-        if method not in ("exact", "sampled"):
-            raise InvalidCubeError(f"unknown distance method {method!r}: use 'exact' or 'sampled'")
-        best = hooke_jeeves(objective(robot, method, resolution, w), c0, step=step, reduction=reduction, final_step=final_step,
-                            min_gain=MIN_GAIN * robot.length_scale).x
-    elif optimizer == "global":
-        best = _global_centre(robot, c0, bounds, resolution, reduction, final_step, seed, **(search or {}))
-    else:
-        raise InvalidCubeError(f"unknown optimizer {optimizer!r}: use 'hooke-jeeves' or 'global'")
-    return _finish(robot, c0, best, w, margin, optimizer, "cube", resolution)
+        resolution = robot.length(resolution, RESOLUTION, "resolution")
+        hj = hooke_jeeves(objective(robot, method, resolution, w, bounds), c0, step=step, reduction=reduction,
+                          final_step=final_step, min_gain=MIN_GAIN * robot.length_scale)
+        return _finish(robot, c0, hj.x, w, margin, optimizer, "cube", Optimality("local", detail="lattice", bounds=bounds))
+    if optimizer == "ascent":
+        a = ascent.ascend(robot, c0, bounds=bounds, certify=False)
+        optimality = Optimality("local", detail=a.status, path=a.path, bounds=tuple(map(tuple, robot.joint_range(bounds))))
+        return _finish(robot, c0, a.center, w, margin, optimizer, "cube", optimality)
+    o = optimum.largest_cube(robot, c0, bounds=bounds, inside=inside, tolerance=tolerance, budget=budget, resolution=resolution)
+    optimality = Optimality(o.status, o.upper_bound, o.gap, o.boxes, bounds=o.bounds)
+    b = np.array(o.bounds)
+    limit = float(np.min(np.minimum(np.array(o.center) - b[:, 0], b[:, 1] - np.array(o.center)))) if inside else np.inf
+    return _finish(robot, c0, o.center, w, margin, optimizer, "cube", optimality, limit, o.distance)
 
 
-def optimize_box(robot, start, free_center=False, *, margin=None, resolution=None, final_step=BOX_FINAL_STEP):
-    """Maximal-volume axis-aligned box (unequal half-widths) around `start`, or with a free centre.
-
-    The box of shape w (prod w = 1) and centre c is free up to the weighted distance
-    t(c, w), so its volume is 8 t^3: maximize t over w (and c) by Hooke-Jeeves in
-    (log w1, log w2[, c / L]) on the exact weighted distance (initial step BOX_STEP,
-    final step `final_step`, both dimensionless); then margin and certificate.
-    """
+def optimize_box(robot, start, *, margin=None, bounds=None):
+    """Maximal-volume axis-aligned box (unequal half-widths t w, prod w = 1): the ascent over its
+    centre and shape from `start` (rprsym.ascent with shape=True: a local optimum, said so in
+    its Optimality); then margin and certificate.  Its volume is 8 (t - s)^3."""
     robot = Robot.of(robot)
     c0 = check_center(start)
     margin = check_margin(robot, margin)
-    resolution = robot.length(resolution, RESOLUTION, "resolution")
-    L = robot.length_scale
-
-    def shape(v):
-        return np.exp(np.array([v[0], v[1], -v[0] - v[1]]))
-
-    def centre(v):
-        return v[2:] * L if free_center else c0
-
-    def weighted_distance(v):
-        c = centre(v)
-        if np.any(c <= 0):
-            return 0.0
-        return exact_distance(robot, c, weights=shape(v), resolution=resolution, certify=False).distance
-
-    v0 = np.concatenate([[0.0, 0.0], c0 / L]) if free_center else np.zeros(2)
-    v = hooke_jeeves(weighted_distance, v0, step=BOX_STEP, reduction=0.5, final_step=final_step, min_gain=MIN_GAIN * L).x
-    return _finish(robot, c0, centre(v), shape(v), margin, "hooke-jeeves", "box", resolution)
+    a = ascent.ascend(robot, c0, shape=True, bounds=bounds, certify=False)
+    optimality = Optimality("local", detail=a.status, path=a.path, bounds=tuple(map(tuple, robot.joint_range(bounds))))
+    return _finish(robot, c0, a.center, np.array(a.weights), margin, "ascent", "box", optimality)

@@ -6,6 +6,7 @@ derivation check exits with code 1.
 """
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
@@ -197,9 +198,32 @@ def cmd_distance(args):
     d = distance.distance(m, [args.q1, args.q2, args.q3], method=args.method, resolution=args.resolution)
     rows = [("centre", _vector(d.center)), ("distance", d.distance), ("witness (rho)", _vector(d.witness)),
             ("witness pose (x, y, alpha)", _vector(d.pose)), ("contact", d.contact), ("method", d.method),
-            (f"proof that d is exact to {distance.CERTIFY_GAP:g}", d.status)]
+            (f"proof that d is exact to {distance.CERTIFY_GAP * m.length_scale:.3g}", d.status)]
     _emit(args, plain(d), table(["quantity", "value"], rows))
     return 0
+
+
+def _joint_range(args):
+    """--range: None (the default range), 2 numbers (every leg) or 6 (lo, hi per leg)."""
+    if args.range is None:
+        return None
+    if len(args.range) == 2:
+        return [tuple(args.range)] * 3
+    if len(args.range) == 6:
+        return [tuple(args.range[i:i + 2]) for i in (0, 2, 4)]
+    raise UsageError(f"--range takes 2 numbers (every leg) or 6 (lo hi per leg), got {len(args.range)}")
+
+
+def box_payload(b):
+    """The JSON of a SafeBox: centre, distance, upper_bound, gap, status, contacts, half_widths,
+    joint_limits, certificate, and what produced it."""
+    o = b.optimality
+    return {"start": list(b.start), "center": list(b.center), "distance": b.distance.distance, "upper_bound": o.upper_bound,
+            "gap": o.gap, "status": o.status, "stop": o.detail, "boxes_searched": o.boxes, "weights": list(b.distance.weights),
+            "contacts": [{"kind": k.kind, "witness": list(k.witness), "config": list(k.config), "multipliers": list(k.multipliers)}
+                         for k in b.contacts],
+            "half_widths": list(b.half_widths), "joint_limits": [list(lim) for lim in b.joint_limits], "margin": b.margin,
+            "certificate": plain(b.certificate), "distance_status": b.distance.status, "optimizer": b.optimizer, "shape": b.shape}
 
 
 def cmd_box(args):
@@ -207,19 +231,28 @@ def cmd_box(args):
 
     m = _robot(args)
     start = [args.q1, args.q2, args.q3]
+    bounds = _joint_range(args)
     if args.shape == "cube":
-        b = boxes.optimize_cube(m, start, optimizer=args.optimizer, method=args.method, margin=args.margin,
-                                step=args.step, reduction=args.reduction, final_step=args.final_step)
+        b = boxes.optimize_cube(m, start, optimizer=args.optimizer, method=args.method, margin=args.margin, step=args.step,
+                                reduction=args.reduction, final_step=args.final_step, bounds=bounds, inside=args.inside,
+                                tolerance=args.tolerance, budget=args.budget)
+    elif args.optimizer == "ascent":
+        b = boxes.optimize_box(m, start, margin=args.margin, bounds=bounds)
     else:
-        b = boxes.optimize_box(m, start, free_center=args.optimizer == "global", margin=args.margin)
-    payload = plain(b)
+        raise UsageError("--shape box takes --optimizer ascent (a box's shape is optimized locally)")
+    o = b.optimality
     rows = [("start", _vector(b.start, 6)), ("optimized centre", _vector(b.center, 6)),
-            ("exact distance d (before margin)", b.distance.distance), ("contact", b.distance.contact),
-            ("margin s", b.margin), ("half-widths (d - s) w", _vector(b.half_widths, 6))]
+            ("exact distance d (before margin)", b.distance.distance),
+            ("contacts", ", ".join(k.kind for k in b.contacts) or b.distance.contact)]
+    if o.upper_bound is not None:
+        rows += [("largest cube over the range", f"{o.status}: d <= {o.upper_bound:.6f}, gap {o.gap:.6f} ({o.boxes} boxes)")]
+    else:
+        rows += [("optimality", f"local ({o.detail})")]
+    rows += [("margin s", b.margin), ("half-widths (d - s) w", _vector(b.half_widths, 6))]
     rows += [(f"rho{i + 1} limits", f"[{lo:.6f}, {hi:.6f}]") for i, (lo, hi) in enumerate(b.joint_limits)]
     rows += [("certificate", f"{b.certificate.status} ({b.certificate.boxes} sub-boxes)"),
              ("assembly modes in the box", str(b.certificate.modes) if b.certificate.modes is not None else "-")]
-    _emit(args, payload, table(["quantity", "value"], rows))
+    _emit(args, box_payload(b), table(["quantity", "value"], rows))
     return 0
 
 
@@ -247,7 +280,7 @@ def cmd_examples(args):
     for e in tqdm(examples.paper_examples(m), desc="examples", unit="example", disable=args.json):
         summary = examples.summary(e, examples.run(m, e, settings))
         payload[e.name] = summary
-        rows = [[to_text(c) for c in row] for row in examples.comparison(summary, settings.resolution)]
+        rows = [[to_text(c) for c in row] for row in examples.comparison(summary, settings.resolution, settings.global_radius)]
         text.append(f"Example {e.name[2:]}: Q0 = {_vector(e.q0, 6)}\n" + table([to_text(c) for c in examples.COLUMNS], rows))
     _emit(args, payload, "\n\n".join(text))
     return 0
@@ -319,6 +352,8 @@ def cmd_sweep(args):
         raise RprsymError("a parameter is given twice")
     base = _robot(args).manipulator
     settings = design.Settings(margin=args.margin_fraction)
+    if args.tolerance_fraction is not None:
+        settings = dataclasses.replace(settings, tolerance=args.tolerance_fraction)
     rows = design.sweep(params, settings, backend=args.backend, out_dir=args.out, workers=args.workers,
                         scheduler=args.scheduler, progress=not args.json, base=base)
     if args.out and len(params) == 2:
@@ -379,8 +414,14 @@ def build_parser():
     p = sub.add_parser("box", parents=[common], help="maximal singularity-free cube or box and its joint limits")
     for name in ("q1", "q2", "q3"):
         p.add_argument(name, type=_number)
-    p.add_argument("--optimizer", choices=["hooke-jeeves", "global"], default="hooke-jeeves")
+    p.add_argument("--optimizer", choices=["ascent", "hooke-jeeves", "global"], default="ascent",
+                   help="ascent: local max-min ascent (default); hooke-jeeves: the paper's; global: the certified largest cube")
     p.add_argument("--shape", choices=["cube", "box"], default="cube")
+    p.add_argument("--range", type=_number, nargs="+", metavar="RHO",
+                   help="joint range of the centre: LO HI for every leg, or LO1 HI1 LO2 HI2 LO3 HI3 (default [0.2 L, 2.5 L])")
+    p.add_argument("--inside", action="store_true", help="global: the whole cube must lie inside the range")
+    p.add_argument("--tolerance", type=_number, help="global: the gap to prove (default L / 10000)")
+    p.add_argument("--budget", type=_positive_int, default=100_000, help="global: boxes of centres before 'undecided'")
     p.add_argument("--method", choices=["exact", "sampled"], default="exact", help="distance for Hooke-Jeeves")
     p.add_argument("--margin", type=_number, help="security value s of Eq. (9) (default L / 200, L the robot's length scale)")
     p.add_argument("--step", type=_number, help="Hooke-Jeeves initial step (default L / 20)")
@@ -403,6 +444,8 @@ def build_parser():
     p.add_argument("--workers", type=_positive_int, default=2)
     p.add_argument("--margin-fraction", type=_number, default=0.005,
                    help="security value s of Eq. (9) as a fraction of each robot's length scale L (default 0.005)")
+    p.add_argument("--tolerance-fraction", type=_number,
+                   help="the gap each robot's certified search proves, a fraction of its L (default 0.001)")
     p.add_argument("--out", metavar="DIR", help="write sweep.csv, sweep.jsonl (resumable) and the map")
     p.set_defaults(func=cmd_sweep)
 

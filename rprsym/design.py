@@ -2,11 +2,13 @@
 
 A sweep evaluates every geometry of a grid over any of a2x, a3x, a3y, d1, d2, d3
 (overrides of a base robot, the paper's by default) or `scale` (all lengths
-multiplied).  Per geometry: the global maximal singularity-free cube over the joint
-range [0.2 L, 2.5 L]^3 (L the robot's size), by rprsym.boxes.optimize_cube with the
-"global" optimizer (differential evolution on the sampled distance, Hooke-Jeeves on
-the exact one) and its certificate.  A geometry that is invalid, or whose
-computation fails, becomes a row with the reason; the sweep never crashes on one.
+multiplied).  Per geometry: the certified largest singularity-free cube over the joint
+range [0.2 L, 2.5 L]^3 (L the robot's size; rprsym.optimum through
+rprsym.boxes.optimize_cube's "global" optimizer), each row with the proved lower bound (the
+certified cube's distance), the proved upper bound and the gap, to the sweep's tolerance
+(Settings.tolerance, looser than a single robot's default: a sweep compares many robots).
+A geometry that is invalid, or whose computation fails, becomes a row with the reason; the
+sweep never crashes on one.
 
 Every length setting is a fraction of each geometry's L, so a sweep over `scale` compares
 like with like.  Back-ends: "serial"; "processes" (concurrent.futures); "dask"
@@ -32,7 +34,8 @@ from .errors import RprsymError
 from .geometry import LENGTH_FIELDS, Manipulator
 
 PARAMETERS = LENGTH_FIELDS + ("scale",)
-COLUMNS = PARAMETERS + ("status", "reason", "center1", "center2", "center3", "distance", "half_width", "modes", "seconds")
+COLUMNS = PARAMETERS + ("status", "reason", "center1", "center2", "center3", "distance", "upper_bound", "gap", "optimality",
+                         "half_width", "modes", "seconds")
 
 
 class InvalidSweepError(RprsymError, ValueError):
@@ -43,17 +46,15 @@ class InvalidSweepError(RprsymError, ValueError):
 class Settings:
     """Per-geometry computation settings (all of them enter the result).
 
-    margin, resolution, final_step : fractions of each geometry's length scale L (for the
-    paper's robot, L = 20.84: margin 0.104, resolution 1.04, final step 0.052).
+    margin, tolerance, resolution : fractions of each geometry's length scale L (for the paper's
+    robot, L = 20.84: margin 0.104, tolerance 0.021, index spacing 0.65); budget : boxes of
+    centres per geometry.
     """
 
     margin: float = 0.005  # security value s of Eq. (9)
-    resolution: float = 0.05  # sampled surface for the global search
-    final_step: float = 0.0025  # Hooke-Jeeves polish on the exact distance
-    seed: int = 0
-    starts: int = 1  # polished starts besides the initial centre
-    generations: int = 12  # differential evolution
-    population: int = 6
+    tolerance: float = 1e-3  # the gap each geometry's certified search proves
+    resolution: float = 1 / 32  # the surface index's spacing: coarser than a single robot's, cheaper to build
+    budget: int = 20_000
 
 
 def parse_param(spec):
@@ -120,13 +121,12 @@ def _evaluate(point, settings, base):
     try:
         m = geometry(point, base)
         L = m.scale
-        bounds = [(0.2 * L, 2.5 * L)] * 3
-        centre = [1.35 * L] * 3
-        search = {"starts": settings.starts, "maxiter": settings.generations, "popsize": settings.population}
-        b = boxes.optimize_cube(m, centre, "global", margin=settings.margin * L, resolution=settings.resolution * L,
-                                final_step=settings.final_step * L, bounds=bounds, seed=settings.seed, search=search)
+        b = boxes.optimize_cube(m, None, "global", margin=settings.margin * L, tolerance=settings.tolerance * L,
+                                resolution=settings.resolution * L, budget=settings.budget)
+        o = b.optimality
         row.update(status=b.certificate.status, reason="", center1=b.center[0], center2=b.center[1], center3=b.center[2],
-                   distance=b.distance.distance, half_width=b.half_widths[0], modes=b.certificate.modes if b.certificate.modes is not None else "")
+                   distance=b.distance.distance, upper_bound=o.upper_bound, gap=o.gap, optimality=o.status, half_width=b.half_widths[0],
+                   modes=b.certificate.modes if b.certificate.modes is not None else "")
     except RprsymError as exc:
         row.update(status="invalid", reason=str(exc))
     except Exception as exc:  # a failed geometry is a row, never a crashed sweep

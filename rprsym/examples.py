@@ -12,7 +12,10 @@ parallel (`rprsym reproduce` runs them on a process pool):
   lattice of 1/8 around its Q0), with the exact distance at its centre;
 - "hooke_jeeves_exact": Hooke-Jeeves on the exact distance (the same initial step, a final
   step of rprsym.boxes.FINAL_STEP x L), its cube certified;
-- "global": the global search over Q0 +- `global_radius`, its cube certified;
+- "ascent": the max-min ascent from Q0 (rprsym.ascent) within Q0 +- `global_radius`, to a KKT
+  point;
+- "global": the certified largest cube centred in Q0 +- `global_radius` (rprsym.optimum), with
+  its proved upper bound and gap;
 - for the paper's robot only, "published_cube": the paper's cube (half-width d_min - s)
   certified or refuted, and "exact_at_published_center": the exact distance at its centre.
 
@@ -34,8 +37,9 @@ from .paper import PAPER
 from .pattern_search import hooke_jeeves
 
 NAMES = ("ex1", "ex2")
-STEPS = ("sampled_at_q0", "exact_at_q0", "hooke_jeeves_sampled", "hooke_jeeves_exact", "global", "published_cube",
+STEPS = ("sampled_at_q0", "exact_at_q0", "hooke_jeeves_sampled", "hooke_jeeves_exact", "ascent", "global", "published_cube",
          "exact_at_published_center")
+CUBES = ("hooke_jeeves_exact", "ascent", "global")
 LOWER_BOUND = 0.05  # the global search keeps every leg length above this fraction of L
 
 
@@ -59,7 +63,7 @@ class Settings:
 
     @classmethod
     def scaled(cls, robot):
-        """The paper's settings (s = 0.1, spacing 1, radius 10, in its unit), scaled to `robot`
+        """The paper's settings (s = 0.1, spacing 1, and a search radius of 10, in its unit), scaled to `robot`
         by length_ratio(robot) (exactly 1 for the paper's robot)."""
         k = length_ratio(robot)
         return cls(k * PAPER["ex1.margin"], k * 1.0, k * 10.0)
@@ -70,7 +74,7 @@ class StepResult:
     """The result of one step: `center` where it measures, and what the step computes.
 
     distance : Distance at `center` (None for "published_cube"); cube : the optimized
-    SafeBox ("hooke_jeeves_exact", "global"); certificate : the certificate of the step's
+    SafeBox (CUBES); certificate : the certificate of the step's
     cube (the paper's cube for "published_cube"); search : the PatternSearch of
     "hooke_jeeves_sampled" (its value is the sampled distance).
     """
@@ -118,7 +122,14 @@ def paper_examples(robot, q0s=None):
 
 def steps(example):
     """The steps of an example: the last two need the paper's published cube."""
-    return STEPS if example.published is not None else STEPS[:5]
+    return STEPS if example.published is not None else STEPS[:6]
+
+
+def search_range(robot, example, settings):
+    """The joint range of the example's ascent and certified search: Q0 +- global_radius, every leg
+    above LOWER_BOUND x L."""
+    floor = LOWER_BOUND * Robot.of(robot).length_scale
+    return [(max(v - settings.global_radius, floor), v + settings.global_radius) for v in example.q0]
 
 
 def run_step(robot, example, step, settings):
@@ -135,14 +146,12 @@ def run_step(robot, example, step, settings):
                           min_gain=boxes.MIN_GAIN * robot.length_scale)
         centre = tuple(map(float, hj.x))
         return StepResult(step, centre, distance=exact_distance(robot, centre), search=hj)
-    if step in ("hooke_jeeves_exact", "global"):
-        if step == "global":
-            floor = LOWER_BOUND * robot.length_scale
-            bounds = [(max(v - settings.global_radius, floor), v + settings.global_radius) for v in q0]
-            cube = boxes.optimize_cube(robot, q0, "global", margin=settings.margin, bounds=bounds)
-        else:
+    if step in CUBES:
+        if step == "hooke_jeeves_exact":
             # the paper's procedure with the exact distance: the same initial step, a finer final one
             cube = boxes.optimize_cube(robot, q0, "hooke-jeeves", "exact", margin=settings.margin, step=settings.resolution)
+        else:
+            cube = boxes.optimize_cube(robot, q0, step, margin=settings.margin, bounds=search_range(robot, example, settings))
         return StepResult(step, cube.center, distance=cube.distance, cube=cube, certificate=cube.certificate)
     if step in ("published_cube", "exact_at_published_center") and example.published is not None:
         centre, d_min = example.published
@@ -159,15 +168,17 @@ def run(robot, example, settings):
 
 
 def best_cube(results):
-    """The largest certified cube of an example's results: the exact Hooke-Jeeves one unless the
-    global search certified a strictly larger one (None when neither is certified)."""
-    cubes = [results[k].cube for k in ("hooke_jeeves_exact", "global") if results[k].certificate.status == "certified"]
+    """The largest certified cube of an example's results, the first of CUBES among equals (None
+    when no cube is certified)."""
+    cubes = [results[k].cube for k in CUBES if k in results and results[k].certificate.status == "certified"]
     return max(cubes, key=lambda b: b.half_widths[0]) if cubes else None
 
 
 def _cube(b):
     return {"start": list(b.start), "center": list(b.center), "distance": plain(b.distance), "half_width": b.half_widths[0],
-            "margin": b.margin, "joint_limits": plain(b.joint_limits), "certificate": plain(b.certificate), "optimizer": b.optimizer}
+            "margin": b.margin, "joint_limits": plain(b.joint_limits), "certificate": plain(b.certificate), "optimizer": b.optimizer,
+            "optimality": plain(b.optimality), "contacts": [{"kind": k.kind, "witness": list(k.witness), "multipliers": list(k.multipliers)}
+                                                            for k in b.contacts]}
 
 
 def summary(example, results):
@@ -179,11 +190,10 @@ def summary(example, results):
         "exact_at_q0": plain(results["exact_at_q0"].distance),
         "hooke_jeeves_sampled": {"center": list(hj.center), "value": hj.search.value, "evaluations": hj.search.evaluations,
                                  "final_step": hj.search.step, "exact": plain(hj.distance)},
-        "hooke_jeeves_exact": _cube(results["hooke_jeeves_exact"].cube),
-        "global": _cube(results["global"].cube),
+        **{k: _cube(results[k].cube) for k in CUBES},
     }
     best = best_cube(results)
-    out["best"] = None if best is None else "hooke_jeeves_exact" if best is results["hooke_jeeves_exact"].cube else "global"
+    out["best"] = next((k for k in CUBES if best is results[k].cube), None)
     if example.published is not None:
         n = example.name
         out["paper"] = {k: plain(PAPER[f"{n}.{k}"]) for k in ("Q0", "dmin_at_Q0", "edge_at_Q0", "dmin_optimized", "center_optimized",
@@ -194,35 +204,40 @@ def summary(example, results):
 
 
 def _distance_row(label, d):
-    return (label, vector(d["center"]), f"{d['distance']:.6f}", d["contact"], "" if d["method"] == "sampled" else d["status"])
+    return (label, vector(d["center"]), f"{d['distance']:.6f}", d["contact"], "" if d["method"] == "sampled" else d["status"], "")
 
 
 def _cube_row(label, cube):
-    c = cube["certificate"]
-    return (label, vector(cube["center"]), f"{cube['distance']['distance']:.6f}", cube["distance"]["contact"],
-            f"{c['status']} ({c['boxes']} boxes)")
+    c, o = cube["certificate"], cube["optimality"]
+    largest = "" if o["upper_bound"] is None else f"{o['status']}: $d \\le {o['upper_bound']:.6f}$ (gap {o['gap']:.6f})"
+    kinds = sorted(k["kind"] for k in cube["contacts"])
+    contact = f"{len(kinds)} {kinds[0]}" if kinds and len(set(kinds)) == 1 else ", ".join(kinds) or cube["distance"]["contact"]
+    return (label, vector(cube["center"]), f"{cube['distance']['distance']:.6f}", contact, f"{c['status']} ({c['boxes']} boxes)", largest)
 
 
-COLUMNS = ("method", "centre", "$d$", "contact", "certificate")
+# the last: what is proved of the largest cube centred in the searched range
+COLUMNS = ("method", "centre", "$d$", "contact", "cube's certificate", "largest in the range")
 
 
-def comparison(example, resolution):
+def comparison(example, resolution, radius):
     """The comparison table of one example, from its summary: rows of COLUMNS, text in the
-    report's markup (rprsym.markup); `resolution` is the sampled surface's spacing."""
+    report's markup (rprsym.markup); `resolution` is the sampled surface's spacing, `radius` the
+    half-width of the searches' range around Q0."""
     paper = example.get("paper")
     rows = []
     if paper:
-        rows.append(("paper, at $Q_0$", printed(paper["Q0"]), printed(paper["dmin_at_Q0"]), "", ""))
+        rows.append(("paper, at $Q_0$", printed(paper["Q0"]), printed(paper["dmin_at_Q0"]), "", "", ""))
     rows.append(_distance_row(f"sampled surface (res.~{resolution:g}), at $Q_0$", example["sampled_at_q0"]))
     rows.append(_distance_row("exact, at $Q_0$", example["exact_at_q0"]))
     if paper:
-        rows.append(("paper, optimized", printed(paper["center_optimized"]), printed(paper["dmin_optimized"]), "", ""))
+        rows.append(("paper, optimized", printed(paper["center_optimized"]), printed(paper["dmin_optimized"]), "", "", ""))
         rows.append(_distance_row("exact, at the paper's centre", example["exact_at_published_center"]))
         rows.append((f"paper's cube, half-width {printed(paper['dmin_after_margin'])}", printed(paper["center_optimized"]), "", "",
-                     f"\\textbf{{{example['published_cube']['status']}}}"))
+                     f"\\textbf{{{example['published_cube']['status']}}}", ""))
     hj = example["hooke_jeeves_sampled"]
-    rows.append(("Hooke-Jeeves, sampled (its value)", vector(hj["center"]), f"{hj['value']:.6f}", "", ""))
+    rows.append(("Hooke-Jeeves, sampled (its value)", vector(hj["center"]), f"{hj['value']:.6f}", "", "", ""))
     rows.append(_distance_row("\\quad exact distance there", hj["exact"]))
     rows.append(_cube_row("Hooke-Jeeves, exact", example["hooke_jeeves_exact"]))
-    rows.append(_cube_row("global (DE + Hooke-Jeeves)", example["global"]))
+    rows.append(_cube_row("max-min ascent from $Q_0$", example["ascent"]))
+    rows.append(_cube_row(f"certified global, centre in $Q_0 \\pm {radius:g}$", example["global"]))
     return rows

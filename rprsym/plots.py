@@ -214,3 +214,34 @@ def sweep_map(rows, x, y, base, value="half_width"):
     ax.legend(loc="upper left")
     ax.set_title("Largest certified singularity-free cube over the sweep")
     return fig
+
+
+def landscape_figure(landscape, center, bounds, path=()):
+    """The distance d on a plane through a centre (rprsym.report's landscape: grids S, T in length
+    units along directions u, v, and d), the searched range's section and an ascent path projected."""
+    S, T, d, u, v = landscape
+    c = np.asarray(center, dtype=float)
+    fig = Figure(figsize=(7.4, 4.6))
+    ax = fig.add_subplot()
+    shown = np.where(d > 0, d, np.nan)
+    im = ax.pcolormesh(S, T, shown, shading="nearest", cmap="viridis", rasterized=True)
+    fig.colorbar(im, ax=ax, label="distance $d$ to the singularity surface")
+    levels = np.linspace(np.nanmin(shown), np.nanmax(shown), 12) if np.isfinite(shown).any() else []
+    if len(levels):
+        ax.contour(S, T, np.nan_to_num(shown, nan=0.0), levels=levels[1:], colors="white", linewidths=0.4)
+    # the range's section: the points of the plane inside the box of bounds, on a fine grid
+    b = np.asarray(bounds, dtype=float)
+    fs, ft = np.meshgrid(np.linspace(S.min(), S.max(), 400), np.linspace(T.min(), T.max(), 200), indexing="ij")
+    points = c + fs[..., None] * np.asarray(u) + ft[..., None] * np.asarray(v)
+    inside = np.all((points >= b[:, 0]) & (points <= b[:, 1]), axis=-1).astype(float)
+    ax.contourf(fs, ft, inside, levels=[-0.5, 0.5], colors=["white"], alpha=0.35)
+    ax.contour(fs, ft, inside, levels=[0.5], colors="crimson", linewidths=1.2)
+    if len(path):
+        p = np.array([step[0] for step in path]) - c
+        ax.plot(p @ np.asarray(u), p @ np.asarray(v), ".-", color="darkorange", lw=1.2, ms=4, label="ascent from Q0 (projected)")
+        ax.legend(loc="lower left")
+    ax.plot([0], [0], "r*", ms=10)
+    ax.set_xlabel("along the ascent's direction (length unit)")
+    ax.set_ylabel("across it (length unit)")
+    ax.set_title("$d$ on a plane through the best centre (red: the searched range; outside it, veiled)")
+    return fig

@@ -48,11 +48,26 @@ def test_optimized_cube_is_certified_and_locally_maximal():
 
 
 @pytest.mark.slow
-def test_box_with_unequal_half_widths_is_larger_than_the_cube():
-    cube = distance.exact_distance(PAPER_ROBOT, PAPER["ex1.Q0"], certify=False).distance
-    b = boxes.optimize_box(PAPER_ROBOT, PAPER["ex1.Q0"], margin=0.0, final_step=0.02)
-    assert np.prod(b.half_widths) >= cube**3 * (1 - 1e-6)
-    assert b.certificate.status in {"certified", "undecided"}
+def test_box_with_unequal_half_widths_is_at_least_the_cube_it_starts_from():
+    """From Example 2's best cube (on the face rho1 = 40 of its range) the box ascent trades
+    half-widths for volume: a local optimum, no smaller than the cube, certified free."""
+    bounds = [(20, 40), (40, 60), (25, 45)]
+    cube = boxes.optimize_cube(PAPER_ROBOT, PAPER["ex2.Q0"], "ascent", margin=0.1, bounds=bounds)
+    b = boxes.optimize_box(PAPER_ROBOT, cube.center, margin=0.1, bounds=bounds)
+    assert np.prod(b.half_widths) >= cube.half_widths[0] ** 3 * (1 - 1e-9)
+    assert np.prod(b.distance.weights) == pytest.approx(1.0, rel=1e-12)
+    assert b.certificate.status == "certified" and b.optimality.status == "local" and b.shape == "box"
+
+
+@pytest.mark.slow
+def test_the_ascent_beats_hooke_jeeves_where_it_stalls_on_a_ridge():
+    """Example 1: Hooke-Jeeves on the exact distance stops where no axis move improves; the ascent
+    goes on along the ridge to a KKT point with four vertex contacts."""
+    hj = boxes.optimize_cube(PAPER_ROBOT, PAPER["ex1.Q0"], "hooke-jeeves", margin=0.1, step=1.0)
+    asc = boxes.optimize_cube(PAPER_ROBOT, PAPER["ex1.Q0"], "ascent", margin=0.1)
+    assert asc.distance.distance > hj.distance.distance + 1e-3
+    assert asc.optimality.detail == "kkt" and [k.kind for k in asc.contacts] == ["vertex"] * 4
+    assert asc.certificate.status == "certified"
 
 
 def test_default_margin_is_a_fraction_of_the_length_scale():

@@ -10,6 +10,8 @@ from rprsym import Manipulator, boxes, design
 from rprsym.cli import main
 
 GRID = {"d1": [16.0, 17.04]}
+# a loose tolerance and a coarse index: the tests check the sweep's plumbing, not its precision
+FAST = design.Settings(tolerance=1e-2, resolution=1 / 16, budget=5000)
 
 
 def strip(rows):
@@ -18,35 +20,38 @@ def strip(rows):
 
 @pytest.fixture(scope="module")
 def serial_rows():
-    return design.sweep(GRID, backend="serial", progress=False)
+    return design.sweep(GRID, FAST, backend="serial", progress=False)
 
 
 @pytest.mark.slow
 def test_same_table_on_all_back_ends(serial_rows):
     assert [r["status"] for r in serial_rows] == ["certified", "certified"]
-    assert strip(design.sweep(GRID, backend="processes", workers=2, progress=False)) == strip(serial_rows)
-    assert strip(design.sweep(GRID, backend="dask", workers=2, progress=False)) == strip(serial_rows)
+    assert [r["optimality"] for r in serial_rows] == ["certified", "certified"]
+    assert all(r["gap"] <= 1e-2 * 20.84 * 1.01 and r["distance"] <= r["upper_bound"] for r in serial_rows)
+    assert strip(design.sweep(GRID, FAST, backend="processes", workers=2, progress=False)) == strip(serial_rows)
+    assert strip(design.sweep(GRID, FAST, backend="dask", workers=2, progress=False)) == strip(serial_rows)
 
 
 @pytest.mark.slow
 def test_paper_robot_inside_the_sweep_reproduces_the_single_robot_result(serial_rows):
     row = serial_rows[1]
     assert row["d1"] == 17.04 and design.geometry({"d1": 17.04}) == design.geometry({}) == Manipulator(15.91, 0, 10, 17.04, 16.54, 20.84, "sweep")
-    s = design.Settings()
-    m = Manipulator.paper()
+    s, m = FAST, Manipulator.paper()
     L = m.scale
-    single = boxes.optimize_cube(m, [1.35 * L] * 3, "global", margin=s.margin * L, resolution=s.resolution * L, final_step=s.final_step * L,
-                                 bounds=[(0.2 * L, 2.5 * L)] * 3, seed=s.seed,
-                                 search={"starts": s.starts, "maxiter": s.generations, "popsize": s.population})
+    single = boxes.optimize_cube(m, None, "global", margin=s.margin * L, tolerance=s.tolerance * L, resolution=s.resolution * L,
+                                 budget=s.budget)
     # equal to rounding: outside a sweep BLAS may use both cores and round a product differently
     assert row["half_width"] == pytest.approx(single.half_widths[0], rel=1e-12) and row["status"] == single.certificate.status
     assert (row["center1"], row["center2"], row["center3"]) == pytest.approx(single.center, rel=1e-12)
+    assert row["upper_bound"] == pytest.approx(single.optimality.upper_bound, rel=1e-12)
+    # and the certified optimum of the paper's robot, found at a finer tolerance, lies within both bounds
+    assert row["distance"] - 1e-6 <= 7.056945 <= row["upper_bound"]
 
 
 @pytest.mark.slow
 def test_sweep_is_resumable_and_writes_csv_and_jsonl(tmp_path, serial_rows):
-    first = design.sweep({"d1": [17.04]}, out_dir=tmp_path, progress=False)
-    again = design.sweep(GRID, out_dir=tmp_path, progress=False)
+    first = design.sweep({"d1": [17.04]}, FAST, out_dir=tmp_path, progress=False)
+    again = design.sweep(GRID, FAST, out_dir=tmp_path, progress=False)
     with (tmp_path / "sweep.csv").open() as fh:
         on_disk = list(csv.DictReader(fh))
     assert len(on_disk) == 2
@@ -59,7 +64,7 @@ def test_sweep_is_resumable_and_writes_csv_and_jsonl(tmp_path, serial_rows):
 
 @pytest.mark.slow
 def test_invalid_geometries_become_rows_with_the_reason():
-    rows = design.sweep({"d3": [40.0, 20.84]}, progress=False)
+    rows = design.sweep({"d3": [40.0, 20.84]}, FAST, progress=False)
     assert rows[0]["status"] == "invalid" and "triangle inequality" in rows[0]["reason"]
     assert rows[1]["status"] == "certified"
 
@@ -83,15 +88,15 @@ def test_parse_and_grid():
 
 @pytest.mark.slow
 def test_optimize_returns_a_certified_design():
-    point, row = design.optimize({"d1": (15.0, 19.0)}, maxiter=1, popsize=2)
-    assert 15.0 <= point["d1"] <= 19.0 and row["status"] == "certified"
+    point, row = design.optimize({"d1": (16.5, 17.5)}, FAST, maxiter=0, popsize=1)
+    assert 16.5 <= point["d1"] <= 17.5 and row["status"] == "certified" and row["optimality"] == "certified"
 
 
 @pytest.mark.slow
 def test_sweep_cli(capsys, tmp_path):
-    code = main(["sweep", "--param", "d1=16:17.04:2", "--param", "d3=20.84", "--out", str(tmp_path), "--json"])
+    code = main(["sweep", "--param", "d1=16:17.04:2", "--param", "d3=20.84", "--out", str(tmp_path), "--tolerance-fraction", "0.01", "--json"])
     data = json.loads(capsys.readouterr().out)
-    assert code == 0 and len(data["rows"]) == 2
+    assert code == 0 and len(data["rows"]) == 2 and all(r["optimality"] == "certified" for r in data["rows"])
     assert (tmp_path / "sweep_map.png").stat().st_size > 5_000
 
 

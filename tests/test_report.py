@@ -120,13 +120,26 @@ def test_the_reported_cubes_are_certified_and_beat_the_sampled_values(runs):
         # the sampled distance is an upper bound of the exact one at the same centre
         assert e["sampled_at_q0"]["distance"] >= e["exact_at_q0"]["distance"] - 1e-9
         assert e["hooke_jeeves_sampled"]["value"] >= e["hooke_jeeves_sampled"]["exact"]["distance"] - 1e-9
-        # the maximal box starts from the cube's shape and only accepts improvements
+        # the maximal box starts from the cube and only accepts improvements
         box = data["boxes"][name]
-        assert box["certificate"]["status"] == "certified" and box["center"] == best["center"]
+        assert box["certificate"]["status"] == "certified" and box["optimality"]["status"] == "local"
         assert box["volume"] >= (2 * best["half_width"]) ** 3 * (1 - 1e-12)
         assert math.isclose(np.prod(box["weights"]), 1.0, rel_tol=1e-12)
         modes = direct_kinematics(Manipulator.paper(), best["center"])
         assert len(modes) == best["certificate"]["modes"] == len(data["workspace"][name]["components"])
+        # the ascent beats Hooke-Jeeves, and the certified search proves the best cube the largest in its range
+        assert e["ascent"]["distance"]["distance"] >= e["hooke_jeeves_exact"]["distance"]["distance"]
+        opt = e["global"]["optimality"]
+        assert opt["status"] == "certified" and opt["gap"] <= data["settings"]["tolerance"] * (1 + 1e-9)
+        for step in ("hooke_jeeves_exact", "ascent"):
+            assert e[step]["distance"]["distance"] <= opt["upper_bound"]
+    whole = data["optimum"]
+    assert whole["optimality"]["status"] == "certified" and whole["certificate"]["status"] == "certified"
+    lo, hi = np.array(data["settings"]["joint_range"]).T
+    for e in data["examples"].values():  # a cube centred in the whole range is no larger than its proved bound
+        centre = np.array(e["global"]["center"])
+        if np.all((centre >= lo) & (centre <= hi)):
+            assert e["global"]["distance"]["distance"] <= whole["optimality"]["upper_bound"]
 
 
 @pytest.mark.slow

@@ -69,15 +69,16 @@ def test_distances_and_certificates_scale(k):
 @pytest.mark.slow
 @pytest.mark.parametrize("k", SCALES)
 def test_optimized_cubes_and_surfaces_scale(k):
+    """The ascent (a trust-region method) and Hooke-Jeeves take the same steps at every scale."""
     robot = Robot(scaled(PAPER_ROBOT.manipulator, k))
     q0 = np.array(PAPER["ex2.Q0"])
-    kwargs = dict(final_step=0.01 * PAPER_ROBOT.length_scale)
-    ref = boxes.optimize_cube(PAPER_ROBOT, q0, **kwargs)
-    other = boxes.optimize_cube(robot, k * q0, final_step=kwargs["final_step"] * k)
-    close(other.center, ref.center, k)
-    close(other.half_widths, ref.half_widths, k)
-    assert other.margin / k == pytest.approx(ref.margin, rel=RTOL)
-    assert (other.certificate.status, other.certificate.boxes) == (ref.certificate.status, ref.certificate.boxes)
+    for optimizer, kwargs in (("ascent", {}), ("hooke-jeeves", {"final_step": 0.01 * PAPER_ROBOT.length_scale})):
+        ref = boxes.optimize_cube(PAPER_ROBOT, q0, optimizer, **kwargs)
+        other = boxes.optimize_cube(robot, k * q0, optimizer, **{key: v * k for key, v in kwargs.items()})
+        close(other.center, ref.center, k)
+        close(other.half_widths, ref.half_widths, k)
+        assert other.margin / k == pytest.approx(ref.margin, rel=RTOL)
+        assert (other.certificate.status, other.certificate.boxes) == (ref.certificate.status, ref.certificate.boxes)
     a, b = surface.mesh(robot, levels=20, grid=48), surface.mesh(PAPER_ROBOT, levels=20, grid=48)
     assert a[1].shape == b[1].shape
     close(a[0], b[0], k)

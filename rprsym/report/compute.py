@@ -14,7 +14,7 @@ import concurrent.futures
 import dataclasses
 import time
 
-from .. import boxes, examples, slices, surface, threads, workspace
+from .. import boxes, examples, optimum, slices, surface, surface_index, threads, workspace
 from ..kinematics import direct_kinematics
 from ..model import Robot
 from ..paper import PAPER
@@ -23,7 +23,8 @@ SURFACE_LEVELS = 200  # marching-cubes rho1 levels over (0, 50]: 0.25 apart
 SURFACE_GRID = 128  # angle samples per turn for the mesh
 OVERLAY_SLICES = 10  # traced slices drawn on the Fig. 4 equivalent
 REGION_RESOLUTION = 200  # DK mode-count grid of the Fig. 3 equivalent
-BOX_FINAL_STEP = 1e-2  # Hooke-Jeeves final step in log(shape) of the maximal box: 1% in each half-width ratio
+INDEX_REACH = 1.0  # the surface index covers rho1 up to the searched ranges' top + this x L
+LANDSCAPE = 33  # samples per axis of the map of d through Example 2's optimum
 
 
 @dataclasses.dataclass(frozen=True)
@@ -36,6 +37,7 @@ class Plan:
     surface_range: tuple
     examples: tuple  # of rprsym.examples.Example
     settings: examples.Settings
+    joint_range: tuple  # the robot-wide search for the largest cube: ((lo, hi),) * 3
 
     @property
     def record(self):
@@ -43,8 +45,9 @@ class Plan:
         return {
             "slice_rho1": self.slice_rho1, "surface_range": list(self.surface_range), "surface_levels": SURFACE_LEVELS,
             "surface_grid": SURFACE_GRID, "overlay_slices": OVERLAY_SLICES, "region_resolution": REGION_RESOLUTION,
-            "margin": self.settings.margin, "paper_resolution": self.settings.resolution, "box_final_step": BOX_FINAL_STEP,
-            "global_radius": self.settings.global_radius, "workspace_grid": workspace.GRID,
+            "margin": self.settings.margin, "paper_resolution": self.settings.resolution,
+            "global_radius": self.settings.global_radius, "workspace_grid": workspace.GRID, "joint_range": [list(b) for b in self.joint_range],
+            "tolerance": optimum.TOLERANCE * self.robot.length_scale, "landscape": LANDSCAPE,
             "length_scale": examples.length_ratio(self.robot), "examples": {e.name: list(e.q0) for e in self.examples},
         }
 
@@ -54,7 +57,13 @@ def plan(robot, q0s=None):
     robot = Robot.of(robot)
     k = examples.length_ratio(robot)
     return Plan(robot, examples.is_paper_robot(robot), k * PAPER["fig3.rho1"], (0.0, k * PAPER["fig4.rho1_range"][1]),
-                examples.paper_examples(robot, q0s), examples.Settings.scaled(robot))
+                examples.paper_examples(robot, q0s), examples.Settings.scaled(robot), tuple(map(tuple, robot.joint_range())))
+
+
+def index_range(p):
+    """The rho1 range the surface index must cover for every search of plan p."""
+    tops = [b[0][1] for b in [p.joint_range]] + [examples.search_range(p.robot, e, p.settings)[0][1] for e in p.examples]
+    return (0.0, max(tops) + INDEX_REACH * p.robot.length_scale)
 
 
 # --- tasks (module level: they are pickled to the workers) -------------------------------------
@@ -79,9 +88,38 @@ def workspace_task(robot, center, half_widths):
     return image, checks, direct_kinematics(robot, center)
 
 
-def box_task(robot, center, margin):
-    """The maximal box (unequal half-widths) at a cube's centre: Section V's boxes beyond cubes."""
-    return boxes.optimize_box(robot, center, margin=margin, final_step=BOX_FINAL_STEP)
+def box_task(robot, center, margin, bounds):
+    """The maximal box (unequal half-widths) from a cube's centre: Section V's boxes beyond cubes (local)."""
+    return boxes.optimize_box(robot, center, margin=margin, bounds=bounds)
+
+
+def optimum_task(robot, start, bounds, margin):
+    """The certified largest cube over the robot's joint range (start: where the first ascent starts)."""
+    return boxes.optimize_cube(robot, start, "global", margin=margin, bounds=bounds)
+
+
+def landscape_task(robot, center, direction, bounds):
+    """The distance d on the plane through `center` spanned by `direction` (the ridge's) and the
+    perpendicular direction within the (rho1, rho2) plane: (s, t, d) grids of LANDSCAPE^2 points,
+    s and t in length units from the centre, d 0 where there is no assembly mode."""
+    import numpy as np
+
+    from ..distance import exact_distance
+
+    u = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+    v = np.cross(u, [0.0, 0.0, 1.0])
+    v /= np.linalg.norm(v)
+    span = 0.5 * float(np.max(np.array(bounds)[:, 1] - np.array(bounds)[:, 0]))
+    s = np.linspace(-span, span, LANDSCAPE)
+    t = np.linspace(-span / 2, span / 2, (LANDSCAPE + 1) // 2)
+    S, T = np.meshgrid(s, t, indexing="ij")
+    points = np.asarray(center) + S[..., None] * u + T[..., None] * v
+    d = np.zeros(S.shape)
+    for i, j in np.ndindex(S.shape):
+        q = points[i, j]
+        if np.all(q > 0) and direct_kinematics(robot, q):
+            d[i, j] = exact_distance(robot, q, certify=False).distance
+    return S, T, d, u, v
 
 
 def _timed(fn, *args):
@@ -103,18 +141,23 @@ def best_cube(raw, name):
 def run(p, workers=None, progress=True, on_result=None):
     """Run every task of plan `p`; returns (results by task key, seconds by task key, wall seconds).
 
-    Keys: ("slice",), ("surface",), ("example", name, step), ("workspace", name), ("box", name).
-    The workspace and box tasks start when their example's cubes are known.  Longest tasks are
-    submitted first so the pool stays busy; `workers` processes (rprsym.threads.count()).
+    Keys: ("optimum",), ("slice",), ("surface",), ("example", name, step), ("workspace", name),
+    ("box", name), ("landscape", name).  The workspace, box and landscape tasks start when their
+    example's cubes are known.  Longest tasks are submitted first so the pool stays busy;
+    `workers` processes (rprsym.threads.count()).
     """
     from tqdm import tqdm
 
-    r, s = p.robot, p.settings
-    jobs = [(("example", e.name, "global"), example_task, (r, e, "global", s)) for e in p.examples]
+    r, s = p.robot.share(), p.settings
+    # the surface index first, in this process (on the pool's cores): the workers fork from it
+    surface_index.build(r, index_range(p), workers=workers, progress=progress)
+    start_all = p.examples[0].q0 if all(lo <= v <= hi for v, (lo, hi) in zip(p.examples[0].q0, p.joint_range)) else None
+    jobs = [(("optimum",), optimum_task, (r, start_all, p.joint_range, s.margin))]
+    jobs += [(("example", e.name, "global"), example_task, (r, e, "global", s)) for e in p.examples]
     jobs += [(("example", e.name, step), example_task, (r, e, step, s))
              for e in p.examples for step in examples.steps(e) if step != "global"]
     jobs += [(("surface",), surface_task, (r, p.surface_range)), (("slice",), slice_task, (r, p.slice_rho1))]
-    total = len(jobs) + 2 * len(p.examples)
+    total = len(jobs) + 3 * len(p.examples)
     results, seconds = {}, {}
     start = time.perf_counter()
     with concurrent.futures.ProcessPoolExecutor(threads.count(workers)) as pool, \
@@ -128,22 +171,27 @@ def run(p, workers=None, progress=True, on_result=None):
                 bar.set_postfix_str(" ".join(map(str, key)))
                 bar.update()
                 if key[0] == "example" and _after_cubes(p, key[1], results, pool, pending):
-                    bar.update(2)
+                    bar.update(3)
                 if on_result is not None:
                     on_result(results)
     return results, seconds, time.perf_counter() - start
 
 
 def _after_cubes(p, name, results, pool, pending):
-    """Submit the workspace and box tasks of example `name` once both of its cube searches are
-    done, at the best cube; True when the example has no certified cube (nothing to submit)."""
-    rows = {step: results.get(("example", name, step)) for step in ("hooke_jeeves_exact", "global")}
+    """Submit the workspace, box and landscape tasks of example `name` once all of its cube
+    searches are done, at the best cube; True when the example has no certified cube."""
+    rows = {step: results.get(("example", name, step)) for step in examples.CUBES}
     if None in rows.values() or ("workspace", name) in pending.values() or ("workspace", name) in results:
         return False
     best = examples.best_cube(rows)
     if best is None:
-        results[("workspace", name)] = results[("box", name)] = None
+        results[("workspace", name)] = results[("box", name)] = results[("landscape", name)] = None
         return True
+    example = next(e for e in p.examples if e.name == name)
+    bounds = examples.search_range(p.robot, example, p.settings)
+    path = rows["ascent"].cube.optimality.path
+    direction = [b - a for a, b in zip(path[0][0], path[-1][0])] if len(path) > 1 else [1.0, 1.0, 1.0]
     pending[pool.submit(_timed, workspace_task, p.robot, best.center, best.half_widths)] = ("workspace", name)
-    pending[pool.submit(_timed, box_task, p.robot, best.center, p.settings.margin)] = ("box", name)
+    pending[pool.submit(_timed, box_task, p.robot, best.center, p.settings.margin, bounds)] = ("box", name)
+    pending[pool.submit(_timed, landscape_task, p.robot, best.center, direction, bounds)] = ("landscape", name)
     return False

@@ -10,7 +10,7 @@ from .. import examples, kernels
 from ..markup import escape_tex, printed, vector as vec
 
 FIGURE_OF = {"slice": 3, "surface": 4, "cube_ex1": 5, "workspace_ex1": 6, "workspace_singularities_ex1": 7, "cube_ex2": 8, "workspace_ex2": 9}
-STEP_NAMES = {"hooke_jeeves_exact": "Hooke-Jeeves on the exact distance", "global": "global search (differential evolution + Hooke-Jeeves)"}
+STEP_NAMES = {"hooke_jeeves_exact": "Hooke-Jeeves on the exact distance", "ascent": "max-min ascent", "global": "certified global search"}
 
 
 def f(x, digits=6):
@@ -48,7 +48,7 @@ def blocks(results):
     out = _robot(results) + _derivations(results) + _slice(results) + _surface(results)
     for name in results["examples"]:
         out += _example(results, name)
-    out += _boxes(results) + _workspace(results) + _reproducibility(results)
+    out += _landscape(results) + _optimum(results) + _boxes(results) + _workspace(results) + _reproducibility(results)
     return out
 
 
@@ -123,9 +123,9 @@ def _example(results, name):
     e = results["examples"][name]
     number = name[2:]
     out = [section(f"Example {number}: $Q_0 = {printed(e['q0'])}$")]
-    rows = examples.comparison(e, results["settings"]["paper_resolution"])
+    rows = examples.comparison(e, results["settings"]["paper_resolution"], results["settings"]["global_radius"])
     out.append(table(f"Example {number}: distances $d$ from each centre to the singularity surface (Chebyshev, Eq.~(7)) and "
-                     "the certificates of the cubes.", list(examples.COLUMNS), rows, "lllll"))
+                     "the certificates of the cubes.", list(examples.COLUMNS), rows, "lllll>{\\raggedright\\arraybackslash}p{0.16\\linewidth}"))
     out.append(para(_example_explanation(results, name)))
     best = e["best"]
     if best is not None:
@@ -160,10 +160,24 @@ def _example_explanation(results, name):
     hj = e["hooke_jeeves_sampled"]
     text += (f"Hooke-Jeeves on the sampled distance (steps 1 to {hj['final_step']:g}, {hj['evaluations']} evaluations) stops at "
              f"{vec(hj['center'])}, whose exact distance is {f(hj['exact']['distance'])}. ")
-    hje, glob = e["hooke_jeeves_exact"], e["global"]
-    text += (f"On the exact distance it reaches {f(hje['distance']['distance'])}; the global search reaches "
-             f"{f(glob['distance']['distance'])}. Hooke-Jeeves is a local method on a non-smooth max-min function: "
-             "it stops at the first point where no step of its final size improves, so different starts (or roundings) can stop at different local optima.")
+    hje, asc, glob = e["hooke_jeeves_exact"], e["ascent"], e["global"]
+    radius = results["settings"]["global_radius"]
+    text += (f"On the exact distance Hooke-Jeeves reaches {f(hje['distance']['distance'])} and stops where no axis step of its "
+             "final size improves: at the optimum of a max-min several contacts balance and the distance grows only along the "
+             f"ridge where they stay balanced. The max-min ascent follows that ridge to a KKT point, {f(asc['distance']['distance'])} "
+             f"at {vec(asc['center'])} ({len(asc['contacts'])} active contacts). ")
+    o = glob["optimality"]
+    if o["status"] == "certified":
+        text += (f"Branch and bound over the centres in $Q_0 \\pm {radius:g}$ proves it the largest there: no cube centred in that "
+                 f"range is larger than {f(o['upper_bound'])} (gap {f(o['gap'])}, {o['boxes']} boxes). ")
+    else:
+        text += (f"Branch and bound over the centres in $Q_0 \\pm {radius:g}$ ran out of its budget ({o['boxes']} boxes): the "
+                 f"largest cube there lies between {f(glob['distance']['distance'])} and {f(o['upper_bound'])}. ")
+    on_face = [i for i, (lo, hi) in enumerate(o["bounds"])
+               if min(abs(glob["center"][i] - lo), abs(glob["center"][i] - hi)) <= 1e-9 * (hi - lo)]
+    if on_face:
+        text += ("Its centre lies on the face " + ", ".join(f"$\\rho_{i + 1} = {glob['center'][i]:g}$" for i in on_face)
+                 + " of that range: the ridge climbs on out of it, so the answer depends on the joint range allowed.")
     return text
 
 
@@ -178,14 +192,49 @@ def _boxes(results):
                      f"{100 * (b['volume'] / cube_volume - 1):+.1f}\\%", f"{b['certificate']['status']} ({b['certificate']['boxes']} boxes)"))
     if not rows:
         return []
-    text = ("Beyond cubes: at each certified cube's centre, the box of shape $w$ ($w_1 w_2 w_3 = 1$) is free up to the weighted "
-            "Chebyshev distance $t(w) = \\min_{Q_s} \\max_i |Q_{s,i} - Q_{0,i}| / w_i$, so its volume is $8 t^3$; Hooke-Jeeves on "
-            "$(\\log w_1, \\log w_2)$ with the exact weighted distance maximizes it (final step "
-            f"{results['settings']['box_final_step']:g}), then the half-widths are $(t - s) w_i$ and the box is certified. "
-            "A cube whose closest contact is a vertex with all three gaps equal is already optimal against that contact.")
+    text = ("Beyond cubes: a box of shape $w$ ($w_1 w_2 w_3 = 1$) centred at $c$ is free up to the weighted Chebyshev distance "
+            "$t(c, w) = \\min_{Q_s} \\max_i |Q_{s,i} - c_i| / w_i$, so its volume is $8 t^3$. The max-min ascent over the centre and "
+            "$(\\log w_1, \\log w_2)$, started at the best cube, climbs it until no step gains (a local result: no global claim); "
+            "then the half-widths are $(t - s) w_i$ and the box is certified.")
     return [section("Maximal boxes"), para(text),
-            table("Maximal boxes (unequal half-widths) at the cubes' centres, compared with the cubes.",
+            table("Maximal boxes (unequal half-widths) from the best cubes, compared with the cubes.",
                   ["example", "centre", "half-widths", "volume", "cube volume", "gain", "certificate"], rows, "llrrrrl")]
+
+
+def _landscape(results):
+    shown = [n for n, v in results.get("landscape", {}).items() if v is not None]
+    if not shown:
+        return []
+    out = [section("The landscape of the distance")]
+    for name in shown:
+        v = results["landscape"][name]
+        out.append(para(f"Example {name[2:]}: the distance $d$ on the plane through the best cube's centre spanned by the direction "
+                        f"of the ascent ({vec(v['direction'], 3)}) and a perpendicular direction in the $(\\rho_1, \\rho_2)$ plane; "
+                        f"the rectangle is the searched range $Q_0 \\pm {results['settings']['global_radius']:g}$ cut by the plane, "
+                        f"the line the ascent's path, projected. The largest value sampled is {f(v['max'])}."))
+        out.append(figure(f"landscape_{name}", f"Example {name[2:]}: $d$ on a plane through the ridge of the max-min (white: no assembly mode).", results))
+    return out
+
+
+def _optimum(results):
+    o = results["optimum"]
+    (lo, hi) = results["settings"]["joint_range"][0]
+    opt = o["optimality"]
+    text = (f"Over the whole joint range $[{lo:.4g}, {hi:.4g}]^3$ ($[0.2 L, 2.5 L]^3$, $L = {results['robot']['scale']:g}$ the robot's "
+            "length scale; a designer's actuator strokes) the search for the largest cube is a branch and bound on the cube's "
+            "centre: the distance $d(c)$ to the singularity surface is 1-Lipschitz in the Chebyshev norm, so no centre of a box "
+            "of centres $c \\pm r$ holds a cube larger than $U(c) + r$, $U$ any proved upper bound of $d(c)$ (the distance to a "
+            "singular point verified in ball arithmetic, or 0 where $c$ provably has no assembly mode); the lower bound is a "
+            "certified cube at the best centre found by the max-min ascent. ")
+    if opt["status"] == "certified":
+        text += (f"The largest cube is centred at {vec(o['center'])} with $d = {f(o['distance']['distance'])}$, and none is larger "
+                 f"than {f(opt['upper_bound'])}: proved to within {f(opt['gap'])} ({opt['boxes']} boxes of centres).")
+    else:
+        text += (f"The budget ran out after {opt['boxes']} boxes: the largest cube has $d$ between {f(o['distance']['distance'])} "
+                 f"(centre {vec(o['center'])}) and {f(opt['upper_bound'])}.")
+    rows = [(f"$\\rho_{i + 1}$", f(lo_i, 4), f(hi_i, 4)) for i, (lo_i, hi_i) in enumerate(o["joint_limits"])]
+    return [section("The largest cube over the joint range"), para(text),
+            table(f"Joint limits, Eq.~(9), of the largest cube (margin $s = {o['margin']:g}$).", ["leg", "min", "max"], rows)]
 
 
 def _workspace(results):

@@ -4,7 +4,7 @@ import time
 
 import numpy as np
 
-from .. import plots, slices, workspace
+from .. import examples, plots, slices, workspace
 from .compute import best_cube
 
 
@@ -31,10 +31,13 @@ def specs(p):
     }
     for i, e in enumerate(p.examples):
         n = e.name
-        cubes = [("example", n, "hooke_jeeves_exact"), ("example", n, "global"), ("workspace", n)]
+        cubes = [("example", n, step) for step in examples.CUBES] + [("workspace", n)]
         out[f"cube_{n}"] = ([("surface",), *cubes], lambda raw, n=n: plots.cube_figure(raw[("surface",)][0], best_cube(raw, n)))
         out[f"cube_slices_{n}"] = (cubes, lambda raw, n=n: plots.cube_slices_figure(_cube_slices(r, best_cube(raw, n)), best_cube(raw, n)))
         out[f"workspace_{n}"] = (cubes, lambda raw, n=n: plots.workspace_figure(raw[("workspace", n)][0]))
+        out[f"landscape_{n}"] = ([("landscape", n), ("example", n, "ascent")], lambda raw, n=n, e=e: plots.landscape_figure(
+            raw[("landscape", n)], best_cube(raw, n).center, examples.search_range(r, e, p.settings),
+            raw[("example", n, "ascent")].cube.optimality.path))
         if i == 0:  # Fig. 7 shows the first example only
             out[f"workspace_singularities_{n}"] = (cubes, lambda raw, n=n: plots.workspace_singularities_figure(
                 raw[("workspace", n)][0], _singularities(r, raw[("workspace", n)][0])))

@@ -49,7 +49,21 @@ def _box(b):
         return None
     return {"center": list(b.center), "weights": list(b.distance.weights), "distance": plain(b.distance),
             "half_widths": list(b.half_widths), "volume": float(np.prod(2 * np.array(b.half_widths))), "margin": b.margin,
-            "joint_limits": plain(b.joint_limits), "certificate": plain(b.certificate)}
+            "joint_limits": plain(b.joint_limits), "certificate": plain(b.certificate), "optimality": plain(b.optimality)}
+
+
+def _optimum(b):
+    """The certified largest cube over the joint range."""
+    return {"center": list(b.center), "distance": plain(b.distance), "half_width": b.half_widths[0], "margin": b.margin,
+            "joint_limits": plain(b.joint_limits), "certificate": plain(b.certificate), "optimality": plain(b.optimality),
+            "contacts": [{"kind": k.kind, "witness": list(k.witness), "multipliers": list(k.multipliers)} for k in b.contacts]}
+
+
+def _landscape(raw):
+    if raw is None:
+        return None
+    S, T, d, u, v = raw
+    return {"direction": list(u), "perpendicular": list(v), "max": float(d.max()), "samples": int(d.size)}
 
 
 def _workspace(raw):
@@ -90,5 +104,7 @@ def collect(p, raw, tex_engine):
         "examples": {e.name: examples.summary(e, compute.example_results(raw, e.name)) for e in p.examples},
         "workspace": {e.name: _workspace(raw[("workspace", e.name)]) for e in p.examples},
         "boxes": {e.name: _box(raw[("box", e.name)]) for e in p.examples},
+        "landscape": {e.name: _landscape(raw[("landscape", e.name)]) for e in p.examples},
+        "optimum": _optimum(raw[("optimum",)]),
         "versions": {**versions(), "tex": tex_engine},
     }
