@@ -16,7 +16,10 @@
 5. Distance: exact (certified) vs the paper's sampled Eq. (7) on the same centres,
    and the certification time of a ~7-unit cube with a margin of 0.1%.
 6. Sweep: 4 geometries serially and on 2 local processes.
-7. Scales: the paper's robot given in three units (every length x 1e-3, 1, 1e3): the same
+7. Optimum: the surface index's build, the exact distance seeded from it (median, cold and
+   warm, certified or not), the max-min ascent, and the certified largest cube over the
+   default joint range at three tolerances (how the cost grows as the tolerance shrinks).
+8. Scales: the paper's robot given in three units (every length x 1e-3, 1, 1e3): the same
    slice, distances, certificate and cube cost the same at every scale (ratios to x 1), and
    give the same results up to the factor.
 
@@ -183,7 +186,7 @@ def distance_benchmark():
     The sampled distance is an upper bound whose error shrinks with the resolution;
     at each resolution its error against the certified exact value is reported, and
     the time the sampled method would need for the exact method's accuracy
-    (CERTIFY_GAP) is extrapolated from the finest resolution measured (error ~ h,
+    (CERTIFY_GAP x L) is extrapolated from the finest resolution measured (error ~ h,
     time ~ 1/h^2: slices and points per slice both scale with 1/h).  Every timing is cold
     (a new Robot); "warm" repeats on the robot that has its slices cached.
     """
@@ -204,7 +207,7 @@ def distance_benchmark():
             err = distance.sampled_distance(warm, c, resolution=h).distance - d.distance
             row[f"sampled_{h}_s"] = t
             row[f"sampled_{h}_error"] = err
-        row["sampled_s_at_exact_accuracy"] = row["sampled_0.1_s"] * (row["sampled_0.1_error"] / distance.CERTIFY_GAP) ** 2
+        row["sampled_s_at_exact_accuracy"] = row["sampled_0.1_s"] * (row["sampled_0.1_error"] / (distance.CERTIFY_GAP * m.scale)) ** 2
         row["speedup_at_equal_accuracy"] = row["sampled_s_at_exact_accuracy"] / t_exact
         t_cert = best_of(lambda: certify.box(Robot(m), c, [d.distance * (1 - 1e-3)] * 3), repeat=1)
         row["certify_0.1%_margin_s"] = t_cert
@@ -226,6 +229,48 @@ def sweep_benchmark():
     per = [float(r["seconds"]) for r in serial]
     return {"geometries": len(serial), "serial_s": t_serial, "processes_2_s": t_proc, "speedup_2_workers": t_serial / t_proc,
             "per_geometry_s_min": min(per), "per_geometry_s_max": max(per)}
+
+
+def optimum_benchmark():
+    from rprsym import ascent, distance, optimum, surface_index
+
+    m = Manipulator.paper()
+    L = m.scale
+    out = {}
+    robot = Robot(m)
+    t0 = time.perf_counter()
+    points = surface_index.build(robot, (0.0, 3.5 * L), workers=2)
+    out["index_build_2_processes_s"] = time.perf_counter() - t0
+    out["index_points"] = points
+    rng = np.random.default_rng(0)
+    centres = [np.array(c) for c in [(35, 25, 45), (30, 50, 35)]] + list(rng.uniform(15, 45, (30, 3)))
+    times = []
+    for c in centres:
+        t0 = time.perf_counter()
+        distance.exact_distance(robot, c, certify=False)
+        times.append(time.perf_counter() - t0)
+    out["exact_uncertified_median_ms"] = 1e3 * float(np.median(times))
+    times = []
+    for c in centres[:12]:
+        t0 = time.perf_counter()
+        distance.exact_distance(robot, c)
+        times.append(time.perf_counter() - t0)
+    out["exact_certified_median_s"] = float(np.median(times))
+    t0 = time.perf_counter()
+    distance.exact_distance(Robot(m), centres[0], certify=False)
+    out["exact_uncertified_cold_s (builds its tiles)"] = time.perf_counter() - t0
+    for name, q0 in (("ex1", (35, 25, 45)), ("ex2", (30, 50, 35))):
+        t0 = time.perf_counter()
+        a = ascent.ascend(robot, q0, certify=False)
+        out[f"ascent_{name}_s"] = time.perf_counter() - t0
+        out[f"ascent_{name}_iterations"] = a.iterations
+    for fraction in (1e-4, 5e-5, 2.5e-5):
+        t0 = time.perf_counter()
+        o = optimum.largest_cube(robot, (35, 25, 45), tolerance=fraction * L)
+        out[f"largest_cube_tol_{fraction:g}L_s"] = time.perf_counter() - t0
+        out[f"largest_cube_tol_{fraction:g}L_boxes"] = o.boxes
+        out[f"largest_cube_tol_{fraction:g}L_gap"] = o.gap
+    return out
 
 
 def scales_benchmark():
@@ -294,6 +339,7 @@ BENCHMARKS = {
     "surface": surface_benchmark,
     "distance": distance_benchmark,
     "sweep": sweep_benchmark,
+    "optimum": optimum_benchmark,
     "scales": scales_benchmark,
     "reproduce": reproduce_benchmark,
 }

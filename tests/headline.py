@@ -2,7 +2,7 @@
 
 Each record: id -> (printed value, tolerance, where results.json holds it).  A tolerance is the
 README's rounding (half a unit of its last digit) plus the accuracy of the computation: 1e-6
-for certified exact distances (rprsym.distance.CERTIFY_GAP), nothing more for deterministic
+for certified exact distances (rprsym.distance.CERTIFY_GAP x L = 1.04e-6), nothing more for deterministic
 lattice searches (their centres are multiples of a power of 2 around Q0).  tests/test_headline.py
 recomputes the cheap ones and checks that the README prints every record; tests/test_report.py
 checks all of them against the results.json of a full `rprsym reproduce`.
@@ -16,7 +16,7 @@ def rounding(decimals):
 
 
 SIX, FOUR, THREE = rounding(6), rounding(4), rounding(3)
-EXACT = 1e-6 + SIX  # certified to 1e-6, printed to 6 decimals
+EXACT = 20.84 * 5e-8 + SIX  # certified to CERTIFY_GAP x L, printed to 6 decimals
 
 RECORDS = {
     # the paper's sampled distance at Q0 (Eq. (7) on a surface sampled every 1 unit)
@@ -40,13 +40,26 @@ RECORDS = {
     "ex2.hooke_jeeves_exact.centre": ((34.0371, 47.5000, 32.4375), FOUR, ("examples", "ex2", "hooke_jeeves_exact", "center")),
     "ex1.hooke_jeeves_exact.distance": (7.055144, EXACT, ("examples", "ex1", "hooke_jeeves_exact", "distance", "distance")),
     "ex2.hooke_jeeves_exact.distance": (5.540845, EXACT, ("examples", "ex2", "hooke_jeeves_exact", "distance", "distance")),
-    # the global search (differential evolution + Hooke-Jeeves)
-    "ex1.global.centre": ((42.4507, 25.6513, 45.0000), FOUR, ("examples", "ex1", "global", "center")),
-    "ex2.global.centre": ((39.8746, 53.1260, 37.0840), FOUR, ("examples", "ex2", "global", "center")),
-    "ex1.global.distance": (7.049882, EXACT, ("examples", "ex1", "global", "distance", "distance")),
-    "ex2.global.distance": (5.743262, EXACT, ("examples", "ex2", "global", "distance", "distance")),
-    # the maximal box at Example 2's best centre (half-widths after the margin)
-    "ex2.box.half_widths": ((7.073, 4.030, 7.073), THREE, ("boxes", "ex2", "half_widths")),
+    # the max-min ascent from Q0
+    "ex1.ascent.centre": ((41.6655, 24.8045, 44.1449), FOUR, ("examples", "ex1", "ascent", "center")),
+    "ex2.ascent.centre": ((40.0000, 53.5284, 37.6952), FOUR, ("examples", "ex2", "ascent", "center")),
+    "ex1.ascent.distance": (7.056945, EXACT, ("examples", "ex1", "ascent", "distance", "distance")),
+    "ex2.ascent.distance": (5.748504, EXACT, ("examples", "ex2", "ascent", "distance", "distance")),
+    # the certified largest cube centred in Q0 +- 10: its proved upper bound and gap (the search's
+    # boxes depend on pruning decisions, so the bound's last digits may move by rounding: 1e-6)
+    "ex1.global.upper_bound": (7.059027, 1e-6 + SIX, ("examples", "ex1", "global", "optimality", "upper_bound")),
+    "ex2.global.upper_bound": (5.750585, 1e-6 + SIX, ("examples", "ex2", "global", "optimality", "upper_bound")),
+    "ex1.global.gap": (0.002083, 1e-6 + SIX, ("examples", "ex1", "global", "optimality", "gap")),
+    "ex2.global.gap": (0.002082, 1e-6 + SIX, ("examples", "ex2", "global", "optimality", "gap")),
+    "ex1.largest.half_width": (6.956945, EXACT, ("examples", "ex1", "global", "half_width")),
+    "ex2.largest.half_width": (5.648504, EXACT, ("examples", "ex2", "global", "half_width")),
+    # the maximal boxes from the best cubes (half-widths after the margin)
+    "ex1.box.half_widths": ((7.947, 6.001, 7.584), THREE, ("boxes", "ex1", "half_widths")),
+    "ex2.box.half_widths": ((7.561, 3.907, 7.034), THREE, ("boxes", "ex2", "half_widths")),
+    # the largest cube over the default joint range
+    "optimum.centre": ((41.6655, 24.8045, 44.1449), FOUR, ("optimum", "center")),
+    "optimum.distance": (7.056945, EXACT, ("optimum", "distance", "distance")),
+    "optimum.upper_bound": (7.059025, 1e-6 + SIX, ("optimum", "optimality", "upper_bound")),
 }
 
 

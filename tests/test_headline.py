@@ -68,3 +68,16 @@ def test_hooke_jeeves_on_the_exact_distance(example):
     np.testing.assert_allclose(b.center, value, rtol=0, atol=tolerance)
     value, tolerance, _ = RECORDS[f"{example}.hooke_jeeves_exact.distance"]
     assert abs(b.distance.distance - value) <= tolerance and b.certificate.status == "certified"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("example", ["ex1", "ex2"])
+def test_the_ascent_from_q0(example):
+    from rprsym import ascent
+
+    q0 = PAPER[f"{example}.Q0"]
+    a = ascent.ascend(PAPER_ROBOT, q0, bounds=[(v - 10, v + 10) for v in q0])
+    value, tolerance, _ = RECORDS[f"{example}.ascent.centre"]
+    np.testing.assert_allclose(a.center, value, rtol=0, atol=tolerance)
+    value, tolerance, _ = RECORDS[f"{example}.ascent.distance"]
+    assert abs(a.distance.distance - value) <= tolerance and a.distance.status == "certified" and a.status == "kkt"
