@@ -226,3 +226,18 @@ def test_box_cli_errors(capsys, argv, message):
 def test_kernels_documented_default_range():
     assert PAPER_ROBOT.joint_range().tolist() == [[0.2 * 20.84, 2.5 * 20.84]] * 3
     assert kernels.DERIVATIONS  # the index and the search use only public kernels
+
+
+def test_a_cube_inside_the_range_stays_inside_it():
+    """With inside=True the whole cube lies in the range: the half-width is at most the centre's
+    distance to the range's faces, and the certified search proves it the largest such cube."""
+    c = np.array(EX1_OPTIMUM)
+    bounds = [(v - 8.0, v + 3.0) for v in c]  # the free cube of d = 7.06 does not fit: 3 < 7.06
+    b = boxes.optimize_cube(PAPER_ROBOT, c, "global", margin=0.0, bounds=bounds, inside=True, tolerance=0.02)
+    lo, hi = np.array(bounds).T
+    centre, half = np.array(b.center), np.array(b.half_widths)
+    assert np.all(centre - half >= lo - 1e-9) and np.all(centre + half <= hi + 1e-9)
+    assert b.optimality.status == "certified" and b.optimality.gap <= 0.02
+    assert half[0] <= b.distance.distance and b.certificate.status in {"certified", "undecided"}
+    free = certify.box(PAPER_ROBOT, centre, half * (1 - 1e-6))
+    assert free.status == "certified"
