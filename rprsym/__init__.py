@@ -18,8 +18,8 @@ from .errors import (
 from .geometry import Manipulator
 from .kinematics import AssemblyMode, aspect, det_a, direct_kinematics, direct_kinematics_batch, leg_lengths
 from .model import Robot
+from .version import __version__ as __version__
 
-__version__ = "0.1.0"
 __all__ = [
     "AssemblyMode",
     "GeometryFileError",
