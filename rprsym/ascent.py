@@ -32,6 +32,7 @@ import dataclasses
 import numpy as np
 from scipy.optimize import linprog
 
+from .checks import count
 from .distance import InvalidCubeError, check_center, exact_distance, local_contact, nearby_contacts, same_contact
 from .kinematics import direct_kinematics
 from .model import Robot
@@ -170,7 +171,8 @@ def ascend(robot, start, *, shape=False, bounds=None, inside=False, max_iteratio
     Ascent
     """
     robot = Robot.of(robot)
-    c0 = check_center(start)
+    c0 = check_center(start, robot)
+    max_iterations = count(max_iterations, "max_iterations", 1, 10**6, InvalidCubeError)
     problem = _Problem(robot, shape, robot.joint_range(bounds), inside, resolution)
     x = np.concatenate([c0 / robot.length_scale, [0.0, 0.0]]) if shape else c0 / robot.length_scale
     if not problem.reachable(x):

@@ -19,18 +19,19 @@ the Hooke-Jeeves steps STEP x L and FINAL_STEP x L, the joint range rprsym.model
 """
 
 import dataclasses
-import math
 
 import numpy as np
 
 from . import ascent, optimum
 from .certify import box as certify_box
+from .checks import number
 from .distance import RESOLUTION, InvalidCubeError, check_center, exact_distance, nearby_contacts, sampled_distance
 from .kinematics import direct_kinematics
 from .model import Robot
 from .pattern_search import hooke_jeeves
 
 MARGIN = 0.005  # security value s of Eq. (9), a fraction of L
+MAX_MARGIN = 10.0  # beyond it no cube of the joint space is left
 STEP = 0.05  # Hooke-Jeeves initial step, a fraction of L
 FINAL_STEP = 5e-5  # Hooke-Jeeves final step, a fraction of L
 # A Hooke-Jeeves move must raise the distance by more than this fraction of L: far above the
@@ -92,12 +93,16 @@ def joint_limits(center, half_widths):
 
 
 def check_margin(robot, margin):
-    """The security margin s (length unit): MARGIN x L by default; InvalidCubeError unless finite and >= 0."""
+    """The security margin s (length unit): MARGIN x L by default; InvalidCubeError unless a
+    finite number in [0, MAX_MARGIN x L] (any real: int, float, NumPy scalar; not a bool)."""
     if margin is None:
         return MARGIN * robot.length_scale
-    if isinstance(margin, bool) or not isinstance(margin, (int, float)) or not math.isfinite(margin) or margin < 0:
-        raise InvalidCubeError(f"margin s = {margin!r} must be a finite number >= 0")
-    return float(margin)
+    s = number(margin, "margin s", InvalidCubeError)
+    if s < 0:
+        raise InvalidCubeError(f"margin s = {s!r} must be >= 0")
+    if s > MAX_MARGIN * robot.length_scale:
+        raise InvalidCubeError(f"margin s = {s!r} is above the supported {MAX_MARGIN:g} L = {MAX_MARGIN * robot.length_scale:.4g}")
+    return s
 
 
 def objective(robot, method, resolution, weights=None, bounds=None):
@@ -171,14 +176,14 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
     margin = check_margin(robot, margin)
     if start is None and optimizer == "global":
         start = optimum.reachable_start(robot, robot.joint_range(bounds))
-    c0 = check_center(start)
+    c0 = check_center(start, robot)
     w = np.ones(3)
     if optimizer not in OPTIMIZERS:
         raise InvalidCubeError(f"unknown optimizer {optimizer!r}: use one of {', '.join(OPTIMIZERS)}")
     if method not in ("exact", "sampled"):
         raise InvalidCubeError(f"unknown distance method {method!r}: use 'exact' or 'sampled'")
-    step = robot.length(step, STEP, "step")
-    final_step = robot.length(final_step, FINAL_STEP, "final step")
+    step = robot.length(step, STEP, "step", high=1.0)
+    final_step = robot.length(final_step, FINAL_STEP, "final step", low=1e-9, high=1.0)
     if optimizer == "hooke-jeeves":
         resolution = robot.length(resolution, RESOLUTION, "resolution")
         hj = hooke_jeeves(objective(robot, method, resolution, w, bounds), c0, step=step, reduction=reduction,
@@ -200,7 +205,7 @@ def optimize_box(robot, start, *, margin=None, bounds=None):
     centre and shape from `start` (rprsym.ascent with shape=True: a local optimum, said so in
     its Optimality); then margin and certificate.  Its volume is 8 (t - s)^3."""
     robot = Robot.of(robot)
-    c0 = check_center(start)
+    c0 = check_center(start, robot)
     margin = check_margin(robot, margin)
     a = ascent.ascend(robot, c0, shape=True, bounds=bounds, certify=False)
     optimality = Optimality("local", detail=a.status, path=a.path, bounds=tuple(map(tuple, robot.joint_range(bounds))))

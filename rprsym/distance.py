@@ -32,8 +32,9 @@ from scipy.optimize import minimize
 
 from . import surface_index
 from .certify import box as certify_box
+from .checks import vector, within
 from .errors import RprsymError
-from .model import Robot
+from .model import SEARCH_REACH, Robot
 
 CERTIFY_GAP = 5e-8  # the box certified to prove a distance d is (d - CERTIFY_GAP x L) w
 ACTIVE_TOL = 1e-7  # a bound |q_i - Q0_i| <= r w_i is active within this (relative to d)
@@ -42,6 +43,9 @@ SEED_SEPARATION = 1 / 20  # seeds of the exact distance are this far apart (frac
 SEED_WINDOW = 2  # seeds lie within the index's upper bound + this many index spacings
 SEEDS = 8
 STATUSES = ("certified", "refuted", "undecided", "not tried")
+MAX_WEIGHT_RATIO = 1e6
+# The sampled distance's spacing (fractions of L): the cost grows as its inverse square.
+RESOLUTION_RANGE = (1 / 2000, 1.0)
 
 
 class InvalidCubeError(RprsymError, ValueError):
@@ -72,29 +76,29 @@ class Distance:
     status: str = "not tried"
 
 
-def check_center(center):
-    """The centre as a float array (3,); InvalidCubeError unless 3 finite leg lengths > 0."""
-    try:
-        c = np.asarray(center, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidCubeError(f"centre must be 3 finite leg lengths, got {center!r}") from None
-    if c.shape != (3,) or not np.all(np.isfinite(c)):
+def check_center(center, robot=None):
+    """The centre as a float array (3,); InvalidCubeError unless 3 finite leg lengths > 0 and, given
+    the robot, within rprsym.model.SEARCH_REACH x L."""
+    c = vector(center, "centre", InvalidCubeError)
+    if c.shape != (3,):
         raise InvalidCubeError(f"centre must be 3 finite leg lengths, got {np.asarray(center).tolist()}")
     if np.any(c <= 0):
         raise InvalidCubeError(f"centre {c.tolist()} has a leg length <= 0")
+    if robot is not None:
+        within(c, SEARCH_REACH * robot.length_scale, "centre", InvalidCubeError)
     return c
 
 
 def check_weights(weights):
-    """Box shape weights as a float array (3,) (None: the cube, (1, 1, 1)); InvalidCubeError unless finite and > 0."""
+    """Box shape weights as a float array (3,) (None: the cube, (1, 1, 1)); InvalidCubeError unless
+    finite, > 0 and within a ratio of MAX_WEIGHT_RATIO of each other."""
     if weights is None:
         return np.ones(3)
-    try:
-        w = np.asarray(weights, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidCubeError(f"box shape weights must be 3 finite values > 0, got {weights!r}") from None
-    if w.shape != (3,) or not np.all(np.isfinite(w)) or np.any(w <= 0):
+    w = vector(weights, "box shape weights", InvalidCubeError)
+    if w.shape != (3,) or np.any(w <= 0):
         raise InvalidCubeError(f"box shape weights must be 3 finite values > 0, got {np.asarray(weights).tolist()}")
+    if w.max() > MAX_WEIGHT_RATIO * w.min():
+        raise InvalidCubeError(f"box shape weights {w.tolist()} differ by more than the supported ratio {MAX_WEIGHT_RATIO:g}")
     return w
 
 
@@ -160,8 +164,8 @@ def sampled_distance(robot, center, *, weights=None, resolution=None):
     Distance (method "sampled", status "not tried")
     """
     robot = Robot.of(robot)
-    c, w = check_center(center), check_weights(weights)
-    resolution = robot.length(resolution, RESOLUTION, "resolution")
+    c, w = check_center(center, robot), check_weights(weights)
+    resolution = robot.length(resolution, RESOLUTION, "resolution", *RESOLUTION_RANGE)
     radius = 0.25 * c.max()
     while True:
         pts, cfg = sampled_surface(robot, (c[0] - radius * w[0], c[0] + radius * w[0]), resolution)
@@ -391,8 +395,8 @@ def nearby_contacts(robot, center, *, weights=None, resolution=None, known=()):
     Returns a list of Contact (at least one); InvalidCubeError when the index holds no point.
     """
     robot = Robot.of(robot)
-    c, w = check_center(center), check_weights(weights)
-    spacing = robot.length(resolution, surface_index.SPACING, "resolution")
+    c, w = check_center(center, robot), check_weights(weights)
+    spacing = robot.length(resolution, surface_index.SPACING, "resolution", *surface_index.SPACING_RANGE)
     upper, point, config = surface_index.nearest(robot, c, spacing, w)
     if not np.isfinite(upper[0]):
         raise InvalidCubeError(f"no singular point found near {c.tolist()}")
@@ -440,12 +444,18 @@ def exact_distance(robot, center, *, weights=None, resolution=None, certify=True
     Distance (method "exact")
     """
     robot = Robot.of(robot)
-    c, w = check_center(center), check_weights(weights)
+    c, w = check_center(center, robot), check_weights(weights)
     best = nearby_contacts(robot, c, weights=w, resolution=resolution)[0]
     best = (best.distance, np.array(best.witness), np.array(best.config))
     status = "not tried"
     for _ in range(max_rounds if certify else 0):
         half = (best[0] - CERTIFY_GAP * robot.length_scale) * w
+        if best[0] <= CERTIFY_GAP * robot.length_scale:
+            # on (or within the gap of) the surface: 0 <= d <= the witness's distance < the gap, which
+            # proves d to the gap once the witness is a true singular point
+            ok, _ = surface_index.verify(robot, [best[2]])
+            status = "certified" if ok[0] else "undecided"
+            break
         if np.any(c - half <= 0):
             break
         cert = certify_box(robot, c, half)

@@ -110,7 +110,7 @@ def paper_examples(robot, q0s=None):
     out = []
     for i, q0 in enumerate(q0s):
         name = NAMES[i] if i < len(NAMES) else f"ex{i + 1}"
-        q0 = tuple(map(float, check_center(q0)))
+        q0 = tuple(map(float, check_center(q0, robot)))
         published = None
         if paper and i < len(NAMES) and q0 == PAPER[f"{name}.Q0"]:
             published = (PAPER[f"{name}.center_optimized"], PAPER[f"{name}.dmin_optimized"])

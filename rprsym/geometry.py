@@ -10,10 +10,13 @@ B1->B2) B3 = d3 (cos beta, sin beta).
 import dataclasses
 import json
 import math
-import numbers
+import os
 import pathlib
+import stat
 import sys
+import unicodedata
 
+from .checks import MAX_LENGTH, MIN_SCALE, number
 from .errors import GeometryFileError, InvalidGeometryError
 
 if sys.version_info >= (3, 11):
@@ -25,6 +28,8 @@ LENGTH_FIELDS = ("a2x", "a3x", "a3y", "d1", "d2", "d3")
 # Relative tolerance under which a platform counts as flat or two base points as coincident:
 # a few hundred ulps, far below any machining tolerance, far above rounding in the inputs.
 DEGENERACY_RTOL = 1e-12
+MAX_FILE_SIZE = 1 << 20  # bytes: a geometry file is a few lines
+MAX_NAME = 200  # characters of a robot's name
 
 
 @dataclasses.dataclass(frozen=True)
@@ -59,14 +64,14 @@ class Manipulator:
 
     def __post_init__(self):
         for field in LENGTH_FIELDS:
-            value = getattr(self, field)
-            if isinstance(value, bool) or not isinstance(value, numbers.Real):
-                raise InvalidGeometryError(f"{field} must be a number, got {value!r}")
-            if not math.isfinite(value):
-                raise InvalidGeometryError(f"{field} = {value} is not finite")
-            object.__setattr__(self, field, float(value))
+            value = number(getattr(self, field), field, InvalidGeometryError)
+            if abs(value) > MAX_LENGTH:
+                raise InvalidGeometryError(f"{field} = {value!r} is above the supported magnitude {MAX_LENGTH:g}")
+            object.__setattr__(self, field, value)
         if not isinstance(self.name, str):
             raise InvalidGeometryError(f"name must be a string, got {self.name!r}")
+        if len(self.name) > MAX_NAME or any(unicodedata.category(ch) in ("Cc", "Cf", "Cs", "Co", "Cn") for ch in self.name):
+            raise InvalidGeometryError(f"name {self.name[:MAX_NAME]!r} must be at most {MAX_NAME} printable characters")
         for field in ("d1", "d2", "d3"):
             if getattr(self, field) <= 0:
                 raise InvalidGeometryError(f"{field} = {getattr(self, field)} must be positive")
@@ -74,6 +79,8 @@ class Manipulator:
             raise InvalidGeometryError(f"a2x = {self.a2x} must be > 0: the frame puts A2 on the positive x-axis")
         self._check_platform()
         self._check_base()
+        if self.scale < MIN_SCALE:
+            raise InvalidGeometryError(f"the robot's size {self.scale!r} is below the supported {MIN_SCALE:g}: give it in a smaller unit")
 
     def _check_platform(self):
         sides = {"d1": self.d1, "d2": self.d2, "d3": self.d3}
@@ -146,12 +153,25 @@ class Manipulator:
 
     @classmethod
     def from_toml(cls, path):
-        """Read a geometry file: a TOML document with one [manipulator] table (DEVELOPERS.md)."""
+        """Read a geometry file: a TOML document with one [manipulator] table (DEVELOPERS.md).
+
+        GeometryFileError for a path that is not a regular, readable UTF-8 text file of at most
+        MAX_FILE_SIZE bytes (a FIFO or a device is refused before it is opened).
+        """
+        if path is None or not isinstance(path, (str, os.PathLike)) or str(path) == "":
+            raise GeometryFileError(f"geometry file must be a path, got {path!r}")
         path = pathlib.Path(path)
         try:
-            text = path.read_text(encoding="utf-8")
+            info = path.stat()
+            if not stat.S_ISREG(info.st_mode):
+                raise GeometryFileError(f"geometry file {path} is not a regular file")
+            if info.st_size > MAX_FILE_SIZE:
+                raise GeometryFileError(f"geometry file {path} is {info.st_size} bytes: more than {MAX_FILE_SIZE} is not a geometry")
+            text = path.read_bytes().decode("utf-8")
         except OSError as exc:
             raise GeometryFileError(f"cannot read geometry file {path}: {exc.strerror or exc}") from None
+        except UnicodeDecodeError:
+            raise GeometryFileError(f"geometry file {path} is not UTF-8 text") from None
         try:
             document = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:

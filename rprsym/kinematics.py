@@ -52,13 +52,15 @@ def leg_lengths(robot, poses, threads=None):
 
     robot : Robot or Manipulator; threads : see rprsym.evaluate.  InvalidPoseError on bad poses.
     """
-    robot, p = Robot.of(robot), check_poses(poses)
+    robot = Robot.of(robot)
+    p = check_poses(poses, robot)
     return evaluate(robot.kernels.leg_lengths, p[..., 0], p[..., 1], p[..., 2], threads=threads)
 
 
 def det_a(robot, poses, threads=None):
     """det(A) of Eq. (2) at poses (..., 3), length unit^4 ((-8 rho1 rho2 rho3) x Eq. (4)); zero on singular poses."""
-    robot, p = Robot.of(robot), check_poses(poses)
+    robot = Robot.of(robot)
+    p = check_poses(poses, robot)
     return evaluate(robot.kernels.det_a, p[..., 0], p[..., 1], p[..., 2], threads=threads)
 
 
@@ -108,7 +110,8 @@ class DirectKinematicsBatch:
 
 def direct_kinematics(robot, rho):
     """All real assembly modes of one joint vector (rho1, rho2, rho3), sorted by alpha (mode 1 first)."""
-    rho = check_joint_vectors(rho)
+    robot = Robot.of(robot)
+    rho = check_joint_vectors(rho, robot)
     if rho.shape != (3,):
         raise InvalidJointVectorError(f"expected one joint vector of 3 leg lengths, got shape {rho.shape}")
     return direct_kinematics_batch(robot, rho[None, :], threads=1).modes(0)
@@ -122,7 +125,7 @@ def direct_kinematics_batch(robot, rho, threads=None):
     independent: the result does not depend on the thread count.
     """
     robot = Robot.of(robot)
-    rho = check_joint_vectors(rho).reshape(-1, 3)
+    rho = check_joint_vectors(rho, robot).reshape(-1, 3)
     chunks = [rho[i : i + CHUNK] for i in range(0, len(rho), CHUNK)] or [rho]
     solve = functools.partial(_solve_chunk, robot)
     workers = _threads.count(threads)

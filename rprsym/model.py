@@ -27,14 +27,13 @@ caches.  That set is bounded (SHARED robots) and, like every cache here, holds r
 import collections
 import dataclasses
 import functools
-import math
-import numbers
 import types
 
 import numpy as np
 
 from . import kernels
 from .angles import wrap
+from .checks import MAX_ANGLE, REACH, number, vector, within
 from .errors import InvalidGeometryError, InvalidJointVectorError, InvalidLengthError, InvalidPoseError, InvalidRangeError
 from .geometry import LENGTH_FIELDS, Manipulator
 
@@ -45,6 +44,9 @@ PROJECTION_STEPS = 8
 # The default joint range (actuator strokes) of the searches for the largest cube: every leg
 # length in [0.2 L, 2.5 L].
 JOINT_RANGE = (0.2, 2.5)
+# Centres of distances and of cube searches lie within SEARCH_REACH x L: the workspace spans a few
+# L, and beyond that the surface index would have to be built for minutes.
+SEARCH_REACH = 20.0
 # theta1 samples over which the coefficient scale of S(rho1, ., .) is taken.
 SCALE_SAMPLES = 64
 SCALE_BLOCK = 4096
@@ -134,31 +136,36 @@ class Robot:
     def __repr__(self):
         return f"Robot({self.manipulator!r})"
 
-    def length(self, value, fraction, name):
+    def length(self, value, fraction, name, low=None, high=None):
         """A length setting: `value` (length unit) if given, else `fraction` x L.
 
-        Raises InvalidLengthError, naming `name`, unless the result is a finite number > 0.
+        Raises InvalidLengthError, naming `name`, unless the result is a finite number > 0 within
+        [low, high] x L where given (the supported range, named in the message).
         """
+        L = self.length_scale
         if value is None:
-            return fraction * self.length_scale
-        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value <= 0:
+            return fraction * L
+        v = number(value, name, InvalidLengthError)
+        if v <= 0:
             raise InvalidLengthError(f"{name} = {value!r} must be a finite length > 0")
-        return float(value)
+        if low is not None and v < low * L:
+            raise InvalidLengthError(f"{name} = {v!r} is below the supported {low:g} L = {low * L:.4g}")
+        if high is not None and v > high * L:
+            raise InvalidLengthError(f"{name} = {v!r} is above the supported {high:g} L = {high * L:.4g}")
+        return v
 
     def joint_range(self, bounds=None):
         """A joint range as a (3, 2) float array [[lo_i, hi_i]] (length unit): `bounds` checked, or
         by default JOINT_RANGE x L for every leg.
 
-        Raises InvalidRangeError naming the value unless 3 finite pairs with 0 < lo < hi.
+        Raises InvalidRangeError naming the value unless 3 finite pairs with 0 < lo < hi <= SEARCH_REACH x L.
         """
         if bounds is None:
             return np.array([[JOINT_RANGE[0] * self.length_scale, JOINT_RANGE[1] * self.length_scale]] * 3)
-        try:
-            b = np.array(bounds, dtype=float)
-        except (TypeError, ValueError):
-            raise InvalidRangeError(f"joint range must be 3 pairs (lo, hi), got {bounds!r}") from None
-        if b.shape != (3, 2) or not np.all(np.isfinite(b)):
+        b = vector(bounds, "joint range", InvalidRangeError, length=2)
+        if b.shape != (3, 2):
             raise InvalidRangeError(f"joint range must be 3 finite pairs (lo, hi), got {np.asarray(bounds).tolist()}")
+        within(b, SEARCH_REACH * self.length_scale, "joint range", InvalidRangeError)
         if np.any(b[:, 0] <= 0):
             raise InvalidRangeError(f"joint range {b.tolist()} reaches a leg length <= 0")
         if np.any(b[:, 1] <= b[:, 0]):
@@ -279,29 +286,23 @@ def _unpickled(manipulator):
     return robot.share() if robot is not None else Robot(manipulator).share()
 
 
-def _as_array(values, error, what):
-    try:
-        arr = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
-        raise error(f"{what} must be numbers, got {values!r}") from None
-    if arr.shape[-1:] != (3,):
-        raise error(f"{what} must have a last axis of length 3, got shape {arr.shape}")
-    finite = np.isfinite(arr)
-    if not finite.all():
-        bad = arr[~finite.all(axis=-1)][0] if arr.ndim > 1 else arr
-        raise error(f"{what} {bad.tolist()} is not finite")
+def check_poses(poses, robot=None):
+    """Poses as a float array (..., 3); InvalidPoseError unless real, finite, of the right shape and,
+    given the robot, positions within REACH x L and angles within MAX_ANGLE rad."""
+    arr = vector(poses, "pose (x, y, alpha)", InvalidPoseError)
+    if robot is not None:
+        within(arr[..., :2], REACH * robot.length_scale, "pose position (x, y)", InvalidPoseError)
+        within(arr[..., 2:], MAX_ANGLE, "pose angle alpha", InvalidPoseError, "size (rad)")
     return arr
 
 
-def check_poses(poses):
-    """Poses as a float array (..., 3); InvalidPoseError if not numbers, not finite or of the wrong shape."""
-    return _as_array(poses, InvalidPoseError, "pose (x, y, alpha)")
-
-
-def check_joint_vectors(rho):
-    """Joint vectors as a float array (..., 3); InvalidJointVectorError unless finite and > 0."""
-    arr = _as_array(rho, InvalidJointVectorError, "joint vector (rho1, rho2, rho3)")
+def check_joint_vectors(rho, robot=None):
+    """Joint vectors as a float array (..., 3); InvalidJointVectorError unless real, finite, > 0 and,
+    given the robot, within REACH x L."""
+    arr = vector(rho, "joint vector (rho1, rho2, rho3)", InvalidJointVectorError)
     bad = np.any(arr <= 0, axis=-1)
     if np.any(bad):
         raise InvalidJointVectorError(f"joint vector {arr[bad][0].tolist() if arr.ndim > 1 else arr.tolist()} has a leg length <= 0")
+    if robot is not None:
+        within(arr, REACH * robot.length_scale, "joint vector", InvalidJointVectorError)
     return arr

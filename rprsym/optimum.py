@@ -31,6 +31,7 @@ import numpy as np
 from . import ascent, distance, surface_index
 from .certify import box as certify_box
 from .certify import unreachable
+from .checks import count
 from .distance import CERTIFY_GAP, InvalidCubeError, check_center, exact_distance
 from .errors import RprsymError
 from .kinematics import direct_kinematics, direct_kinematics_batch
@@ -38,6 +39,7 @@ from .model import Robot
 
 TOLERANCE = 1e-4  # the default gap to prove, a fraction of L
 BUDGET = 100_000  # boxes examined before the search ends undecided (about 1.4 ms each)
+MAX_BUDGET = 10**7  # about four hours
 REDISCOVER = 2  # halvings of a kept box after which its contacts are searched for again
 
 
@@ -204,10 +206,9 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
 
     robot = Robot.of(robot)
     b = robot.joint_range(bounds)
-    tolerance = robot.length(tolerance, TOLERANCE, "tolerance")
-    if isinstance(budget, bool) or not isinstance(budget, int) or budget < 1:
-        raise InvalidSearchError(f"budget = {budget!r} must be a positive integer (boxes)")
-    c0 = reachable_start(robot, b) if start is None else check_center(start)
+    tolerance = robot.length(tolerance, TOLERANCE, "tolerance", low=1e-9, high=1.0)
+    budget = count(budget, "budget (boxes)", 1, MAX_BUDGET, InvalidSearchError)
+    c0 = reachable_start(robot, b) if start is None else check_center(start, robot)
     if np.any(c0 < b[:, 0]) or np.any(c0 > b[:, 1]):
         raise InvalidCubeError(f"start {c0.tolist()} lies outside the joint range {b.tolist()}")
     if not direct_kinematics(robot, c0):

@@ -1,10 +1,14 @@
 """Hooke and Jeeves' pattern search (the paper's ref. [10]), a derivative-free local maximizer."""
 
 import dataclasses
+import math
 
 import numpy as np
 
+from .checks import number, positive
 from .errors import RprsymError
+
+MAX_REDUCTIONS = 10_000  # step reductions from step to final_step: bounds the run time
 
 
 class InvalidSearchError(RprsymError, ValueError):
@@ -48,10 +52,20 @@ def hooke_jeeves(f, start, *, step, final_step, reduction=0.5, min_gain=0.0):
         Step factor after a failed exploration, in (0, 1).
     min_gain : float
         The least rise of f that counts as an improvement (>= 0).
+
+    InvalidSearchError, naming the setting, unless step >= final_step > 0, 0 < reduction < 1,
+    min_gain >= 0 and the step needs at most MAX_REDUCTIONS reductions to reach final_step.
     """
-    if not (0 < reduction < 1) or not step > 0 or not final_step > 0 or not min_gain >= 0:
-        raise InvalidSearchError(f"Hooke-Jeeves needs step > 0, final step > 0, 0 < reduction < 1, min gain >= 0; "
-                                 f"got {step}, {final_step}, {reduction}, {min_gain}")
+    step = positive(step, "Hooke-Jeeves step", InvalidSearchError)
+    final_step = positive(final_step, "Hooke-Jeeves final step", InvalidSearchError, high=step)
+    reduction = number(reduction, "Hooke-Jeeves reduction", InvalidSearchError)
+    if not 0 < reduction < 1:
+        raise InvalidSearchError(f"Hooke-Jeeves reduction = {reduction!r} must be in (0, 1)")
+    if number(min_gain, "Hooke-Jeeves min gain", InvalidSearchError) < 0:
+        raise InvalidSearchError(f"Hooke-Jeeves min gain = {min_gain!r} must be >= 0")
+    if math.log(step / final_step) > MAX_REDUCTIONS * -math.log(reduction):
+        raise InvalidSearchError(f"Hooke-Jeeves would reduce its step {step:g} to {final_step:g} by {reduction:g} "
+                                 f"more than {MAX_REDUCTIONS} times: raise the final step or lower the reduction")
     count = 0
 
     def value(x):

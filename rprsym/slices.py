@@ -30,12 +30,12 @@ the arrays of a Slice are read-only.
 """
 
 import dataclasses
-import math
 
 import numpy as np
 
 from . import trigpoly
 from .angles import wrap
+from .checks import REACH, count, number, vector
 from .errors import RprsymError
 from .geometry import Manipulator
 from .kinematics import direct_kinematics_batch
@@ -48,6 +48,7 @@ CHORD_RTOL = 5e-5
 RESIDUAL_RTOL = 1e-10  # |S| / (coefficient scale of S) on every vertex
 ROOT_MERGE = 1e-9  # alpha-roots closer than this (rad) are one (double) root
 TURNING_WIDTH = 2e-3  # theta1-bracket width at which bisection hands over to Newton on (S, S_alpha)
+MAX_REGION_GRID = 1000  # cells per axis of the mode-count grid (each cell one direct kinematics)
 # A sign flip of the image velocity within this distance (relative to the robot) of
 # rho2 = 0 or rho3 = 0 is the fold of rho_i = |u_i| through u_i = 0, not a cusp.
 AXIS_GAP = 1e-3
@@ -107,13 +108,13 @@ class Slice:
         return np.concatenate([b.points for b in self.branches]) if self.branches else np.zeros((0, 2))
 
 
-def check_rho1(rho1):
-    try:
-        value = float(rho1)
-    except (TypeError, ValueError):
-        raise InvalidSliceError(f"rho1 must be a number, got {rho1!r}") from None
-    if not math.isfinite(value) or value <= 0:
-        raise InvalidSliceError(f"rho1 = {rho1} must be finite and > 0")
+def check_rho1(rho1, robot=None):
+    """rho1 as a float: finite, > 0 and, given the robot, at most REACH x L."""
+    value = number(rho1, "rho1", InvalidSliceError)
+    if value <= 0:
+        raise InvalidSliceError(f"rho1 = {value} must be finite and > 0")
+    if robot is not None and value > REACH * robot.length_scale:
+        raise InvalidSliceError(f"rho1 = {value} is above the supported {REACH:g} L = {REACH * robot.length_scale:.4g}")
     return value
 
 
@@ -502,7 +503,8 @@ def trace(robot, rho1):
         vertex on S = 0 to RESIDUAL_RTOL and chords within CHORD_RTOL x L; cusps.
         Kept by the robot: the same Robot returns the same (read-only) Slice again.
     """
-    robot, rho1 = Robot.of(robot), check_rho1(rho1)
+    robot = Robot.of(robot)
+    rho1 = check_rho1(rho1, robot)
     return robot.cached("slice", rho1, lambda: _trace(robot, rho1))
 
 
@@ -541,7 +543,8 @@ def grid_sample(robot, rho1, n=1200):
     between neighbours of an n x n (theta1, alpha) grid, linearly interpolated and mapped
     by Eq. (6).  Returns (k, 2) points (rho2, rho3).  The reference for completeness tests
     and the baseline of benchmarks/run.py."""
-    robot, rho1 = Robot.of(robot), check_rho1(rho1)
+    robot = Robot.of(robot)
+    rho1, n = check_rho1(rho1, robot), count(n, "grid", 2, MAX_REGION_GRID * 4, InvalidSliceError)
     grid = np.linspace(-np.pi, np.pi, n, endpoint=False)
     T, A = np.meshgrid(grid, grid, indexing="ij")
     S = robot.kernels.slice_function(rho1, T, A)
@@ -591,9 +594,14 @@ def regions(slice_, resolution=200, extent=None, threads=None):
     """
     from scipy import ndimage
 
+    resolution = count(resolution, "region resolution", 2, MAX_REGION_GRID, InvalidSliceError)
     if extent is None:
         pts = slice_.points if len(slice_.points) else np.array([[slice_.manipulator.scale] * 2])
         extent = 1.1 * pts.max(axis=0)
+    else:
+        extent = vector(extent, "region extent (rho2_max, rho3_max)", InvalidSliceError, length=2)
+        if np.any(extent <= 0):
+            raise InvalidSliceError(f"region extent {extent.tolist()} must be > 0")
     rho2 = (np.arange(resolution) + 0.5) * extent[0] / resolution
     rho3 = (np.arange(resolution) + 0.5) * extent[1] / resolution
     R2, R3 = np.meshgrid(rho2, rho3, indexing="ij")

@@ -18,7 +18,6 @@ built when first needed and kept by the robot (Robot.cached); `build` makes thos
 processes.  All lengths scale with the robot: `spacing` defaults to SPACING x L.
 """
 
-import concurrent.futures
 import dataclasses
 import functools
 import math
@@ -31,6 +30,7 @@ from .model import Robot
 from .slices import trace
 
 SPACING = 1 / 64  # slice spacing and point spacing along the curves, a fraction of L
+SPACING_RANGE = (1 / 256, 1 / 4)  # the spacings supported: a tile's cost grows as the inverse square
 TILE = 16  # slices per tile
 CROSSING = 1e-8  # half-length (rad) of the segment across a point whose end signs prove a zero
 SLACK_FACTOR = 2.0  # the slack stored is this times the largest verified distance (rounding of the bound itself)
@@ -124,7 +124,7 @@ def _tile(robot, k, spacing):
 
 
 def _spacing(robot, spacing):
-    return robot.length(spacing, SPACING, "index spacing")
+    return robot.length(spacing, SPACING, "index spacing", *SPACING_RANGE)
 
 
 def tile(robot, k, spacing=None):
@@ -151,7 +151,7 @@ def build(robot, rho1_range, spacing=None, workers=None, progress=False):
     workers = threads.count(workers)
     bar = dict(total=len(numbers), desc="surface index", unit="tile", disable=not progress)
     if workers > 1 and len(numbers) > 1:
-        with concurrent.futures.ProcessPoolExecutor(min(workers, len(numbers))) as pool:
+        with threads.pool(min(workers, len(numbers))) as pool:
             built = list(tqdm(pool.map(functools.partial(threads.call_single, _tile, robot, spacing=spacing), numbers), **bar))
         for k, t in zip(numbers, built):
             robot.cached("surface index", (k, spacing), lambda t=t: t, limit=4096)

@@ -8,14 +8,23 @@ and oversubscribe the cores; `single()` sets that for rprsym (the RPRSYM_THREADS
 environment variable, which a user may also set) and for BLAS (threadpoolctl).  One BLAS
 thread also makes results independent of the process that computed them: a threaded BLAS
 rounds some products differently with its thread count.
+
+`pool` is the process pool every parallel loop uses: its workers ignore Ctrl-C, and when the
+parent is interrupted it stops them at once (the finished results are the caller's to keep),
+so an interrupt gives one line, not a traceback per worker, and no wait for running tasks.
 """
 
+import concurrent.futures
 import contextlib
+import multiprocessing
+import numbers
 import os
+import signal
 
 from .errors import RprsymError
 
 ENVIRONMENT = "RPRSYM_THREADS"
+MAX_THREADS = 1024
 
 
 class InvalidThreadsError(RprsymError, ValueError):
@@ -29,13 +38,11 @@ def count(threads=None):
         source = ENVIRONMENT if os.environ.get(ENVIRONMENT) else "the CPU count"
     else:
         source = "threads"
-    try:
-        value = int(threads)
-    except (TypeError, ValueError):
-        raise InvalidThreadsError(f"{source} = {threads!r} must be a positive integer") from None
-    if value < 1 or isinstance(threads, float) and threads != value:
-        raise InvalidThreadsError(f"{source} = {threads!r} must be a positive integer")
-    return value
+    if isinstance(threads, str):
+        threads = int(threads) if threads.strip().isdigit() else threads
+    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or not 1 <= threads <= MAX_THREADS:
+        raise InvalidThreadsError(f"{source} = {threads!r} must be an integer from 1 to {MAX_THREADS}")
+    return int(threads)
 
 
 @contextlib.contextmanager
@@ -59,3 +66,25 @@ def call_single(fn, *args, **kwargs):
     """fn(*args, **kwargs) inside `single()`: the function a process pool or Dask runs."""
     with single():
         return fn(*args, **kwargs)
+
+
+def _ignore_interrupts():
+    """Worker initializer: Ctrl-C goes to the whole process group; the parent alone handles it."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+@contextlib.contextmanager
+def pool(workers):
+    """A ProcessPoolExecutor of `workers` processes; on an interrupt of the block (KeyboardInterrupt,
+    or SystemExit from a termination signal) its pending tasks are cancelled and its workers stopped."""
+    before = {child.pid for child in multiprocessing.active_children()}
+    executor = concurrent.futures.ProcessPoolExecutor(workers, initializer=_ignore_interrupts)
+    try:
+        yield executor
+    except (KeyboardInterrupt, SystemExit):
+        executor.shutdown(wait=False, cancel_futures=True)
+        for child in multiprocessing.active_children():
+            if child.pid not in before:
+                child.terminate()
+        raise
+    executor.shutdown()

@@ -46,9 +46,15 @@ def test_hand_written_file_from_the_issue(tmp_path):
 
 
 def test_name_with_quotes_survives(tmp_path):
-    m = Manipulator(15.91, 0, 10, 17.04, 16.54, 20.84, name='my "robot"\nv2 é')
+    m = Manipulator(15.91, 0, 10, 17.04, 16.54, 20.84, name='my "robot" \\ v2 é {50%} $x_1$ #&~^ 名')
     (tmp_path / "r.toml").write_text(m.to_toml())
     assert Manipulator.from_toml(tmp_path / "r.toml").name == m.name
+
+
+@pytest.mark.parametrize("name", ["bad\x07name", "two\nlines", "tab\there", "x" * 201, "zero\u200bwidth"])
+def test_names_that_no_report_can_show_are_refused(name):
+    with pytest.raises(InvalidGeometryError, match="printable characters"):
+        Manipulator(15.91, 0, 10, 17.04, 16.54, 20.84, name=name)
 
 
 PAPER_ARGS = dict(a2x=15.91, a3x=0.0, a3y=10.0, d1=17.04, d2=16.54, d3=20.84)

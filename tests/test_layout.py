@@ -11,7 +11,7 @@ PACKAGE = ROOT / "rprsym"
 MODULES = sorted(p for p in PACKAGE.rglob("*.py") if "_generated" not in p.parts)
 # Lower layers never import higher ones.
 LAYERS = [
-    {"errors", "angles", "geometry", "kernels", "threads", "jsonable", "paper"},
+    {"errors", "version", "checks", "output", "angles", "geometry", "kernels", "threads", "jsonable", "paper"},
     {"model"},
     {"evaluate", "trigpoly"},
     {"kinematics"},

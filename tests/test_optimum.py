@@ -184,7 +184,7 @@ def test_a_budget_that_runs_out_is_a_result_with_both_bounds():
     ({"bounds": [(-1, 30)] * 3}, InvalidRangeError, "leg length <= 0"),
     ({"bounds": [(1, 2)]}, InvalidRangeError, "3 finite pairs"),
     ({"tolerance": 0.0}, ValueError, "tolerance = 0.0"),
-    ({"budget": 0}, optimum.InvalidSearchError, "budget = 0"),
+    ({"budget": 0}, optimum.InvalidSearchError, r"budget \(boxes\) = 0"),
 ])
 def test_bad_search_input_is_rejected(kwargs, error, message):
     with pytest.raises(error, match=message):
