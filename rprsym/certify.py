@@ -18,7 +18,12 @@ through the same generated kernels, which accept object arrays of balls):
 - otherwise split along the coordinate that contributes most to the mean-value width.
 
 `certified` means every sub-box was pruned: arb's enclosures are rigorous, so no
-pose with leg lengths in B is singular.  The box is connected and free of
+pose with leg lengths in B is singular.  Nothing on that path is a float comparison: the
+box's bounds are rounded outwards, the cover of theta1 and alpha reaches past +/- pi (the
+float pi is below pi), sub-boxes are balls holding their end points (arb union), the
+mean-value offsets are X - m with m exact, the leg bounds are squared in arb, and the
+platform point B3 is computed in arb from d1, d2, d3 -- so the certificate is about the
+robot as given, at any magnitude the checks accept (centres within REACH x L).  The box is connected and free of
 singularities, so its number of real assembly modes is constant: it is counted at
 the centre.  The budget (sub-boxes examined) ends the search as `undecided`, never
 silently.
@@ -27,13 +32,17 @@ silently.
 import dataclasses
 
 import numpy as np
+from flint import arb
 
+from . import kernels
+from .checks import REACH, count, vector, within
 from .errors import RprsymError
 from .kinematics import direct_kinematics
 from .model import Robot
 
 INITIAL_SPLITS = 48  # of theta1 and of alpha
 MAX_BOXES = 400_000
+BUDGET_LIMIT = 10**8  # sub-boxes: about a day of work
 
 
 class InvalidBoxError(RprsymError, ValueError):
@@ -61,42 +70,34 @@ class Certificate:
     half_widths: tuple
 
 
-def check_box(center, half_widths):
-    """Centre and half-widths as float arrays; InvalidBoxError naming a bad value."""
-    c = np.asarray(center, dtype=float)
-    h = np.asarray(half_widths, dtype=float)
+def check_box(center, half_widths, robot):
+    """Centre and half-widths as float arrays; InvalidBoxError naming a bad value (not 3 finite
+    numbers, a half-width <= 0, a leg length <= 0 in the box, a corner beyond REACH x L)."""
+    c = vector(center, "centre", InvalidBoxError)
+    h = vector(half_widths, "half-widths", InvalidBoxError)
     if c.shape != (3,) or h.shape != (3,):
         raise InvalidBoxError(f"centre and half-widths need 3 values each, got {c.tolist()} and {h.tolist()}")
-    for name, v in (("centre", c), ("half-widths", h)):
-        if not np.all(np.isfinite(v)):
-            raise InvalidBoxError(f"{name} {v.tolist()} is not finite")
-    if np.any(c <= 0):
-        raise InvalidBoxError(f"centre {c.tolist()} has a leg length <= 0")
     if np.any(h <= 0):
         raise InvalidBoxError(f"half-widths {h.tolist()} must be > 0")
     if np.any(c - h <= 0):
         raise InvalidBoxError(f"box {c.tolist()} +/- {h.tolist()} reaches a leg length <= 0")
+    within(c + h, REACH * robot.length_scale, f"box {c.tolist()} +/- {h.tolist()} with corner", InvalidBoxError)
     return c, h
 
 
-def _arb():
-    try:
-        import flint
-    except ImportError:
-        raise RprsymError("certification needs python-flint: pip install python-flint") from None
-    return flint.arb
+def rounded(c, h, outwards):
+    """Float bounds (lo, hi) of the exact box c +/- h, each rounded once and then moved one ulp
+    outwards (holding the box: for pruning) or inwards (inside it: for a witness)."""
+    sign = 1 if outwards else -1
+    return np.nextafter(c - h, -sign * np.inf), np.nextafter(c + h, sign * np.inf)
 
 
 def _balls(lo, hi):
-    """Object array of arb balls enclosing [lo, hi] elementwise."""
-    arb = _arb()
-    mid = 0.5 * (lo + hi)
-    rad = np.maximum(hi - mid, mid - lo) * (1 + 1e-15) + 1e-300
-    return np.array([arb(float(m), float(r)) for m, r in zip(mid, rad)], dtype=object)
+    """Object array of arb balls holding [lo, hi] elementwise (the union of the exact end points)."""
+    return np.array([arb(float(a)).union(arb(float(b))) for a, b in zip(lo, hi)], dtype=object)
 
 
 def _points(values):
-    arb = _arb()
     return np.array([arb(float(v)) for v in values], dtype=object)
 
 
@@ -105,9 +106,34 @@ def _certain(balls, op):
     return np.array([op(b) for b in balls], dtype=bool)
 
 
+def geometry_balls(manipulator):
+    """The kernels' geometry (a2x, a3x, a3y, d1, b3x, b3y) in arb: B3 from d1, d2, d3 by the law of
+    cosines, b3x = (d1^2 + d3^2 - d2^2) / (2 d1), b3y = +sqrt(d3^2 - b3x^2) (B3 left of B1->B2)."""
+    m = manipulator
+    d1, d2, d3 = arb(m.d1), arb(m.d2), arb(m.d3)
+    b3x = (d1 * d1 + d3 * d3 - d2 * d2) / (2 * d1)
+    return {"a2x": arb(m.a2x), "a3x": arb(m.a3x), "a3y": arb(m.a3y), "d1": d1, "b3x": b3x, "b3y": (d3 * d3 - b3x * b3x).sqrt()}
+
+
+class _Kernels:
+    """The generated kernels bound to the exact geometry in balls (float arguments stay floats)."""
+
+    def __init__(self, manipulator):
+        self.geometry = geometry_balls(manipulator)
+
+    def __getattr__(self, name):
+        kernel = getattr(kernels, name)
+        return lambda *args: kernel(*args, **self.geometry)
+
+
 class _Problem:
-    def __init__(self, robot, lo, hi):
-        self.k, self.lo, self.hi = robot.kernels, lo, hi
+    def __init__(self, robot, c, h):
+        self.k, self.float_k = _Kernels(robot.manipulator), robot.kernels
+        self.lo, self.hi = rounded(c, h, outwards=True)
+        self.inner = rounded(c, h, outwards=False)
+        # the bounds squared in arb (never overflowing): outer ones to prune, inner ones for a witness
+        self.lo_sq, self.hi_sq = ([arb(float(v)) ** 2 for v in b] for b in (self.lo, self.hi))
+        self.inner_sq = [[arb(float(v)) ** 2 for v in b] for b in self.inner]
         # config-space distances: rho1 in units of L, angles in rad
         self.units = np.array([robot.length_scale, 1.0, 1.0])
 
@@ -117,29 +143,37 @@ class _Problem:
         out = np.zeros(len(X[0]), dtype=bool)
         for k, i in ((0, 1), (1, 2)):
             b = r[:, k]
-            out |= _certain(b, lambda v, lo=self.lo[i] ** 2: v < lo) | _certain(b, lambda v, hi=self.hi[i] ** 2: v > hi)
+            out |= _certain(b, lambda v, lo=self.lo_sq[i]: v < lo) | _certain(b, lambda v, hi=self.hi_sq[i]: v > hi)
         return out
+
+    def legs_inside(self, X):
+        """True when the ball box X certainly lies in the joint box (rho1, and the enclosures of rho2^2, rho3^2)."""
+        (lo, hi), (lo_sq, hi_sq) = self.inner, self.inner_sq
+        if not (X[0][0] >= lo[0] and X[0][0] <= hi[0]):
+            return False
+        legs = self.k.slice_leg_lengths_squared(*X)[0]
+        return all(legs[k] >= lo_sq[i] and legs[k] <= hi_sq[i] for k, i in ((0, 1), (1, 2)))
 
     def singular_free(self, X, mids, widths):
         """Sub-boxes where S certainly has no zero; also the split scores |grad S| * width."""
         naive = self.k.slice_function(*X)
         grad = self.k.slice_function_gradient(*X)
         at_mid = self.k.slice_function(*[_points(m) for m in mids])
-        offsets = [_balls(-w / 2, w / 2) for w in widths]
+        offsets = [X[j] - _points(mids[j]) for j in range(3)]  # holds x - m for every x of the sub-box
         mv = at_mid + sum(grad[:, j] * offsets[j] for j in range(3))
         free = np.zeros(len(naive), dtype=bool)
         for s in (naive, mv):
             free |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
         # Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j.
-        J = np.abs(self.k.slice_leg_lengths_jacobian(*mids)).sum(axis=1)
+        J = np.abs(self.float_k.slice_leg_lengths_jacobian(*mids)).sum(axis=1)
         J[:, 0] += 1.0
         return free, J * np.column_stack(widths)
 
     def float_state(self, points):
         """S and 'leg lengths in the box' at float points (n, 3)."""
         r1, t1, a = points.T
-        s = self.k.slice_function(r1, t1, a)
-        legs = self.k.slice_leg_lengths(r1, t1, a)
+        s = self.float_k.slice_function(r1, t1, a)
+        legs = self.float_k.slice_leg_lengths(r1, t1, a)
         inside = (r1 >= self.lo[0]) & (r1 <= self.hi[0])
         for k, i in ((0, 1), (1, 2)):
             inside &= (legs[:, k] >= self.lo[i]) & (legs[:, k] <= self.hi[i])
@@ -165,14 +199,10 @@ class _Problem:
         s_a, s_b = (self.k.slice_function(*_points(e)).item() for e in (a_end, b_end))
         if not ((s_a > 0 and s_b < 0) or (s_a < 0 and s_b > 0)):
             return None
-        X = [_balls(np.array([min(u, v)]), np.array([max(u, v)])) for u, v in zip(a_end, b_end)]
-        if not (X[0][0] >= self.lo[0] and X[0][0] <= self.hi[0]):
-            return None
-        legs = self.k.slice_leg_lengths_squared(*X)[0]
-        if not all(legs[k] >= self.lo[i] ** 2 and legs[k] <= self.hi[i] ** 2 for k, i in ((0, 1), (1, 2))):
+        if not self.legs_inside([_balls([u], [v]) for u, v in zip(a_end, b_end)]):
             return None
         z = 0.5 * (p + q)
-        legs = self.k.slice_leg_lengths(*z)
+        legs = self.float_k.slice_leg_lengths(*z)
         return z, (float(z[0]), float(legs[0]), float(legs[1]))
 
 
@@ -183,19 +213,22 @@ def box(robot, center, half_widths, max_boxes=MAX_BOXES):
     ----------
     robot : Robot or Manipulator
     center, half_widths : sequences of 3 floats
-        The joint-space box prod [c_i - h_i, c_i + h_i] (length unit), inside rho_i > 0.
+        The joint-space box prod [c_i - h_i, c_i + h_i] (length unit), inside rho_i > 0 and
+        within REACH x L of the base (L the robot's length scale).
     max_boxes : int
-        Budget of sub-boxes examined before giving up as "undecided".
+        Budget of sub-boxes examined before giving up as "undecided" (1 to BUDGET_LIMIT).
 
     Returns
     -------
     Certificate
     """
     robot = Robot.of(robot)
-    c, h = check_box(center, half_widths)
-    lo, hi = c - h, c + h
-    problem = _Problem(robot, lo, hi)
+    c, h = check_box(center, half_widths, robot)
+    max_boxes = count(max_boxes, "max_boxes", 1, BUDGET_LIMIT, InvalidBoxError)
+    problem = _Problem(robot, c, h)
+    lo, hi = problem.lo, problem.hi
     edges = np.linspace(-np.pi, np.pi, INITIAL_SPLITS + 1)
+    edges[0], edges[-1] = np.nextafter(-np.pi, -np.inf), np.nextafter(np.pi, np.inf)  # |float pi| < pi: cover the seam
     T0, A0 = np.meshgrid(np.arange(INITIAL_SPLITS), np.arange(INITIAL_SPLITS), indexing="ij")
     box_lo = np.column_stack([np.full(T0.size, lo[0]), edges[T0.ravel()], edges[A0.ravel()]])
     box_hi = np.column_stack([np.full(T0.size, hi[0]), edges[T0.ravel() + 1], edges[A0.ravel() + 1]])
@@ -256,10 +289,7 @@ def _split(box_lo, box_hi, axis):
 
 def _dk_matrix_balls(robot):
     """The direct-kinematics matrix (kernels.dk_fourier_matrix) as balls enclosing the exact one."""
-    arb = _arb()
-    from . import kernels
-
-    return kernels.dk_fourier_matrix(**{k: arb(v) for k, v in robot.manipulator.kernel_geometry.items()})
+    return kernels.dk_fourier_matrix(**geometry_balls(robot.manipulator))
 
 
 def unreachable(robot, rho, pieces=64, depth=8):
@@ -270,9 +300,6 @@ def unreachable(robot, rho, pieces=64, depth=8):
     holds 0 being halved up to `depth` times: when every enclosure excludes 0, P has no real root,
     so no pose has these leg lengths.  False means not proved (rho may well be reachable).
     """
-    from . import kernels
-
-    arb = _arb()
     robot = Robot.of(robot)
     M = robot.cached("dk matrix balls", None, lambda: _dk_matrix_balls(robot))
     r2 = [arb(float(v)) * arb(float(v)) for v in rho]
