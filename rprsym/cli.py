@@ -2,17 +2,24 @@
 
 Every command prints a readable table, or JSON with --json (angles in radians).
 Usage errors and bad input print one line on stderr and exit with code 2; a failed
-derivation check exits with code 1.
+derivation check exits with code 1; Ctrl-C exits with 130 and SIGTERM with 143 (one line, the
+finished part of a sweep kept); a closed output pipe (``rprsym dk ... | head``) exits with 141.
+Every input is checked, and every output path, before the work starts.
 """
 
 import argparse
 import dataclasses
 import json
 import math
+import os
+import signal
 import sys
+import threading
+import warnings
 
 import numpy as np
 
+from .checks import require
 from .errors import RprsymError
 from .geometry import Manipulator
 from .jsonable import plain
@@ -53,8 +60,8 @@ def table(headers, rows):
 
 
 def _robot(args):
-    """The robot of --geometry (default: the paper's)."""
-    return Robot(Manipulator.from_toml(args.geometry) if args.geometry else Manipulator.paper())
+    """The robot of --geometry (default: the paper's; an empty path is an error, not the default)."""
+    return Robot(Manipulator.from_toml(args.geometry) if args.geometry is not None else Manipulator.paper())
 
 
 def _emit(args, payload, text):
@@ -62,6 +69,7 @@ def _emit(args, payload, text):
 
 
 def cmd_derive(args):
+    require("sympy", purpose="rprsym derive")
     from .derive import run
 
     results = {}
@@ -118,7 +126,7 @@ def cmd_slice(args):
     from . import plots, slices
 
     m = _robot(args)
-    if args.plot:
+    if args.plot is not None:
         plots.check_path(args.plot)
     s = slices.trace(m, args.rho1)
     regions = slices.regions(s, resolution=args.resolution)
@@ -130,7 +138,7 @@ def cmd_slice(args):
         "turning_points": s.turning_points.tolist(),
         "regions": regions.regions,
     }
-    if args.plot:
+    if args.plot is not None:
         plots.save(plots.slice_figure(s, regions), args.plot)
     rows = [(i + 1, len(b.points), float(b.points[:, 0].min()), float(b.points[:, 0].max()), float(b.points[:, 1].min()), float(b.points[:, 1].max())) for i, b in enumerate(s.branches)]
     text = (
@@ -149,19 +157,20 @@ def cmd_surface(args):
     from . import plots, surface
 
     m = _robot(args)
-    if args.mesh:
-        surface.check_mesh_path(args.mesh)
-    if args.plot:
-        plots.check_path(args.plot)
+    require("skimage", *(["trimesh"] if args.mesh else []), purpose="rprsym surface")
+    paths = {"mesh": surface.mesh_path, "points": surface.points_path, "plot": plots.check_path}
+    for name, check in paths.items():
+        if getattr(args, name) is not None:
+            check(getattr(args, name))
     rho1_max = args.rho1_max if args.rho1_max is not None else surface.DEFAULT_RANGE * m.length_scale
     surf = surface.build(m, (args.rho1_min, rho1_max), slices=args.slices, levels=args.levels, progress=not args.json)
     residual = float(surface.residuals(surf).max()) if len(surf.vertices) else 0.0
     written = {}
-    if args.mesh:
+    if args.mesh is not None:
         written["mesh"] = str(surf.save_mesh(args.mesh))
-    if args.points:
+    if args.points is not None:
         written["points"] = str(surf.save_points(args.points))
-    if args.plot:
+    if args.plot is not None:
         written["plot"] = str(plots.save(plots.surface_figure(surf), args.plot))
     payload = {
         "rho1_range": list(surf.rho1_range),
@@ -287,12 +296,15 @@ def cmd_examples(args):
 
 
 def cmd_reproduce(args):
-    from .report import reproduce
-
-    q0s = [args.q0[i:i + 3] for i in range(0, len(args.q0), 3)] if args.q0 else None
     if args.q0 and len(args.q0) % 3:
         raise UsageError(f"--q0 takes 3 numbers per centre, got {len(args.q0)}")
-    outcome = reproduce(_robot(args), args.out, q0s, progress=not args.json, pdf=not args.no_pdf)
+    q0s = [args.q0[i:i + 3] for i in range(0, len(args.q0), 3)] if args.q0 else None
+    require("jinja2", "plotly", "latex2mathml", "skimage", "trimesh", purpose="rprsym reproduce")
+    from .report import check_directory, reproduce
+
+    robot = _robot(args)
+    check_directory(args.out)
+    outcome = reproduce(robot, args.out, q0s, progress=not args.json, pdf=not args.no_pdf)
     res, t = outcome.results, outcome.timings
     rows = []
     for name, e in res["examples"].items():
@@ -300,11 +312,11 @@ def cmd_reproduce(args):
         rows.append((name, _fmt_vec(e["q0"]), e["exact_at_q0"]["distance"], e.get("published_cube", {}).get("status", ""),
                      _fmt_vec(best["center"]) if best else "", best["half_width"] if best else math.nan,
                      best["certificate"]["status"] if best else "none"))
-    files = sorted(str(q.relative_to(outcome.directory)) for q in outcome.directory.rglob("*") if q.is_file())
+    files = list(outcome.files)
     payload = {"directory": str(outcome.directory), "files": files, "timings": t, "pdf": str(outcome.pdf) if outcome.pdf else None,
                "pdf_message": outcome.pdf_message, "examples": {r[0]: dict(zip(["q0", "exact_at_q0", "paper_cube", "center", "half_width", "certificate"], r[1:])) for r in rows}}
     text = (table(["example", "Q0", "d exact at Q0", "paper's cube", "best cube centre", "half-width", "certificate"], rows)
-            + f"\n\nwrote {len(files)} files to {outcome.directory}/ (report.tex, {'report.pdf, ' if outcome.pdf else ''}index.html, results.json, figures/, surface.ply)"
+            + f"\n\nwrote {len(files)} files to {outcome.directory}/ (report.tex, {'report.pdf, ' if outcome.pdf else ''}index.html, results.json, timings.json, surface.ply, figures/)"
             + f"\nrun time {t['total']:.1f} s on {t['cpus']} CPU(s) without the LaTeX compile ({t['latex']})"
             + (f"\n{outcome.pdf_message}" if outcome.pdf_message else ""))
     _emit(args, payload, text)
@@ -319,7 +331,8 @@ def cmd_workspace(args):
     from . import plots, workspace
 
     m = _robot(args)
-    if args.plot:
+    require("skimage", purpose="rprsym workspace")
+    if args.plot is not None:
         plots.check_path(args.plot)
     im = workspace.image(m, args.center, args.half_widths, grid=args.grid)
     comps = []
@@ -333,12 +346,13 @@ def cmd_workspace(args):
         })
     payload = {"center": list(im.center), "half_widths": list(im.half_widths), "components": comps,
                "aspects_constant": im.aspects_constant, "box_status": im.box_status}
-    if args.plot:
+    if args.plot is not None:
         plots.save(plots.workspace_figure(im), args.plot)
     rows = [(i + 1, f"{c['aspect']:+d}", c["volume"], c["volume_error"], c["mesh_volume"],
              float(np.prod([hi - lo for lo, hi in c["regular_box"]])), c["regular_disc"]["radius"] or 0.0)
             for i, c in enumerate(comps)]
-    text = (f"box {im.box_status}; {len(comps)} component(s); one aspect each: {im.aspects_constant}\n"
+    constant = {True: "yes", False: "no", None: "unknown"}[im.aspects_constant]
+    text = (f"box {im.box_status}; {len(comps)} component(s); one aspect each (proved by the certificate): {constant}\n"
             + table(["#", "aspect", "volume (MC)", "+-", "volume (mesh)", "regular box vol.", "disc radius"], rows))
     _emit(args, payload, text)
     return 0
@@ -354,9 +368,14 @@ def cmd_sweep(args):
     settings = design.Settings(margin=args.margin_fraction)
     if args.tolerance_fraction is not None:
         settings = dataclasses.replace(settings, tolerance=args.tolerance_fraction)
+    design.grid(params)  # its size is checked before the output folder and the work
+    if args.out is not None:
+        design.check_out_dir(args.out)
+        if len(params) == 2:
+            plots.check_path(f"{args.out}/sweep_map.png")
     rows = design.sweep(params, settings, backend=args.backend, out_dir=args.out, workers=args.workers,
                         scheduler=args.scheduler, progress=not args.json, base=base)
-    if args.out and len(params) == 2:
+    if args.out is not None and len(params) == 2:
         x, y = list(params)
         plots.save(plots.sweep_map(rows, x, y, base), f"{args.out}/sweep_map.png")
     names = list(params)
@@ -370,11 +389,12 @@ def cmd_sweep(args):
 def build_parser():
     parser = _Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    common = _Parser(add_help=False)
-    common.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    output_format = _Parser(add_help=False)
+    output_format.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    common = _Parser(add_help=False, parents=[output_format])
     common.add_argument("--geometry", metavar="FILE.toml", help="robot geometry (default: the paper's robot)")
 
-    p = sub.add_parser("derive", parents=[common], help="run the SymPy derivations and print their checks")
+    p = sub.add_parser("derive", parents=[output_format], help="run the SymPy derivations and print their checks")
     p.add_argument("--write", action="store_true", help="also regenerate rprsym/_generated (kernels and LaTeX fragments)")
     p.set_defaults(func=cmd_derive)
 
@@ -466,14 +486,43 @@ def build_parser():
     return parser
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread: handled as Ctrl-C is (process pools stopped, finished work kept)."""
+
+
+def _terminate(signum, frame):
+    raise Terminated
+
+
 def main(argv=None):
-    """Entry point; returns the exit code (0 ok, 1 failed check, 2 bad input)."""
+    """Entry point; returns the exit code (0 ok, 1 failed check, 2 bad input, 130/143 interrupted, 141 closed pipe).
+
+    Floating-point warnings are silenced: every input is range-checked first, so what remains
+    are the expected ones of sampling far from the robot (a NaN sample that is then discarded).
+    """
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if in_main else None
     try:
-        args = build_parser().parse_args(argv)
-        return args.func(args)
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            args = build_parser().parse_args(argv)
+            return args.func(args)
     except RprsymError as exc:
         print(f"rprsym: error: {exc}", file=sys.stderr)
         return 2
+    except Terminated:
+        print("rprsym: terminated", file=sys.stderr)
+        return 143
+    except KeyboardInterrupt:
+        print("rprsym: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # the reader went away (| head): nothing more to say; stop Python's flush at exit failing again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -6,14 +6,13 @@ in any thread or process.  `save` writes them reproducibly (no dates in PDF or P
 so the same data give the same bytes).
 """
 
-import pathlib
 
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
-from .errors import RprsymError
+from . import output
 
 FORMATS = {".png", ".pdf", ".svg"}
 # Number of assembly modes -> shade (the paper's figures are gray scale).
@@ -22,21 +21,18 @@ ASPECT_COLOURS = {1: "#d95f02", -1: "#1b9e77"}
 
 
 def check_path(path):
-    """RprsymError unless `path` ends in a figure format."""
-    path = pathlib.Path(path)
-    if path.suffix.lower() not in FORMATS:
-        raise RprsymError(f"unknown figure format {path.suffix!r} for {path}: use one of {', '.join(sorted(FORMATS))}")
-    return path
+    """The figure path, checked before the work: a writable .png, .pdf or .svg file (else RprsymError)."""
+    return output.file(path, FORMATS, "figure")
 
 
 def save(fig, *paths):
-    """Save `fig` to each path (.png, .pdf or .svg) without time stamps; returns the first path."""
+    """Save `fig` to each path (.png, .pdf or .svg) atomically, without time stamps; returns the first path."""
     paths = [check_path(p) for p in paths]
     for path in paths:
-        path.parent.mkdir(parents=True, exist_ok=True)
         suffix = path.suffix.lower()
         metadata = {"CreationDate": None} if suffix == ".pdf" else {"Date": None} if suffix == ".svg" else {}
-        fig.savefig(path, dpi=150, metadata=metadata, bbox_inches="tight")
+        with output.atomic(path) as tmp:
+            fig.savefig(tmp, dpi=150, metadata=metadata, bbox_inches="tight", format=suffix[1:])
     return paths[0]
 
 

@@ -13,21 +13,23 @@ The default range of rho1 is (0, DEFAULT_RANGE x L], L the robot's length scale
 ((0, 50] for the paper's robot, as its Fig. 4).
 """
 
-import concurrent.futures
 import dataclasses
 import functools
-import math
-import pathlib
+import importlib
 
 import numpy as np
 
-from . import threads
+from . import output, threads
+from .checks import REACH, count, require, vector
 from .errors import RprsymError
 from .model import Robot
 from .slices import trace
 
 MESH_FORMATS = {".stl", ".ply", ".obj"}
 DEFAULT_RANGE = 2.4  # rho1 in (0, 2.4 L]: 50.0 for the paper's robot (L = 20.84)
+MAX_LEVELS = 5000  # traced slices or mesh levels
+MAX_GRID = 2048  # mesh angle samples per turn
+MAX_CELLS = 5e7  # mesh grid points (8 bytes each, a few arrays of them)
 
 
 class InvalidSurfaceError(RprsymError, ValueError):
@@ -58,54 +60,55 @@ class Surface:
         return np.concatenate(parts) if parts else np.zeros((0, 3))
 
     def save_mesh(self, path):
-        """Write the mesh as STL, PLY or OBJ (by suffix) through trimesh."""
+        """Write the mesh as STL, PLY or OBJ (by suffix) through trimesh, atomically; returns the path."""
+        path = mesh_path(path)
         trimesh = _optional("trimesh")
-        path = pathlib.Path(path)
-        check_mesh_path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        trimesh.Trimesh(self.vertices, self.faces, process=False).export(path)
+        with output.atomic(path) as tmp:
+            trimesh.Trimesh(self.vertices, self.faces, process=False).export(tmp)
         return path
 
     def save_points(self, path):
-        """Write the traced slices as NPZ: points (k, 3), and each slice's rho1 and cusps."""
+        """Write the traced slices as NPZ, atomically: points (k, 3), and each slice's rho1 and cusps."""
+        path = points_path(path)
         cusps = [c.rho for s in self.slices for c in s.cusps]
-        np.savez_compressed(
-            path,
-            points=self.points,
-            rho1=np.array([s.rho1 for s in self.slices]),
-            cusps=np.array(cusps).reshape(-1, 3),
-        )
-        return pathlib.Path(path)
+        with output.atomic(path) as tmp:
+            np.savez_compressed(
+                tmp,
+                points=self.points,
+                rho1=np.array([s.rho1 for s in self.slices]),
+                cusps=np.array(cusps).reshape(-1, 3),
+            )
+        return path
 
 
 def _optional(module):
-    """Import an optional dependency of the mesh extra, with a clear error when it is missing."""
-    import importlib
-
-    try:
-        return importlib.import_module(module)
-    except ImportError:
-        raise RprsymError(f"meshing needs {module.split('.')[0]}: pip install 'rprsym[mesh]'") from None
+    """Import a module of the mesh extra, with a clear error naming the extra when it is missing."""
+    require(module, purpose="meshing")
+    return importlib.import_module(module)
 
 
-def check_mesh_path(path):
-    if pathlib.Path(path).suffix.lower() not in MESH_FORMATS:
-        raise InvalidSurfaceError(f"unknown mesh format {pathlib.Path(path).suffix!r} for {path}: use .ply, .stl or .obj")
+def mesh_path(path):
+    """The mesh output path, checked before the work: a writable .ply, .stl or .obj file."""
+    return output.file(path, MESH_FORMATS, "mesh")
 
 
-def check_range(robot, rho1_range, count, what="slices"):
-    """(lo, hi) of a rho1 range (default (0, DEFAULT_RANGE x L]); InvalidSurfaceError naming a bad value."""
+def points_path(path):
+    """The point-set output path, checked before the work: a writable .npz file."""
+    return output.file(path, {".npz"}, "points file")
+
+
+def check_range(robot, rho1_range, number, what="slices", limit=MAX_LEVELS):
+    """(lo, hi) of a rho1 range (default (0, DEFAULT_RANGE x L]) and a count of `what` in it;
+    InvalidSurfaceError naming a bad value (a range beyond REACH x L, more than `limit`)."""
     if rho1_range is None:
         rho1_range = (0.0, DEFAULT_RANGE * robot.length_scale)
-    try:
-        lo, hi = (float(v) for v in rho1_range)
-    except (TypeError, ValueError):
-        raise InvalidSurfaceError(f"rho1 range must be two numbers, got {rho1_range!r}") from None
-    if not (math.isfinite(lo) and math.isfinite(hi)) or lo < 0 or hi <= lo:
+    lo, hi = vector(rho1_range, "rho1 range", InvalidSurfaceError, length=2)
+    if lo < 0 or hi <= lo:
         raise InvalidSurfaceError(f"rho1 range ({lo:g}, {hi:g}] must be finite, non-negative and non-empty")
-    if not isinstance(count, int) or count < 1:
-        raise InvalidSurfaceError(f"number of {what} must be a positive integer, got {count!r}")
-    return lo, hi
+    if hi > REACH * robot.length_scale:
+        raise InvalidSurfaceError(f"rho1 range ({lo:g}, {hi:g}] reaches beyond the supported {REACH:g} L = {REACH * robot.length_scale:.4g}")
+    count(number, f"number of {what}", 1, limit, InvalidSurfaceError)
+    return float(lo), float(hi)
 
 
 def slice_levels(rho1_range, n):
@@ -124,6 +127,9 @@ def mesh(robot, rho1_range=None, levels=100, grid=128):
     marching_cubes = _optional("skimage.measure").marching_cubes
     robot = Robot.of(robot)
     lo, hi = check_range(robot, rho1_range, levels, "levels")
+    grid = count(grid, "angle samples per turn", 8, MAX_GRID, InvalidSurfaceError)
+    if levels * (grid + 1) ** 2 > MAX_CELLS:
+        raise InvalidSurfaceError(f"{levels} levels x {grid + 1}^2 samples is above the supported {MAX_CELLS:g} grid points (memory)")
     r = slice_levels((lo, hi), levels)
     angles = np.linspace(-np.pi, np.pi, grid + 1)  # closed: the last sample repeats the first
     R, T, A = np.meshgrid(r, angles, angles, indexing="ij")
@@ -147,7 +153,7 @@ def trace_levels(robot, levels, workers=None, progress=False):
     bar = dict(total=len(levels), desc="slices", unit="slice", disable=not progress)
     if workers <= 1 or len(levels) < 20:
         return [trace(robot, r) for r in tqdm(levels, **bar)]
-    with concurrent.futures.ProcessPoolExecutor(workers) as pool:
+    with threads.pool(workers) as pool:
         task = functools.partial(threads.call_single, trace, robot)
         traced = list(tqdm(pool.map(task, levels, chunksize=max(1, len(levels) // (8 * workers))), **bar))
     return traced

@@ -28,8 +28,9 @@ from scipy import ndimage
 
 from .angles import wrap
 from .boxes import check_margin
+from .certify import InvalidBoxError, check_box
 from .certify import box as certify_box
-from .certify import check_box
+from .checks import count, require
 from .distance import exact_distance
 from .kinematics import direct_kinematics, leg_lengths
 from .model import Robot
@@ -37,6 +38,11 @@ from .pattern_search import hooke_jeeves
 
 CERTIFY_BUDGET = 100_000  # sub-boxes for the joint box's certificate
 GRID = 128  # voxels per axis: the mesh volume converges to the Monte Carlo one within 2% here
+MIN_GRID, MAX_GRID = 8, 256  # 256^3 voxels take about 2 GB of arrays
+MAX_SAMPLES = 10**7  # Monte Carlo samples per component (8 float64 per sample)
+# Whether each component has one aspect, from the box's certificate: a certified box has no
+# singular pose; a refuted one has a verified sign change of det A between two poses of its image.
+PROVED_CONSTANT = {"certified": True, "refuted": False, "undecided": None}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -66,7 +72,7 @@ class Image:
     center: tuple
     half_widths: tuple
     components: list
-    aspects_constant: bool
+    aspects_constant: bool  # proved: True (box certified), False (refuted: a sign change of det A in it), None (undecided)
     grid: tuple  # (x, y, alpha) axes
     box_status: str  # the joint box's certificate: "certified", "refuted" or "undecided"
 
@@ -111,11 +117,14 @@ def _label_periodic(mask):
 def image(robot, center, half_widths, grid=GRID, samples=200_000, seed=0):
     """The components of the image of the box center +/- half_widths (see the module docstring).
 
-    robot : Robot or Manipulator; grid : voxels per axis; samples : Monte Carlo samples per
-    component; seed : of the Monte Carlo samples.
+    robot : Robot or Manipulator; grid : voxels per axis (MIN_GRID to MAX_GRID); samples :
+    Monte Carlo samples per component (1 to MAX_SAMPLES); seed : of the Monte Carlo samples.
     """
     robot = Robot.of(robot)
-    c, h = check_box(center, half_widths)
+    c, h = check_box(center, half_widths, robot)
+    grid = count(grid, "grid", MIN_GRID, MAX_GRID, InvalidBoxError)
+    samples = count(samples, "samples", 1, MAX_SAMPLES, InvalidBoxError)
+    require("skimage", purpose="the workspace image")
     x, y, a = _axes(c, h, grid)
     X, Y, A = np.meshgrid(x, y, a, indexing="ij")
     poses = np.stack([X, Y, A], axis=-1)
@@ -127,14 +136,13 @@ def image(robot, center, half_widths, grid=GRID, samples=200_000, seed=0):
         labels = _merge_to_branches(robot, c, labels, n, (x, y, a), det)
     rng = np.random.default_rng(seed)
     steps = (x[1] - x[0], y[1] - y[0], a[1] - a[0])
-    comps, constant = [], True
+    comps = []
     for k in range(1, labels.max() + 1):
         cells = labels == k
-        signs = np.unique(np.sign(det[cells]))
-        constant &= len(signs) == 1
-        comps.append(_component(robot, c, h, g, cells, (x, y, a), steps, int(signs[0]), rng, samples))
+        sign = int(np.sign(np.sum(np.sign(det[cells])))) or 1  # the majority; the only one when certified
+        comps.append(_component(robot, c, h, g, cells, (x, y, a), steps, sign, rng, samples))
     comps.sort(key=lambda comp: -comp.volume)
-    return Image(tuple(c), tuple(h), comps, bool(constant), (x, y, a), free)
+    return Image(tuple(c), tuple(h), comps, PROVED_CONSTANT[free], (x, y, a), free)
 
 
 def _merge_to_branches(robot, center, labels, n, axes, det):
@@ -263,7 +271,8 @@ def _regular_disc(cells, axes):
 def verify_regular(robot, center, half_widths, component, samples=5000, seed=1):
     """Fraction of sampled poses of the regular box and disc that map into the joint box with the aspect."""
     robot = Robot.of(robot)
-    c, h = check_box(center, half_widths)
+    c, h = check_box(center, half_widths, robot)
+    samples = count(samples, "samples", 1, MAX_SAMPLES, InvalidBoxError)
     rng = np.random.default_rng(seed)
     lo = np.array([b[0] for b in component.regular_box])
     hi = np.array([b[1] for b in component.regular_box])

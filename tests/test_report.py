@@ -219,7 +219,7 @@ def test_other_robot_without_tex_says_how_to_get_it(other_robot):
     (["--q0", "1", "2"], "3 numbers per centre"),
     (["--q0", "1", "1", "60"], "no assembly mode"),  # rho3 > rho1 + |A1A3| + d3: unreachable
     (["--q0", "-1", "20", "20"], "centre"),
-    (["--out", "/proc/rprsym-report"], "cannot write the report"),
+    (["--out", "/proc/rprsym-report"], "cannot write report folder /proc/rprsym-report"),
 ])
 def test_bad_reproduce_input_is_one_line_and_exit_2(capsys, argv, needle):
     code = main(["reproduce", *argv])

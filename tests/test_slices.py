@@ -12,6 +12,7 @@ from scipy.spatial import cKDTree
 from rprsym import Manipulator, Robot, direct_kinematics_batch, kinematics, slices, surface, trigpoly
 from rprsym.angles import wrap
 from rprsym.cli import main
+from rprsym.output import InvalidOutputError
 
 from conftest import manipulators
 
@@ -161,7 +162,7 @@ def test_surface_mesh_vertices_are_on_the_surface(tmp_path):
 
 @pytest.mark.parametrize(
     "kwargs, message",
-    [({"rho1_range": (10.0, 5.0)}, "non-empty"), ({"rho1_range": (3.0, 3.0)}, "non-empty"), ({"slices": 0}, "positive integer")],
+    [({"rho1_range": (10.0, 5.0)}, "non-empty"), ({"rho1_range": (3.0, 3.0)}, "non-empty"), ({"slices": 0}, "must be >= 1")],
 )
 def test_bad_surface_requests_are_rejected(kwargs, message):
     with pytest.raises(surface.InvalidSurfaceError, match=message):
@@ -169,8 +170,8 @@ def test_bad_surface_requests_are_rejected(kwargs, message):
 
 
 def test_unknown_mesh_suffix_is_rejected():
-    with pytest.raises(surface.InvalidSurfaceError, match="unknown mesh format"):
-        surface.check_mesh_path("surface.dxf")
+    with pytest.raises(InvalidOutputError, match=r"unknown format '\.dxf' for surface\.dxf: use \.obj, \.ply, \.stl"):
+        surface.mesh_path("surface.dxf")
 
 
 def test_slice_cli_json_and_plot(capsys, tmp_path):
@@ -187,10 +188,10 @@ def test_slice_cli_json_and_plot(capsys, tmp_path):
     "argv, message",
     [
         (["slice", "0"], "rho1 = 0.0 must be finite and > 0"),
-        (["slice", "17", "--plot", "x.jpg"], "unknown figure format"),
+        (["slice", "17", "--plot", "x.jpg"], "unknown format '.jpg' for x.jpg"),
         (["surface", "--rho1-min", "9", "--rho1-max", "2"], "non-empty"),
         (["surface", "--slices", "0"], "must be >= 1"),
-        (["surface", "--mesh", "out.dxf"], "unknown mesh format"),
+        (["surface", "--mesh", "out.dxf"], "unknown format '.dxf' for out.dxf"),
     ],
 )
 def test_slice_and_surface_cli_errors(capsys, argv, message):

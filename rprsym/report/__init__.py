@@ -14,26 +14,34 @@ import os
 import pathlib
 import time
 
-from ..errors import RprsymError
+from .. import output
 from ..jsonable import dumps
 from ..model import Robot
 from . import compute, document, figures, render, results
 
-
-class ReportError(RprsymError, ValueError):
-    """The report cannot be written where asked."""
+FILES = ("results.json", "report.tex", "report.pdf", "index.html", "timings.json", "surface.ply")
 
 
 @dataclasses.dataclass(frozen=True)
 class Outcome:
-    """What `reproduce` wrote: the directory, the results dictionary, the timings and the PDF
-    (None when no TeX engine was found; `pdf_message` then says how to get one)."""
+    """What `reproduce` wrote: the directory, the files it wrote there (relative paths, sorted), the
+    results dictionary, the timings and the PDF (None when it was not built; `pdf_message` then says why)."""
 
     directory: pathlib.Path
+    files: tuple
     results: dict
     timings: dict
     pdf: pathlib.Path
     pdf_message: str
+
+
+def check_directory(out):
+    """The report directory and every file it will hold, checked before the work (InvalidOutputError)."""
+    out = output.directory(out, "report folder")
+    for name in FILES:
+        output.file(out / name, what="report file")
+    output.directory(out / "figures", "figure folder")
+    return out
 
 
 def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, pdf=True):
@@ -41,16 +49,15 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
 
     q0s : optional initial centres of the cube searches (default: the paper's Q0 of Examples
     1 and 2, scaled to the robot's size).  workers : processes of the pool (rprsym.threads.count()).
-    pdf : compile report.pdf when a TeX engine is present.
+    pdf : compile report.pdf when a TeX engine is present.  Every file is written atomically
+    (a failed or interrupted run leaves the earlier files whole); a report.pdf of an earlier run
+    that this run does not rebuild is removed, so it cannot be mistaken for this run's.
     """
     start = time.perf_counter()
     robot = Robot.of(robot) if robot is not None else Robot.paper()
-    out = pathlib.Path(out)
     p = compute.plan(robot, q0s)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ReportError(f"cannot write the report to {out}: {exc.strerror}") from None
+    out = check_directory(out)
+    out.mkdir(parents=True, exist_ok=True)
     drawer = figures.Drawer(p, out / "figures")
     raw, task_seconds, compute_wall = compute.run(p, workers, progress, on_result=drawer)
     t = time.perf_counter()
@@ -59,8 +66,8 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
     res = {**results.collect(p, raw, engine), "figures": sorted(drawer.names)}
     title = document.title(res)
     blocks = document.blocks(res)
-    (out / "results.json").write_text(dumps(res))
-    (out / "report.tex").write_text(render.latex(title, res, blocks))
+    output.write_text(out / "results.json", dumps(res))
+    output.write_text(out / "report.tex", render.latex(title, res, blocks))
     interactive = figures.interactive(p, raw)
     write_wall = time.perf_counter() - t
     pdf_path, message, latex_wall = None, None, None
@@ -68,13 +75,18 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
         t = time.perf_counter()
         pdf_path = render.compile_pdf(out)
         latex_wall = time.perf_counter() - t
-    elif pdf:
-        message = render.TEX_HINT
+    else:
+        message = render.TEX_HINT if pdf else "report.pdf not built (not asked for)"
+        if (out / "report.pdf").exists():
+            (out / "report.pdf").unlink()
+            message += "; removed the report.pdf of an earlier run"
     timings = {
         "total": time.perf_counter() - start - (latex_wall or 0.0), "compute": compute_wall, "figures": drawer.seconds, "write": write_wall,
         "latex": f"{latex_wall:.1f} s" if latex_wall is not None else "not run", "cpus": os.cpu_count(),
         "tasks": sorted(((" ".join(k), v) for k, v in task_seconds.items()), key=lambda kv: -kv[1]),
     }
-    (out / "index.html").write_text(render.html(title, res, blocks, interactive, timings, pdf_path is not None))
-    (out / "timings.json").write_text(json.dumps(timings, indent=1, sort_keys=True) + "\n")
-    return Outcome(out, res, timings, pdf_path, message)
+    output.write_text(out / "index.html", render.html(title, res, blocks, interactive, timings, pdf_path is not None))
+    output.write_text(out / "timings.json", json.dumps(timings, indent=1, sort_keys=True) + "\n")
+    written = [name for name in FILES if name != "report.pdf" or pdf_path is not None]
+    written += [f"figures/{name}.{suffix}" for name in drawer.names for suffix in ("png", "pdf")]
+    return Outcome(out, tuple(sorted(written)), res, timings, pdf_path, message)

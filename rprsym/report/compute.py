@@ -160,7 +160,7 @@ def run(p, workers=None, progress=True, on_result=None):
     total = len(jobs) + 3 * len(p.examples)
     results, seconds = {}, {}
     start = time.perf_counter()
-    with concurrent.futures.ProcessPoolExecutor(threads.count(workers)) as pool, \
+    with threads.pool(threads.count(workers)) as pool, \
             tqdm(total=total, desc="reproduce", unit="task", disable=not progress) as bar:
         pending = {pool.submit(_timed, fn, *args): key for key, fn, args in jobs}
         while pending:

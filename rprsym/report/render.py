@@ -4,6 +4,7 @@ import os
 import pathlib
 import shutil
 import subprocess
+import tempfile
 
 import jinja2
 from markupsafe import Markup
@@ -57,21 +58,23 @@ def tex_engine():
 
 
 def compile_pdf(directory):
-    """latexmk (or pdflatex twice) on report.tex in `directory`; the PDF's bytes depend only on the
-    .tex and the figures (no dates, no trailer ID; SOURCE_DATE_EPOCH honoured, 0 by default)."""
+    """latexmk (or pdflatex twice) on report.tex in `directory`, built in a temporary folder there
+    and moved into place only when it succeeded (a failed compile leaves no report.pdf and no
+    auxiliary files).  The PDF's bytes depend only on the .tex and the figures (no dates, no
+    trailer ID; SOURCE_DATE_EPOCH honoured, 0 by default)."""
     directory = pathlib.Path(directory)
     env = {**os.environ, "SOURCE_DATE_EPOCH": os.environ.get("SOURCE_DATE_EPOCH", "0"), "FORCE_SOURCE_DATE": "1"}
-    flags = ["-interaction=nonstopmode", "-halt-on-error"]
-    if shutil.which("latexmk"):
-        commands = [["latexmk", "-pdf", "-quiet", f"-pdflatex=pdflatex {' '.join(flags)} %O %S", "report.tex"]]
-    else:
-        commands = [["pdflatex", *flags, "report.tex"]] * 2
-    for command in commands:
-        done = subprocess.run(command, cwd=directory, env=env, capture_output=True, text=True, check=False)
-        if done.returncode != 0:
-            raise LatexError(f"pdflatex failed on {directory / 'report.tex'}: {_first_error(directory / 'report.log')}")
-    for suffix in (".aux", ".log", ".out", ".fls", ".fdb_latexmk"):
-        (directory / f"report{suffix}").unlink(missing_ok=True)
+    with tempfile.TemporaryDirectory(prefix=".latex-", dir=directory) as build:
+        flags = ["-interaction=nonstopmode", "-halt-on-error", f"-output-directory={build}"]
+        if shutil.which("latexmk"):
+            commands = [["latexmk", "-pdf", "-quiet", f"-outdir={build}", f"-pdflatex=pdflatex {' '.join(flags)} %O %S", "report.tex"]]
+        else:
+            commands = [["pdflatex", *flags, "report.tex"]] * 2
+        for command in commands:
+            done = subprocess.run(command, cwd=directory, env=env, capture_output=True, text=True, check=False)
+            if done.returncode != 0:
+                raise LatexError(f"pdflatex failed on {directory / 'report.tex'}: {_first_error(pathlib.Path(build) / 'report.log')}")
+        os.replace(pathlib.Path(build) / "report.pdf", directory / "report.pdf")
     return directory / "report.pdf"
 
 

@@ -10,7 +10,8 @@ import platform
 
 import numpy as np
 
-from .. import __version__, examples, kernels
+from .. import examples, kernels
+from ..version import __version__
 from ..jsonable import plain
 from . import compute
 
