@@ -95,6 +95,7 @@ def joint_limits(center, half_widths):
 def check_margin(robot, margin):
     """The security margin s (length unit): MARGIN x L by default; InvalidCubeError unless a
     finite number in [0, MAX_MARGIN x L] (any real: int, float, NumPy scalar; not a bool)."""
+    robot = Robot.of(robot)
     if margin is None:
         return MARGIN * robot.length_scale
     s = number(margin, "margin s", InvalidCubeError)

@@ -33,7 +33,8 @@ def number(value, name, error=InvalidValueError):
     try:
         out = float(value)
     except OverflowError:
-        raise error(f"{name} = {value!r} is out of range (magnitudes up to {MAX_LENGTH:g})") from None
+        digits = str(abs(int(value)))  # only an int too large for a float lands here
+        raise error(f"{name} = {digits[:3]}...{digits[-3:]} ({len(digits)} digits) is out of range (magnitudes up to {MAX_LENGTH:g})") from None
     if not math.isfinite(out):
         raise error(f"{name} = {value!r} is not finite")
     return out

@@ -235,16 +235,29 @@ def box_payload(b):
             "certificate": plain(b.certificate), "distance_status": b.distance.status, "optimizer": b.optimizer, "shape": b.shape}
 
 
+# The options of `box` that only one optimizer reads: given to another, they would be silently ignored.
+OPTIMIZER_OPTIONS = {"step": "hooke-jeeves", "reduction": "hooke-jeeves", "final_step": "hooke-jeeves", "method": "hooke-jeeves",
+                     "tolerance": "global", "budget": "global", "inside": "global"}
+
+
+def _optimizer_options(args):
+    """The optimizer-specific options given (the others keep the API's defaults), checked against --optimizer."""
+    given = {name: getattr(args, name) for name in OPTIMIZER_OPTIONS if getattr(args, name) is not None and getattr(args, name) is not False}
+    for name in given:
+        if args.optimizer != OPTIMIZER_OPTIONS[name]:
+            raise UsageError(f"--{name.replace('_', '-')} applies to --optimizer {OPTIMIZER_OPTIONS[name]}, not {args.optimizer}")
+    return given
+
+
 def cmd_box(args):
     from . import boxes
 
     m = _robot(args)
     start = [args.q1, args.q2, args.q3]
     bounds = _joint_range(args)
+    options = _optimizer_options(args)
     if args.shape == "cube":
-        b = boxes.optimize_cube(m, start, optimizer=args.optimizer, method=args.method, margin=args.margin, step=args.step,
-                                reduction=args.reduction, final_step=args.final_step, bounds=bounds, inside=args.inside,
-                                tolerance=args.tolerance, budget=args.budget)
+        b = boxes.optimize_cube(m, start, optimizer=args.optimizer, margin=args.margin, bounds=bounds, **options)
     elif args.optimizer == "ascent":
         b = boxes.optimize_box(m, start, margin=args.margin, bounds=bounds)
     else:
@@ -441,11 +454,11 @@ def build_parser():
                    help="joint range of the centre: LO HI for every leg, or LO1 HI1 LO2 HI2 LO3 HI3 (default [0.2 L, 2.5 L])")
     p.add_argument("--inside", action="store_true", help="global: the whole cube must lie inside the range")
     p.add_argument("--tolerance", type=_number, help="global: the gap to prove (default L / 10000)")
-    p.add_argument("--budget", type=_positive_int, default=100_000, help="global: boxes of centres before 'undecided'")
-    p.add_argument("--method", choices=["exact", "sampled"], default="exact", help="distance for Hooke-Jeeves")
+    p.add_argument("--budget", type=_positive_int, help="global: boxes of centres before 'undecided' (default 100000)")
+    p.add_argument("--method", choices=["exact", "sampled"], help="distance for Hooke-Jeeves (default exact)")
     p.add_argument("--margin", type=_number, help="security value s of Eq. (9) (default L / 200, L the robot's length scale)")
     p.add_argument("--step", type=_number, help="Hooke-Jeeves initial step (default L / 20)")
-    p.add_argument("--reduction", type=_number, default=0.5, help="Hooke-Jeeves step reduction factor (default 0.5)")
+    p.add_argument("--reduction", type=_number, help="Hooke-Jeeves step reduction factor (default 0.5)")
     p.add_argument("--final-step", type=_number, help="Hooke-Jeeves final step (default L / 20000)")
     p.set_defaults(func=cmd_box)
 

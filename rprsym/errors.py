@@ -9,7 +9,7 @@ class InvalidGeometryError(RprsymError, ValueError):
     """A manipulator geometry that is not a valid 3-RPR robot (the message names the value)."""
 
 
-class GeometryFileError(RprsymError):
+class GeometryFileError(RprsymError, ValueError):
     """A geometry TOML file that cannot be read: missing, malformed, or with missing or unknown keys."""
 
 

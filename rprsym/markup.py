@@ -13,12 +13,13 @@ import re
 
 from .errors import RprsymError
 
-MATH = re.compile(r"\$([^$]+)\$")
+MATH = re.compile(r"(?<!\\)\$([^$]*[^$\\])\$")  # an escaped \$ is a dollar sign, not math
 EQUATION = re.compile(r"\\begin\{equation\}(?:\\label\{[^}]*\})?\s*(.*?)\s*\\end\{equation\}", re.S)
 COMMANDS = {"emph": "em", "textbf": "strong", "texttt": "code"}
 LONG_FORMULA = 160  # characters of LaTeX beyond which a display formula is set as breakable text math
 TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_", "{": r"\{", "}": r"\}",
                "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
+TEX_SPECIAL_CHAR = {tex: char for char, tex in TEX_SPECIAL.items()}
 
 
 def vector(v, digits=4):
@@ -31,9 +32,18 @@ def printed(v):
     return "(" + ", ".join(f"{x:g}" for x in v) + ")" if isinstance(v, (list, tuple)) else f"{v:g}"
 
 
+# pdflatex with T1 + utf8 sets Latin-1 and these; any other character stops the compile.
+TEX_TYPESET = frozenset(map(chr, range(0x20, 0x7F))) | frozenset(map(chr, range(0xA0, 0x100))) | frozenset("\u2013\u2014\u2018\u2019\u201c\u201d")
+
+
 def escape_tex(text):
-    """Plain text (a robot's name, a version string) made literal for LaTeX."""
+    """Plain text (a robot's name, a version string) made literal for the markup (and so for LaTeX)."""
     return "".join(TEX_SPECIAL.get(ch, ch) for ch in str(text))
+
+
+def _typesettable(text):
+    """A character pdflatex cannot set is printed as its code point, [U+03A9], rather than failing the build."""
+    return "".join(ch if ch in TEX_TYPESET or ch in "\n\t" else f"[U+{ord(ch):04X}]" for ch in text)
 
 
 def _breakable(formula):
@@ -49,7 +59,7 @@ def to_latex(text):
             return match.group(0)
         return "\\begin{flushleft}\\hspace*{2em}$\\displaystyle " + _breakable(body) + "$\\end{flushleft}"
 
-    text = EQUATION.sub(display, text)
+    text = EQUATION.sub(display, _typesettable(text))
     return MATH.sub(lambda m: "$" + _breakable(m.group(1)) + "$", text)
 
 
@@ -104,10 +114,17 @@ def _math_to_text(match):
 
 
 def to_text(text):
-    """Markup -> plain text: math without its markup ($Q_0$ -> Q0), commands dropped, ASCII quotes."""
+    """Markup -> plain text: math without its markup ($Q_0$ -> Q0), commands dropped, ASCII quotes,
+    escaped specials (\\%, \\{, \\textbackslash{}) back to their characters."""
+    held = {}
+    for tex in TEX_SPECIAL.values():
+        held[tex] = chr(0xE000 + len(held))  # private-use placeholders survive the stripping of commands and braces
+        text = text.replace(tex, held[tex])
     out = MATH.sub(_math_to_text, text)
     out = re.sub(r"\\(?:" + "|".join(COMMANDS) + r")\{([^{}]*)\}", r"\1", out)
-    for tex, char in ((r"\quad ", "  "), ("---", "-"), ("--", "-"), ("~", " "), (r"\%", "%"), (r"\&", "&"), (r"\_", "_"),
-                      (r"\#", "#"), (r"\$", "$"), ("``", '"'), ("''", '"')):
+    for tex, char in ((r"\quad ", "  "), ("---", "-"), ("--", "-"), ("~", " "), ("``", '"'), ("''", '"')):
         out = out.replace(tex, char)
-    return re.sub(r"\\[a-zA-Z]+\s?", "", out).replace("{", "").replace("}", "")
+    out = re.sub(r"\\[a-zA-Z]+\s?", "", out).replace("{", "").replace("}", "")
+    for tex, placeholder in held.items():
+        out = out.replace(placeholder, TEX_SPECIAL_CHAR[tex])
+    return out

@@ -28,6 +28,7 @@ def _environment(latex):
                                  comment_end_string="=))", trim_blocks=True, lstrip_blocks=True, autoescape=False,
                                  undefined=jinja2.StrictUndefined, keep_trailing_newline=True)
         env.filters["tex"] = markup.to_latex
+        env.filters["literal"] = lambda text: markup.to_latex(markup.escape_tex(text))  # plain text, e.g. the PDF's title
     else:
         env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), autoescape=True, trim_blocks=True, lstrip_blocks=True,
                                  undefined=jinja2.StrictUndefined, keep_trailing_newline=True)

@@ -1,0 +1,248 @@
+"""The bad-input corpus: every class of bad input ends in one clear line (CLI: exit 2, one stderr
+line naming the value) or a specific RprsymError (API), never a traceback, a NaN or a stale file.
+
+The classes follow issue 13: geometry files, numbers (non-finite, <= 0, beyond the supported
+magnitudes), sizes beyond the stated limits (memory, time), output paths, options the chosen
+method would ignore, usage.  Each case runs before any long work starts, so the corpus is fast.
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from rprsym import Manipulator, Robot, boxes, distance, output, certify, direct_kinematics, direct_kinematics_batch, pattern_search, slices, workspace
+from rprsym.cli import main
+from rprsym.errors import RprsymError
+from rprsym.output import InvalidOutputError
+
+GEOMETRY = "[manipulator]\na2x = {a2x}\na3x = 0\na3y = 10\nd1 = {d1}\nd2 = 16.54\nd3 = {d3}\n{extra}"
+FILES = {
+    "binary.toml": b"\xff\xfe\x00bad",
+    "huge.toml": GEOMETRY.format(a2x="1e300", d1=17.04, d3=20.84, extra=""),
+    "tiny.toml": "[manipulator]\na2x = 15.91e-300\na3x = 0\na3y = 10e-300\nd1 = 17.04e-300\nd2 = 16.54e-300\nd3 = 20.84e-300\n",
+    "digits.toml": GEOMETRY.format(a2x="9" * 400, d1=17.04, d3=20.84, extra=""),
+    "missing.toml": "[manipulator]\na2x = 15.91\na3x = 0\na3y = 10\nd1 = 17.04\nd2 = 16.54\n",
+    "syntax.toml": "[manipulator\n",
+    "triangle.toml": GEOMETRY.format(a2x=15.91, d1=1, d3=40, extra=""),
+    "string.toml": GEOMETRY.format(a2x='"x"', d1=17.04, d3=20.84, extra=""),
+    "control.toml": GEOMETRY.format(a2x=15.91, d1=17.04, d3=20.84, extra='name = "a\\u0007b"\n'),
+    "extra.toml": GEOMETRY.format(a2x=15.91, d1=17.04, d3=20.84, extra="colour = 1\n"),
+    "nan.toml": GEOMETRY.format(a2x="nan", d1=17.04, d3=20.84, extra=""),
+}
+
+
+@pytest.fixture
+def bad(tmp_path, monkeypatch):
+    """A folder of bad geometry files (and a FIFO, a directory), the working directory of the test."""
+    for name, content in FILES.items():
+        (tmp_path / name).write_bytes(content if isinstance(content, bytes) else content.encode())
+    os.mkfifo(tmp_path / "fifo.toml")
+    (tmp_path / "dir.toml").mkdir()
+    (tmp_path / "plot.png").mkdir()
+    (tmp_path / "a-file").write_text("x")
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+GEOMETRY_FILES = [
+    (["--geometry", "/nonexistent.toml"], "cannot read geometry file /nonexistent.toml"),
+    (["--geometry", ""], "geometry file must be a path"),
+    (["--geometry", "binary.toml"], "is not UTF-8 text"),
+    (["--geometry", "huge.toml"], "a2x = 1e+300 is above the supported magnitude"),
+    (["--geometry", "tiny.toml"], "below the supported"),
+    (["--geometry", "digits.toml"], "(400 digits) is out of range"),
+    (["--geometry", "missing.toml"], "[manipulator] is missing d3"),
+    (["--geometry", "syntax.toml"], "malformed TOML"),
+    (["--geometry", "triangle.toml"], "violate the triangle inequality"),
+    (["--geometry", "string.toml"], "a2x must be a number, got 'x'"),
+    (["--geometry", "nan.toml"], "a2x"),
+    (["--geometry", "control.toml"], "printable characters"),
+    (["--geometry", "extra.toml"], "unknown key(s) colour"),
+    (["--geometry", "dir.toml"], "is not a regular file"),
+    (["--geometry", "fifo.toml"], "is not a regular file"),  # reading a FIFO would block forever
+    (["--geometry", "/dev/zero"], "is not a regular file"),  # reading it would exhaust the memory
+]
+
+NUMBERS = [
+    (["ik", "1e300", "1e300", "0"], "has a magnitude above the supported"),
+    (["ik", "nan", "0", "0"], "argument x: not a finite number: 'nan'"),
+    (["ik", "1", "2", "inf"], "argument alpha: not a finite number"),
+    (["ik", "a", "b", "c"], "argument x: not a number: 'a'"),
+    (["dk", "1e150", "1e150", "1e150"], "has a magnitude above the supported"),
+    (["dk", "0", "20", "20"], "has a leg length <= 0"),
+    (["dk", "-1", "20", "20"], "has a leg length <= 0"),
+    (["dk", "20", "20", "1e400"], "not a finite number: '1e400'"),
+    (["slice", "1e300"], "rho1 = 1e+300 is above the supported 10000 L"),
+    (["slice", "0"], "rho1 = 0.0 must be finite and > 0"),
+    (["slice", "17", "--resolution", "1.5"], "not an integer: '1.5'"),
+    (["slice", "17", "--resolution", "0"], "must be >= 1, got 0"),
+    (["surface", "--rho1-max", "1e300"], "reaches beyond the supported 10000 L"),
+    (["surface", "--rho1-min", "9", "--rho1-max", "2"], "non-empty"),
+    (["distance", "35", "25", "45", "--resolution", "0"], "resolution = 0.0 must be a finite length > 0"),
+    (["distance", "35", "25", "45", "--method", "sampled", "--resolution", "nan"], "not a finite number: 'nan'"),
+    (["distance", "0", "25", "45"], "has a leg length <= 0"),
+    (["box", "40", "50", "40", "--margin", "-1"], "margin s = -1.0 must be >= 0"),
+    (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--step", "0"], "step = 0.0 must be a finite length > 0"),
+    (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--reduction", "1.5"], "reduction = 1.5 must be in (0, 1)"),
+    (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--step", "1", "--final-step", "2"], "final step = 2.0 is above"),
+    (["box", "40", "50", "40", "--optimizer", "global", "--tolerance", "0"], "tolerance = 0.0 must be a finite length > 0"),
+    (["box", "40", "50", "40", "--optimizer", "global", "--range", "50", "10", "10", "50", "10", "50"], "empty or inverted"),
+    (["box", "40", "50", "40", "--optimizer", "global", "--range", "1", "2"], "lies outside the joint range"),
+    (["workspace", "--center", "40", "50", "40", "--half-widths", "0", "1", "1"], "must be > 0"),
+    (["workspace", "--center", "40", "50", "40", "--half-widths", "1e300", "1", "1"], "reaches a leg length <= 0"),
+    (["certify", "--center", "1e300", "1e300", "1e300", "--half-widths", "1e299", "1e299", "1e299"], "magnitude above the supported"),
+    (["certify", "--center", "40", "50", "40", "--half-widths", "-1", "1", "1"], "must be > 0"),
+    (["sweep", "--param", "d1=inf:1:2"], "d1 must be finite"),
+    (["sweep", "--param", "d1=2:1:2"], "empty range"),
+    (["sweep", "--param", "d1=1:2:2.5"], "must be a whole number"),
+    (["sweep", "--param", "d1=1:2:2", "--margin-fraction", "0"], "margin fraction = 0.0 must be > 0"),
+    (["sweep", "--param", "d1=1:2:2", "--tolerance-fraction", "2"], "tolerance fraction = 2.0 is above"),
+    (["reproduce", "--q0", "nan", "20", "20"], "not a finite number"),
+    (["reproduce", "--q0", "-1", "20", "20"], "has a leg length <= 0"),
+    (["reproduce", "--q0", "1", "1", "60"], "has no assembly mode"),
+]
+
+LIMITS = [  # requests that would exhaust the memory or run for hours: refused up front, the limit named
+    (["slice", "17", "--resolution", "100000"], "above the limit 1000"),
+    (["surface", "--slices", "100000000"], "above the limit 5000"),
+    (["distance", "35", "25", "45", "--method", "sampled", "--resolution", "1e-3"], "below the supported 0.0005 L"),
+    (["distance", "1e6", "1e6", "1e6"], "magnitude above the supported"),
+    (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--step", "1e100"], "above the supported 1 L"),
+    (["box", "40", "50", "40", "--margin", "1e100"], "above the supported 10 L"),
+    (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--final-step", "1e-300"], "below the supported 1e-09 L"),
+    (["workspace", "--center", "40", "50", "40", "--half-widths", "1", "1", "1", "--grid", "100000"], "above the limit 256"),
+    (["workspace", "--center", "40", "50", "40", "--half-widths", "1", "1", "1", "--grid", "2"], "must be >= 8"),
+    (["certify", "--center", "40", "50", "40", "--half-widths", "1", "1", "1", "--budget", "1000000000000"], "above the limit 100000000"),
+    (["sweep", "--param", "d1=1:2:1000000000"], "above the limit 10000"),
+    (["sweep", "--param", "d1=1:2:200", "--param", "d2=1:2:200"], "above the limit 10000"),
+]
+
+OUTPUT_PATHS = [
+    (["slice", "17", "--plot", "x.jpg"], "unknown format '.jpg' for x.jpg: use .pdf, .png, .svg"),
+    (["slice", "17", "--plot", "/proc/x.png"], "cannot write figure /proc/x.png"),
+    (["slice", "17", "--plot", "a-file/x.png"], "under a-file: it is a file"),
+    (["slice", "17", "--plot", "dir.toml"], "unknown format"),
+    (["slice", "17", "--plot", "plot.png"], "figure plot.png: it is a directory"),
+    (["slice", "17", "--plot", ""], "figure must be a path"),
+    (["surface", "--mesh", "out.dxf"], "unknown format '.dxf'"),
+    (["surface", "--mesh", "half.ply", "--points", "/proc/p.npz"], "cannot write"),
+    (["surface", "--points", "p.txt"], "unknown format '.txt' for p.txt: use .npz"),
+    (["workspace", "--center", "40", "50", "40", "--half-widths", "1", "1", "1", "--plot", "x.gif"], "unknown format '.gif'"),
+    (["sweep", "--param", "d1=1:2:2", "--out", "a-file"], "it is a file"),
+    (["sweep", "--param", "d1=1:2:2", "--out", "/proc/x"], "cannot write sweep folder /proc/x"),
+    (["reproduce", "--out", "/proc/rep"], "cannot write report folder /proc/rep"),
+    (["reproduce", "--out", "a-file"], "it is a file"),
+    (["reproduce", "--out", ""], "report folder must be a path"),
+]
+
+USAGE = [
+    (["nosuchcommand"], "invalid choice"),
+    (["dk"], "the following arguments are required"),
+    (["ik", "1", "2"], "required: alpha"),
+    (["derive", "--geometry", "x.toml"], "unrecognized arguments"),  # derive reads no robot
+    (["box", "40", "50", "40", "--step", "2"], "--step applies to --optimizer hooke-jeeves, not ascent"),
+    (["box", "40", "50", "40", "--optimizer", "global", "--reduction", "0.7"], "--reduction applies to --optimizer hooke-jeeves"),
+    (["box", "40", "50", "40", "--inside"], "--inside applies to --optimizer global"),
+    (["box", "40", "50", "40", "--shape", "box", "--optimizer", "global"], "--shape box takes --optimizer ascent"),
+    (["workspace", "--center", "40", "50", "40", "--half-widths", "1", "1"], "expected 3 arguments"),
+    (["sweep", "--param", "d1=1:2"], "must look like name=start:stop:count"),
+    (["sweep", "--param", "zz=1:2:2"], "unknown parameter 'zz'"),
+    (["sweep", "--param", "d1=1:2:2", "--param", "d1=1:2:2"], "given twice"),
+    (["sweep", "--param", "d1=1:2:2", "--workers", "0"], "must be >= 1, got 0"),
+    (["reproduce", "--q0", "1", "2"], "3 numbers per centre, got 2"),
+]
+
+
+def _one_line(capsys, argv, needle):
+    code = main(argv)
+    out, err = capsys.readouterr()
+    assert (code, err.count("\n")) == (2, 1), err
+    assert err.startswith("rprsym: error: ") and needle in err, err
+    return out
+
+
+@pytest.mark.parametrize("argv, needle", GEOMETRY_FILES, ids=[a[1] for a, _ in GEOMETRY_FILES])
+def test_bad_geometry_files(bad, capsys, argv, needle):
+    _one_line(capsys, ["dk", "20", "20", "20", *argv], needle)
+
+
+@pytest.mark.parametrize("argv, needle", NUMBERS + LIMITS + USAGE, ids=[" ".join(a) for a, _ in NUMBERS + LIMITS + USAGE])
+def test_bad_numbers_limits_and_usage(bad, capsys, argv, needle):
+    _one_line(capsys, argv, needle)
+
+
+@pytest.mark.parametrize("argv, needle", OUTPUT_PATHS, ids=[" ".join(a) for a, _ in OUTPUT_PATHS])
+def test_bad_output_paths_are_refused_before_the_work_and_leave_nothing(bad, capsys, argv, needle):
+    before = set(os.listdir(bad))
+    _one_line(capsys, argv, needle)
+    assert set(os.listdir(bad)) == before  # no half-written mesh, no sweep.csv, no report folder
+
+
+def test_examples_reads_the_geometry_it_is_given(bad, capsys):
+    _one_line(capsys, ["examples", "--geometry", "/nonexistent.toml"], "cannot read geometry file")
+
+
+def test_an_unreachable_joint_vector_is_a_result_not_an_error(capsys):
+    # rho3 > rho1 + |A1A3| + d3: no pose closes the loop; that is an answer (no assembly mode).
+    assert main(["dk", "1", "1", "60", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["solutions"] == []
+
+
+def test_distance_at_a_singular_point_is_zero_not_an_error(capsys):
+    # The witness `distance 35 25 45` prints: a point of the surface (issue 13, point 4).
+    assert main(["distance", "29.765982281161367", "30.234017718838626", "39.76598228116138", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["distance"] < 1e-6 * Robot.paper().length_scale
+
+
+def test_a_broken_pipe_is_quiet():
+    # `rprsym dk ... --json | head -c 1`: the reader goes away; no traceback, exit 141 like a shell pipeline.
+    proc = subprocess.run(f"{sys.executable} -m rprsym dk 20 25 30 --json | head -c 1 >/dev/null; exit ${{PIPESTATUS[0]}}",
+                          shell=True, executable="/bin/bash", capture_output=True, text=True, timeout=60)
+    assert "Traceback" not in proc.stderr and proc.returncode in (0, 141), proc.stderr
+
+
+M = Manipulator.paper()
+API = [
+    (lambda: direct_kinematics(M, "abc"), "joint vector"),
+    (lambda: direct_kinematics(M, {"a": 1}), "joint vector"),
+    (lambda: direct_kinematics(M, [1 + 2j, 20, 20]), "joint vector"),
+    (lambda: direct_kinematics(M, [True, True, True]), "joint vector"),
+    (lambda: direct_kinematics(M, None), "joint vector"),
+    (lambda: direct_kinematics(None, [20, 20, 20]), "a Robot or a Manipulator, got NoneType"),
+    (lambda: direct_kinematics(M, [20, 20]), "joint vector"),
+    (lambda: direct_kinematics_batch(M, [[20, 20, 20]], threads=-1), "threads"),
+    (lambda: Manipulator.from_toml(None), "geometry file"),
+    (lambda: Manipulator(1e300, 0, 10, 17.04, 16.54, 20.84), "a2x"),
+    (lambda: Manipulator(15.91, 0, 10, 17.04, 16.54, float("nan")), "d3"),
+    (lambda: Manipulator(15.91, 0, 10, 17.04, 16.54, "20"), "d3"),
+    (lambda: distance.distance(M, [35, 25, 45], method="sampled", resolution=float("nan")), "resolution"),
+    (lambda: boxes.check_margin(M, True), "margin"),
+    (lambda: certify.box(M, [40, 50, 40], [1, 1, 1], max_boxes=float("nan")), "max_boxes"),
+    (lambda: certify.box(M, [1e300] * 3, [1e299] * 3), "magnitude"),
+    (lambda: pattern_search.hooke_jeeves(lambda x: 0.0, [1.0, 1.0, 1.0], step=float("nan"), final_step=1e-3), "step"),
+    (lambda: workspace.image(M, [40, 50, 40], [1, 1, 1], grid=0), "grid"),
+    (lambda: workspace.image(M, [40, 50, 40], [1, 1, 1], samples=0), "samples"),
+    (lambda: slices.regions(slices.trace(M, 17.0), resolution=0), "resolution"),
+]
+
+
+@pytest.mark.parametrize("call, needle", API, ids=[f"api{i}" for i in range(len(API))])
+def test_bad_api_calls_raise_a_specific_error_naming_the_value(call, needle):
+    with pytest.raises(RprsymError, match=needle) as info:
+        call()
+    assert isinstance(info.value, (ValueError, TypeError))
+
+
+def test_numpy_scalars_are_numbers():
+    assert boxes.check_margin(M, np.float32(0.1)) == pytest.approx(0.1)
+    assert len(direct_kinematics(M, np.array([20, 25, 30], dtype=np.int64))) >= 2
+
+
+def test_a_failed_write_is_a_clear_error():
+    with pytest.raises(InvalidOutputError, match="cannot write /proc/rprsym-test.txt"):
+        output.write_text("/proc/rprsym-test.txt", "x")
