@@ -392,8 +392,8 @@ def cmd_sweep(args):
         x, y = list(params)
         plots.save(plots.sweep_map(rows, x, y, base), f"{args.out}/sweep_map.png")
     names = list(params)
-    table_rows = [tuple(r[n] for n in names) + (r["status"], r["half_width"] if r["half_width"] != "" else "",
-                  float(r["seconds"]), r["reason"][:60]) for r in rows]
+    table_rows = [tuple(r[n] for n in names) + (r["status"], "" if r["half_width"] is None else r["half_width"],
+                  r["seconds"], r["reason"][:60]) for r in rows]
     text = table(names + ["status", "half-width", "seconds", "reason"], table_rows)
     _emit(args, {"rows": rows, "parameters": params, "backend": args.backend}, text)
     return 0

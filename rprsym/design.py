@@ -29,6 +29,7 @@ import csv
 import dataclasses
 import hashlib
 import json
+import logging
 import os
 import time
 
@@ -140,7 +141,7 @@ def evaluate(point, settings=Settings(), base=None):
 
 
 def _evaluate(point, settings, base):
-    row = {k: point.get(k, "") for k in PARAMETERS}
+    row = {k: point.get(k) for k in PARAMETERS}  # None (JSON null, an empty CSV cell): not swept
     start = time.perf_counter()
     try:
         m = geometry(point, base)
@@ -150,13 +151,13 @@ def _evaluate(point, settings, base):
         o = b.optimality
         row.update(status=b.certificate.status, reason="", center1=b.center[0], center2=b.center[1], center3=b.center[2],
                    distance=b.distance.distance, upper_bound=o.upper_bound, gap=o.gap, optimality=o.status, half_width=b.half_widths[0],
-                   modes=b.certificate.modes if b.certificate.modes is not None else "")
+                   modes=b.certificate.modes)
     except RprsymError as exc:
         row.update(status="invalid", reason=str(exc))
     except Exception as exc:  # a failed geometry is a row, never a crashed sweep
         row.update(status="error", reason=f"{type(exc).__name__}: {exc}")
     row["seconds"] = time.perf_counter() - start
-    return {k: row.get(k, "") for k in COLUMNS}
+    return {k: row.get(k) for k in COLUMNS}
 
 
 def row_key(point, settings, base):
@@ -294,7 +295,13 @@ def _result(future, point):
 def _dask_map(todo, settings, base, workers, scheduler, collect):
     from dask.distributed import Client, LocalCluster, as_completed
 
-    cluster = None if scheduler else LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+    if not scheduler:
+        # An interrupted local cluster kills its busy workers: their semaphores are then reported
+        # "leaked" by multiprocessing's tracker (a process of its own, hence the environment),
+        # and every cancelled task logs a warning. Neither is news to the user who pressed Ctrl-C.
+        os.environ.setdefault("PYTHONWARNINGS", "ignore::UserWarning:multiprocessing.resource_tracker")
+    cluster = None if scheduler else LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                                                  silence_logs=logging.CRITICAL)
     client = Client(scheduler or cluster)
     try:
         futures = {client.submit(evaluate, p, settings, base, pure=False): (key, p) for key, p in todo}

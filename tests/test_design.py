@@ -1,7 +1,12 @@
 """Design sweeps: identical tables on every back-end, resumable output, failures as rows, optimization."""
 
 import csv
+import dataclasses
 import json
+import signal
+import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
@@ -58,8 +63,51 @@ def test_sweep_is_resumable_and_writes_csv_and_jsonl(tmp_path, serial_rows):
     # the finished row was not recomputed: its timing is the first run's
     assert float(on_disk[1]["seconds"]) == pytest.approx(first[0]["seconds"])
     lines = [json.loads(x) for x in (tmp_path / "sweep.jsonl").read_text().splitlines()]
-    assert [float(x["half_width"]) for x in lines] == pytest.approx([float(r["half_width"]) for r in serial_rows])
-    assert len(again) == 2
+    # the journal is in the order the rows finished: d1 = 17.04 first, then 16.0
+    assert [(x["d1"], x["half_width"]) for x in lines] == [(r["d1"], r["half_width"]) for r in serial_rows[::-1]]
+    # reloaded rows keep their types: numbers are numbers, an unswept parameter is None
+    assert strip(again) == strip(serial_rows) and again[1]["d2"] is None and isinstance(again[1]["modes"], int)
+
+
+# The cheapest settings that still certify: the interrupt and key tests check the journal, not the cube.
+QUICK = design.Settings(tolerance=5e-2)
+
+
+@pytest.mark.slow
+def test_a_rerun_with_other_settings_or_base_recomputes(tmp_path):
+    design.sweep({"scale": [1.0]}, QUICK, out_dir=tmp_path, progress=False)
+    wider = design.sweep({"scale": [1.0]}, dataclasses.replace(QUICK, margin=0.01), out_dir=tmp_path, progress=False)
+    assert wider[0]["half_width"] == pytest.approx(wider[0]["distance"] - 0.01 * 20.84)
+    other = Manipulator(15.0, 0.0, 10.0, 17.04, 16.54, 20.84)
+    moved = design.sweep({"scale": [1.0]}, QUICK, out_dir=tmp_path, progress=False, base=other)
+    assert moved[0]["distance"] != wider[0]["distance"]
+    assert len((tmp_path / "sweep.jsonl").read_text().splitlines()) == 3  # three keys, three rows: none reused
+
+
+def _sweep_cli(out, **popen):
+    argv = [sys.executable, "-m", "rprsym", "sweep", "--param", "scale=0.9:1.1:2", "--tolerance-fraction", "0.05", "--json", "--out", str(out)]
+    return subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen)
+
+
+@pytest.mark.slow
+def test_a_sweep_interrupted_by_sigint_resumes_to_the_table_of_a_straight_run(tmp_path):
+    proc = _sweep_cli(tmp_path / "a")
+    journal = tmp_path / "a" / "sweep.jsonl"
+    deadline = time.monotonic() + 300
+    while not (journal.exists() and journal.read_text().count("\n") >= 1):
+        assert proc.poll() is None and time.monotonic() < deadline, "the sweep ended before its first row was journalled"
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGINT)  # Ctrl-C during the second geometry
+    _, err = proc.communicate(timeout=120)
+    assert (proc.returncode, err) == (130, "rprsym: interrupted\n")
+    kept = json.loads(journal.read_text())
+    with (tmp_path / "a" / "sweep.csv").open() as fh:
+        assert [r["scale"] for r in csv.DictReader(fh)] == ["0.9"]  # the table of what finished
+    resumed, straight = _sweep_cli(tmp_path / "a"), _sweep_cli(tmp_path / "b")
+    resumed = json.loads(resumed.communicate(timeout=600)[0])["rows"]
+    straight = json.loads(straight.communicate(timeout=600)[0])["rows"]
+    assert strip(resumed) == strip(straight) and len(straight) == 2
+    assert resumed[0]["seconds"] == kept["seconds"]  # reused from the journal, not recomputed
 
 
 @pytest.mark.slow

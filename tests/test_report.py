@@ -5,11 +5,13 @@ minute each.  pdflatex and Chromium are optional on a developer machine (the tes
 them skip); CI sets RPRSYM_REQUIRE_TOOLS=1, which turns a missing tool into a failure.
 """
 
+import html
 import json
 import math
 import os
 import re
 import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -181,10 +183,14 @@ def test_html_in_headless_chromium_makes_no_request_and_logs_no_error(runs):
     assert mathml > 50
 
 
+# Every TeX special, a dollar pair, and characters pdflatex cannot set (Greek, CJK) beside ones it can.
+NAME = "test_robot #1 {a}% \\ $x$ ~^& \u03a9\u540d \u201cq\u201d \u00e9"
+
+
 @pytest.fixture(scope="module")
 def other_robot(tmp_path_factory):
     """Another robot (not the paper's), with TeX hidden: the paper columns and the PDF are left out."""
-    m = Manipulator(a2x=14.0, a3x=1.0, a3y=11.0, d1=15.5, d2=15.0, d3=19.0, name="test_robot #1")
+    m = Manipulator(a2x=14.0, a3x=1.0, a3y=11.0, d1=15.5, d2=15.0, d3=19.0, name=NAME)
     out = tmp_path_factory.mktemp("other")
     mp = pytest.MonkeyPatch()
     mp.setattr(render, "tex_engine", lambda: None)
@@ -205,7 +211,18 @@ def test_other_robot_report_leaves_out_the_paper(other_robot):
     assert "paper, at" not in tex and "Fig.~3 equivalent" not in tex
     assert r"test\_robot \#1" in tex  # the name is escaped for LaTeX
     page = (out / "index.html").read_text()
-    assert "paper, at" not in page and "Fig.\u00a03 equivalent" not in page and "test_robot #1" in page
+    assert "paper, at" not in page and "Fig.\u00a03 equivalent" not in page and html.escape(NAME, quote=False) in page
+
+
+@pytest.mark.slow
+def test_any_printable_name_compiles_and_titles_the_pdf(other_robot):
+    _, out, _ = other_robot
+    need("pdflatex", render.tex_engine())
+    pdf = render.compile_pdf(out)
+    info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True).stdout if shutil.which("pdfinfo") else ""
+    # pdflatex cannot set Omega or CJK in T1: they are printed as their code points, the rest literally
+    assert not info or '"test_robot #1 {a}% \\ $x$ ~^& [U+03A9][U+540D] \u201cq\u201d \u00e9"' in info
+    pdf.unlink()
 
 
 @pytest.mark.slow
