@@ -1,0 +1,469 @@
+"""Certified tracking of one assembly mode along a joint-space path.
+
+A joint path is a list of waypoints q_0, ..., q_n (leg lengths) joined by straight segments; the
+tracked configuration is the pose p(q) that starts at a chosen assembly mode of q_0 and moves
+continuously with q.  Every step of the tracker is proved in ball arithmetic (python-flint):
+
+- **Krawczyk test** on the loop-closure equations F(p, q) = 0 of Eq. (1) over a pose box X and the
+  joint segment Q of the step: if K(X, Q) = m - Y F(m, Q) + (I - Y A(X)) (X - m) lies inside X
+  (m the box's centre, Y a float inverse of A(m), A = dF/dp the matrix of Eq. (2)), then for every
+  q in Q exactly one pose in X closes the loop, and every matrix of A(X) is regular (Krawczyk,
+  Moore; Neumaier, "Interval methods for systems of equations", Thm. 5.1.8).  So the tracked
+  configuration cannot jump to another branch within the step, and det(A) != 0 on it; the
+  enclosure of det(A) over X (which excludes 0) gives the sign and a lower bound of |det A|.
+- **Links**: the enclosure of the solution at the step's end, K(X, {q_end}), must lie in the next
+  step's box, so the boxes chain one solution branch from q_0 to q_n.
+
+Steps adapt: doubled after a success, halved after a failure.  When the tracked configuration
+itself becomes singular -- the joint path crosses a fold where the tracked mode merges with another
+-- the tracker stops at the crossing: (p*, s*) solving F(p, q(s)) = 0, det A(p) = 0, proved unique
+in a small box by a Krawczyk test on those four equations, the last certified pose inside the box
+and two assembly modes in it just before s*, of opposite aspects (a double root: det(A) changes
+sign across the fold).  Where neither a step nor a crossing can be proved within the budget the
+status is "undecided" at that point, never a guess.
+
+Path parameter: s in [0, 1], proportional to the Euclidean joint-space arc length.  Closeness to
+singularity (a sample's `closeness`): the smallest singular value of the dimensionless inverse
+Jacobian N = diag(1/(2 rho_i)) A diag(1, 1, 1/L), whose rows are the unit leg directions e_i and the
+moments (B_i - B1) x e_i / L (L the robot's length scale); it is 1-ish far from singularities and
+0 exactly where det(A) = 0, and is the same for a robot in any unit.  It is sampled at the
+certified step ends; between them only det(A) != 0 is proved (and `det_a_bound`, a certified lower
+bound of |det A| over the whole motion, in length unit^4).
+"""
+
+import dataclasses
+
+import numpy as np
+from flint import arb, arb_mat
+
+from . import kernels
+from .angles import wrap
+from .certify import geometry_balls
+from .checks import count
+from .errors import RprsymError
+from .kinematics import direct_kinematics
+from .model import Robot, check_joint_vectors, check_poses
+
+MAX_STEPS = 200_000  # certified steps of one path (about 1 ms each)
+FIRST_STEP = 0.02  # the first step, in units of L of joint-space length
+MAX_STEP = 0.25  # the longest step, in units of L
+MIN_STEP = 1e-10  # below this (units of L) a step that still fails makes the motion undecided
+NEWTON_STEPS = 30
+START_TOLERANCE = 1e-6  # a start pose must close the loop at q_0 to this fraction of L
+STATUSES = ("regular", "singular", "undecided")
+
+
+class InvalidPathError(RprsymError, ValueError):
+    """A joint path or start configuration that cannot be tracked (the message names it)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Sample:
+    """The tracked configuration at one certified step end.
+
+    s : path parameter in [0, 1]; rho : joint vector (3,); pose : (x, y, alpha), alpha in [-pi, pi);
+    det_a : det(A) (length unit^4); aspect : its sign; closeness : sigma_min of N (see the module).
+    """
+
+    s: float
+    rho: tuple
+    pose: tuple
+    det_a: float
+    aspect: int
+    closeness: float
+
+
+@dataclasses.dataclass(frozen=True)
+class Crossing:
+    """Where the tracked configuration becomes singular: s*, the joint vector and pose there, the
+    half-widths of the box (units of the pose) in which it is proved the unique singular
+    configuration of the path, and the aspects of the two modes that merge there."""
+
+    s: float
+    rho: tuple
+    pose: tuple
+    radius: tuple
+    aspects: tuple
+
+
+@dataclasses.dataclass(frozen=True)
+class Motion:
+    """The result of `track`.
+
+    status : "regular" (every step certified to the end), "singular" (stopped at `crossing`) or
+    "undecided" (a step that could not be certified, at `samples[-1]`; `reason` says why).
+    certified : True when the status is proved (regular, or singular with a verified crossing).
+    start_mode, end_mode : 1-based indices in the direct-kinematics order of rprsym dk at the
+    first and last waypoint (end_mode None unless regular).  end_pose : the tracked pose at the end
+    (or where it stopped).  min_closeness : the smallest sample closeness.  det_a_bound : a certified
+    lower bound of |det A| over every certified step.  steps, rejected : accepted and refused steps.
+    """
+
+    status: str
+    certified: bool
+    start_mode: int
+    end_mode: int
+    end_pose: tuple
+    min_closeness: float
+    det_a_bound: float
+    crossing: Crossing
+    samples: tuple
+    waypoints: np.ndarray
+    steps: int
+    rejected: int
+    reason: str
+
+
+def check_waypoints(waypoints, robot=None):
+    """Waypoints as a float array (n, 3), n >= 2 with at least two distinct ones; InvalidPathError otherwise."""
+    try:
+        w = check_joint_vectors(waypoints, robot)
+    except RprsymError as exc:
+        raise InvalidPathError(f"waypoints: {exc}") from None
+    if w.ndim != 2 or len(w) < 2:
+        raise InvalidPathError(f"a path needs at least two waypoints of 3 leg lengths, got shape {w.shape}")
+    if not np.any(np.abs(np.diff(w, axis=0)) > 0):
+        raise InvalidPathError("the path has zero length: every waypoint is the same joint vector")
+    return w
+
+
+def closeness(robot, pose, rho):
+    """sigma_min of N = diag(1/(2 rho_i)) A diag(1, 1, 1/L) at a pose and joint vector (dimensionless; 0 iff singular)."""
+    robot = Robot.of(robot)
+    A = robot.kernels.jacobian_a(*np.asarray(pose, dtype=float))
+    N = A / (2 * np.asarray(rho, dtype=float))[:, None] * np.array([1.0, 1.0, 1.0 / robot.length_scale])
+    return float(np.linalg.svd(N, compute_uv=False)[-1])
+
+
+def _direction(path, k):
+    """Segment k's direction w_{k+1} - w_k in balls (exact up to one rounding)."""
+    return [arb(float(b)) - arb(float(a)) for a, b in zip(path.w[k], path.w[k + 1])]
+
+
+def _identity(n):
+    return arb_mat([[int(i == j) for j in range(n)] for i in range(n)])
+
+
+class _Path:
+    """The joint path as segments; s (global, [0, 1]) <-> (segment k, t in [0, 1])."""
+
+    def __init__(self, waypoints):
+        keep = np.concatenate([[True], np.any(np.diff(waypoints, axis=0) != 0, axis=1)])
+        self.w = waypoints[keep]
+        lengths = np.linalg.norm(np.diff(self.w, axis=0), axis=1)
+        self.lengths = lengths
+        self.starts = np.concatenate([[0.0], np.cumsum(lengths)])[:-1] / lengths.sum()
+        self.total = float(lengths.sum())
+
+    def q(self, k, t):
+        return self.w[k] + t * (self.w[k + 1] - self.w[k])
+
+    def s(self, k, t):
+        return float(self.starts[k] + t * self.lengths[k] / self.total)
+
+
+class _Tracker:
+    def __init__(self, robot):
+        self.robot, self.L = robot, robot.length_scale
+        self.units = np.array([self.L, self.L, 1.0])
+        self.balls = geometry_balls(robot.manipulator)
+
+    # --- floats: Newton and the tangent ---------------------------------------------------------
+
+    def residual(self, p, q):
+        return self.robot.kernels.constraint_residuals(p[0], p[1], p[2], q[0], q[1], q[2])
+
+    def jacobian(self, p):
+        return self.robot.kernels.jacobian_a(p[0], p[1], p[2])
+
+    def newton(self, p, q):
+        """The pose closing the loop at q nearest p by Newton on Eq. (1), or None."""
+        p = np.array(p, dtype=float)
+        for _ in range(NEWTON_STEPS):
+            try:
+                dp = np.linalg.solve(self.jacobian(p), self.residual(p, q))
+            except np.linalg.LinAlgError:
+                return None
+            p = p - dp
+            if not np.all(np.isfinite(p)):
+                return None
+            if np.max(np.abs(dp) / self.units) < 1e-15:
+                break
+        ok = np.max(np.abs(self.residual(p, q))) <= 1e-12 * max(self.L, float(np.max(q))) ** 2
+        return p if ok else None
+
+    def tangent(self, p, q, dq):
+        """dp/dt along q(t) = q + t dq: A dp = 2 diag(rho) dq."""
+        return np.linalg.solve(self.jacobian(p), 2 * q * dq)
+
+    # --- balls: the Krawczyk tests ------------------------------------------------------------
+
+    def krawczyk(self, mid, rad, w0, d, t_mid, half, tau):
+        """(contained, K) for the pose box mid +- rad over the joint vectors q = w0 + (t_mid + tau half) d.
+
+        The joint vectors enter through the segment's parameter, not as a box: F(m, q) is exactly
+        F(m, q_m) - 2 tau (q_m o e) - tau^2 (e o e) with q_m = w0 + t_mid d, e = half d, so Y F(m, Q)
+        is Y F(m, q_m) minus the point vectors Y (2 q_m o e) and Y (e o e) times tau and tau^2:
+        no interval matrix-vector overestimation along the step.  tau : an arb ball ([-1, 1] for a
+        step, a point for its end).
+        """
+        X = [arb(float(m), float(r)) for m, r in zip(mid, rad)]
+        M = [arb(float(m)) for m in mid]
+        qm = [arb(float(a)) + arb(float(t_mid)) * b for a, b in zip(w0, d)]
+        e = [arb(float(half)) * b for b in d]
+        F0 = arb_mat([[v] for v in kernels.constraint_residuals(*M, *qm, **self.balls)])
+        J = arb_mat(kernels.jacobian_a(*X, **self.balls).tolist())
+        Y = arb_mat(np.linalg.inv(self.jacobian(mid)).tolist())
+        linear = Y * arb_mat([[2 * a * b] for a, b in zip(qm, e)])
+        square = Y * arb_mat([[b * b] for b in e])
+        D = arb_mat([[x - m] for x, m in zip(X, M)])
+        K = arb_mat([[m] for m in M]) - (Y * F0) + linear * tau + square * (abs(tau) * abs(tau)) + (_identity(3) - Y * J) * D
+        k = [K[i, 0] for i in range(3)]
+        return all(x.contains_interior(v) for x, v in zip(X, k)), k
+
+    def tighten(self, p, enclosure, w0, d, t):
+        """A narrower enclosure of the one solution at q = w0 + t d that `enclosure` holds: Krawczyk
+        iterated on boxes around the float solution p (each box holds the solution, so each K does)."""
+        for _ in range(4):
+            rad = np.array([float(abs(v - arb(float(m))).upper()) for v, m in zip(enclosure, p)]) * 2 + 1e-300
+            ok, k = self.krawczyk(p, rad, w0, d, t, 0.0, arb(0))
+            if not ok:
+                break
+            enclosure = k
+        return enclosure
+
+    def det_enclosure(self, mid, rad):
+        X = [arb(float(m), float(r)) for m, r in zip(mid, rad)]
+        return np.asarray(kernels.det_a(*X, **self.balls)).item()
+
+    def sample(self, s, q, p):
+        det = float(self.robot.kernels.det_a(*p))
+        pose = (float(p[0]), float(p[1]), float(wrap(p[2])))
+        return Sample(s, tuple(map(float, q)), pose, det, int(np.sign(det)), closeness(self.robot, p, q))
+
+
+def _start(robot, w0, start_mode, start_pose):
+    """(pose, mode index) of the start configuration at the first waypoint."""
+    modes = direct_kinematics(robot, w0)
+    if not modes:
+        raise InvalidPathError(f"the first waypoint {w0.tolist()} has no assembly mode (the robot cannot reach it)")
+    if (start_mode is None) == (start_pose is None):
+        raise InvalidPathError("give the start configuration as a mode index or as a pose (one of them)")
+    if start_mode is not None:
+        k = count(start_mode, "start mode", 1, len(modes), InvalidPathError)
+        return np.array(modes[k - 1].pose), k
+    pose = check_poses(start_pose, robot)
+    if pose.shape != (3,):
+        raise InvalidPathError(f"the start pose must be (x, y, alpha), got shape {pose.shape}")
+    gap = np.max(np.abs(robot.kernels.leg_lengths(*pose) - w0))
+    if gap > START_TOLERANCE * robot.length_scale:
+        raise InvalidPathError(f"the start pose {pose.tolist()} is not at the first waypoint {w0.tolist()}: its leg lengths differ by {gap:.3g}")
+    return pose, mode_index(robot, w0, pose, modes)
+
+
+def mode_index(robot, rho, pose, modes=None):
+    """The 1-based index (rprsym dk's order) of the assembly mode at rho nearest `pose`, or None."""
+    robot = Robot.of(robot)
+    modes = direct_kinematics(robot, rho) if modes is None else modes
+    if not modes:
+        return None
+    units = np.array([robot.length_scale, robot.length_scale, 1.0])
+    gaps = [np.max(np.abs(np.array([m.x - pose[0], m.y - pose[1], wrap(m.alpha - pose[2])])) / units) for m in modes]
+    return int(np.argmin(gaps)) + 1
+
+
+def track(robot, waypoints, *, start_mode=None, start_pose=None, max_steps=MAX_STEPS):
+    """Follow one assembly mode along a joint path, every step certified (see the module docstring).
+
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+    waypoints : array_like (n, 3)
+        Joint vectors (rho1, rho2, rho3), n >= 2, joined by straight segments (length unit).
+    start_mode : int, optional
+        The assembly mode at waypoints[0], 1-based in the order of `rprsym dk`.
+    start_pose : (x, y, alpha), optional
+        Instead of start_mode: a pose at waypoints[0] (its leg lengths within 1e-6 L of it).
+    max_steps : int
+        Certified steps before the motion is undecided.
+
+    Returns
+    -------
+    Motion
+    """
+    robot = Robot.of(robot)
+    w = check_waypoints(waypoints, robot)
+    max_steps = count(max_steps, "max_steps", 1, 10**8, InvalidPathError)
+    p, start_index = _start(robot, w[0], start_mode, start_pose)
+    run = _Run(robot, _Path(w), max_steps)
+    return run.go(p, start_index)
+
+
+class _Run:
+    """One tracking run: the state between certified steps."""
+
+    def __init__(self, robot, path, max_steps):
+        self.tr, self.path, self.max_steps = _Tracker(robot), path, max_steps
+        self.robot, self.L = robot, robot.length_scale
+        self.samples, self.steps, self.rejected, self.bound = [], 0, 0, np.inf
+
+    def go(self, p, start_index):
+        tr, path = self.tr, self.path
+        p = tr.newton(p, path.w[0])
+        # the start's enclosure: a point Krawczyk test at q_0 around the polished start pose
+        d0 = _direction(path, 0)
+        ok, link = tr.krawczyk(p, 1e-9 * tr.units, path.w[0], d0, 0.0, 0.0, arb(0))
+        link = tr.tighten(p, link, path.w[0], d0, 0.0) if ok else link
+        if not ok:
+            return self._stop("singular" if self._singular_at(p, path.w[0]) else "undecided", p, 0.0, path.w[0],
+                              start_index, "the start configuration is singular" if self._singular_at(p, path.w[0])
+                              else "the start configuration could not be certified")
+        self.samples.append(tr.sample(0.0, path.w[0], p))
+        h = FIRST_STEP * self.L
+        for k in range(len(path.w) - 1):
+            t, dq = 0.0, path.w[k + 1] - path.w[k]
+            seg = path.lengths[k]
+            while t < 1.0:
+                if self.steps >= self.max_steps:
+                    return self._stop("undecided", p, path.s(k, t), path.q(k, t), start_index, f"the step budget ({self.max_steps}) ran out")
+                dt = min(h / seg, 1.0 - t)
+                step = self._step(p, k, t, dt, dq, link)
+                if step is None:
+                    self.rejected += 1
+                    h /= 2
+                    if h < MIN_STEP * self.L:
+                        return self._blocked(p, k, t, dq, start_index)
+                    continue
+                p, link, t = step[0], step[1], (1.0 if dt == 1.0 - t else t + dt)
+                self.steps += 1
+                self.samples.append(tr.sample(path.s(k, t), path.q(k, t), p))
+                h = min(1.5 * h, MAX_STEP * self.L)
+        end = mode_index(self.robot, path.w[-1], p)
+        return self._result("regular", True, start_index, end, p, None, "")
+
+    def _step(self, p, k, t, dt, dq, link):
+        """(pose at the step end, its enclosure) when the step [t, t + dt] of segment k is certified, else None."""
+        tr, path = self.tr, self.path
+        t1 = min(t + dt, 1.0)
+        q0, q1 = path.q(k, t), path.q(k, t1)
+        p1 = tr.newton(p + dt * tr.tangent(p, q0, dq), q1)
+        if p1 is None:
+            return None
+        pm = tr.newton(0.5 * (p + p1), path.q(k, t + dt / 2))
+        if pm is None:
+            return None
+        spread = np.maximum(np.abs(p1 - pm), np.abs(p - pm))
+        rad = 1.5 * spread + 0.25 * np.max(spread / tr.units) * tr.units + 1e-12 * tr.units
+        w0, d = path.w[k], _direction(path, k)
+        t_mid, half = 0.5 * (t + t1), 0.5 * (t1 - t)
+        # tau slightly beyond [-1, 1]: the float t_mid +- half may miss t or t1 by a rounding
+        ok, _ = tr.krawczyk(pm, rad, w0, d, t_mid, half, arb(0, 1 + 1e-9))
+        if not ok or not all(arb(float(m), float(r)).contains(v) for m, r, v in zip(pm, rad, link)):
+            return None
+        det = tr.det_enclosure(pm, rad)
+        if det.contains(0):
+            return None
+        ok, end = tr.krawczyk(pm, rad, w0, d, t1, 0.0, arb(0))
+        if not ok:
+            return None
+        end = tr.tighten(p1, end, w0, d, t1)
+        self.bound = min(self.bound, float(abs(det).lower()))
+        return p1, end
+
+    def _singular_at(self, p, q):
+        return closeness(self.robot, p, q) < 1e-6
+
+    def _blocked(self, p, k, t, dq, start_index):
+        """No step is certifiable from (k, t): a verified crossing of the tracked mode's fold, or undecided."""
+        crossing = _crossing(self, p, k, t, dq)
+        q = self.path.q(k, t)
+        if crossing is not None:
+            return self._result("singular", True, start_index, None, p, crossing, "the tracked configuration becomes singular")
+        return self._stop("undecided", p, self.path.s(k, t), q, start_index, f"no step certified at s = {self.path.s(k, t):.9g} "
+                          f"down to {MIN_STEP:g} L and no crossing proved there")
+
+    def _stop(self, status, p, s, q, start_index, reason):
+        if not self.samples:
+            self.samples.append(self.tr.sample(s, q, p))
+        return self._result(status, False, start_index, None, p, None, reason)
+
+    def _result(self, status, certified, start_index, end, p, crossing, reason):
+        samples = tuple(self.samples)
+        return Motion(status, certified, start_index, end, (float(p[0]), float(p[1]), float(wrap(p[2]))),
+                      min(x.closeness for x in samples), float(self.bound) if self.steps else 0.0, crossing, samples,
+                      self.path.w, self.steps, self.rejected, reason)
+
+
+def _crossing(run, p, k, t, dq):
+    """The fold of the tracked mode ahead of (k, t) on segment k, proved (see the module), or None."""
+    tr, path = run.tr, run.path
+    z = np.array([*p, t])
+    for _ in range(NEWTON_STEPS):  # Newton on G(p, t) = (F(p, q(t)), det A(p))
+        q = path.q(k, z[3])
+        G = np.append(tr.residual(z[:3], q), run.robot.kernels.det_a(*z[:3]))
+        JG = _fold_jacobian(tr, z[:3], q, dq, float_=True)
+        try:
+            dz = np.linalg.solve(JG, G)
+        except np.linalg.LinAlgError:
+            return None
+        z = z - dz
+        if not np.all(np.isfinite(z)):
+            return None
+        if np.max(np.abs(dz[:3]) / tr.units) < 1e-15 and abs(dz[3]) < 1e-15:
+            break
+    if not (t - 1e-9 <= z[3] <= 1.0):
+        return None
+    # The box must hold the last certified pose; near a fold the pose moves like sqrt(t* - t), so
+    # the parameter's radius is searched upwards rather than tied to t* - t.
+    spread = np.maximum(1.5 * np.abs(p - z[:3]), 1e-9 * tr.units)
+    for rt in max(1.5 * abs(t - z[3]), 1e-9) * 10.0 ** np.arange(8):
+        rad = np.append(spread, rt)
+        if _fold_krawczyk(tr, z, rad, path, k, dq):
+            break
+    else:
+        return None
+    aspects = _merging_aspects(run, z, rad, path.q(k, t))
+    if aspects is None:
+        return None
+    return Crossing(path.s(k, z[3]), tuple(map(float, path.q(k, z[3]))), (float(z[0]), float(z[1]), float(wrap(z[2]))),
+                    tuple(map(float, rad[:3])), aspects)
+
+
+def _fold_jacobian(tr, p, q, dq, float_=False, X=None, T=None):
+    """d(F, det A)/d(p, t): [[A, -2 diag(rho) dq], [grad det A, 0]] (floats, or balls over X x T)."""
+    if float_:
+        A = tr.jacobian(p)
+        g = tr.robot.kernels.det_a_gradient(*p)
+        return np.block([[A, (-2 * q * dq)[:, None]], [g[None, :], np.zeros((1, 1))]])
+    A = kernels.jacobian_a(*X, **tr.balls)
+    g = kernels.det_a_gradient(*X, **tr.balls)
+    rows = [[A[i, 0], A[i, 1], A[i, 2], -2 * q[i] * arb(float(dq[i]))] for i in range(3)]
+    return arb_mat(rows + [[g[0], g[1], g[2], arb(0)]])
+
+
+def _fold_krawczyk(tr, z, rad, path, k, dq):
+    """Krawczyk test for a unique (p, t) with F(p, q(t)) = 0 and det A(p) = 0 in the box z +- rad."""
+    M = [arb(float(v)) for v in z]
+    X = [arb(float(v), float(r)) for v, r in zip(z, rad)]
+    w0 = [arb(float(v)) for v in path.w[k]]
+    dqa = [arb(float(v)) for v in dq]
+    qm = [w0[i] + M[3] * dqa[i] for i in range(3)]  # q(t) in balls: the segment as the path defines it
+    qX = [w0[i] + X[3] * dqa[i] for i in range(3)]
+    G = list(kernels.constraint_residuals(*M[:3], *qm, **tr.balls)) + [np.asarray(kernels.det_a(*M[:3], **tr.balls)).item()]
+    J = _fold_jacobian(tr, None, qX, dq, X=X[:3])
+    q = path.q(k, z[3])
+    Y = arb_mat(np.linalg.inv(_fold_jacobian(tr, z[:3], q, dq, float_=True)).tolist())
+    D = arb_mat([[x - m] for x, m in zip(X, M)])
+    K = arb_mat([[m] for m in M]) - Y * arb_mat([[g] for g in G]) + (_identity(4) - Y * J) * D
+    return all(x.contains_interior(K[i, 0]) for i, x in enumerate(X))
+
+
+def _merging_aspects(run, z, rad, q):
+    """The aspects of the two modes at q (just before the fold) inside the crossing's pose box: a
+    double root has one of each; None unless exactly two, of opposite signs."""
+    inside = []
+    for m in direct_kinematics(run.robot, q):
+        d = np.array([m.x - z[0], m.y - z[1], wrap(m.alpha - z[2])])
+        if np.all(np.abs(d) <= rad[:3] * 1.0001):
+            inside.append(m.det_sign)
+    return tuple(sorted(inside)) if sorted(inside) == [-1, 1] else None
