@@ -291,6 +291,82 @@ def cmd_certify(args):
     return 0
 
 
+def _motion_payload(motion):
+    """The JSON of a tracked motion (rprsym path, and mode-change's `tracked`)."""
+    c = motion.crossing
+    return {"status": motion.status, "certified": motion.certified, "start_mode": motion.start_mode, "end_mode": motion.end_mode,
+            "end_pose": list(motion.end_pose), "min_closeness": motion.min_closeness, "det_a_bound": motion.det_a_bound,
+            "steps": motion.steps, "rejected_steps": motion.rejected, "reason": motion.reason,
+            "crossing": None if c is None else {"s": c.s, "rho": list(c.rho), "pose": list(c.pose), "radius": list(c.radius),
+                                                "aspects": list(c.aspects)},
+            "samples": [{"s": x.s, "rho": list(x.rho), "pose": list(x.pose), "det_a": x.det_a, "aspect": x.aspect,
+                         "closeness": x.closeness} for x in motion.samples]}
+
+
+def _motion_rows(motion):
+    c = motion.crossing
+    return [("status", motion.status + (" (certified)" if motion.certified else "")),
+            ("start mode", motion.start_mode), ("end mode", motion.end_mode if motion.end_mode else "-"),
+            ("end pose (x, y, alpha)", _vector(motion.end_pose, 6)),
+            ("min closeness sigma_min(N)", f"{motion.min_closeness:.6g}"),
+            ("|det A| certified >=", f"{motion.det_a_bound:.6g}"),
+            ("certified steps (rejected)", f"{motion.steps} ({motion.rejected})"),
+            ("crossing s, rho", "-" if c is None else f"s = {c.s:.9g}, rho = {_vector(c.rho, 6)}"),
+            ("crossing pose", "-" if c is None else _vector(c.pose, 6))] + ([("reason", motion.reason)] if motion.reason else [])
+
+
+def _motion_outputs(args, robot, motion):
+    """--plot and --animate of `path` and `mode-change` (paths checked by _check_motion_outputs)."""
+    from . import motion_plots, plots, slices
+
+    if args.plot is not None:
+        s = slices.trace(robot, float(motion.waypoints[0][0]))
+        plots.save(motion_plots.motion_figure(robot.manipulator, motion, s, slices.regions(s, resolution=120)), args.plot)
+    if args.animate is not None:
+        motion_plots.animation_gif(robot.manipulator, motion, args.animate)
+
+
+def _check_motion_outputs(args):
+    from . import motion_plots, plots
+
+    if args.plot is not None:
+        plots.check_path(args.plot)
+    if args.animate is not None:
+        motion_plots.check_gif(args.animate)
+
+
+def cmd_path(args):
+    from . import tracking, waypoints
+
+    robot = _robot(args)
+    _check_motion_outputs(args)
+    w = waypoints.read_csv(args.waypoints)
+    motion = tracking.track(robot, w, start_mode=args.start_mode, start_pose=args.start_pose)
+    _motion_outputs(args, robot, motion)
+    _emit(args, _motion_payload(motion), f"tracked motion along {len(w)} waypoints\n" + table(["quantity", "value"], _motion_rows(motion)))
+    return 0
+
+
+def cmd_mode_change(args):
+    from . import planning
+
+    robot = _robot(args)
+    _check_motion_outputs(args)
+    rho = [args.rho1, args.rho2, args.rho3]
+    plan = planning.mode_change(robot, rho, args.from_mode, args.to_mode)
+    payload = {"status": plan.status, "reason": plan.reason, "rho": rho, "from": plan.from_mode, "to": plan.to_mode,
+               "aspects": list(plan.aspects), "loop": plan.loop, "loops_screened": plan.searched,
+               "waypoints": None if plan.waypoints is None else plan.waypoints.tolist(),
+               "tracked": None if plan.motion is None else _motion_payload(plan.motion)}
+    rows = [("status", plan.status), ("reason", plan.reason), ("aspects (det A signs)", f"{plan.aspects[0]:+d}, {plan.aspects[1]:+d}"),
+            ("loop", plan.loop or "-"), ("loops screened", plan.searched)]
+    if plan.motion is not None:
+        rows += _motion_rows(plan.motion)
+        _motion_outputs(args, robot, plan.motion)
+    _emit(args, payload, f"assembly-mode change {plan.from_mode} -> {plan.to_mode} at rho = {rho}\n" + table(["quantity", "value"], rows))
+    return 0
+
+
 def cmd_examples(args):
     from tqdm import tqdm
 
@@ -399,6 +475,11 @@ def cmd_sweep(args):
     return 0
 
 
+def _motion_options(p):
+    p.add_argument("--plot", metavar="FILE", help="the path on its slice, the robot, the closeness (.png, .pdf, .svg)")
+    p.add_argument("--animate", metavar="FILE.gif", help="an animation of the motion")
+
+
 def build_parser():
     parser = _Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -484,6 +565,22 @@ def build_parser():
 
     p = sub.add_parser("examples", parents=[common], help="Examples 1 and 2 of Section V.B, paper vs computed (Q0 scaled to another robot)")
     p.set_defaults(func=cmd_examples)
+
+    p = sub.add_parser("path", parents=[common], help="track an assembly mode along a joint path, every step certified")
+    p.add_argument("waypoints", metavar="WAYPOINTS.csv", help="columns rho1, rho2, rho3, a waypoint a row (an optional header line)")
+    start = p.add_mutually_exclusive_group(required=True)
+    start.add_argument("--start-mode", type=_positive_int, metavar="K", help="the mode at the first waypoint, as rprsym dk numbers them")
+    start.add_argument("--start-pose", type=_number, nargs=3, metavar=("X", "Y", "ALPHA"), help="the start pose instead")
+    _motion_options(p)
+    p.set_defaults(func=cmd_path)
+
+    p = sub.add_parser("mode-change", parents=[common], help="a non-singular assembly-mode change: a closed joint path from K to L")
+    for name in ("rho1", "rho2", "rho3"):
+        p.add_argument(name, type=_number)
+    p.add_argument("--from", dest="from_mode", type=_positive_int, required=True, metavar="K", help="mode at rho (rprsym dk numbering)")
+    p.add_argument("--to", dest="to_mode", type=_positive_int, required=True, metavar="L")
+    _motion_options(p)
+    p.set_defaults(func=cmd_mode_change)
 
     p = sub.add_parser("reproduce", parents=[common], help="the whole paper: report.tex/pdf, offline index.html, results.json, figures")
     p.add_argument("--out", metavar="DIR", default="reports", help="output directory (default reports/)")

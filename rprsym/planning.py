@@ -66,7 +66,8 @@ def _modes(robot, rho, *indices):
     if not modes:
         raise InvalidPlanError(f"the joint vector {rho.tolist()} has no assembly mode (the robot cannot reach it)")
     for name, k in zip(("from", "to"), indices):
-        count(k, f"{name} mode", 1, len(modes), InvalidPlanError)
+        if count(k, f"{name} mode", 1, 10**6, InvalidPlanError) > len(modes):
+            raise InvalidPlanError(f"{name} mode {k} does not exist: rho = {rho.tolist()} has {len(modes)} assembly modes (1 to {len(modes)})")
     return modes
 
 
@@ -84,8 +85,8 @@ def circle(center_rho1, cusp, start, radius_fraction, sense, points=LOOP_POINTS)
     lead = [q] + ([np.array([center_rho1, q[1], q[2]])] if center_rho1 != q[0] else [])
     way = lead + list(ring) + lead[::-1]
     out = [way[0]]
-    for w in way[1:]:
-        if np.any(w != out[-1]):
+    for w in way[1:]:  # consecutive points that differ by rounding only (a circle through q) are one
+        if np.max(np.abs(w - out[-1])) > 1e-12 * np.max(np.abs(q)):
             out.append(w)
     return np.array(out)
 

@@ -48,7 +48,7 @@ def _closed(points):
     return np.vstack([points, points[:1]])
 
 
-def _joint_axes(ax):
+def joint_axes(ax):
     """rho2, rho3 horizontal and rho1 vertical, as the paper's Figs. 4, 5 and 8."""
     ax.set_xlabel(r"$\rho_2$")
     ax.set_ylabel(r"$\rho_3$")
@@ -96,7 +96,7 @@ def surface_figure(surface, elev=22, azim=-125):
         for b in s.branches:
             closed = _closed(b.points)
             ax.plot(closed[:, 0], closed[:, 1], np.full(len(closed), s.rho1), "k-", lw=0.3)
-    _joint_axes(ax)
+    joint_axes(ax)
     ax.view_init(elev=elev, azim=azim)
     lo, hi = surface.rho1_range
     ax.set_title(rf"Joint-space singularity surface, $\rho_1 \in ({lo:g}, {hi:g}]$")
@@ -120,7 +120,7 @@ def cube_figure(surface, box, elev=22, azim=-125, window=2.0):
     ax.set_xlim(lo[1], hi[1])
     ax.set_ylim(lo[2], hi[2])
     ax.set_zlim(lo[0], hi[0])
-    _joint_axes(ax)
+    joint_axes(ax)
     ax.view_init(elev=elev, azim=azim)
     ax.legend(loc="upper left")
     centre = ", ".join(f"{x:.3f}" for x in c)

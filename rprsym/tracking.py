@@ -250,7 +250,9 @@ def _start(robot, w0, start_mode, start_pose):
     if (start_mode is None) == (start_pose is None):
         raise InvalidPathError("give the start configuration as a mode index or as a pose (one of them)")
     if start_mode is not None:
-        k = count(start_mode, "start mode", 1, len(modes), InvalidPathError)
+        k = count(start_mode, "start mode", 1, 10**6, InvalidPathError)
+        if k > len(modes):
+            raise InvalidPathError(f"start mode {k} does not exist: the first waypoint {w0.tolist()} has {len(modes)} assembly modes (1 to {len(modes)})")
         return np.array(modes[k - 1].pose), k
     pose = check_poses(start_pose, robot)
     if pose.shape != (3,):

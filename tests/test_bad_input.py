@@ -32,6 +32,16 @@ FILES = {
     "control.toml": GEOMETRY.format(a2x=15.91, d1=17.04, d3=20.84, extra='name = "a\\u0007b"\n'),
     "extra.toml": GEOMETRY.format(a2x=15.91, d1=17.04, d3=20.84, extra="colour = 1\n"),
     "nan.toml": GEOMETRY.format(a2x="nan", d1=17.04, d3=20.84, extra=""),
+    "path-nan.csv": "rho1,rho2,rho3\n17,16.2,16.6\n17,nan,16\n",
+    "path-negative.csv": "17,16.2,16.6\n17,-1,16\n",
+    "path-one.csv": "17,16.2,16.6\n",
+    "path-same.csv": "17,16.2,16.6\n17,16.2,16.6\n",
+    "path-columns.csv": "17,16.2\n17,18,19\n",
+    "path-text.csv": "17,16.2,16.6\n17,abc,19\n",
+    "path-empty.csv": "rho1,rho2,rho3\n",
+    "path-binary.csv": b"\xff\xfe\x00",
+    "path-unreachable.csv": "1,1,60\n17,16,16\n",
+    "path-ok.csv": "17,16.2,16.6\n17,18,20\n",
 }
 
 
@@ -139,6 +149,30 @@ OUTPUT_PATHS = [
     (["reproduce", "--out", ""], "report folder must be a path"),
 ]
 
+MOTIONS = [
+    (["path", "path-nan.csv", "--start-mode", "1"], "is not finite"),
+    (["path", "path-negative.csv", "--start-mode", "1"], "has a leg length <= 0"),
+    (["path", "path-one.csv", "--start-mode", "1"], "at least two waypoints"),
+    (["path", "path-same.csv", "--start-mode", "1"], "zero length"),
+    (["path", "path-columns.csv", "--start-mode", "1"], "line 1: expected 3 values"),
+    (["path", "path-text.csv", "--start-mode", "1"], "line 2: not a number"),
+    (["path", "path-empty.csv", "--start-mode", "1"], "holds no waypoint"),
+    (["path", "path-binary.csv", "--start-mode", "1"], "is not UTF-8 text"),
+    (["path", "/nonexistent.csv", "--start-mode", "1"], "cannot read waypoint file"),
+    (["path", "dir.toml", "--start-mode", "1"], "is not a regular file"),
+    (["path", "path-unreachable.csv", "--start-mode", "1"], "has no assembly mode"),
+    (["path", "path-ok.csv", "--start-mode", "7"], "start mode 7 does not exist"),
+    (["path", "path-ok.csv", "--start-mode", "0"], "must be >= 1"),
+    (["path", "path-ok.csv", "--start-pose", "0", "0", "0"], "is not at the first waypoint"),
+    (["path", "path-ok.csv"], "one of the arguments --start-mode --start-pose is required"),
+    (["path", "path-ok.csv", "--start-mode", "1", "--animate", "x.png"], "use .gif"),
+    (["path", "path-ok.csv", "--start-mode", "1", "--plot", "/proc/x.png"], "cannot write figure"),
+    (["mode-change", "1", "1", "60", "--from", "1", "--to", "2"], "has no assembly mode"),
+    (["mode-change", "17", "16.2", "16.6", "--from", "1", "--to", "9"], "to mode 9 does not exist"),
+    (["mode-change", "17", "16.2", "16.6", "--from", "2", "--to", "2"], "the same mode"),
+    (["mode-change", "17", "nan", "16.6", "--from", "1", "--to", "2"], "not a finite number"),
+]
+
 USAGE = [
     (["nosuchcommand"], "invalid choice"),
     (["dk"], "the following arguments are required"),
@@ -170,7 +204,7 @@ def test_bad_geometry_files(bad, capsys, argv, needle):
     _one_line(capsys, ["dk", "20", "20", "20", *argv], needle)
 
 
-@pytest.mark.parametrize("argv, needle", NUMBERS + LIMITS + USAGE, ids=[" ".join(a) for a, _ in NUMBERS + LIMITS + USAGE])
+@pytest.mark.parametrize("argv, needle", NUMBERS + LIMITS + MOTIONS + USAGE, ids=[" ".join(a) for a, _ in NUMBERS + LIMITS + MOTIONS + USAGE])
 def test_bad_numbers_limits_and_usage(bad, capsys, argv, needle):
     _one_line(capsys, argv, needle)
 
