@@ -14,7 +14,7 @@ import concurrent.futures
 import dataclasses
 import time
 
-from .. import boxes, examples, optimum, slices, surface, surface_index, threads, workspace
+from .. import boxes, examples, optimum, planning, slices, surface, surface_index, threads, workspace
 from ..kinematics import direct_kinematics
 from ..model import Robot
 from ..paper import PAPER
@@ -25,6 +25,7 @@ OVERLAY_SLICES = 10  # traced slices drawn on the Fig. 4 equivalent
 REGION_RESOLUTION = 200  # DK mode-count grid of the Fig. 3 equivalent
 INDEX_REACH = 1.0  # the surface index covers rho1 up to the searched ranges' top + this x L
 LANDSCAPE = 33  # samples per axis of the map of d through Example 2's optimum
+MOTION_RESOLUTION = 120  # the mode-count grid that picks the joint vector of the mode changes
 
 
 @dataclasses.dataclass(frozen=True)
@@ -122,6 +123,22 @@ def landscape_task(robot, center, direction, bounds):
     return S, T, d, u, v
 
 
+def motion_task(robot, rho1):
+    """Non-singular assembly-mode changes in the slice rho1: at a joint vector of its region with the
+    most assembly modes (the largest such region's cell), every pair of modes (rprsym.planning)."""
+    regions = slices.regions(slices.trace(robot, rho1), MOTION_RESOLUTION)
+    most = max(r["modes"] for r in regions.regions)
+    region = max((r for r in regions.regions if r["modes"] == most), key=lambda r: r["area"])
+    q = (rho1, *region["point"])
+    return q, direct_kinematics(robot, q), planning.connections(robot, q)
+
+
+def showcase(pairs):
+    """The mode change the report draws: the first pair found by one loop around a cusp of the slice itself."""
+    single = [m for m in pairs if m.status == "found" and " then " not in m.loop and "(q1" not in m.loop]
+    return single[0] if single else next((m for m in pairs if m.status == "found"), None)
+
+
 def _timed(fn, *args):
     start = time.perf_counter()
     out = threads.call_single(fn, *args)
@@ -141,7 +158,7 @@ def best_cube(raw, name):
 def run(p, workers=None, progress=True, on_result=None):
     """Run every task of plan `p`; returns (results by task key, seconds by task key, wall seconds).
 
-    Keys: ("optimum",), ("slice",), ("surface",), ("example", name, step), ("workspace", name),
+    Keys: ("optimum",), ("slice",), ("surface",), ("motion",), ("example", name, step), ("workspace", name),
     ("box", name), ("landscape", name).  The workspace, box and landscape tasks start when their
     example's cubes are known.  Longest tasks are submitted first so the pool stays busy;
     `workers` processes (rprsym.threads.count()).
@@ -156,7 +173,8 @@ def run(p, workers=None, progress=True, on_result=None):
     jobs += [(("example", e.name, "global"), example_task, (r, e, "global", s)) for e in p.examples]
     jobs += [(("example", e.name, step), example_task, (r, e, step, s))
              for e in p.examples for step in examples.steps(e) if step != "global"]
-    jobs += [(("surface",), surface_task, (r, p.surface_range)), (("slice",), slice_task, (r, p.slice_rho1))]
+    jobs += [(("surface",), surface_task, (r, p.surface_range)), (("motion",), motion_task, (r, p.slice_rho1)),
+             (("slice",), slice_task, (r, p.slice_rho1))]
     total = len(jobs) + 3 * len(p.examples)
     results, seconds = {}, {}
     start = time.perf_counter()

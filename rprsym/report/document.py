@@ -48,7 +48,7 @@ def blocks(results):
     out = _robot(results) + _derivations(results) + _slice(results) + _surface(results)
     for name in results["examples"]:
         out += _example(results, name)
-    out += _landscape(results) + _optimum(results) + _boxes(results) + _workspace(results) + _reproducibility(results)
+    out += _landscape(results) + _optimum(results) + _boxes(results) + _workspace(results) + _motions(results) + _reproducibility(results)
     return out
 
 
@@ -116,7 +116,9 @@ def _surface(results):
         text += "The paper meshed sampled slices in a CAD program (its Fig.~4); this mesh comes from the equation itself."
     return [section("The singularity surface"), para(text),
             figure("surface", f"Joint-space singularity surface for $\\rho_1 \\in ({lo:g}, {hi:g}]$.", results),
-            {"kind": "interactive"}]
+            {"kind": "interactive", "name": "surface3d",
+             "note": "Drag to rotate, scroll to zoom: the singularity surface and the certified cubes (plotly, embedded; no network).",
+             "tex_note": "The HTML report (\\texttt{index.html}) shows this surface and the cubes in an interactive 3-D view."}]
 
 
 def _example(results, name):
@@ -266,6 +268,44 @@ def _workspace(results):
                          ["component", "aspect", "volume (MC)", "volume (mesh)", "regular box", "checked", "disc radius", "checked"], rows))
         rows = [(i + 1, f(md["x"], 4), f(md["y"], 4), f(md["alpha"], 5), f"{md['aspect']:+d}") for i, md in enumerate(w["modes_at_center"])]
         out.append(table(f"Example {n}: the assembly modes at the cube's centre (one per component).", ["mode", "$x$", "$y$", "$\\alpha$ [rad]", "aspect"], rows))
+    return out
+
+
+def _motions(results):
+    m = results["motion"]
+    q = vec(m["rho"], 4)
+    out = [section("Non-singular assembly-mode changes")]
+    text = ("A cusp point of the singularity surface lets the robot change its assembly mode without a singularity: a joint "
+            "path around it crosses both fold curves of the cusp, where two other modes merge, while the tracked configuration "
+            "stays regular (Section I; McAree and Daniel 1999). Each motion below is certified by ball arithmetic: on every "
+            "step, a Krawczyk test on the loop-closure equations over the step's joint segment proves that exactly one pose "
+            "of a box closes the loop (no jump to another branch) and that $\\det \\mathbf{A} \\ne 0$ on the box. "
+            f"The joint vector $q = {q}$ lies in the slice's region with the most assembly modes ({len(m['modes'])}). "
+            "Modes of different aspects cannot be connected: $\\det \\mathbf{A}$ would vanish on the way, and the signs are the proof.")
+    out.append(para(text))
+    rows = [(i + 1, f(md["x"], 4), f(md["y"], 4), f(md["alpha"], 5), f"{md['aspect']:+d}") for i, md in enumerate(m["modes"])]
+    out.append(table(f"The assembly modes at $q = {q}$ (numbered as \\texttt{{rprsym dk}} prints them).",
+                     ["mode", "$x$", "$y$", "$\\alpha$ [rad]", "aspect"], rows))
+    sc = m["showcase"]
+    if sc is not None:
+        out.append(para(f"Mode {sc['from']} to mode {sc['to']}: a closed joint path {escape_tex(sc['loop'])}; {sc['steps']} certified "
+                        f"steps, the tracked configuration's closeness to singularity (smallest singular value of the "
+                        f"dimensionless inverse Jacobian) at least {f(sc['min_closeness'], 3)} on the samples and "
+                        f"$|\\det \\mathbf{{A}}| \\ge {f(sc['det_a_bound'], 4)}$ proved on every step. It starts at the pose "
+                        f"{vec(sc['start_pose'], 4)} and ends at {vec(sc['end_pose'], 4)}, mode {sc['to']} of $q$."))
+        out.append(figure("motion", f"The mode change {sc['from']} $\\to$ {sc['to']}: the joint path on the slice "
+                          f"$\\rho_1 = {m['rho'][0]:g}$ (mode regions shaded, cusps circled), the robot at the start and the end, "
+                          "and the closeness to singularity along the path.", results))
+        out.append(figure("motion_surface", "The same joint path over the singularity surface near it.", results))
+        out.append({"kind": "interactive", "name": "motion", "note": "The motion, animated (plotly, embedded): press play or drag the slider.",
+                    "tex_note": "The HTML report animates this motion."})
+    rows = [(f"{p['from']}, {p['to']}", f"{p['aspects'][0]:+d}, {p['aspects'][1]:+d}", p["status"],
+             escape_tex(p["loop"]) if p["loop"] else ("different aspects" if p["status"] == "impossible" else "none found"))
+            for p in m["pairs"]]
+    levels = ", ".join(f"{v:g} L" for v in m["levels"] if v > 0)
+    out.append(table("Every pair of modes at $q$: connectable without a singularity (found, certified), impossible (different aspects) "
+                     f"or not found by the search (loops around the nearest cusps of the slice and of slices $\\rho_1 \\pm$ {levels}).",
+                     ["modes", "aspects", "status", "loop"], rows, "lllp{0.55\\linewidth}"))
     return out
 
 

@@ -4,8 +4,8 @@ import time
 
 import numpy as np
 
-from .. import examples, plots, slices, workspace
-from .compute import best_cube
+from .. import examples, motion_plots, plots, slices, workspace
+from .compute import best_cube, showcase
 
 
 def _cube_slices(robot, box):
@@ -28,6 +28,8 @@ def specs(p):
     out = {
         "slice": ([("slice",)], lambda raw: plots.slice_figure(*raw[("slice",)][:2])),
         "surface": ([("surface",)], lambda raw: plots.surface_figure(raw[("surface",)][0])),
+        "motion": ([("slice",), ("motion",)], lambda raw: _motion_figure(r, raw)),
+        "motion_surface": ([("surface",), ("motion",)], lambda raw: _motion_surface(raw)),
     }
     for i, e in enumerate(p.examples):
         n = e.name
@@ -42,6 +44,21 @@ def specs(p):
             out[f"workspace_singularities_{n}"] = (cubes, lambda raw, n=n: plots.workspace_singularities_figure(
                 raw[("workspace", n)][0], _singularities(r, raw[("workspace", n)][0])))
     return out
+
+
+def _shown(raw):
+    shown = showcase(raw[("motion",)][2])
+    return None if shown is None else shown.motion
+
+
+def _motion_figure(robot, raw):
+    motion = _shown(raw)
+    return None if motion is None else motion_plots.motion_figure(robot.manipulator, motion, *raw[("slice",)][:2])
+
+
+def _motion_surface(raw):
+    motion = _shown(raw)
+    return None if motion is None else motion_plots.motion_surface_figure(raw[("surface",)][0], motion)
 
 
 class Drawer:
@@ -63,7 +80,10 @@ class Drawer:
             if any(raw[k] is None for k in needs):
                 continue
             start = time.perf_counter()
-            plots.save(make(raw), self.directory / f"{name}.png", self.directory / f"{name}.pdf")
+            fig = make(raw)
+            if fig is None:  # nothing to draw (no mode change found)
+                continue
+            plots.save(fig, self.directory / f"{name}.png", self.directory / f"{name}.pdf")
             self.seconds += time.perf_counter() - start
             self.names.append(name)
 
@@ -83,7 +103,16 @@ def _cube_lines(center, half):
 
 
 def interactive(p, raw):
-    """HTML of a plotly 3-D view (JavaScript embedded): the surface mesh and each certified cube."""
+    """{name: HTML} of the interactive views: "surface3d", a plotly 3-D view (plotly.js embedded) of the
+    surface mesh and each certified cube; "motion", the animated mode change (when one was found)."""
+    out = {"surface3d": _surface3d(p, raw)}
+    motion = _shown(raw)
+    if motion is not None:
+        out["motion"] = motion_plots.motion_html(p.robot.manipulator, motion)
+    return out
+
+
+def _surface3d(p, raw):
     import plotly.graph_objects as go
 
     surf, _ = raw[("surface",)]

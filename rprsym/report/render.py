@@ -43,9 +43,9 @@ def latex(title, results, blocks):
 
 
 def html(title, results, blocks, interactive, timings, has_pdf):
-    """The text of index.html; `interactive` is trusted HTML (the plotly view); `has_pdf`: link report.pdf."""
+    """The text of index.html; `interactive`: {name: trusted HTML} (the plotly views); `has_pdf`: link report.pdf."""
     return _environment(False).get_template("index.html.j2").render(
-        title=title, results=results, blocks=blocks, fragments=kernels.latex_fragments(), interactive=Markup(interactive), timings=timings,
+        title=title, results=results, blocks=blocks, fragments=kernels.latex_fragments(), interactive={k: Markup(v) for k, v in interactive.items()}, timings=timings,
         has_pdf=has_pdf)
 
 

@@ -10,7 +10,7 @@ import platform
 
 import numpy as np
 
-from .. import examples, kernels
+from .. import examples, kernels, planning
 from ..version import __version__
 from ..jsonable import plain
 from . import compute
@@ -81,6 +81,21 @@ def _workspace(raw):
             "modes_at_center": [{"x": md.x, "y": md.y, "alpha": md.alpha, "aspect": md.det_sign} for md in modes]}
 
 
+def _motion(raw):
+    """The mode changes at the chosen joint vector: every pair, and the one the report draws."""
+    q, modes, pairs = raw
+    def pair(m):
+        t = m.motion
+        return {"from": m.from_mode, "to": m.to_mode, "aspects": list(m.aspects), "status": m.status, "loop": m.loop,
+                "steps": t.steps if t else None, "min_closeness": t.min_closeness if t else None,
+                "det_a_bound": t.det_a_bound if t else None, "waypoints": len(m.waypoints) if m.waypoints is not None else None}
+    shown = compute.showcase(pairs)
+    return {"rho": list(q), "pairs": [pair(m) for m in pairs], "levels": list(planning.LEVELS),
+            "modes": [{"x": m.x, "y": m.y, "alpha": m.alpha, "aspect": m.det_sign} for m in modes],
+            "showcase": None if shown is None else {**pair(shown), "start_pose": list(shown.motion.samples[0].pose),
+                                                   "end_pose": list(shown.motion.end_pose)}}
+
+
 def versions():
     """Versions of Python, rprsym, the libraries used and the SymPy that generated the kernels."""
     out = {"python": platform.python_version(), "rprsym": __version__}
@@ -107,5 +122,6 @@ def collect(p, raw, tex_engine):
         "boxes": {e.name: _box(raw[("box", e.name)]) for e in p.examples},
         "landscape": {e.name: _landscape(raw[("landscape", e.name)]) for e in p.examples},
         "optimum": _optimum(raw[("optimum",)]),
+        "motion": _motion(raw[("motion",)]),
         "versions": {**versions(), "tex": tex_engine},
     }
