@@ -19,6 +19,11 @@
 7. Optimum: the surface index's build, the exact distance seeded from it (median, cold and
    warm, certified or not), the max-min ascent, and the certified largest cube over the
    default joint range at three tolerances (how the cost grows as the tolerance shrinks).
+9. Tracking: the certified tracker (Krawczyk steps in ball arithmetic) along a loop around a
+   cusp of the slice rho1 = 17, against the uncertified nearest-root continuation of the direct
+   kinematics on the same path (its default spacing, L/500), both timed in this run: joint-space
+   path length per second and steps per second; and the mode-change planner (one pair, and every
+   pair of the 6-mode joint vector).
 8. Scales: the paper's robot given in three units (every length x 1e-3, 1, 1e3): the same
    slice, distances, certificate and cube cost the same at every scale (ratios to x 1), and
    give the same results up to the factor.
@@ -332,7 +337,39 @@ def reproduce_benchmark():
     return out
 
 
+def tracking_benchmark():
+    """Certified tracking vs the uncertified continuation on one loop; the planner's time."""
+    from rprsym import continuation, planning, tracking
+
+    robot = Robot.paper()
+    q = np.array([17.0, 16.2, 16.6])
+    loop = planning.circle(17.0, (15.96297361832481, 26.596306885952036), q, 1.0, -1)
+    length = float(np.linalg.norm(np.diff(loop, axis=0), axis=1).sum())
+    t = time.perf_counter()
+    motion = tracking.track(robot, loop, start_mode=2)
+    certified = time.perf_counter() - t
+    t = time.perf_counter()
+    follow = continuation.follow(robot, loop, motion.samples[0].pose)
+    fine = time.perf_counter() - t
+    assert motion.end_mode == follow.end_mode
+    t = time.perf_counter()
+    planning.mode_change(Robot.paper(), q, 2, 3)
+    one = time.perf_counter() - t
+    t = time.perf_counter()
+    pairs = planning.connections(Robot.paper(), q)
+    every = time.perf_counter() - t
+    return {
+        "path_length": length, "certified_steps": motion.steps, "rejected_steps": motion.rejected,
+        "certified_seconds": certified, "certified_length_per_second": length / certified,
+        "certified_steps_per_second": (motion.steps + motion.rejected) / certified,
+        "continuation_samples": len(follow.s), "continuation_seconds": fine,
+        "continuation_length_per_second": length / fine, "certified_over_continuation_time": certified / fine,
+        "plan_one_pair_seconds": one, "plan_all_15_pairs_seconds": every, "pairs_found": sum(p.status == "found" for p in pairs),
+    }
+
+
 BENCHMARKS = {
+    "tracking": tracking_benchmark,
     "kernel_det_a": kernel_benchmark,
     "direct_kinematics": dk_benchmark,
     "slice": slice_benchmark,

@@ -40,7 +40,7 @@ from .geometry import LENGTH_FIELDS, Manipulator
 # Newton steps of the projection onto S = 0 end when they are this small (rad): S is then
 # at rounding level relative to |grad S|.
 PROJECTION_STEP = 1e-13
-PROJECTION_STEPS = 8
+PROJECTION_STEPS = 30  # most points converge in 3-4; slowly converging ones (a near-critical midpoint) need more
 # The default joint range (actuator strokes) of the searches for the largest cube: every leg
 # length in [0.2 L, 2.5 L].
 JOINT_RANGE = (0.2, 2.5)

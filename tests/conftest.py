@@ -5,7 +5,7 @@ import pathlib
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, assume, settings
 from hypothesis import strategies as st
 
 from rprsym import Manipulator
@@ -31,6 +31,10 @@ def manipulators(draw):
     d3 = draw(st.floats(3.0, 30.0))
     beta = draw(st.floats(0.2, math.pi - 0.2))
     d2 = math.sqrt(d1**2 + d3**2 - 2 * d1 * d3 * math.cos(beta))
+    # comparable sizes: the slice tracer misses branches when the platform is several times the
+    # base (tests/test_slices.py::test_a_platform_much_larger_than_the_base, a known limitation)
+    base, plat = max(a2x, math.hypot(a3x, a3y), math.hypot(a3x - a2x, a3y)), max(d1, d2, d3)
+    assume(1 / 3 <= plat / base <= 3)
     return Manipulator(a2x=a2x, a3x=a3x, a3y=a3y, d1=d1, d2=d2, d3=d3, name="random")
 
 

@@ -11,17 +11,17 @@ PACKAGE = ROOT / "rprsym"
 MODULES = sorted(p for p in PACKAGE.rglob("*.py") if "_generated" not in p.parts)
 # Lower layers never import higher ones.
 LAYERS = [
-    {"errors", "version", "checks", "output", "angles", "geometry", "kernels", "threads", "jsonable", "paper"},
+    {"errors", "version", "checks", "output", "angles", "geometry", "kernels", "threads", "jsonable", "paper", "waypoints"},
     {"model"},
     {"evaluate", "trigpoly"},
     {"kinematics"},
-    {"slices", "certify"},
-    {"surface", "surface_index", "pattern_search"},
-    {"distance"},
+    {"slices", "certify", "continuation"},
+    {"surface", "surface_index", "pattern_search", "tracking"},
+    {"distance", "planning"},
     {"ascent"},
     {"optimum"},
     {"boxes"},
-    {"workspace", "examples", "design", "plots", "markup", "derive"},
+    {"workspace", "examples", "design", "plots", "motion_plots", "markup", "derive"},
     {"report", "cli", "__main__", "__init__"},
 ]
 

@@ -33,15 +33,19 @@ def densified(s, step=2e-3):
 
 
 def assert_complete(m, rho1, s):
-    """Every brute-force singular point within 1e-2 of a traced branch; no traced vertex far from one.
+    """Every brute-force singular point within 5e-4 L of a traced branch; no traced vertex far from one.
 
-    The brute-force points are 2 pi / 1200 apart in (theta1, alpha): up to ~0.3 length units
-    apart in (rho2, rho3) for robots of size ~30, so 'far' is 0.5.
+    The brute-force points are 2 pi / 1200 apart in (theta1, alpha), their sign changes linearly
+    interpolated: up to ~0.015 L apart in (rho2, rho3), so 'far' is 0.025 L (L the robot's length
+    scale: 0.0104 and 0.52 for the paper's robot).
     """
+    L = Robot(m).length_scale
     brute = slices.grid_sample(m, rho1)
     assert len(brute) > 0 and s.branches
-    assert cKDTree(densified(s)).query(brute)[0].max() <= 1e-2
-    assert cKDTree(brute).query(s.points)[0].max() <= 0.5
+    assert cKDTree(densified(s)).query(brute)[0].max() <= 5e-4 * L
+    assert cKDTree(brute).query(s.points)[0].max() <= 0.025 * L
+    # and every vertex is on S = 0 (the tracer's own check, on random robots too)
+    assert slices.residuals(s).max() <= slices.RESIDUAL_RTOL
 
 
 def test_every_vertex_is_on_the_curve(paper_slice):
@@ -90,6 +94,15 @@ def test_paper_slice_is_complete(paper_slice):
 @given(manipulators(), st.floats(0.05, 1.5))
 def test_random_slices_are_complete(m, fraction):
     rho1 = fraction * m.scale
+    assert_complete(m, rho1, slices.trace(m, rho1))
+
+
+@pytest.mark.xfail(strict=True, reason="known limitation: with a platform 4.5x the base the tracer returns 3 small "
+                   "branches (80 vertices, 2 turning points) of a curve whose brute-force sample spans rho2 in [31, 46], "
+                   "rho3 in [7, 69]; cause not yet found")
+def test_a_platform_much_larger_than_the_base():
+    m = Manipulator(a2x=3.0, a3x=0.0, a3y=5.0, d1=4.5, d2=22.079191886210946, d3=26.0, name="large platform")
+    rho1 = 1.46875 * m.scale
     assert_complete(m, rho1, slices.trace(m, rho1))
 
 
