@@ -215,10 +215,41 @@ def latex(expr):
     return sp.latex(expr, symbol_names=LATEX_NAMES)
 
 
+# The number each display carries in the report: the paper's equation number where the display is
+# (a line of) one of the paper's equations, R1, R2, ... for the report's own, so that "Eq. (4)"
+# always means the paper's Eq. (4).
+TAGS = {"F1": "1a", "F2": "1b", "F3": "1c", "axis1": "3a", "axis2": "3b", "axis3": "3c", "eq4": "4",
+        "eq4-derived": "R1", "detA": "R2", "detA-pose": "R3", "u1": "R3a", "u2": "R3b", "u3": "R3c",
+        "slice": "R4", "slice-u2": "R4a", "slice-u3": "R4b", "slice-harmonics": "R4c",
+        "dk": "R5", "halfangle": "R6", "conic": "R7"}
+# Leg vectors u_i = (u_ix, u_iy) as symbols: structured displays name them instead of expanding them.
+U_X = sp.symbols("u_{1x} u_{2x} u_{3x}")
+U_Y = sp.symbols("u_{1y} u_{2y} u_{3y}")
+
+
+def short_trig(expr, angles):
+    """sin(theta_i), cos(theta_i) -> s_i, c_i (the paper's notation) in an expression to print."""
+    subs = {}
+    for i, t in enumerate(angles, 1):
+        subs[sp.sin(t)] = sp.Symbol(f"s_{i}")
+        subs[sp.cos(t)] = sp.Symbol(f"c_{i}")
+    return expr.subs(subs)
+
+
+def latex_display(label, body):
+    """An equation environment of a LaTeX body (a structured display: named sub-expressions), tagged."""
+    return "\\begin{equation}\\label{eq:" + label + "}\\tag{" + TAGS[label] + "}\n" + body + "\n\\end{equation}\n"
+
+
+def latex_vector(name, components):
+    """name = (a, b) as a display body."""
+    return f"{name} = \\left(" + ", ".join(latex(c) for c in components) + "\\right)"
+
+
 def latex_equation(label, lhs, rhs=None):
-    """An equation environment; `rhs` omitted gives `lhs = 0`."""
+    """An equation environment tagged with TAGS[label]; `rhs` omitted gives `lhs = 0`."""
     body = latex(lhs) + " = " + (latex(rhs) if rhs is not None else "0")
-    return "\\begin{equation}\\label{eq:" + label + "}\n" + body + "\n\\end{equation}\n"
+    return "\\begin{equation}\\label{eq:" + label + "}\\tag{" + TAGS[label] + "}\n" + body + "\n\\end{equation}\n"
 
 
 def main(derive, argv=None):

@@ -60,9 +60,9 @@ def derive():
     c = [sp.cos(t) for t in m.THETA]
     s = [sp.sin(t) for t in m.THETA]
     checks = {
-        "eq4 derived by eliminating x, y from Eq. (3) equals the paper's form": k_elim is not None,
-        "elimination divides only by sin(theta1 - theta2) (axes 1, 2 parallel)": k_den is not None,
-        "projective determinant of Eq. (3) equals Eq. (4) (covers parallel axes)": k_proj is not None,
+        "Eq. (4) derived by eliminating $x, y$ from Eq. (3) equals the paper's form": k_elim is not None,
+        "elimination divides only by $\\sin(\\theta_1 - \\theta_2)$ (axes 1, 2 parallel)": k_den is not None,
+        "the projective determinant of Eq. (3) equals Eq. (4) (covers parallel axes)": k_proj is not None,
         "expanded Eq. (4) used by the model equals the paper's form": m.identical(m.eq4(c, s), eq4, m.THETA),
     }
     kernel = _codegen.Kernel(
@@ -78,8 +78,9 @@ def derive():
         "Leg axes, Eq.~(3):\n"
         + "".join(_codegen.latex_equation(f"axis{i + 1}", a) for i, a in enumerate(axes))
         + "Solving the first two for $(x, y)$ and substituting into the third gives, after clearing the"
-        + f" denominator ${_codegen.latex(denominator)}$,\n"
-        + _codegen.latex_equation("eq4-derived", sp.factor(numerator))
+        + f" denominator ${_codegen.latex(_codegen.short_trig(denominator, m.THETA))}$ ($s_i = \\sin\\theta_i$,"
+        + " $c_i = \\cos\\theta_i$), collected by the base's coordinates,\n"
+        + _codegen.latex_equation("eq4-derived", _codegen.short_trig(sp.collect(sp.expand(numerator), m.GEOMETRY[:3], func=sp.factor), m.THETA))
         + f"which is ${_codegen.latex(k_elim)}$ times the paper's Eq.~(4):\n"
         + _codegen.latex_equation("eq4", eq4)
         + f"The projective determinant of Eq.~(3) is ${_codegen.latex(k_proj)}$ times Eq.~(4), so Eq.~(4) also"

@@ -66,10 +66,10 @@ def slice_part():
     angles = [m.theta1, m.alpha, beta]
     s_alpha = fourier(S, 2)
     checks = {
-        "Eq. (6) for rho2 equals |B2 - A2| from Eq. (5)": m.identical(u2.dot(u2), rho2_sq, angles),
-        "Eq. (6) for rho3 equals |B3 - A3| from Eq. (5)": m.identical(u3.dot(u3).subs(polar), rho3_sq, angles),
-        "slice function S = rho2 rho3 Eq4 = -det(A) / (8 rho1)": m.identical(-8 * m.rho1 * S, det_a, angles),
-        "S is a trig polynomial of degree 2 in alpha (<= 4 singular alphas per theta1)": m.identical(
+        "Eq. (6) for $\\rho_2$ equals $|B_2 - A_2|$ from Eq. (5)": m.identical(u2.dot(u2), rho2_sq, angles),
+        "Eq. (6) for $\\rho_3$ equals $|B_3 - A_3|$ from Eq. (5)": m.identical(u3.dot(u3).subs(polar), rho3_sq, angles),
+        "the slice function $S = \\rho_2 \\rho_3 \\, \\mathrm{Eq4} = -\\det \\mathbf{A} / (8 \\rho_1)$": m.identical(-8 * m.rho1 * S, det_a, angles),
+        "$S$ is a trigonometric polynomial of degree 2 in $\\alpha$ (at most 4 singular $\\alpha$ per $\\theta_1$)": m.identical(
             S, fourier_sum(s_alpha, m.alpha), angles
         ),
     }
@@ -138,9 +138,14 @@ def slice_part():
     ]
     tex = (
         "With $B_1 = \\rho_1(\\cos\\theta_1, \\sin\\theta_1)$, Eq.~(5) gives $\\rho_2, \\rho_3$ of Eq.~(6) and"
-        " multiplying Eq.~(4) by $\\rho_2\\rho_3$ gives the slice function\n"
-        + _codegen.latex_equation("slice", sp.Function("S")(m.rho1, m.theta1, m.alpha), S)
-        + "proved equal to $-\\det\\mathbf{A}/(8\\rho_1)$.\n"
+        " multiplying Eq.~(4) by $\\rho_2\\rho_3$ gives the slice function: Eq.~(4)'s trilinear form at"
+        " $u_1 = (\\cos\\theta_1, \\sin\\theta_1)$ and the leg vectors $u_2, u_3$ of Eq.~(5),\n"
+        + _codegen.latex_equation("slice", sp.Function("S")(m.rho1, m.theta1, m.alpha), _codegen.short_trig(m.eq4(
+            [sp.cos(m.theta1), *_codegen.U_X[1:]], [sp.sin(m.theta1), *_codegen.U_Y[1:]]), [m.theta1]))
+        + "".join(_codegen.latex_display(f"slice-u{i + 2}", _codegen.latex_vector(f"u_{i + 2}", ui)) for i, ui in enumerate(slice_legs()[0]))
+        + "proved equal to $-\\det\\mathbf{A}/(8\\rho_1)$; in $\\alpha$ it is a trigonometric polynomial of degree 2,\n"
+        + _codegen.latex_display("slice-harmonics", "S = A_0 + A_1 \\cos\\alpha + B_1 \\sin\\alpha + A_2 \\cos 2\\alpha + B_2 \\sin 2\\alpha")
+        + "whose coefficients, functions of $(\\rho_1, \\theta_1)$, are the kernel \\texttt{slice\\_alpha\\_fourier}.\n"
     )
     return checks, kernels, tex
 
@@ -225,17 +230,17 @@ def dk_part():
     from_fourier = tmat * sp.Matrix(coeffs[:7])
     rmat, quadratic = rho_matrix(coeffs[:7])
     checks = {
-        "x = X/D, y = Y/D solve F2 - F1 = 0 and F3 - F1 = 0": all(m.identical(e, 0, [m.alpha]) for e in linear),
-        "P = X^2 + Y^2 - rho1^2 D^2 has no 4th harmonic: trig degree 3, <= 6 real roots": coeffs[7] == 0
+        "$x = X/D$, $y = Y/D$ solve $F_2 - F_1 = 0$ and $F_3 - F_1 = 0$": all(m.identical(e, 0, [m.alpha]) for e in linear),
+        "$P = X^2 + Y^2 - \\rho_1^2 D^2$ has no 4th harmonic: trigonometric degree 3, at most 6 real roots": coeffs[7] == 0
         and coeffs[8] == 0,
-        "P = a0 + sum a_k cos k alpha + b_k sin k alpha (Fourier form exact)": m.identical(
+        "$P = a_0 + \\sum_k (a_k \\cos k\\alpha + b_k \\sin k\\alpha)$ (Fourier form exact)": m.identical(
             P, fourier_sum(coeffs[:7], m.alpha), [m.alpha]
         ),
-        "P(alpha) = S(t) / (1 + t^2)^3, t = tan(alpha/2), S of degree 6 (spurious factor removed)": remainder.is_zero
+        "$P(\\alpha) = S(t) / (1 + t^2)^3$, $t = \\tan(\\alpha/2)$, $S$ of degree 6 (spurious factor removed)": remainder.is_zero
         and sextic.degree() <= 6
         and sp.expand(denominator - (1 + t**2) ** 6) == 0,
-        "Fourier coefficients are quadratic in (rho1^2, rho2^2, rho3^2)": quadratic,
-        "sextic coefficients = T @ Fourier coefficients": all(
+        "the Fourier coefficients are quadratic in $(\\rho_1^2, \\rho_2^2, \\rho_3^2)$": quadratic,
+        "the sextic's coefficients are $T$ times the Fourier coefficients": all(
             sp.expand(a - b) == 0 for a, b in zip(from_fourier, sextic_coeffs + [0] * (7 - len(sextic_coeffs)))
         ),
     }

@@ -57,13 +57,13 @@ def derive():
         for i in range(3)
     )
     checks = {
-        "B = dF/dq = diag(-2 rho_i)": B == sp.diag(*[-2 * r for r in m.RHO]),
-        "row i of A = 2 [u_i, (B_i - B1) x u_i] (zero when rho_i = 0)": rows_ok,
-        "Eq. (4) is trilinear: Eq4(u_1, u_2, u_3) = rho1 rho2 rho3 Eq4(theta)": sp.expand(
+        "$\\mathbf{B} = \\partial F / \\partial q = \\operatorname{diag}(-2 \\rho_i)$": B == sp.diag(*[-2 * r for r in m.RHO]),
+        "row $i$ of $\\mathbf{A}$ is $2 [u_i, (B_i - B_1) \\times u_i]$ (zero when $\\rho_i = 0$)": rows_ok,
+        "Eq. (4) is trilinear: $\\mathrm{Eq4}(u_1, u_2, u_3) = \\rho_1 \\rho_2 \\rho_3 \\, \\mathrm{Eq4}(\\theta)$": sp.expand(
             scaled - lam[0] * lam[1] * lam[2] * m.eq4(c, s)
         )
         == 0,
-        "det(A) = -8 rho1 rho2 rho3 Eq4(theta) (exact, in pose coordinates)": m.identical(
+        "$\\det \\mathbf{A} = -8 \\rho_1 \\rho_2 \\rho_3 \\, \\mathrm{Eq4}(\\theta)$ (exact, in pose coordinates)": m.identical(
             det_a, -8 * eq4_of_u, [m.alpha]
         ),
     }
@@ -125,8 +125,10 @@ def derive():
         "Exact algebra proves\n"
         + _codegen.latex_equation("detA", DET_A, -8 * m.rho1 * m.rho2 * m.rho3 * m.paper_eq4())
         +         "the factor vanishing only where a leg length is zero ($B_i = A_i$, $\\theta_i$ undefined,"
-        " row $i$ of $\\mathbf{A}$ zero). In pose coordinates\n"
-        + _codegen.latex_equation("detA-pose", DET_A, -8 * eq4_of_u)
+        " row $i$ of $\\mathbf{A}$ zero). In pose coordinates, with the leg vectors $u_i = B_i - A_i = (u_{ix}, u_{iy})$,"
+        " the same trilinear form of Eq.~(4):\n"
+        + _codegen.latex_display("detA-pose", f"{_codegen.latex(DET_A)} = -8 \\left[{_codegen.latex(m.eq4(list(_codegen.U_X), list(_codegen.U_Y)))}\\right]")
+        + "".join(_codegen.latex_display(f"u{i + 1}", _codegen.latex_vector(f"u_{i + 1}", ui)) for i, ui in enumerate(u))
     )
     modules = {"pose.py": ("Pose-space kernels: inverse kinematics, Eq. (1), A of Eq. (2), det(A).", kernels)}
     return _codegen.Derivation(SCRIPT, checks, modules, tex)

@@ -34,8 +34,8 @@ def derive():
     coeffs = [poly.coeff_monomial(m.x**i * m.y**j) for i, j in MONOMIALS]
     conic = sum(c * m.x**i * m.y**j for c, (i, j) in zip(coeffs, MONOMIALS))
     checks = {
-        "det(A) has total degree <= 2 in (x, y) for fixed alpha": poly.total_degree() <= 2,
-        "det(A) = c_xx x^2 + c_xy xy + c_yy y^2 + c_x x + c_y y + c_1 (exact)": m.identical(D, conic, [m.alpha]),
+        "$\\det \\mathbf{A}$ has total degree $\\le 2$ in $(x, y)$ for fixed $\\alpha$": poly.total_degree() <= 2,
+        "$\\det \\mathbf{A} = c_{xx} x^2 + c_{xy} x y + c_{yy} y^2 + c_x x + c_y y + c_1$ (exact)": m.identical(D, conic, [m.alpha]),
     }
     kernel = _codegen.Kernel(
         "singularity_conic",

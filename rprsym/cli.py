@@ -24,8 +24,9 @@ from .errors import RprsymError
 from .geometry import Manipulator
 from .jsonable import plain
 from .kinematics import aspect, det_a, direct_kinematics, leg_lengths
-from .markup import to_text
+from .markup import plural, to_text
 from .model import Robot
+from .version import __version__
 
 
 class UsageError(RprsymError):
@@ -81,7 +82,7 @@ def cmd_derive(args):
 
     flat = {check: ok for checks in results.values() for check, ok in checks.items()}
     payload = {"checks": flat, "derivations": results, "sympy": sympy.__version__, "passed": all(flat.values())}
-    rows = [(name, "PASS" if ok else "FAIL", check) for name, checks in results.items() for check, ok in checks.items()]
+    rows = [(name, "PASS" if ok else "FAIL", to_text(check)) for name, checks in results.items() for check, ok in checks.items()]
     _emit(args, payload, table(["derivation", "result", "check"], rows))
     return 0 if payload["passed"] else 1
 
@@ -92,7 +93,7 @@ def cmd_ik(args):
     rho = leg_lengths(m, pose)
     det = float(det_a(m, pose))
     sign = int(aspect(m, pose))
-    payload = {"pose": pose, "rho": rho.tolist(), "det_a": det, "det_sign": sign, "geometry": m.manipulator.name}
+    payload = {"pose": pose, "rho": rho.tolist(), "det_a": det, "aspect": sign, "geometry": m.manipulator.name}
     text = table(["rho1", "rho2", "rho3", "det A", "aspect"], [(*map(float, rho), det, f"{sign:+d}")])
     _emit(args, payload, text)
     return 0
@@ -102,10 +103,10 @@ def cmd_dk(args):
     m = _robot(args)
     rho = [args.rho1, args.rho2, args.rho3]
     modes = direct_kinematics(m, rho)
-    solutions = [{"x": s.x, "y": s.y, "alpha": s.alpha, "det_sign": s.det_sign} for s in modes]
+    solutions = [{"mode": i + 1, "x": s.x, "y": s.y, "alpha": s.alpha, "aspect": s.det_sign} for i, s in enumerate(modes)]
     payload = {"rho": rho, "solutions": solutions, "geometry": m.manipulator.name}
     rows = [(i + 1, s.x, s.y, s.alpha, math.degrees(s.alpha), f"{s.det_sign:+d}") for i, s in enumerate(modes)]
-    text = f"{len(modes)} assembly mode(s) at rho = {rho}\n" + table(
+    text = f"{plural(len(modes), 'assembly mode')} at rho = {rho}\n" + table(
         ["#", "x", "y", "alpha [rad]", "alpha [deg]", "aspect"], rows
     )
     _emit(args, payload, text)
@@ -142,7 +143,7 @@ def cmd_slice(args):
         plots.save(plots.slice_figure(s, regions), args.plot)
     rows = [(i + 1, len(b.points), float(b.points[:, 0].min()), float(b.points[:, 0].max()), float(b.points[:, 1].min()), float(b.points[:, 1].max())) for i, b in enumerate(s.branches)]
     text = (
-        f"slice rho1 = {s.rho1:g}: {len(s.branches)} branch(es), {len(s.cusps)} cusp(s)\n"
+        f"slice rho1 = {s.rho1:g}: {plural(len(s.branches), 'branch', 'branches')}, {plural(len(s.cusps), 'cusp')}\n"
         + table(["branch", "vertices", "rho2 min", "rho2 max", "rho3 min", "rho3 max"], rows)
         + "\n\n"
         + table(["cusp", "rho2", "rho3", "|P|", "|P'|", "|P''|"], [(i + 1, c.rho[1], c.rho[2], *c.triple_root) for i, c in enumerate(s.cusps)])
@@ -406,7 +407,7 @@ def cmd_reproduce(args):
                "pdf_message": outcome.pdf_message, "examples": {r[0]: dict(zip(["q0", "exact_at_q0", "paper_cube", "center", "half_width", "certificate"], r[1:])) for r in rows}}
     text = (table(["example", "Q0", "d exact at Q0", "paper's cube", "best cube centre", "half-width", "certificate"], rows)
             + f"\n\nwrote {len(files)} files to {outcome.directory}/ (report.tex, {'report.pdf, ' if outcome.pdf else ''}index.html, results.json, timings.json, surface.ply, figures/)"
-            + f"\nrun time {t['total']:.1f} s on {t['cpus']} CPU(s) without the LaTeX compile ({t['latex']})"
+            + f"\nrun time {t['total']:.1f} s on {plural(t['cpus'], 'CPU')} without the LaTeX compile ({t['latex']})"
             + (f"\n{outcome.pdf_message}" if outcome.pdf_message else ""))
     _emit(args, payload, text)
     return 0
@@ -441,7 +442,7 @@ def cmd_workspace(args):
              float(np.prod([hi - lo for lo, hi in c["regular_box"]])), c["regular_disc"]["radius"] or 0.0)
             for i, c in enumerate(comps)]
     constant = {True: "yes", False: "no", None: "unknown"}[im.aspects_constant]
-    text = (f"box {im.box_status}; {len(comps)} component(s); one aspect each (proved by the certificate): {constant}\n"
+    text = (f"box {im.box_status}; {plural(len(comps), 'component')}; one aspect each (proved by the certificate): {constant}\n"
             + table(["#", "aspect", "volume (MC)", "+-", "volume (mesh)", "regular box vol.", "disc radius"], rows))
     _emit(args, payload, text)
     return 0
@@ -482,6 +483,7 @@ def _motion_options(p):
 
 def build_parser():
     parser = _Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
+    parser.add_argument("--version", action="version", version=f"rprsym {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     output_format = _Parser(add_help=False)
     output_format.add_argument("--json", action="store_true", help="print JSON instead of a table")

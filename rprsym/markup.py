@@ -14,12 +14,42 @@ import re
 from .errors import RprsymError
 
 MATH = re.compile(r"(?<!\\)\$([^$]*[^$\\])\$")  # an escaped \$ is a dollar sign, not math
-EQUATION = re.compile(r"\\begin\{equation\}(?:\\label\{[^}]*\})?\s*(.*?)\s*\\end\{equation\}", re.S)
+EQUATION = re.compile(r"\\begin\{equation\}(?:\\label\{[^}]*\})?(?:\\tag\{([^}]*)\})?\s*(.*?)\s*\\end\{equation\}", re.S)
 COMMANDS = {"emph": "em", "textbf": "strong", "texttt": "code"}
 LONG_FORMULA = 160  # characters of LaTeX beyond which a display formula is set as breakable text math
 TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_", "{": r"\{", "}": r"\}",
                "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
 TEX_SPECIAL_CHAR = {tex: char for char, tex in TEX_SPECIAL.items()}
+
+
+def scientific(x, digits=1):
+    """A number as math markup: 1.5 \\times 10^{-15} (no $: for use inside a formula); 0 as 0."""
+    if x == 0:
+        return "0"
+    mantissa, exponent = f"{x:.{digits}e}".split("e")
+    return f"{mantissa} \\times 10^{{{int(exponent)}}}"
+
+
+def number(x, math=False):
+    """A number as markup, as :g prints it, but 1e-05 as 1 \\times 10^{-5} (never 'e - 5' in TeX):
+    in $...$ unless `math` (for use inside a formula)."""
+    text = f"{x:g}"
+    if "e" not in text:
+        return text
+    mantissa, exponent = text.split("e")
+    body = f"{mantissa} \\times 10^{{{int(exponent)}}}"
+    return body if math else f"${body}$"
+
+
+def plural(n, word, words=None):
+    """'1 cusp', '6 cusps', '2 branches' (words: the plural when not word + 's')."""
+    return f"{n} {word if n == 1 else words or word + 's'}"
+
+
+def listed(items):
+    """'1', '1 and 2', '1, 2 and 3'."""
+    items = [str(i) for i in items]
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
 def vector(v, digits=4):
@@ -54,10 +84,11 @@ def _breakable(formula):
 def to_latex(text):
     """Report markup -> LaTeX: long display equations become breakable paragraphs."""
     def display(match):
-        body = match.group(1)
+        tag, body = match.group(1), match.group(2)
         if len(body) <= LONG_FORMULA:
             return match.group(0)
-        return "\\begin{flushleft}\\hspace*{2em}$\\displaystyle " + _breakable(body) + "$\\end{flushleft}"
+        number = f"\\nobreak\\hfill\\nobreak({tag})" if tag else ""  # a broken formula keeps its number
+        return "\\begin{flushleft}\\hspace*{2em}$\\displaystyle " + _breakable(body) + "$" + number + "\\end{flushleft}"
 
     text = EQUATION.sub(display, _typesettable(text))
     return MATH.sub(lambda m: "$" + _breakable(m.group(1)) + "$", text)
@@ -89,7 +120,8 @@ def to_html(text):
     pos = 0
     for eq in EQUATION.finditer(text):
         parts.append(_inline_to_html(text[pos:eq.start()]))
-        parts.append('<div class="equation">' + _math_to_html(eq.group(1), display=True) + "</div>")
+        tag = f'<span class="tag">({html.escape(eq.group(1))})</span>' if eq.group(1) else ""
+        parts.append('<div class="equation">' + _math_to_html(eq.group(2), display=True) + tag + "</div>")
         pos = eq.end()
     parts.append(_inline_to_html(text[pos:]))
     return "".join(parts)
@@ -107,10 +139,15 @@ def _inline_to_html(text):
     return "".join(parts)
 
 
+MATH_TEXT = {r"\le": "<=", r"\ge": ">=", r"\ne": "!=", r"\partial": "d", r"\times": "x", r"\to": "->", r"\pm": "+-",
+             r"\cdot": "*", r"\left": "", r"\right": ""}
+
+
 def _math_to_text(match):
     formula = re.sub(r"\\(?:quad|,|;|!)\s?", " ", match.group(1))
-    formula = re.sub(r"\\([a-zA-Z]+)\s?", r"\1", formula)  # \rho_1 -> rho1, \det A -> detA
-    return formula.replace("_", "").replace("{", "").replace("}", "")
+    formula = re.sub(r"\\(?:mathbf|mathrm|operatorname|text)\{([^{}]*)\}", r"\1", formula)  # fonts: keep the letters
+    formula = re.sub(r"\\[a-zA-Z]+", lambda m: MATH_TEXT.get(m.group(0), m.group(0)[1:]), formula)  # \rho_1 -> rho_1, \le -> <=
+    return re.sub(r" +", " ", formula.replace("_", "").replace("{", "").replace("}", ""))
 
 
 def to_text(text):

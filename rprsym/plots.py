@@ -11,6 +11,7 @@ import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
+from matplotlib.ticker import MaxNLocator
 
 from . import output
 
@@ -95,7 +96,7 @@ def surface_figure(surface, elev=22, azim=-125):
     for s in surface.slices:
         for b in s.branches:
             closed = _closed(b.points)
-            ax.plot(closed[:, 0], closed[:, 1], np.full(len(closed), s.rho1), "k-", lw=0.3)
+            ax.plot(closed[:, 0], closed[:, 1], np.full(len(closed), s.rho1), "k-", lw=0.9)
     joint_axes(ax)
     ax.view_init(elev=elev, azim=azim)
     lo, hi = surface.rho1_range
@@ -103,29 +104,55 @@ def surface_figure(surface, elev=22, azim=-125):
     return fig
 
 
-def cube_figure(surface, box, elev=22, azim=-125, window=2.0):
-    """Fig. 5 / Fig. 8: the singularity surface near a cube, the cube and its contact point."""
-    fig = Figure(figsize=(7.0, 6.4))
-    ax = fig.add_subplot(projection="3d")
+def cube_figure(surface, box, contact_slice=None, elev=22, azim=-125, window=2.0):
+    """Fig. 5 / Fig. 8: the singularity surface near a cube, the cube and its contact point; with
+    `contact_slice` (the slice traced at the contact's rho1), a second panel shows that slice: the
+    cube's square section, the singular curves outside it and the contact on its boundary, so the
+    clearance the 3-D projection hides is plain."""
+    fig = Figure(figsize=(12.4, 5.8) if contact_slice is not None else (7.0, 6.4))
+    ax = fig.add_subplot(1, 2 if contact_slice is not None else 1, 1, projection="3d")
+    ax.computed_zorder = False  # draw in the order given: the cube and the contact over the surface
     c, h = np.asarray(box.center), np.asarray(box.half_widths)
     lo, hi = c - window * h, c + window * h
     v, f = surface.vertices, surface.faces
     near = np.all((v[f].mean(axis=1) >= lo) & (v[f].mean(axis=1) <= hi), axis=1)
     if np.any(near):
-        ax.plot_trisurf(v[:, 1], v[:, 2], f[near], v[:, 0], color="#7aa6c2", linewidth=0, antialiased=False, alpha=0.35, rasterized=True)
+        ax.plot_trisurf(v[:, 1], v[:, 2], f[near], v[:, 0], color="#7aa6c2", linewidth=0, antialiased=False, alpha=0.22,
+                        rasterized=True, zorder=1)
     for e in cube_edges(c, h):
-        ax.plot(e[:, 1], e[:, 2], e[:, 0], "k-", lw=1.2)
+        ax.plot(e[:, 1], e[:, 2], e[:, 0], "k-", lw=1.4, zorder=3)
     w = box.distance.witness
-    ax.plot([w[1]], [w[2]], [w[0]], "o", color="crimson", ms=6, label=f"closest singular point ({box.distance.contact} contact)")
+    ax.plot([w[1]], [w[2]], [w[0]], "o", color="crimson", mec="white", mew=1.2, ms=9, zorder=4,
+            label=f"closest singular point ({box.distance.contact} contact)")
     ax.set_xlim(lo[1], hi[1])
     ax.set_ylim(lo[2], hi[2])
     ax.set_zlim(lo[0], hi[0])
     joint_axes(ax)
     ax.view_init(elev=elev, azim=azim)
-    ax.legend(loc="upper left")
+    ax.legend(loc="upper left", fontsize=8)
     centre = ", ".join(f"{x:.3f}" for x in c)
-    ax.set_title(f"Singularity-free cube, centre ({centre}), half-width {h[0]:.3f}")
+    ax.set_title(f"Singularity-free cube\ncentre ({centre}), half-width {h[0]:.3f}", fontsize=10)
+    if contact_slice is not None:
+        _contact_panel(fig.add_subplot(1, 2, 2), contact_slice, c, h, w, window)
     return fig
+
+
+def _contact_panel(ax, s, c, h, w, window):
+    """The slice through the contact point: the cube's section (a square) and the curves outside it."""
+    for b in s.branches:
+        p = _closed(b.points)
+        ax.plot(p[:, 0], p[:, 1], "k-", lw=0.9)
+    ax.add_patch(Rectangle((c[1] - h[1], c[2] - h[2]), 2 * h[1], 2 * h[2], fc="#fde0dd", ec="crimson", lw=1.5, alpha=0.8,
+                           label="the cube's section"))
+    ax.plot([w[1]], [w[2]], "o", color="crimson", mec="white", mew=1.2, ms=9, label="contact")
+    ax.set_xlim(c[1] - window * h[1], c[1] + window * h[1])
+    ax.set_ylim(c[2] - window * h[2], c[2] + window * h[2])
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"$\rho_2$")
+    ax.set_ylabel(r"$\rho_3$")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.set_title(rf"The slice through the contact, $\rho_1 = {s.rho1:.3f}$:" + "\nthe singular curves touch the cube's section only there",
+                 fontsize=10)
 
 
 def cube_slices_figure(slices, box, window=1.6):
@@ -141,6 +168,8 @@ def cube_slices_figure(slices, box, window=1.6):
         ax.set_xlim(c[1] - window * 2 * h[1], c[1] + window * 2 * h[1])
         ax.set_ylim(c[2] - window * 2 * h[2], c[2] + window * 2 * h[2])
         ax.set_aspect("equal")
+        ax.xaxis.set_major_locator(MaxNLocator(5))  # the panels are narrow: fewer labels, none overlapping
+        ax.yaxis.set_major_locator(MaxNLocator(5))
         ax.set_title(rf"$\rho_1 = {s.rho1:.3f}$")
         ax.set_xlabel(r"$\rho_2$")
     np.atleast_1d(axes)[0].set_ylabel(r"$\rho_3$")
@@ -170,20 +199,28 @@ def workspace_figure(image, elev=25, azim=-60):
 
 def workspace_singularities_figure(image, singularities):
     """Fig. 7: the workspace singularity surface det(A) = 0 (`singularities`: vertices (n, 3) of
-    (x, y, alpha) and faces, rprsym.workspace.singularity_mesh), coloured by alpha, with the
-    components of a box image coloured by aspect."""
+    (x, y, alpha) and faces, rprsym.workspace.singularity_mesh), coloured by alpha (a colour bar),
+    with the components of a box image in black and dark gray (one per aspect: no colour that
+    could be read on the alpha scale)."""
     verts, faces = singularities
-    fig = Figure(figsize=(7.2, 6.4))
+    fig = Figure(figsize=(7.6, 6.4))
     ax = fig.add_subplot(projection="3d")
-    ax.plot_trisurf(verts[:, 0], verts[:, 1], faces, verts[:, 2], cmap="plasma", linewidth=0, alpha=0.18, antialiased=False, rasterized=True)
+    sheet = ax.plot_trisurf(verts[:, 0], verts[:, 1], faces, verts[:, 2], cmap="plasma", linewidth=0, alpha=0.18, antialiased=False,
+                            rasterized=True)
+    shades = {1: "0.05", -1: "0.45"}
     for comp in image.components:
         v, f = comp.mesh
-        ax.plot_trisurf(v[:, 0], v[:, 1], f, v[:, 2], color=ASPECT_COLOURS.get(comp.aspect, "k"), linewidth=0, alpha=0.9,
+        ax.plot_trisurf(v[:, 0], v[:, 1], f, v[:, 2], color=shades.get(comp.aspect, "k"), linewidth=0, alpha=0.9,
                         antialiased=False, rasterized=True)
+    sheet.set_alpha(1.0)  # the colour bar shows the scale at full strength; the sheets stay translucent
+    bar = fig.colorbar(sheet, ax=ax, fraction=0.03, pad=0.08, shrink=0.7)
+    sheet.set_alpha(0.18)
+    bar.set_label(r"$\alpha$ [rad] of det A = 0")
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel(r"$\alpha$ [rad]")
-    ax.set_title("Workspace singularities (det A = 0) and the two components\n(orange: det A > 0, green: det A < 0)")
+    ax.set_title("Workspace singularities (det A = 0, coloured by alpha) and the\ntwo components (black: det A > 0, gray: det A < 0)",
+                 fontsize=10)
     return fig
 
 

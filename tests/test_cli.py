@@ -7,6 +7,8 @@ import sys
 import numpy as np
 import pytest
 
+import rprsym
+
 from rprsym import Manipulator, leg_lengths
 from rprsym.cli import main
 
@@ -22,7 +24,7 @@ def test_ik_json(capsys):
     data = json.loads(out)
     assert code == 0
     np.testing.assert_allclose(data["rho"], leg_lengths(Manipulator.paper(), [10, 12, 0.7]), rtol=1e-15)
-    assert data["det_sign"] in (-1, 1)
+    assert data["aspect"] in (-1, 1)
 
 
 def test_dk_json_schema_and_round_trip(capsys):
@@ -30,14 +32,15 @@ def test_dk_json_schema_and_round_trip(capsys):
     code, out, _ = run(capsys, "dk", *map(repr, rho), "--json")
     data = json.loads(out)
     assert code == 0 and data["rho"] == rho
-    assert all(set(s) == {"x", "y", "alpha", "det_sign"} and s["det_sign"] in (-1, 1) for s in data["solutions"])
+    assert all(set(s) == {"mode", "x", "y", "alpha", "aspect"} and s["aspect"] in (-1, 1) for s in data["solutions"])
+    assert [s["mode"] for s in data["solutions"]] == list(range(1, len(data["solutions"]) + 1))
     assert any(abs(s["x"] - 10) < 1e-9 and abs(s["y"] - 12) < 1e-9 and abs(s["alpha"] - 0.7) < 1e-9 for s in data["solutions"])
 
 
 def test_dk_table(capsys):
     code, out, _ = run(capsys, "dk", "14.98", "15.38", "12")
     assert code == 0
-    assert out.startswith("6 assembly mode(s)")
+    assert out.startswith("6 assembly modes at")
     assert "alpha [rad]" in out and len(out.strip().splitlines()) == 3 + 6
 
 
@@ -87,3 +90,9 @@ def test_derive_json_reports_all_checks_passing():
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     assert data["passed"] and len(data["checks"]) >= 15 and all(data["checks"].values())
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0 and capsys.readouterr().out.strip() == f"rprsym {rprsym.__version__}"

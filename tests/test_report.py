@@ -66,6 +66,21 @@ def test_the_pdf_is_built_when_tex_is_present(runs):
 
 
 @pytest.mark.slow
+def test_the_pdf_has_scalable_fonts_and_searchable_text(runs):
+    _, b, outcome = runs
+    need("pdflatex", render.tex_engine())
+    need("pdffonts and pdftotext (poppler-utils)", shutil.which("pdffonts") and shutil.which("pdftotext"))
+    fonts = subprocess.run(["pdffonts", str(b / "report.pdf")], capture_output=True, text=True, check=True).stdout
+    rows = fonts.splitlines()[2:]
+    assert rows and not [r for r in rows if "Type 3" in r], fonts  # bitmap fonts: unsearchable, blurry
+    text = subprocess.run(["pdftotext", str(b / "report.pdf"), "-"], capture_output=True, text=True, check=True).stdout
+    words = " ".join(text.split())
+    # words with the fi/ff ligatures extract as letters, and the report's own sentences are found
+    for needle in ("certified", "singularity-free", "Non-singular assembly-mode changes", "Reproducibility", "Krawczyk"):
+        assert needle in words, needle
+
+
+@pytest.mark.slow
 def test_results_json_is_canonical_and_complete(runs):
     _, b, _ = runs
     text = (b / "results.json").read_text()

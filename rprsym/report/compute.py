@@ -26,6 +26,11 @@ REGION_RESOLUTION = 200  # DK mode-count grid of the Fig. 3 equivalent
 INDEX_REACH = 1.0  # the surface index covers rho1 up to the searched ranges' top + this x L
 LANDSCAPE = 33  # samples per axis of the map of d through Example 2's optimum
 MOTION_RESOLUTION = 120  # the mode-count grid that picks the joint vector of the mode changes
+# The progress bar's weight of each task: its share of a run's work (seconds on one core of the
+# development machine, rounded), so the bar moves with the work done rather than the tasks counted
+# (the longest tasks are submitted first and finish late).
+WEIGHTS = {"optimum": 60, "global": 50, "motion": 40, "landscape": 20, "workspace": 8, "surface": 6, "box": 4}
+DEFAULT_WEIGHT = 3
 
 
 @dataclasses.dataclass(frozen=True)
@@ -175,11 +180,13 @@ def run(p, workers=None, progress=True, on_result=None):
              for e in p.examples for step in examples.steps(e) if step != "global"]
     jobs += [(("surface",), surface_task, (r, p.surface_range)), (("motion",), motion_task, (r, p.slice_rho1)),
              (("slice",), slice_task, (r, p.slice_rho1))]
-    total = len(jobs) + 3 * len(p.examples)
+    after = [("workspace", e.name) for e in p.examples] + [("box", e.name) for e in p.examples] + [("landscape", e.name) for e in p.examples]
+    total = sum(weight(key) for key, _, _ in jobs) + sum(weight(k) for k in after)
     results, seconds = {}, {}
     start = time.perf_counter()
     with threads.pool(threads.count(workers)) as pool, \
-            tqdm(total=total, desc="reproduce", unit="task", disable=not progress) as bar:
+            tqdm(total=total, desc="reproduce", unit="work", disable=not progress,
+                 bar_format="{l_bar}{bar}| {percentage:3.0f}% [{elapsed}<{remaining}{postfix}]") as bar:
         pending = {pool.submit(_timed, fn, *args): key for key, fn, args in jobs}
         while pending:
             done, _ = concurrent.futures.wait(pending, return_when=concurrent.futures.FIRST_COMPLETED)
@@ -187,12 +194,17 @@ def run(p, workers=None, progress=True, on_result=None):
                 key = pending.pop(future)
                 results[key], seconds[key] = future.result()
                 bar.set_postfix_str(" ".join(map(str, key)))
-                bar.update()
+                bar.update(weight(key))
                 if key[0] == "example" and _after_cubes(p, key[1], results, pool, pending):
-                    bar.update(3)
+                    bar.update(sum(weight((kind, key[1])) for kind in ("workspace", "box", "landscape")))
                 if on_result is not None:
                     on_result(results)
     return results, seconds, time.perf_counter() - start
+
+
+def weight(key):
+    """The progress bar's weight of a task key (WEIGHTS by the key's kind, or its example step)."""
+    return WEIGHTS.get(key[2] if key[0] == "example" else key[0], DEFAULT_WEIGHT)
 
 
 def _after_cubes(p, name, results, pool, pending):

@@ -7,7 +7,7 @@ markup of `rprsym.report.markup`.  Comparisons with the paper appear only for th
 """
 
 from .. import examples, kernels
-from ..markup import escape_tex, printed, vector as vec
+from ..markup import escape_tex, listed, number, plural, printed, scientific, vector as vec
 
 FIGURE_OF = {"slice": 3, "surface": 4, "cube_ex1": 5, "workspace_ex1": 6, "workspace_singularities_ex1": 7, "cube_ex2": 8, "workspace_ex2": 9}
 STEP_NAMES = {"hooke_jeeves_exact": "Hooke-Jeeves on the exact distance", "ascent": "max-min ascent", "global": "certified global search"}
@@ -75,7 +75,7 @@ def _derivations(results):
                 "(canonical polynomials in the sines and cosines).")]
     for name in kernels.DERIVATIONS:
         out.append({"kind": "derivation", "name": name})
-    rows = [(f"\\texttt{{{escape_tex(name)}.py}}", escape_tex(check), "proved" if ok else "FAILED")
+    rows = [(f"\\texttt{{{escape_tex(name)}.py}}", check, "proved" if ok else "FAILED")  # checks are markup (math in $...$)
             for name, checks in results["derivations"].items() for check, ok in checks.items()]
     out.append(table("Exact checks of the derivations.", ["script", "check", "result"], rows, "lp{0.62\\linewidth}l"))
     return out
@@ -84,14 +84,14 @@ def _derivations(results):
 def _slice(results):
     s = results["slice"]
     out = [section(f"The slice $\\rho_1 = {s['rho1']:g}$")]
-    text = (f"The tracer finds {s['branches']} closed singular curve(s) with {len(s['cusps'])} cusps and "
-            f"{s['turning_points']} turning points of $\\theta_1$; its {s['vertices']} vertices satisfy Eq.~(4) to "
-            f"$|S|/\\text{{scale}} \\le {s['max_residual']:.1e}$. Regions are shaded by their number of real assembly "
+    text = (f"The tracer finds {plural(s['branches'], 'closed singular curve')} with {plural(len(s['cusps']), 'cusp')} and "
+            f"{plural(s['turning_points'], 'turning point')} of $\\theta_1$; its {s['vertices']} vertices satisfy paper Eq.~(4) to "
+            f"$|S|/\\text{{scale}} \\le {scientific(s['max_residual'])}$. Regions are shaded by their number of real assembly "
             f"modes (direct kinematics on a {s['region_resolution']} $\\times$ {s['region_resolution']} grid). ")
     if results["paper_robot"]:
         text += "The paper's Fig.~3 shows the same slice: a curve with cusps bounding regions of 2, 4 and 6 modes; it prints no numbers for it."
     out += [para(text), figure("slice", f"Singular curves of the slice $\\rho_1 = {s['rho1']:g}$, cusps circled.", results)]
-    rows = [(i + 1, f(c["rho"][1], 4), f(c["rho"][2], 4), f(c["theta1"], 5), f(c["alpha"], 5), f"{max(c['triple_root']):.1e}")
+    rows = [(i + 1, f(c["rho"][1], 4), f(c["rho"][2], 4), f(c["theta1"], 5), f(c["alpha"], 5), f"${scientific(max(c['triple_root']))}$")
             for i, c in enumerate(s["cusps"])]
     out.append(table("Cusps of the slice: each is a triple root of the direct-kinematics polynomial "
                      "(largest of $|P|, |P'|, |P''|$ relative to the coefficients).",
@@ -110,7 +110,7 @@ def _surface(results):
     text = (f"The surface over $\\rho_1 \\in ({lo:g}, {hi:g}]$ is meshed by marching cubes on the slice function "
             f"$S(\\rho_1, \\theta_1, \\alpha)$ ({results['settings']['surface_levels']} levels of $\\rho_1$, "
             f"{results['settings']['surface_grid']} samples per turn of each angle) and every vertex is projected back onto "
-            f"$S = 0$: {s['vertices']} vertices, {s['faces']} triangles, largest residual {s['max_residual']:.1e}. "
+            f"$S = 0$: {s['vertices']} vertices, {s['faces']} triangles, largest residual ${scientific(s['max_residual'])}$. "
             f"The black curves are {s['traced_slices']} traced slices. ")
     if results["paper_robot"]:
         text += "The paper meshed sampled slices in a CAD program (its Fig.~4); this mesh comes from the equation itself."
@@ -126,17 +126,17 @@ def _example(results, name):
     number = name[2:]
     out = [section(f"Example {number}: $Q_0 = {printed(e['q0'])}$")]
     rows = examples.comparison(e, results["settings"]["paper_resolution"], results["settings"]["global_radius"])
-    out.append(table(f"Example {number}: distances $d$ from each centre to the singularity surface (Chebyshev, Eq.~(7)) and "
+    out.append(table(f"Example {number}: distances $d$ from each centre to the singularity surface (Chebyshev, paper Eq.~(7)) and "
                      "the certificates of the cubes.", list(examples.COLUMNS), rows, "lllll>{\\raggedright\\arraybackslash}p{0.16\\linewidth}"))
     out.append(para(_example_explanation(results, name)))
     best = e["best"]
     if best is not None:
         cube = e[best]
         out.append(figure(f"cube_{name}", f"The cube of the {STEP_NAMES[best]} (half-width {f(cube['half_width'], 4)} after the "
-                                         f"margin $s = {cube['margin']:g}$) and the surface near it; red: the closest singular point.", results))
+                                         f"margin $s = {number(cube['margin'], True)}$) and the surface near it; red: the closest singular point.", results))
         out.append(figure(f"cube_slices_{name}", "Slices through the top, middle and bottom of that cube: no singular curve enters its section.", results))
         rows = [(f"$\\rho_{i + 1}$", f(lo, 4), f(hi, 4)) for i, (lo, hi) in enumerate(cube["joint_limits"])]
-        out.append(table(f"Joint limits, Eq.~(9), of Example {number}'s certified cube.", ["leg", "min", "max"], rows))
+        out.append(table(f"Joint limits, paper Eq.~(9), of Example {number}'s certified cube.", ["leg", "min", "max"], rows))
     return out
 
 
@@ -160,7 +160,7 @@ def _example_explanation(results, name):
         else:
             text += f"; the paper's cube is {cube['status']} by the certifier. "
     hj = e["hooke_jeeves_sampled"]
-    text += (f"Hooke-Jeeves on the sampled distance (steps 1 to {hj['final_step']:g}, {hj['evaluations']} evaluations) stops at "
+    text += (f"Hooke-Jeeves on the sampled distance (steps 1 to {number(hj['final_step'])}, {hj['evaluations']} evaluations) stops at "
              f"{vec(hj['center'])}, whose exact distance is {f(hj['exact']['distance'])}. ")
     hje, asc, glob = e["hooke_jeeves_exact"], e["ascent"], e["global"]
     radius = results["settings"]["global_radius"]
@@ -236,7 +236,7 @@ def _optimum(results):
                  f"(centre {vec(o['center'])}) and {f(opt['upper_bound'])}.")
     rows = [(f"$\\rho_{i + 1}$", f(lo_i, 4), f(hi_i, 4)) for i, (lo_i, hi_i) in enumerate(o["joint_limits"])]
     return [section("The largest cube over the joint range"), para(text),
-            table(f"Joint limits, Eq.~(9), of the largest cube (margin $s = {o['margin']:g}$).", ["leg", "min", "max"], rows)]
+            table(f"Joint limits, paper Eq.~(9), of the largest cube (margin $s = {number(o['margin'], True)}$).", ["leg", "min", "max"], rows)]
 
 
 def _workspace(results):
@@ -249,7 +249,8 @@ def _workspace(results):
         refuted = [n[2:] for n, e in results["examples"].items() if e.get("published_cube", {}).get("status") == "refuted"]
         text += "The paper shows the images of its cubes (Figs.~6, 7, 9): two separate components, one per aspect, of irregular shape. "
         if refuted:
-            text += f"Its cube(s) of Example(s) {', '.join(refuted)} are refuted above, so the images are those of the certified cubes."
+            text += (f"Its cube{'s' if len(refuted) > 1 else ''} of Example{'s' if len(refuted) > 1 else ''} {listed(refuted)} "
+                     f"{'are' if len(refuted) > 1 else 'is'} refuted above, so the images are those of the certified cubes.")
     out.append(para(text))
     for name, w in results["workspace"].items():
         if w is None:
@@ -314,7 +315,7 @@ def _reproducibility(results):
     rows = [(escape_tex(k), escape_tex(val) if val else "not installed") for k, val in sorted(v.items())]
     s = results["settings"]
     text = (f"Settings: slice $\\rho_1 = {s['slice_rho1']:g}$; surface over $({s['surface_range'][0]:g}, {s['surface_range'][1]:g}]$; "
-            f"margin $s = {s['margin']:g}$; sampled surface spacing {s['paper_resolution']:g}; global search over $Q_0 \\pm {s['global_radius']:g}$. "
+            f"margin $s = {number(s['margin'], True)}$; sampled surface spacing {number(s['paper_resolution'])}; global search over $Q_0 \\pm {s['global_radius']:g}$. "
             "Every computation runs with one BLAS thread per task and fixed seeds, so two runs give the same bytes "
             "(results.json, report.tex, report.pdf). Wall-clock times differ from run to run, so they are not in the PDF: "
             "they are in timings.json and in the HTML report.")

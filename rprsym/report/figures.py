@@ -34,7 +34,8 @@ def specs(p):
     for i, e in enumerate(p.examples):
         n = e.name
         cubes = [("example", n, step) for step in examples.CUBES] + [("workspace", n)]
-        out[f"cube_{n}"] = ([("surface",), *cubes], lambda raw, n=n: plots.cube_figure(raw[("surface",)][0], best_cube(raw, n)))
+        out[f"cube_{n}"] = ([("surface",), *cubes], lambda raw, n=n: plots.cube_figure(
+            raw[("surface",)][0], best_cube(raw, n), slices.trace(r, best_cube(raw, n).distance.witness[0])))
         out[f"cube_slices_{n}"] = (cubes, lambda raw, n=n: plots.cube_slices_figure(_cube_slices(r, best_cube(raw, n)), best_cube(raw, n)))
         out[f"workspace_{n}"] = (cubes, lambda raw, n=n: plots.workspace_figure(raw[("workspace", n)][0]))
         out[f"landscape_{n}"] = ([("landscape", n), ("example", n, "ascent")], lambda raw, n=n, e=e: plots.landscape_figure(
@@ -102,6 +103,14 @@ def _cube_lines(center, half):
     return xs, ys, zs
 
 
+def _axis(title, values):
+    hi = float(np.max(values))
+    step = float(10 ** np.floor(np.log10(hi / 2))) if hi > 0 else 1.0
+    step *= 5 if hi / step > 20 else 2 if hi / step > 8 else 1
+    ticks = [float(round(t, 10)) for t in np.arange(step, hi + step / 2, step)]
+    return {"title": {"text": title}, "tickvals": ticks, "range": [min(0.0, float(np.min(values))), hi]}
+
+
 def interactive(p, raw):
     """{name: HTML} of the interactive views: "surface3d", a plotly 3-D view (plotly.js embedded) of the
     surface mesh and each certified cube; "motion", the animated mode change (when one was found)."""
@@ -131,6 +140,9 @@ def _surface3d(p, raw):
         data.append(go.Scatter3d(x=[w[1]], y=[w[2]], z=[w[0]], mode="markers", marker=dict(color=colour, size=5),
                                  name=f"{e.name}: closest singular point"))
     fig = go.Figure(data)
-    fig.update_layout(scene=dict(xaxis_title="rho2", yaxis_title="rho3", zaxis_title="rho1", aspectmode="data"),
-                      margin=dict(l=0, r=0, t=0, b=0), legend=dict(x=0, y=1))
+    # Unicode symbols for the axes (plotly's 3-D titles take no LaTeX); ticks from the first positive
+    # multiple of the step, so the three axes' "0" labels do not pile up at the origin.
+    axes = {name: _axis(title, values) for name, title, values in (("xaxis", "ρ₂", v[:, 1]), ("yaxis", "ρ₃", v[:, 2]),
+                                                                   ("zaxis", "ρ₁", v[:, 0]))}
+    fig.update_layout(scene=dict(**axes, aspectmode="data"), margin=dict(l=10, r=10, t=10, b=40), legend=dict(x=0, y=1))
     return fig.to_html(full_html=False, include_plotlyjs=True, div_id="surface3d", config={"displaylogo": False})

@@ -13,8 +13,9 @@ from .. import kernels, markup
 from ..errors import RprsymError
 
 TEMPLATES = pathlib.Path(__file__).resolve().parent / "templates"
-TEX_HINT = ("no TeX engine found (pdflatex): report.pdf not built; on Debian/Ubuntu: apt-get install -y --no-install-recommends "
-            "texlive-latex-base texlive-latex-recommended latexmk")
+TEX_PACKAGES = "texlive-latex-base texlive-latex-recommended latexmk lmodern"
+TEX_HINT = ("no TeX engine found (pdflatex with the Latin Modern fonts): report.pdf not built; on Debian/Ubuntu: "
+            f"apt-get install -y --no-install-recommends {TEX_PACKAGES}")
 
 
 class LatexError(RprsymError, RuntimeError):
@@ -50,12 +51,19 @@ def html(title, results, blocks, interactive, timings, has_pdf):
 
 
 def tex_engine():
-    """The first line of `pdflatex --version`, or None when there is no TeX engine."""
+    """The first line of `pdflatex --version`, or None when there is no TeX engine able to build the
+    report (pdflatex, and lmodern.sty: without scalable fonts the PDF's text is bitmaps)."""
     exe = shutil.which("pdflatex")
-    if exe is None:
+    if exe is None or not _has_style("lmodern.sty"):
         return None
     out = subprocess.run([exe, "--version"], capture_output=True, text=True, check=False).stdout
     return out.splitlines()[0].strip() if out else None
+
+
+def _has_style(name):
+    kpsewhich = shutil.which("kpsewhich")
+    found = subprocess.run([kpsewhich, name], capture_output=True, text=True, check=False).stdout if kpsewhich else ""
+    return bool(found.strip())
 
 
 def compile_pdf(directory):
