@@ -281,9 +281,9 @@ def dk_part():
         " $P = a_0 + \\sum_{k=1}^3 a_k\\cos k\\alpha + b_k \\sin k\\alpha$. In $t = \\tan(\\alpha/2)$,"
         " $(1+t^2)^3 P = \\sum_{j=0}^{6} s_j t^j$, with coefficients\n"
         + _codegen.latex_equation("halfangle", sp.Matrix(sp.symbols("s0:7")), tmat * sp.Matrix(names))
-        + "For the record, $a_3 = "
-        + _codegen.latex(sp.factor(coeffs[5]))
-        + "$.\n"
+        + "The coefficients are quadratic in $(\\rho_1^2, \\rho_2^2, \\rho_3^2)$; the leading one depends on the geometry"
+        " only, collected by the coordinates of $A_3$:\n"
+        + _codegen.latex_display("a3", "a_3 = " + _codegen.latex(sp.collect(sp.expand(coeffs[5]), [m.a3x**2, m.a3x * m.a3y, m.a3y**2, m.a3x, m.a3y], func=sp.factor)))
     )
     return checks, items, tex
 

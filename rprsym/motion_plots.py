@@ -213,5 +213,5 @@ def motion_html(manipulator, motion, div_id="motion"):
         width=560, height=520, margin={"l": 50, "r": 20, "t": 30, "b": 40}, showlegend=False,
         updatemenus=[{"type": "buttons", "buttons": [{"label": "play", "method": "animate",
                                                        "args": [None, {"frame": {"duration": 60, "redraw": True}, "fromcurrent": True}]}]}],
-        sliders=[{"steps": steps, "currentvalue": {"prefix": "s = "}}])
+        sliders=[{"steps": steps, "active": 0, "currentvalue": {"prefix": "s = "}}])
     return fig.to_html(full_html=False, include_plotlyjs=False, div_id=div_id)

@@ -7,7 +7,8 @@ markup of `rprsym.report.markup`.  Comparisons with the paper appear only for th
 """
 
 from .. import examples, kernels
-from ..markup import escape_tex, listed, number, plural, printed, scientific, vector as vec
+from ..markup import escape_tex, listed, plural, printed, scientific, vector as vec
+from ..markup import number as numeral
 
 FIGURE_OF = {"slice": 3, "surface": 4, "cube_ex1": 5, "workspace_ex1": 6, "workspace_singularities_ex1": 7, "cube_ex2": 8, "workspace_ex2": 9}
 STEP_NAMES = {"hooke_jeeves_exact": "Hooke-Jeeves on the exact distance", "ascent": "max-min ascent", "global": "certified global search"}
@@ -133,7 +134,7 @@ def _example(results, name):
     if best is not None:
         cube = e[best]
         out.append(figure(f"cube_{name}", f"The cube of the {STEP_NAMES[best]} (half-width {f(cube['half_width'], 4)} after the "
-                                         f"margin $s = {number(cube['margin'], True)}$) and the surface near it; red: the closest singular point.", results))
+                                         f"margin $s = {numeral(cube['margin'], True)}$) and the surface near it; red: the closest singular point.", results))
         out.append(figure(f"cube_slices_{name}", "Slices through the top, middle and bottom of that cube: no singular curve enters its section.", results))
         rows = [(f"$\\rho_{i + 1}$", f(lo, 4), f(hi, 4)) for i, (lo, hi) in enumerate(cube["joint_limits"])]
         out.append(table(f"Joint limits, paper Eq.~(9), of Example {number}'s certified cube.", ["leg", "min", "max"], rows))
@@ -160,7 +161,7 @@ def _example_explanation(results, name):
         else:
             text += f"; the paper's cube is {cube['status']} by the certifier. "
     hj = e["hooke_jeeves_sampled"]
-    text += (f"Hooke-Jeeves on the sampled distance (steps 1 to {number(hj['final_step'])}, {hj['evaluations']} evaluations) stops at "
+    text += (f"Hooke-Jeeves on the sampled distance (steps 1 to {numeral(hj['final_step'])}, {hj['evaluations']} evaluations) stops at "
              f"{vec(hj['center'])}, whose exact distance is {f(hj['exact']['distance'])}. ")
     hje, asc, glob = e["hooke_jeeves_exact"], e["ascent"], e["global"]
     radius = results["settings"]["global_radius"]
@@ -236,7 +237,7 @@ def _optimum(results):
                  f"(centre {vec(o['center'])}) and {f(opt['upper_bound'])}.")
     rows = [(f"$\\rho_{i + 1}$", f(lo_i, 4), f(hi_i, 4)) for i, (lo_i, hi_i) in enumerate(o["joint_limits"])]
     return [section("The largest cube over the joint range"), para(text),
-            table(f"Joint limits, paper Eq.~(9), of the largest cube (margin $s = {number(o['margin'], True)}$).", ["leg", "min", "max"], rows)]
+            table(f"Joint limits, paper Eq.~(9), of the largest cube (margin $s = {numeral(o['margin'], True)}$).", ["leg", "min", "max"], rows)]
 
 
 def _workspace(results):
@@ -315,7 +316,7 @@ def _reproducibility(results):
     rows = [(escape_tex(k), escape_tex(val) if val else "not installed") for k, val in sorted(v.items())]
     s = results["settings"]
     text = (f"Settings: slice $\\rho_1 = {s['slice_rho1']:g}$; surface over $({s['surface_range'][0]:g}, {s['surface_range'][1]:g}]$; "
-            f"margin $s = {number(s['margin'], True)}$; sampled surface spacing {number(s['paper_resolution'])}; global search over $Q_0 \\pm {s['global_radius']:g}$. "
+            f"margin $s = {numeral(s['margin'], True)}$; sampled surface spacing {numeral(s['paper_resolution'])}; global search over $Q_0 \\pm {s['global_radius']:g}$. "
             "Every computation runs with one BLAS thread per task and fixed seeds, so two runs give the same bytes "
             "(results.json, report.tex, report.pdf). Wall-clock times differ from run to run, so they are not in the PDF: "
             "they are in timings.json and in the HTML report.")
