@@ -269,3 +269,26 @@ def test_markup_to_latex_breaks_long_formulas_and_html_escapes_text():
     assert "&lt;b&gt;" in html and "<em>c</em>" in html and "<math" in html and "\u00a0d" in html and "&amp;" in html
     assert markup.to_latex(markup.escape_tex("a_b #1 50%")) == r"a\_b \#1 50\%"
     assert markup.to_html("\\quad x") == "\u2003x"
+
+
+def test_displays_carry_the_papers_numbers_and_the_reports_own_are_R_numbered():
+    from rprsym import kernels
+
+    text = "".join(kernels.latex_fragments().values())
+    tags = dict(re.findall(r"\\label\{eq:([^}]*)\}\\tag\{([^}]*)\}", text))
+    assert (tags["eq4"], tags["F1"], tags["F3"], tags["axis2"]) == ("4", "1a", "1c", "3b")  # the paper's Eqs. (1), (3), (4)
+    own = {k: v for k, v in tags.items() if k not in ("eq4", "F1", "F2", "F3", "axis1", "axis2", "axis3")}
+    assert own and all(v.startswith("R") for v in own.values())
+    assert text.count("\\begin{equation}") == len(tags)  # every display has a number
+    # a long display, set as breakable text, keeps its number in LaTeX and HTML
+    long = "\\begin{equation}\\label{eq:x}\\tag{R9}\n" + " + ".join(["a_{1} b_{2}"] * 40) + "\n\\end{equation}\n"
+    assert "(R9)" in markup.to_latex(long) and "flushleft" in markup.to_latex(long)
+    assert '<span class="tag">(R9)</span>' in markup.to_html(long)
+
+
+def test_numbers_and_plurals_in_the_text():
+    assert markup.number(1e-05) == "$1 \\times 10^{-5}$" and markup.number(0.25) == "0.25"
+    assert markup.scientific(1.5e-15) == "1.5 \\times 10^{-15}" and markup.scientific(0.0) == "0"
+    assert (markup.plural(1, "cusp"), markup.plural(6, "cusp"), markup.plural(2, "branch", "branches")) == ("1 cusp", "6 cusps", "2 branches")
+    assert markup.listed([1]) == "1" and markup.listed([1, 2, 3]) == "1, 2 and 3"
+    assert markup.to_text("$1.5 \\times 10^{-15}$") == "1.5 x 10^-15"
