@@ -9,10 +9,10 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from rprsym import Robot, continuation, direct_kinematics, planning, tracking
+from rprsym import Manipulator, Robot, continuation, direct_kinematics, planning, tracking
 from rprsym.angles import wrap
 from rprsym.cli import main
 
@@ -81,6 +81,8 @@ def test_the_tracker_agrees_with_the_nearest_root_continuation():
 @pytest.mark.slow
 @settings(max_examples=8)
 @given(manipulators(), st.floats(0.8, 1.6), st.integers(0, 2**31 - 1), st.sampled_from([1e-3, 1.0, 1e3]))
+# a path whose tracked mode moves fast before its fold: a 5e-4 L continuation lost it at s = 0.11, not 0.357
+@example(Manipulator(a2x=7.075, a3x=20.0, a3y=12.0, d1=12.0, d2=26.406313774350473, d3=15.0, name="random"), 1.25, 116693, 1e-3)
 def test_random_paths_of_random_robots_agree_with_the_continuation(m, reach, seed, unit):
     robot = Robot(scaled(m, unit))
     rng = np.random.default_rng(seed)
@@ -91,7 +93,7 @@ def test_random_paths_of_random_robots_agree_with_the_continuation(m, reach, see
         return
     w = np.vstack([q0, q0 + rng.uniform(-0.3, 0.3, (3, 3)) * Ls]).clip(0.05 * Ls)
     motion = tracking.track(robot, w, start_pose=pose)
-    follow = continuation.follow(robot, w, pose, spacing=5e-4)
+    follow = continuation.follow(robot, w, pose, spacing=2e-5)  # fine: at 5e-4 L it can lose a fast-moving branch early
     if motion.status == "regular":
         assert follow.status == "followed" and follow.end_mode == motion.end_mode
         end = follow.poses[-1]
