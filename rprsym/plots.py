@@ -151,7 +151,7 @@ def _contact_panel(ax, s, c, h, w, window):
     ax.set_xlabel(r"$\rho_2$")
     ax.set_ylabel(r"$\rho_3$")
     ax.legend(loc="upper right", fontsize=8)
-    ax.set_title(rf"The slice through the contact, $\rho_1 = {s.rho1:.3f}$:" + "\nthe singular curves touch the cube's section only there",
+    ax.set_title(rf"The slice through the contact, $\rho_1 = {s.rho1:.3f}$:" + "\nthe singular curves stay outside the cube's section",
                  fontsize=10)
 
 
