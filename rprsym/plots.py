@@ -7,6 +7,7 @@ so the same data give the same bytes).
 """
 
 
+import matplotlib
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
@@ -32,7 +33,8 @@ def save(fig, *paths):
     for path in paths:
         suffix = path.suffix.lower()
         metadata = {"CreationDate": None} if suffix == ".pdf" else {"Date": None} if suffix == ".svg" else {}
-        with output.atomic(path) as tmp:
+        # TrueType (42), not Type 3, fonts in PDF figures: their text stays searchable in report.pdf
+        with output.atomic(path) as tmp, matplotlib.rc_context({"pdf.fonttype": 42}):
             fig.savefig(tmp, dpi=150, metadata=metadata, bbox_inches="tight", format=suffix[1:])
     return paths[0]
 
