@@ -292,3 +292,13 @@ def test_numbers_and_plurals_in_the_text():
     assert (markup.plural(1, "cusp"), markup.plural(6, "cusp"), markup.plural(2, "branch", "branches")) == ("1 cusp", "6 cusps", "2 branches")
     assert markup.listed([1]) == "1" and markup.listed([1, 2, 3]) == "1, 2 and 3"
     assert markup.to_text("$1.5 \\times 10^{-15}$") == "1.5 x 10^-15"
+
+
+def test_the_pdf_compiles_in_a_relative_folder(tmp_path, monkeypatch):
+    # `rprsym reproduce` writes to the relative reports/ by default: the build folder must not nest in it
+    need("pdflatex", render.tex_engine())
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "reports").mkdir()
+    (tmp_path / "reports" / "report.tex").write_text("\\documentclass{article}\\begin{document}certified\\end{document}\n")
+    pdf = render.compile_pdf("reports")
+    assert pdf.read_bytes().startswith(b"%PDF") and sorted(p.name for p in (tmp_path / "reports").iterdir()) == ["report.pdf", "report.tex"]

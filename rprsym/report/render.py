@@ -71,7 +71,7 @@ def compile_pdf(directory):
     and moved into place only when it succeeded (a failed compile leaves no report.pdf and no
     auxiliary files).  The PDF's bytes depend only on the .tex and the figures (no dates, no
     trailer ID; SOURCE_DATE_EPOCH honoured, 0 by default)."""
-    directory = pathlib.Path(directory)
+    directory = pathlib.Path(directory).resolve()  # latexmk runs in it: a relative -outdir would nest
     env = {**os.environ, "SOURCE_DATE_EPOCH": os.environ.get("SOURCE_DATE_EPOCH", "0"), "FORCE_SOURCE_DATE": "1"}
     with tempfile.TemporaryDirectory(prefix=".latex-", dir=directory) as build:
         flags = ["-interaction=nonstopmode", "-halt-on-error", f"-output-directory={build}"]
