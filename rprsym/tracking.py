@@ -213,7 +213,10 @@ class _Tracker:
         e = [arb(float(half)) * b for b in d]
         F0 = arb_mat([[v] for v in kernels.constraint_residuals(*M, *qm, **self.balls)])
         J = arb_mat(kernels.jacobian_a(*X, **self.balls).tolist())
-        Y = arb_mat(np.linalg.inv(self.jacobian(mid)).tolist())
+        try:
+            Y = arb_mat(np.linalg.inv(self.jacobian(mid)).tolist())
+        except np.linalg.LinAlgError:  # A singular at the centre: nothing to prove here
+            return False, None
         linear = Y * arb_mat([[2 * a * b] for a, b in zip(qm, e)])
         square = Y * arb_mat([[b * b] for b in e])
         D = arb_mat([[x - m] for x, m in zip(X, M)])
@@ -311,15 +314,17 @@ class _Run:
 
     def go(self, p, start_index):
         tr, path = self.tr, self.path
-        p = tr.newton(p, path.w[0])
+        polished = tr.newton(p, path.w[0])  # None at a double root, where Newton does not converge
+        if polished is not None and np.max(np.abs(polished - p) / tr.units) <= START_TOLERANCE:
+            p = polished  # near a singular pose Newton may reach another mode: then keep the pose given
         # the start's enclosure: a point Krawczyk test at q_0 around the polished start pose
         d0 = _direction(path, 0)
         ok, link = tr.krawczyk(p, 1e-9 * tr.units, path.w[0], d0, 0.0, 0.0, arb(0))
-        link = tr.tighten(p, link, path.w[0], d0, 0.0) if ok else link
         if not ok:
-            return self._stop("singular" if self._singular_at(p, path.w[0]) else "undecided", p, 0.0, path.w[0],
-                              start_index, "the start configuration is singular" if self._singular_at(p, path.w[0])
-                              else "the start configuration could not be certified")
+            singular = self._singular_at(p, path.w[0])
+            return self._stop("singular" if singular else "undecided", p, 0.0, path.w[0], start_index,
+                              "the start configuration is singular" if singular else "the start configuration could not be certified")
+        link = tr.tighten(p, link, path.w[0], d0, 0.0)
         self.samples.append(tr.sample(0.0, path.w[0], p))
         h = FIRST_STEP * self.L
         for k in range(len(path.w) - 1):

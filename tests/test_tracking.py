@@ -12,7 +12,7 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from rprsym import Manipulator, Robot, continuation, direct_kinematics, planning, tracking
+from rprsym import Manipulator, Robot, continuation, direct_kinematics, planning, slices, tracking
 from rprsym.angles import wrap
 from rprsym.cli import main
 
@@ -165,3 +165,11 @@ def test_mode_change_cli_json_and_animation(tmp_path, capsys):
         assert im.n_frames > 20
     assert main(["mode-change", "17", "16.2", "16.6", "--from", "1", "--to", "2", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["status"] == "impossible"
+
+
+def test_a_start_at_a_cusp_is_singular_not_an_error():
+    # at a cusp the start pose is a triple root: Newton cannot polish it and A is singular there
+    cusp = slices.trace(PAPER, 17.0).cusps[0]
+    w = np.array([cusp.rho, np.array(cusp.rho) + [0.0, 0.5, 0.5]])
+    motion = tracking.track(PAPER, w, start_pose=cusp.pose)
+    assert (motion.status, motion.certified, motion.reason) == ("singular", False, "the start configuration is singular")
