@@ -13,7 +13,7 @@
    point of the brute-force set; the brute-force time at the tracer's accuracy
    (CHORD_TOLERANCE) is extrapolated from the measured grid (time ~ n^2, distance ~ 1/n).
 4. Surface: 500 traced slices over (0, 50], and the 500-level marching-cubes mesh.
-5. Distance: exact (certified) vs the paper's sampled Eq. (7) on the same centres,
+5. Distance: exact (certified) vs the paper's sampled Eq. (7) on the same centers,
    and the certification time of a ~7-unit cube with a margin of 0.1%.
 6. Sweep: 4 geometries serially and on 2 local processes.
 7. Optimum: the surface index's build, the exact distance seeded from it (median, cold and
@@ -49,8 +49,9 @@ sys.path.insert(0, str(ROOT / "derivations"))
 import _model  # noqa: E402
 import velocity_model  # noqa: E402
 
-from rprsym import Manipulator, Robot, direct_kinematics_batch, kernels, leg_lengths, trigpoly  # noqa: E402
-from rprsym.evaluate import evaluate  # noqa: E402
+from rprsym import Manipulator, Robot, direct_kinematics_batch, kernels, leg_lengths  # noqa: E402
+from rprsym.core.evaluate import evaluate  # noqa: E402
+from rprsym.kinematics import trigpoly  # noqa: E402
 
 
 def best_of(f, repeat=5):
@@ -138,14 +139,16 @@ def dk_benchmark(n=100_000, n_baseline=2_000):
 def slice_benchmark(n_grid=1200):
     from scipy.spatial import cKDTree
 
-    from rprsym import slices
+    from rprsym.singular import tracer
+    from rprsym.singular.sampling import grid_sample
+    from rprsym.singular.tracer import trace_slice
 
     m = Manipulator.paper()
-    traced = slices.trace(m, 17.0)
-    t_trace = best_of(lambda: slices.trace(Robot(m), 17.0), repeat=10)
+    traced = trace_slice(m, 17.0)
+    t_trace = best_of(lambda: trace_slice(Robot(m), 17.0), repeat=10)
 
     def brute():
-        return slices.grid_sample(m, 17.0, n_grid)
+        return grid_sample(m, 17.0, n_grid)
 
     t_brute = best_of(brute, repeat=3)
     curve = []
@@ -155,7 +158,7 @@ def slice_benchmark(n_grid=1200):
             k = max(1, int(np.hypot(*(c - a)) / 1e-3))
             curve.append(a + np.linspace(0, 1, k, endpoint=False)[:, None] * (c - a))
     brute_error = float(cKDTree(brute()).query(np.concatenate(curve))[0].max())
-    tolerance = slices.CHORD_RTOL * Robot(m).length_scale
+    tolerance = tracer.CHORD_RTOL * Robot(m).length_scale
     scale = brute_error / tolerance
     return {
         "trace_s": t_trace,
@@ -170,23 +173,24 @@ def slice_benchmark(n_grid=1200):
 
 
 def surface_benchmark(n=500):
-    from rprsym import slices, surface
+    from rprsym.singular import surface
+    from rprsym.singular.tracer import trace_slice
 
     m = Manipulator.paper()
     levels = surface.slice_levels((0.0, 50.0), n)
     t0 = time.perf_counter()
     robot = Robot(m)
     for r in levels:
-        slices.trace(robot, r)
+        trace_slice(robot, r)
     t_slices = time.perf_counter() - t0
     t_parallel = best_of(lambda: surface.trace_levels(Robot(m), levels, workers=2), repeat=1)
-    t_mesh = best_of(lambda: surface.mesh(m, (0.0, 50.0), levels=n), repeat=1)
+    t_mesh = best_of(lambda: surface.mesh_surface(m, (0.0, 50.0), levels=n), repeat=1)
     return {"slices": n, "traced_slices_s": t_slices, "per_slice_s": t_slices / n, "traced_slices_2_processes_s": t_parallel,
             "mesh_levels": n, "mesh_s": t_mesh}
 
 
 def distance_benchmark():
-    """Exact distance vs the paper-style sampled distance on the same centres.
+    """Exact distance vs the paper-style sampled distance on the same centers.
 
     The sampled distance is an upper bound whose error shrinks with the resolution;
     at each resolution its error against the certified exact value is reported, and
@@ -195,26 +199,29 @@ def distance_benchmark():
     time ~ 1/h^2: slices and points per slice both scale with 1/h).  Every timing is cold
     (a new Robot); "warm" repeats on the robot that has its slices cached.
     """
-    from rprsym import certify, distance
+    from rprsym.distance import exact
+    from rprsym.distance.certificates import certify_box
+    from rprsym.distance.exact import exact_distance
+    from rprsym.distance.sampled import sampled_distance
 
     m = Manipulator.paper()
-    centres = [(35.0, 25.0, 45.0), (30.0, 50.0, 35.0), (41.8457, 25.0, 44.3438)]
+    centers = [(35.0, 25.0, 45.0), (30.0, 50.0, 35.0), (41.8457, 25.0, 44.3438)]
     out = {}
-    for c in centres:
-        t_exact = best_of(lambda: distance.exact_distance(Robot(m), c), repeat=1)
-        t_local = best_of(lambda: distance.exact_distance(Robot(m), c, certify=False), repeat=1)
+    for c in centers:
+        t_exact = best_of(lambda: exact_distance(Robot(m), c), repeat=1)
+        t_local = best_of(lambda: exact_distance(Robot(m), c, certify=False), repeat=1)
         warm = Robot(m)
-        d = distance.exact_distance(warm, c)
-        t_warm = best_of(lambda: distance.exact_distance(warm, c, certify=False), repeat=3)
+        d = exact_distance(warm, c)
+        t_warm = best_of(lambda: exact_distance(warm, c, certify=False), repeat=3)
         row = {"exact": d.distance, "exact_certified_s": t_exact, "exact_uncertified_s": t_local, "exact_uncertified_warm_s": t_warm}
         for h in (1.0, 0.25, 0.1):
-            t = best_of(lambda: distance.sampled_distance(Robot(m), c, resolution=h), repeat=1)
-            err = distance.sampled_distance(warm, c, resolution=h).distance - d.distance
+            t = best_of(lambda: sampled_distance(Robot(m), c, resolution=h), repeat=1)
+            err = sampled_distance(warm, c, resolution=h).distance - d.distance
             row[f"sampled_{h}_s"] = t
             row[f"sampled_{h}_error"] = err
-        row["sampled_s_at_exact_accuracy"] = row["sampled_0.1_s"] * (row["sampled_0.1_error"] / (distance.CERTIFY_GAP * m.scale)) ** 2
+        row["sampled_s_at_exact_accuracy"] = row["sampled_0.1_s"] * (row["sampled_0.1_error"] / (exact.CERTIFY_GAP * m.scale)) ** 2
         row["speedup_at_equal_accuracy"] = row["sampled_s_at_exact_accuracy"] / t_exact
-        t_cert = best_of(lambda: certify.box(Robot(m), c, [d.distance * (1 - 1e-3)] * 3), repeat=1)
+        t_cert = best_of(lambda: certify_box(Robot(m), c, [d.distance * (1 - 1e-3)] * 3), repeat=1)
         row["certify_0.1%_margin_s"] = t_cert
         out[str(c)] = row
     return out
@@ -222,14 +229,14 @@ def distance_benchmark():
 
 def sweep_benchmark():
     """A 4-geometry sweep (d1 in 15..19) serial vs 2 local processes, and the time per geometry."""
-    from rprsym import design
+    from rprsym.design.sweep import sweep
 
     grid = {"d1": list(np.linspace(15.0, 19.0, 4))}
     t0 = time.perf_counter()
-    serial = design.sweep(grid, backend="serial", progress=False)
+    serial = sweep(grid, backend="serial", progress=False)
     t_serial = time.perf_counter() - t0
     t0 = time.perf_counter()
-    design.sweep(grid, backend="processes", workers=2, progress=False)
+    sweep(grid, backend="processes", workers=2, progress=False)
     t_proc = time.perf_counter() - t0
     per = [float(r["seconds"]) for r in serial]
     return {"geometries": len(serial), "serial_s": t_serial, "processes_2_s": t_proc, "speedup_2_workers": t_serial / t_proc,
@@ -237,32 +244,34 @@ def sweep_benchmark():
 
 
 def optimum_benchmark():
-    from rprsym import ascent, distance, optimum, surface_index
+    from rprsym.cubes import ascent, optimum
+    from rprsym.distance import index
+    from rprsym.distance.exact import exact_distance
 
     m = Manipulator.paper()
     L = m.scale
     out = {}
     robot = Robot(m)
     t0 = time.perf_counter()
-    points = surface_index.build(robot, (0.0, 3.5 * L), workers=2)
+    points = index.build(robot, (0.0, 3.5 * L), workers=2)
     out["index_build_2_processes_s"] = time.perf_counter() - t0
     out["index_points"] = points
     rng = np.random.default_rng(0)
-    centres = [np.array(c) for c in [(35, 25, 45), (30, 50, 35)]] + list(rng.uniform(15, 45, (30, 3)))
+    centers = [np.array(c) for c in [(35, 25, 45), (30, 50, 35)]] + list(rng.uniform(15, 45, (30, 3)))
     times = []
-    for c in centres:
+    for c in centers:
         t0 = time.perf_counter()
-        distance.exact_distance(robot, c, certify=False)
+        exact_distance(robot, c, certify=False)
         times.append(time.perf_counter() - t0)
     out["exact_uncertified_median_ms"] = 1e3 * float(np.median(times))
     times = []
-    for c in centres[:12]:
+    for c in centers[:12]:
         t0 = time.perf_counter()
-        distance.exact_distance(robot, c)
+        exact_distance(robot, c)
         times.append(time.perf_counter() - t0)
     out["exact_certified_median_s"] = float(np.median(times))
     t0 = time.perf_counter()
-    distance.exact_distance(Robot(m), centres[0], certify=False)
+    exact_distance(Robot(m), centers[0], certify=False)
     out["exact_uncertified_cold_s (builds its tiles)"] = time.perf_counter() - t0
     for name, q0 in (("ex1", (35, 25, 45)), ("ex2", (30, 50, 35))):
         t0 = time.perf_counter()
@@ -273,7 +282,7 @@ def optimum_benchmark():
         t0 = time.perf_counter()
         o = optimum.largest_cube(robot, (35, 25, 45), tolerance=fraction * L)
         out[f"largest_cube_tol_{fraction:g}L_s"] = time.perf_counter() - t0
-        out[f"largest_cube_tol_{fraction:g}L_boxes"] = o.boxes
+        out[f"largest_cube_tol_{fraction:g}L_boxes"] = o.center_boxes
         out[f"largest_cube_tol_{fraction:g}L_gap"] = o.gap
     return out
 
@@ -281,8 +290,12 @@ def optimum_benchmark():
 def scales_benchmark():
     """The paper's robot in three units: costs as ratios to the robot in its own unit, and the
     largest relative difference of the results divided by the scale."""
-    from rprsym import boxes, certify, distance, slices
-    from rprsym.geometry import LENGTH_FIELDS
+    from rprsym.cubes import boxes
+    from rprsym.distance.certificates import certify_box
+    from rprsym.distance.exact import exact_distance
+    from rprsym.distance.sampled import sampled_distance
+    from rprsym.model.geometry import LENGTH_FIELDS
+    from rprsym.singular.tracer import trace_slice
 
     paper = Manipulator.paper()
     q0, cube = np.array([30.0, 50.0, 35.0]), (np.array([38.125, 50.0, 33.0]), 5.694)
@@ -291,21 +304,21 @@ def scales_benchmark():
         m = Manipulator(**{f: getattr(paper, f) * k for f in LENGTH_FIELDS})
         times, values = {}, {}
         t = time.perf_counter()
-        values["slice points"] = slices.trace(Robot(m), 17.0 * k).points / k
+        values["slice points"] = trace_slice(Robot(m), 17.0 * k).points / k
         times["slice"] = time.perf_counter() - t
         t = time.perf_counter()
-        values["sampled distance"] = distance.sampled_distance(Robot(m), k * q0).distance / k
+        values["sampled distance"] = sampled_distance(Robot(m), k * q0).distance / k
         times["sampled distance"] = time.perf_counter() - t
         t = time.perf_counter()
-        values["exact distance"] = distance.exact_distance(Robot(m), k * q0).distance / k
+        values["exact distance"] = exact_distance(Robot(m), k * q0).distance / k
         times["exact distance (certified)"] = time.perf_counter() - t
         t = time.perf_counter()
-        c = certify.box(Robot(m), k * cube[0], [k * cube[1]] * 3)
+        c = certify_box(Robot(m), k * cube[0], [k * cube[1]] * 3)
         values["certificate witness"] = np.array(c.witness) / k
         times["certificate"] = time.perf_counter() - t
         t = time.perf_counter()
         b = boxes.optimize_cube(Robot(m), k * q0, step=k, final_step=k * 1e-2)
-        values["cube centre"] = np.array(b.center) / k
+        values["cube center"] = np.array(b.center) / k
         times["Hooke-Jeeves cube"] = time.perf_counter() - t
         return times, values
 
@@ -339,11 +352,11 @@ def reproduce_benchmark():
 
 def tracking_benchmark():
     """Certified tracking vs the uncertified continuation on one loop; the planner's time."""
-    from rprsym import continuation, planning, tracking
+    from rprsym.motion import continuation, mode_change, tracking
 
     robot = Robot.paper()
     q = np.array([17.0, 16.2, 16.6])
-    loop = planning.circle(17.0, (15.96297361832481, 26.596306885952036), q, 1.0, -1)
+    loop = mode_change.circle(17.0, (15.96297361832481, 26.596306885952036), q, 1.0, -1)
     length = float(np.linalg.norm(np.diff(loop, axis=0), axis=1).sum())
     t = time.perf_counter()
     motion = tracking.track(robot, loop, start_mode=2)
@@ -353,10 +366,10 @@ def tracking_benchmark():
     fine = time.perf_counter() - t
     assert motion.end_mode == follow.end_mode
     t = time.perf_counter()
-    planning.mode_change(Robot.paper(), q, 2, 3)
+    mode_change.mode_change(Robot.paper(), q, 2, 3)
     one = time.perf_counter() - t
     t = time.perf_counter()
-    pairs = planning.connections(Robot.paper(), q)
+    pairs = mode_change.connections(Robot.paper(), q)
     every = time.perf_counter() - t
     return {
         "path_length": length, "certified_steps": motion.steps, "rejected_steps": motion.rejected,

@@ -162,9 +162,10 @@ def module_source(script, summary, items):
         '"""\n\n'
         "import numpy\n\n\n"
         "def _stack(*outputs):\n"
-        "    # object arrays (python-flint balls, for rprsym.certify) keep their type\n"
+        "    # object arrays (python-flint balls, for the proofs) and complex arrays keep their type;\n"
+        "    # integer and boolean inputs give floats\n"
         "    out = numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1)\n"
-        "    return out if out.dtype == object else out.astype(float)\n"
+        "    return out if out.dtype.kind in \"Oc\" else out.astype(float)\n"
     )
     return header + "\n\n" + "\n\n".join(parts)
 

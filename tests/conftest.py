@@ -8,7 +8,7 @@ import pytest
 from hypothesis import HealthCheck, assume, settings
 from hypothesis import strategies as st
 
-from rprsym import Manipulator
+from rprsym import Manipulator, Robot
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -17,6 +17,10 @@ settings.register_profile(
     "deterministic", derandomize=True, deadline=None, print_blob=True, suppress_health_check=[HealthCheck.too_slow]
 )
 settings.load_profile("deterministic")
+
+# One robot for the whole session, shared with the command line run in-process (Robot.shared): its
+# slices and surface index are built once, not per module or per command.
+PAPER_ROBOT = Robot.paper().share()
 
 
 @st.composite
@@ -40,7 +44,7 @@ def manipulators(draw):
 
 def scaled(manipulator, k):
     """The same robot with every length multiplied by k (as if given in another unit)."""
-    from rprsym.geometry import LENGTH_FIELDS
+    from rprsym.model.geometry import LENGTH_FIELDS
 
     return Manipulator(**{f: getattr(manipulator, f) * k for f in LENGTH_FIELDS}, name=f"{manipulator.name} x {k:g}")
 
@@ -55,6 +59,6 @@ def random_poses(rng, n, manipulator):
 def derivations():
     """Every derivation, run once per session (about 20 s): name -> Derivation."""
     pytest.importorskip("sympy")
-    from rprsym import derive
+    from rprsym.cli import derive
 
     return derive.run()

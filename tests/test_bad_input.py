@@ -8,16 +8,25 @@ method would ignore, usage.  Each case runs before any long work starts, so the 
 
 import json
 import os
+import re
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
-from rprsym import Manipulator, Robot, boxes, distance, output, certify, direct_kinematics, direct_kinematics_batch, pattern_search, slices, workspace
-from rprsym.cli import main
-from rprsym.errors import RprsymError
-from rprsym.output import InvalidOutputError
+from rprsym import Manipulator, Robot, direct_kinematics, direct_kinematics_batch
+from rprsym.cli.main import main
+from rprsym.core import errors, output
+from rprsym.core.errors import InvalidOutputError
+from rprsym.cubes import boxes, optimum, pattern_search
+from rprsym.distance import contacts
+from rprsym.distance.certificates import certify_box
+from rprsym.distance.exact import distance, exact_distance
+from rprsym.motion import continuation, mode_change, tracking
+from rprsym.singular.regions import mode_regions
+from rprsym.singular.tracer import trace_slice
+from rprsym.workspace.images import workspace_image
 
 GEOMETRY = "[manipulator]\na2x = {a2x}\na3x = 0\na3y = 10\nd1 = {d1}\nd2 = 16.54\nd3 = {d3}\n{extra}"
 FILES = {
@@ -42,6 +51,9 @@ FILES = {
     "path-binary.csv": b"\xff\xfe\x00",
     "path-unreachable.csv": "1,1,60\n17,16,16\n",
     "path-ok.csv": "17,16.2,16.6\n17,18,20\n",
+    "null-reason/sweep.jsonl": json.dumps({"key": "k", "d1": 17.04, "status": "invalid", "reason": None, **{c: None for c in (
+        "a2x", "a3x", "a3y", "d2", "d3", "scale", "center1", "center2", "center3", "distance", "upper_bound", "gap", "optimality",
+        "half_width", "modes", "seconds")}}) + "\n",
 }
 
 
@@ -49,7 +61,12 @@ FILES = {
 def bad(tmp_path, monkeypatch):
     """A folder of bad geometry files (and a FIFO, a directory), the working directory of the test."""
     for name, content in FILES.items():
+        (tmp_path / name).parent.mkdir(exist_ok=True)
         (tmp_path / name).write_bytes(content if isinstance(content, bytes) else content.encode())
+    (tmp_path / "zero").mkdir()
+    (tmp_path / "zero" / "sweep.jsonl").symlink_to("/dev/zero")
+    (tmp_path / "fifo").mkdir()
+    os.mkfifo(tmp_path / "fifo" / "sweep.jsonl")
     os.mkfifo(tmp_path / "fifo.toml")
     (tmp_path / "dir.toml").mkdir()
     (tmp_path / "plot.png").mkdir()
@@ -88,11 +105,11 @@ NUMBERS = [
     (["dk", "20", "20", "1e400"], "not a finite number: '1e400'"),
     (["slice", "1e300"], "rho1 = 1e+300 is above the supported 10000 L"),
     (["slice", "0"], "rho1 = 0.0 must be finite and > 0"),
-    (["slice", "17", "--resolution", "1.5"], "not an integer: '1.5'"),
-    (["slice", "17", "--resolution", "0"], "must be >= 1, got 0"),
+    (["slice", "17", "--grid", "1.5"], "not an integer: '1.5'"),
+    (["slice", "17", "--grid", "0"], "must be >= 1, got 0"),
     (["surface", "--rho1-max", "1e300"], "reaches beyond the supported 10000 L"),
     (["surface", "--rho1-min", "9", "--rho1-max", "2"], "non-empty"),
-    (["distance", "35", "25", "45", "--resolution", "0"], "resolution = 0.0 must be a finite length > 0"),
+    (["distance", "35", "25", "45", "--method", "sampled", "--resolution", "0"], "resolution = 0.0 must be a finite length > 0"),
     (["distance", "35", "25", "45", "--method", "sampled", "--resolution", "nan"], "not a finite number: 'nan'"),
     (["distance", "0", "25", "45"], "has a leg length <= 0"),
     (["box", "40", "50", "40", "--margin", "-1"], "margin s = -1.0 must be >= 0"),
@@ -102,10 +119,10 @@ NUMBERS = [
     (["box", "40", "50", "40", "--optimizer", "global", "--tolerance", "0"], "tolerance = 0.0 must be a finite length > 0"),
     (["box", "40", "50", "40", "--optimizer", "global", "--range", "50", "10", "10", "50", "10", "50"], "empty or inverted"),
     (["box", "40", "50", "40", "--optimizer", "global", "--range", "1", "2"], "lies outside the joint range"),
-    (["workspace", "--center", "40", "50", "40", "--half-widths", "0", "1", "1"], "must be > 0"),
-    (["workspace", "--center", "40", "50", "40", "--half-widths", "1e300", "1", "1"], "reaches a leg length <= 0"),
-    (["certify", "--center", "1e300", "1e300", "1e300", "--half-widths", "1e299", "1e299", "1e299"], "magnitude above the supported"),
-    (["certify", "--center", "40", "50", "40", "--half-widths", "-1", "1", "1"], "must be > 0"),
+    (["workspace", "40", "50", "40", "--half-widths", "0", "1", "1"], "must be > 0"),
+    (["workspace", "40", "50", "40", "--half-widths", "1e300", "1", "1"], "reaches a leg length <= 0"),
+    (["certify", "1e300", "1e300", "1e300", "--half-widths", "1e299", "1e299", "1e299"], "magnitude above the supported"),
+    (["certify", "40", "50", "40", "--half-widths", "-1", "1", "1"], "must be > 0"),
     (["sweep", "--param", "d1=inf:1:2"], "d1 must be finite"),
     (["sweep", "--param", "d1=2:1:2"], "empty range"),
     (["sweep", "--param", "d1=1:2:2.5"], "must be a whole number"),
@@ -114,19 +131,27 @@ NUMBERS = [
     (["reproduce", "--q0", "nan", "20", "20"], "not a finite number"),
     (["reproduce", "--q0", "-1", "20", "20"], "has a leg length <= 0"),
     (["reproduce", "--q0", "1", "1", "60"], "has no assembly mode"),
+    (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--range", "50", "10"], "empty or inverted"),
+    (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--range", "-1", "60"], "leg length <= 0"),
+    (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--range", "1", "1000"], "above the supported"),
+    (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--range", "10", "20"], "lies outside the joint range"),
+    (["distance", "35", "25", "45", "--resolution", "1"], "--resolution (the sampled surface's spacing) applies to --method sampled"),
+    (["sweep", "--param", "d1=17.04", "--out", "zero"], "sweep.jsonl is not a regular file"),
+    (["sweep", "--param", "d1=17.04", "--out", "fifo"], "sweep.jsonl is not a regular file"),
+    (["sweep", "--param", "d1=17.04", "--out", "null-reason"], "line 1 is not a sweep row"),
 ]
 
 LIMITS = [  # requests that would exhaust the memory or run for hours: refused up front, the limit named
-    (["slice", "17", "--resolution", "100000"], "above the limit 1000"),
+    (["slice", "17", "--grid", "100000"], "above the limit 1000"),
     (["surface", "--slices", "100000000"], "above the limit 5000"),
     (["distance", "35", "25", "45", "--method", "sampled", "--resolution", "1e-3"], "below the supported 0.0005 L"),
     (["distance", "1e6", "1e6", "1e6"], "magnitude above the supported"),
     (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--step", "1e100"], "above the supported 1 L"),
     (["box", "40", "50", "40", "--margin", "1e100"], "above the supported 10 L"),
     (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--final-step", "1e-300"], "below the supported 1e-09 L"),
-    (["workspace", "--center", "40", "50", "40", "--half-widths", "1", "1", "1", "--grid", "100000"], "above the limit 256"),
-    (["workspace", "--center", "40", "50", "40", "--half-widths", "1", "1", "1", "--grid", "2"], "must be >= 8"),
-    (["certify", "--center", "40", "50", "40", "--half-widths", "1", "1", "1", "--budget", "1000000000000"], "above the limit 100000000"),
+    (["workspace", "40", "50", "40", "--half-widths", "1", "1", "1", "--grid", "100000"], "above the limit 256"),
+    (["workspace", "40", "50", "40", "--half-widths", "1", "1", "1", "--grid", "2"], "must be >= 8"),
+    (["certify", "40", "50", "40", "--half-widths", "1", "1", "1", "--max-subboxes", "1000000000000"], "above the limit 100000000"),
     (["sweep", "--param", "d1=1:2:1000000000"], "above the limit 10000"),
     (["sweep", "--param", "d1=1:2:200", "--param", "d2=1:2:200"], "above the limit 10000"),
 ]
@@ -141,7 +166,7 @@ OUTPUT_PATHS = [
     (["surface", "--mesh", "out.dxf"], "unknown format '.dxf'"),
     (["surface", "--mesh", "half.ply", "--points", "/proc/p.npz"], "cannot write"),
     (["surface", "--points", "p.txt"], "unknown format '.txt' for p.txt: use .npz"),
-    (["workspace", "--center", "40", "50", "40", "--half-widths", "1", "1", "1", "--plot", "x.gif"], "unknown format '.gif'"),
+    (["workspace", "40", "50", "40", "--half-widths", "1", "1", "1", "--plot", "x.gif"], "unknown format '.gif'"),
     (["sweep", "--param", "d1=1:2:2", "--out", "a-file"], "it is a file"),
     (["sweep", "--param", "d1=1:2:2", "--out", "/proc/x"], "cannot write sweep folder /proc/x"),
     (["reproduce", "--out", "/proc/rep"], "cannot write report folder /proc/rep"),
@@ -182,12 +207,20 @@ USAGE = [
     (["box", "40", "50", "40", "--optimizer", "global", "--reduction", "0.7"], "--reduction applies to --optimizer hooke-jeeves"),
     (["box", "40", "50", "40", "--inside"], "--inside applies to --optimizer global"),
     (["box", "40", "50", "40", "--shape", "box", "--optimizer", "global"], "--shape box takes --optimizer ascent"),
-    (["workspace", "--center", "40", "50", "40", "--half-widths", "1", "1"], "expected 3 arguments"),
+    (["workspace", "40", "50", "40", "--half-widths", "1", "1"], "expected 3 arguments"),
     (["sweep", "--param", "d1=1:2"], "must look like name=start:stop:count"),
     (["sweep", "--param", "zz=1:2:2"], "unknown parameter 'zz'"),
     (["sweep", "--param", "d1=1:2:2", "--param", "d1=1:2:2"], "given twice"),
     (["sweep", "--param", "d1=1:2:2", "--workers", "0"], "must be >= 1, got 0"),
-    (["reproduce", "--q0", "1", "2"], "3 numbers per centre, got 2"),
+    (["reproduce", "--q0", "1", "2"], "3 numbers per center, got 2"),
+]
+
+
+# after some work: the exact distance at the start (a center on the singularity surface: the exact
+# distance's witness at Example 1's Q0)
+AFTER_WORK = [
+    (["box", "29.765982281161367", "30.234017718838626", "39.76598228116138"], "lies on the singularity surface"),
+    (["box", "29.765982281161367", "30.234017718838626", "39.76598228116138", "--optimizer", "global"], "lies on the singularity surface"),
 ]
 
 
@@ -209,6 +242,12 @@ def test_bad_numbers_limits_and_usage(bad, capsys, argv, needle):
     _one_line(capsys, argv, needle)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("argv, needle", AFTER_WORK, ids=[" ".join(a) for a, _ in AFTER_WORK])
+def test_bad_input_found_after_some_work(bad, capsys, argv, needle):
+    _one_line(capsys, argv, needle)
+
+
 @pytest.mark.parametrize("argv, needle", OUTPUT_PATHS, ids=[" ".join(a) for a, _ in OUTPUT_PATHS])
 def test_bad_output_paths_are_refused_before_the_work_and_leave_nothing(bad, capsys, argv, needle):
     before = set(os.listdir(bad))
@@ -226,6 +265,7 @@ def test_an_unreachable_joint_vector_is_a_result_not_an_error(capsys):
     assert json.loads(capsys.readouterr().out)["solutions"] == []
 
 
+@pytest.mark.slow
 def test_distance_at_a_singular_point_is_zero_not_an_error(capsys):
     # The witness `distance 35 25 45` prints: a point of the surface (issue 13, point 4).
     assert main(["distance", "29.765982281161367", "30.234017718838626", "39.76598228116138", "--json"]) == 0
@@ -233,43 +273,83 @@ def test_distance_at_a_singular_point_is_zero_not_an_error(capsys):
     assert d["distance"] < 1e-6 * Robot.paper().length_scale
 
 
+@pytest.mark.slow
 def test_a_broken_pipe_is_quiet():
-    # `rprsym dk ... --json | head -c 1`: the reader goes away; no traceback, exit 141 like a shell pipeline.
-    proc = subprocess.run(f"{sys.executable} -m rprsym dk 20 25 30 --json | head -c 1 >/dev/null; exit ${{PIPESTATUS[0]}}",
-                          shell=True, executable="/bin/bash", capture_output=True, text=True, timeout=60)
-    assert "Traceback" not in proc.stderr and proc.returncode in (0, 141), proc.stderr
+    # `rprsym slice 17 --json | head -c 1`: the reader goes away after one byte of an output far larger
+    # than the pipe's buffer, so the writer meets a closed pipe: no traceback, exit 141 like a shell pipeline.
+    proc = subprocess.run(f"{sys.executable} -m rprsym slice 17 --json --grid 20 | head -c 1 >/dev/null; exit ${{PIPESTATUS[0]}}",
+                          shell=True, executable="/bin/bash", capture_output=True, text=True, timeout=120)
+    assert (proc.returncode, proc.stderr) == (141, ""), proc.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("argv", [["--version"], ["dk", "20", "25", "30", "--json"]])
+def test_a_full_disk_is_one_line_and_exit_2(argv):
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run([sys.executable, "-m", "rprsym", *argv], stdout=full, stderr=subprocess.PIPE, text=True, timeout=60)
+    assert (proc.returncode, proc.stderr) == (2, "rprsym: error: cannot write the output: No space left on device\n")
+
+
+def test_an_impossible_mode_change_says_why_it_draws_nothing(bad, capsys):
+    assert main(["mode-change", "17", "16.2", "16.6", "--from", "1", "--to", "2", "--plot", "m.png", "--json"]) == 0
+    out, err = capsys.readouterr()
+    assert json.loads(out)["status"] == "impossible" and not (bad / "m.png").exists()
+    assert err == "rprsym: note: no figure written: the mode change is impossible, there is no motion to draw\n"
 
 
 M = Manipulator.paper()
+RHO, POSE = [17.0, 16.2, 16.6], (-7.6, -12.9, -0.3)
+BOUNDS = [(30.0, 40.0)] * 3
+# (the call, the error class it must raise -- the specific one, not just any RprsymError -- and
+# words of its message)
 API = [
-    (lambda: direct_kinematics(M, "abc"), "joint vector"),
-    (lambda: direct_kinematics(M, {"a": 1}), "joint vector"),
-    (lambda: direct_kinematics(M, [1 + 2j, 20, 20]), "joint vector"),
-    (lambda: direct_kinematics(M, [True, True, True]), "joint vector"),
-    (lambda: direct_kinematics(M, None), "joint vector"),
-    (lambda: direct_kinematics(None, [20, 20, 20]), "a Robot or a Manipulator, got NoneType"),
-    (lambda: direct_kinematics(M, [20, 20]), "joint vector"),
-    (lambda: direct_kinematics_batch(M, [[20, 20, 20]], threads=-1), "threads"),
-    (lambda: Manipulator.from_toml(None), "geometry file"),
-    (lambda: Manipulator(1e300, 0, 10, 17.04, 16.54, 20.84), "a2x"),
-    (lambda: Manipulator(15.91, 0, 10, 17.04, 16.54, float("nan")), "d3"),
-    (lambda: Manipulator(15.91, 0, 10, 17.04, 16.54, "20"), "d3"),
-    (lambda: distance.distance(M, [35, 25, 45], method="sampled", resolution=float("nan")), "resolution"),
-    (lambda: boxes.check_margin(M, True), "margin"),
-    (lambda: certify.box(M, [40, 50, 40], [1, 1, 1], max_boxes=float("nan")), "max_boxes"),
-    (lambda: certify.box(M, [1e300] * 3, [1e299] * 3), "magnitude"),
-    (lambda: pattern_search.hooke_jeeves(lambda x: 0.0, [1.0, 1.0, 1.0], step=float("nan"), final_step=1e-3), "step"),
-    (lambda: workspace.image(M, [40, 50, 40], [1, 1, 1], grid=0), "grid"),
-    (lambda: workspace.image(M, [40, 50, 40], [1, 1, 1], samples=0), "samples"),
-    (lambda: slices.regions(slices.trace(M, 17.0), resolution=0), "resolution"),
+    (lambda: direct_kinematics(M, "abc"), errors.InvalidJointVectorError, "joint vector"),
+    (lambda: direct_kinematics(M, {"a": 1}), errors.InvalidJointVectorError, "joint vector"),
+    (lambda: direct_kinematics(M, [1 + 2j, 20, 20]), errors.InvalidJointVectorError, "joint vector"),
+    (lambda: direct_kinematics(M, [True, True, True]), errors.InvalidJointVectorError, "joint vector"),
+    (lambda: direct_kinematics(M, None), errors.InvalidJointVectorError, "joint vector"),
+    (lambda: direct_kinematics(None, [20, 20, 20]), errors.InvalidGeometryError, "a Robot or a Manipulator, got NoneType"),
+    (lambda: direct_kinematics(M, [20, 20]), errors.InvalidJointVectorError, "joint vector"),
+    (lambda: direct_kinematics_batch(M, [[20, 20, 20]], threads=-1), errors.InvalidThreadsError, "threads"),
+    (lambda: Manipulator.from_toml(None), errors.GeometryFileError, "geometry file"),
+    (lambda: Manipulator.from_mapping(None), errors.GeometryFileError, "must be a table"),
+    (lambda: Manipulator.from_mapping([1, 2]), errors.GeometryFileError, "must be a table"),
+    (lambda: Manipulator(1e300, 0, 10, 17.04, 16.54, 20.84), errors.InvalidGeometryError, "a2x"),
+    (lambda: Manipulator(15.91, 0, 10, 17.04, 16.54, float("nan")), errors.InvalidGeometryError, "d3"),
+    (lambda: Manipulator(15.91, 0, 10, 17.04, 16.54, "20"), errors.InvalidGeometryError, "d3"),
+    (lambda: distance(M, [35, 25, 45], method="sampled", resolution=float("nan")), errors.InvalidLengthError, "resolution"),
+    (lambda: distance(M, [35, 25, 45], resolution=1.0), errors.InvalidCubeError, "applies to method 'sampled'"),
+    (lambda: boxes.check_margin(M, True), errors.InvalidCubeError, "margin"),
+    (lambda: certify_box(M, [40, 50, 40], [1, 1, 1], max_subboxes=float("nan")), errors.InvalidBoxError, "max_subboxes"),
+    (lambda: certify_box(M, [1e300] * 3, [1e299] * 3), errors.InvalidBoxError, "magnitude"),
+    (lambda: pattern_search.hooke_jeeves(lambda x: 0.0, [1.0, 1.0, 1.0], step=float("nan"), final_step=1e-3), errors.InvalidSearchError, "step"),
+    (lambda: workspace_image(M, [40, 50, 40], [1, 1, 1], grid=0), errors.InvalidBoxError, "grid"),
+    (lambda: workspace_image(M, [40, 50, 40], [1, 1, 1], samples=0), errors.InvalidBoxError, "samples"),
+    (lambda: mode_regions(trace_slice(M, 17.0), grid=0), errors.InvalidSliceError, "region grid"),
+    # issue 19: calls that raised a bare NumPy or Python error, or were accepted
+    (lambda: tracking.closeness(M, [0.0, 20.0, 20.0], POSE), errors.InvalidJointVectorError, "leg length <= 0"),
+    (lambda: tracking.closeness(M, RHO, (float("nan"), 0.0, 0.0)), errors.InvalidPoseError, "not finite"),
+    (lambda: tracking.mode_index(M, RHO, (1.0, 2.0)), errors.InvalidPoseError, "last axis of length 3"),
+    (lambda: optimum.reachable_start(M, BOUNDS, samples=-1), errors.InvalidSearchError, "samples per axis"),
+    (lambda: optimum.reachable_start(M, BOUNDS, samples=0), errors.InvalidSearchError, "samples per axis"),
+    (lambda: exact_distance(M, [35, 25, 45], max_rounds=1.5), errors.InvalidCubeError, "max_rounds must be an integer"),
+    (lambda: exact_distance(M, [35, 25, 45], max_rounds=-1), errors.InvalidCubeError, "max_rounds = -1 must be >= 1"),
+    (lambda: continuation.follow(M, [RHO, [17.0, 17.0, 17.0]], POSE, spacing=0), errors.InvalidLengthError, "spacing = 0"),
+    (lambda: continuation.follow(M, [RHO, [17.0, 17.0, 17.0]], POSE, spacing=-1), errors.InvalidLengthError, "spacing = -1"),
+    (lambda: mode_change.mode_change(M, RHO, 1, 3, max_cusps=-1), errors.InvalidPlanError, "max_cusps = -1"),
+    (lambda: mode_change.mode_change(M, RHO, 1, 3, radii=(0.0,)), errors.InvalidPlanError, "radii"),
+    (lambda: contacts.local_contact(M, [35, 25, float("nan")], (17.0, 0.1, 0.2)), errors.InvalidCubeError, "not finite"),
+    (lambda: contacts.local_contact(M, [0.0, 25.0, 45.0], (17.0, 0.1, 0.2)), errors.InvalidCubeError, "leg length <= 0"),
+    (lambda: contacts.follow(M, [[35.0, 25.0, float("nan")]], []), errors.InvalidCubeError, "not finite"),
+    (lambda: tracking.track(M, np.tile(RHO, (tracking.MAX_WAYPOINTS + 1, 1)) + np.arange(tracking.MAX_WAYPOINTS + 1)[:, None] * 1e-6,
+                            start_mode=1), errors.InvalidPathError, "above the limit"),
 ]
 
 
-@pytest.mark.parametrize("call, needle", API, ids=[f"api{i}" for i in range(len(API))])
-def test_bad_api_calls_raise_a_specific_error_naming_the_value(call, needle):
-    with pytest.raises(RprsymError, match=needle) as info:
+@pytest.mark.parametrize("call, error, needle", API, ids=[f"api{i}" for i in range(len(API))])
+def test_bad_api_calls_raise_a_specific_error_naming_the_value(call, error, needle):
+    with pytest.raises(error, match=re.escape(needle)):
         call()
-    assert isinstance(info.value, (ValueError, TypeError))
 
 
 def test_numpy_scalars_are_numbers():

@@ -3,11 +3,16 @@
 import numpy as np
 import pytest
 
-from rprsym import Robot, boxes, direct_kinematics, distance, pattern_search
-from rprsym.cli import main
-from rprsym.paper import PAPER
+from rprsym import direct_kinematics
+from rprsym.cli.main import main
+from rprsym.core.errors import InvalidSearchError
+from rprsym.cubes import boxes, pattern_search
+from rprsym.distance import sampled
+from rprsym.distance.exact import exact_distance
+from rprsym.model.paper import PAPER
 
-PAPER_ROBOT = Robot.paper()
+from conftest import PAPER_ROBOT
+
 
 
 def test_hooke_jeeves_stops_where_no_pattern_step_improves():
@@ -25,7 +30,7 @@ def test_hooke_jeeves_stops_where_no_pattern_step_improves():
 @pytest.mark.parametrize("kwargs", [{"step": 0.0, "final_step": 1e-3}, {"step": 1.0, "final_step": -1.0},
                                     {"step": 1.0, "final_step": 1e-3, "reduction": 1.0}])
 def test_hooke_jeeves_rejects_settings_that_cannot_work(kwargs):
-    with pytest.raises(pattern_search.InvalidSearchError):
+    with pytest.raises(InvalidSearchError):
         pattern_search.hooke_jeeves(lambda x: 0.0, [0.0], **kwargs)
 
 
@@ -37,14 +42,14 @@ def test_optimized_cube_is_certified_and_locally_maximal():
     assert np.allclose(b.half_widths, b.distance.distance - 0.1)
     assert b.joint_limits[0] == pytest.approx((b.center[0] - b.half_widths[0], b.center[0] + b.half_widths[0]))
     # no exploratory step of the last size improves the exact distance
-    f = boxes.objective(PAPER_ROBOT, "exact", distance.RESOLUTION * PAPER_ROBOT.length_scale)
+    f = boxes.objective(PAPER_ROBOT, "exact", sampled.RESOLUTION * PAPER_ROBOT.length_scale)
     for i in range(3):
         for s in (1, -1):
             c = np.array(b.center)
             c[i] += s * last
             assert f(c) <= b.distance.distance + 1e-9
     # and it beats the start
-    assert b.distance.distance > distance.exact_distance(PAPER_ROBOT, PAPER["ex1.Q0"], certify=False).distance
+    assert b.distance.distance > exact_distance(PAPER_ROBOT, PAPER["ex1.Q0"], certify=False).distance
 
 
 @pytest.mark.slow
@@ -66,7 +71,7 @@ def test_the_ascent_beats_hooke_jeeves_where_it_stalls_on_a_ridge():
     hj = boxes.optimize_cube(PAPER_ROBOT, PAPER["ex1.Q0"], "hooke-jeeves", margin=0.1, step=1.0)
     asc = boxes.optimize_cube(PAPER_ROBOT, PAPER["ex1.Q0"], "ascent", margin=0.1)
     assert asc.distance.distance > hj.distance.distance + 1e-3
-    assert asc.optimality.detail == "kkt" and [k.kind for k in asc.contacts] == ["vertex"] * 4
+    assert asc.optimality.stop == "kkt" and [k.kind for k in asc.contacts] == ["vertex"] * 4
     assert asc.certificate.status == "certified"
 
 
@@ -97,6 +102,7 @@ def test_bad_input_is_rejected(call, message):
         (["box", "30", "50", "35", "--optimizer", "random"], "invalid choice"),
     ],
 )
+@pytest.mark.slow
 def test_cli_errors(capsys, argv, message):
     assert main(argv) == 2
     err = capsys.readouterr().err

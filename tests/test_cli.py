@@ -10,7 +10,7 @@ import pytest
 import rprsym
 
 from rprsym import Manipulator, leg_lengths
-from rprsym.cli import main
+from rprsym.cli.main import main
 
 
 def run(capsys, *argv):
@@ -58,7 +58,7 @@ def test_geometry_option(capsys, tmp_path):
     [
         (["dk", "1", "-2", "3"], "leg length <= 0"),
         (["dk", "1", "nan", "3"], "not a finite number"),
-        (["dk", "1", "2"], "required: rho3"),
+        (["dk", "1", "2"], "required: RHO3"),
         (["dk", "1", "x", "3"], "not a number: 'x'"),
         (["ik", "1", "2", "3", "--geometry", "/no/such.toml"], "cannot read geometry file"),
         (["frobnicate"], "invalid choice"),
@@ -93,6 +93,19 @@ def test_derive_json_reports_all_checks_passing():
 
 
 def test_version(capsys):
-    with pytest.raises(SystemExit) as info:
-        main(["--version"])
-    assert info.value.code == 0 and capsys.readouterr().out.strip() == f"rprsym {rprsym.__version__}"
+    assert main(["--version"]) == 0 and capsys.readouterr().out.strip() == f"rprsym {rprsym.__version__}"
+
+
+def test_the_help_prints_the_defaults_it_documents():
+    """The parser does not import the modules whose defaults its help prints (a fast start): they must agree."""
+    from rprsym.cli import parser
+    from rprsym.cubes import optimum
+    from rprsym.distance import certificates
+
+    assert (parser.MAX_SUBBOXES, parser.MAX_CENTER_BOXES) == (certificates.MAX_SUBBOXES, optimum.BUDGET)
+
+
+def test_the_command_line_starts_without_the_heavy_libraries():
+    code = ("import sys\nfrom rprsym.cli.main import main\nassert main(['dk', '20', '25', '30', '--json']) == 0\n"
+            "heavy = [m for m in ('scipy.optimize', 'matplotlib', 'skimage', 'sympy') if m in sys.modules]\nassert not heavy, heavy\n")
+    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)

@@ -34,6 +34,7 @@ def test_checked_in_kernels_match_a_fresh_derivation(derivations, tmp_path):
         assert fresh.read_text() == (ROOT / "rprsym" / "_generated" / "tex" / fresh.name).read_text(), f"{fresh.name} is stale"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("script", ["concurrence.py", "velocity_model.py"])
 def test_scripts_run_alone_and_exit_zero(script, tmp_path):
     result = subprocess.run(
@@ -64,11 +65,12 @@ def test_generated_headers_name_script_and_sympy_version():
         assert any("DO NOT EDIT" in line for line in head)
 
 
+@pytest.mark.slow
 def test_running_a_derivation_from_python_leaves_nothing_behind():
     pytest.importorskip("sympy")
     import sys
 
-    from rprsym import derive
+    from rprsym.cli import derive
 
     path, before = list(sys.path), set(sys.modules)
     result = derive.run(["concurrence"])

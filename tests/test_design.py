@@ -11,12 +11,16 @@ import time
 import numpy as np
 import pytest
 
-from rprsym import Manipulator, boxes, design
-from rprsym.cli import main
+from rprsym import Manipulator
+from rprsym.cli.main import main
+from rprsym.core.errors import InvalidSweepError
+from rprsym.cubes import boxes
+from rprsym.design import evolution, grid, rows
+from rprsym.design.sweep import sweep
 
 GRID = {"d1": [16.0, 17.04]}
 # a loose tolerance and a coarse index: the tests check the sweep's plumbing, not its precision
-FAST = design.Settings(tolerance=1e-2, resolution=1 / 16, budget=5000)
+FAST = rows.Settings(tolerance=1e-2, spacing=1 / 16, max_center_boxes=5000)
 
 
 def strip(rows):
@@ -25,7 +29,7 @@ def strip(rows):
 
 @pytest.fixture(scope="module")
 def serial_rows():
-    return design.sweep(GRID, FAST, backend="serial", progress=False)
+    return sweep(GRID, FAST, backend="serial", progress=False)
 
 
 @pytest.mark.slow
@@ -33,18 +37,18 @@ def test_same_table_on_all_back_ends(serial_rows):
     assert [r["status"] for r in serial_rows] == ["certified", "certified"]
     assert [r["optimality"] for r in serial_rows] == ["certified", "certified"]
     assert all(r["gap"] <= 1e-2 * 20.84 * 1.01 and r["distance"] <= r["upper_bound"] for r in serial_rows)
-    assert strip(design.sweep(GRID, FAST, backend="processes", workers=2, progress=False)) == strip(serial_rows)
-    assert strip(design.sweep(GRID, FAST, backend="dask", workers=2, progress=False)) == strip(serial_rows)
+    assert strip(sweep(GRID, FAST, backend="processes", workers=2, progress=False)) == strip(serial_rows)
+    assert strip(sweep(GRID, FAST, backend="dask", workers=2, progress=False)) == strip(serial_rows)
 
 
 @pytest.mark.slow
 def test_paper_robot_inside_the_sweep_reproduces_the_single_robot_result(serial_rows):
     row = serial_rows[1]
-    assert row["d1"] == 17.04 and design.geometry({"d1": 17.04}) == design.geometry({}) == Manipulator(15.91, 0, 10, 17.04, 16.54, 20.84, "sweep")
+    assert row["d1"] == 17.04 and grid.geometry({"d1": 17.04}) == grid.geometry({}) == Manipulator(15.91, 0, 10, 17.04, 16.54, 20.84, "sweep")
     s, m = FAST, Manipulator.paper()
     L = m.scale
-    single = boxes.optimize_cube(m, None, "global", margin=s.margin * L, tolerance=s.tolerance * L, resolution=s.resolution * L,
-                                 budget=s.budget)
+    single = boxes.optimize_cube(m, None, "global", margin=s.margin * L, tolerance=s.tolerance * L, spacing=s.spacing * L,
+                                 max_center_boxes=s.max_center_boxes)
     # equal to rounding: outside a sweep BLAS may use both cores and round a product differently
     assert row["half_width"] == pytest.approx(single.half_widths[0], rel=1e-12) and row["status"] == single.certificate.status
     assert (row["center1"], row["center2"], row["center3"]) == pytest.approx(single.center, rel=1e-12)
@@ -55,8 +59,8 @@ def test_paper_robot_inside_the_sweep_reproduces_the_single_robot_result(serial_
 
 @pytest.mark.slow
 def test_sweep_is_resumable_and_writes_csv_and_jsonl(tmp_path, serial_rows):
-    first = design.sweep({"d1": [17.04]}, FAST, out_dir=tmp_path, progress=False)
-    again = design.sweep(GRID, FAST, out_dir=tmp_path, progress=False)
+    first = sweep({"d1": [17.04]}, FAST, out_dir=tmp_path, progress=False)
+    again = sweep(GRID, FAST, out_dir=tmp_path, progress=False)
     with (tmp_path / "sweep.csv").open() as fh:
         on_disk = list(csv.DictReader(fh))
     assert len(on_disk) == 2
@@ -70,16 +74,16 @@ def test_sweep_is_resumable_and_writes_csv_and_jsonl(tmp_path, serial_rows):
 
 
 # The cheapest settings that still certify: the interrupt and key tests check the journal, not the cube.
-QUICK = design.Settings(tolerance=5e-2)
+QUICK = rows.Settings(tolerance=5e-2)
 
 
 @pytest.mark.slow
 def test_a_rerun_with_other_settings_or_base_recomputes(tmp_path):
-    design.sweep({"scale": [1.0]}, QUICK, out_dir=tmp_path, progress=False)
-    wider = design.sweep({"scale": [1.0]}, dataclasses.replace(QUICK, margin=0.01), out_dir=tmp_path, progress=False)
+    sweep({"scale": [1.0]}, QUICK, out_dir=tmp_path, progress=False)
+    wider = sweep({"scale": [1.0]}, dataclasses.replace(QUICK, margin=0.01), out_dir=tmp_path, progress=False)
     assert wider[0]["half_width"] == pytest.approx(wider[0]["distance"] - 0.01 * 20.84)
     other = Manipulator(15.0, 0.0, 10.0, 17.04, 16.54, 20.84)
-    moved = design.sweep({"scale": [1.0]}, QUICK, out_dir=tmp_path, progress=False, base=other)
+    moved = sweep({"scale": [1.0]}, QUICK, out_dir=tmp_path, progress=False, base=other)
     assert moved[0]["distance"] != wider[0]["distance"]
     assert len((tmp_path / "sweep.jsonl").read_text().splitlines()) == 3  # three keys, three rows: none reused
 
@@ -112,7 +116,7 @@ def test_a_sweep_interrupted_by_sigint_resumes_to_the_table_of_a_straight_run(tm
 
 @pytest.mark.slow
 def test_invalid_geometries_become_rows_with_the_reason():
-    rows = design.sweep({"d3": [40.0, 20.84]}, FAST, progress=False)
+    rows = sweep({"d3": [40.0, 20.84]}, FAST, progress=False)
     assert rows[0]["status"] == "invalid" and "triangle inequality" in rows[0]["reason"]
     assert rows[1]["status"] == "certified"
 
@@ -122,21 +126,21 @@ def test_invalid_geometries_become_rows_with_the_reason():
     [("d9=1:2:3", "unknown parameter 'd9'"), ("d1=5:4:3", "empty range"), ("d1=5:6:0", "must be >= 1"), ("d1", "must look like"), ("d1=a:b:c", "must look like")],
 )
 def test_bad_parameter_specs(spec, message):
-    with pytest.raises(design.InvalidSweepError, match=message):
-        design.parse_param(spec)
+    with pytest.raises(InvalidSweepError, match=message):
+        grid.parse_param(spec)
 
 
 def test_parse_and_grid():
-    assert design.parse_param("d1=12:22:11") == ("d1", list(np.linspace(12, 22, 11)))
-    g = design.grid(dict([design.parse_param("d1=12:22:3"), design.parse_param("scale=0.5:1:2")]))
+    assert grid.parse_param("d1=12:22:11") == ("d1", list(np.linspace(12, 22, 11)))
+    g = grid.grid(dict([grid.parse_param("d1=12:22:3"), grid.parse_param("scale=0.5:1:2")]))
     assert len(g) == 6 and g[0] == {"d1": 12.0, "scale": 0.5}
-    m = design.geometry({"scale": 0.5})
+    m = grid.geometry({"scale": 0.5})
     assert m.d1 == 0.5 * 17.04 and m.a2x == 0.5 * 15.91
 
 
 @pytest.mark.slow
 def test_optimize_returns_a_certified_design():
-    point, row = design.optimize({"d1": (16.5, 17.5)}, FAST, maxiter=0, popsize=1)
+    point, row = evolution.optimize({"d1": (16.5, 17.5)}, FAST, maxiter=0, popsize=1)
     assert 16.5 <= point["d1"] <= 17.5 and row["status"] == "certified" and row["optimality"] == "certified"
 
 

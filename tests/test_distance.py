@@ -7,18 +7,23 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rprsym import Manipulator, Robot, certify, direct_kinematics, distance, kinematics, slices, trigpoly
-from rprsym.cli import main
-from rprsym.paper import PAPER
+from rprsym import Manipulator, Robot, direct_kinematics, leg_lengths
+from rprsym.cli.main import main
+from rprsym.core.errors import InvalidBoxError, InvalidCubeError
+from rprsym.distance.certificates import certify_box
+from rprsym.distance.exact import distance, exact_distance
+from rprsym.distance.sampled import sampled_distance
+from rprsym.kinematics import trigpoly
+from rprsym.model.paper import PAPER
+from rprsym.singular.tracer import trace_slice
 
-from conftest import manipulators
+from conftest import PAPER_ROBOT, manipulators
 
-PAPER_ROBOT = Robot.paper()
 
 
 def assert_singular(m, rho, pose):
     """The joint vector is a DK double root at the pose: P and P' vanish at its alpha."""
-    np.testing.assert_allclose(kinematics.leg_lengths(m, pose), rho, rtol=1e-9)
+    np.testing.assert_allclose(leg_lengths(m, pose), rho, rtol=1e-9)
     c = Robot.of(m).dk_coefficients(np.array(rho))
     scale = trigpoly.coefficient_scale(c)
     assert abs(trigpoly.evaluate(c, pose[2])) / scale <= 1e-9
@@ -30,8 +35,8 @@ def assert_exact(m, center, d):
     dense sampling of the surface around the witness finds nothing closer."""
     robot = Robot.of(m)
     c = np.array(center)
-    assert certify.box(robot, c, [d.distance * (1 - 1e-4)] * 3).status == "certified"
-    over = certify.box(robot, c, [d.distance * (1 + 1e-3)] * 3)
+    assert certify_box(robot, c, [d.distance * (1 - 1e-4)] * 3).status == "certified"
+    over = certify_box(robot, c, [d.distance * (1 + 1e-3)] * 3)
     assert over.status == "refuted"
     assert np.max(np.abs(np.array(over.witness) - c)) <= d.distance * (1 + 1e-3)
     assert_singular(robot, over.witness, over.witness_pose)
@@ -48,10 +53,11 @@ def assert_exact(m, center, d):
         assert np.min(np.max(np.abs(q - c), axis=1)) >= d.distance - 1e-9 * robot.length_scale
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("example", ["ex1", "ex2"])
 def test_exact_distance_of_the_paper_examples(example):
     q0 = PAPER[f"{example}.Q0"]
-    d = distance.exact_distance(PAPER_ROBOT, q0)
+    d = exact_distance(PAPER_ROBOT, q0)
     assert d.status == "certified" and d.contact in {"vertex", "edge", "face"}
     assert_singular(PAPER_ROBOT, d.witness, d.pose)
     assert abs(np.max(np.abs(np.array(d.witness) - q0)) - d.distance) <= 1e-9
@@ -65,7 +71,7 @@ def test_exact_distance_of_the_paper_examples(example):
 @given(manipulators(), st.floats(0.3, 1.0), st.floats(0.3, 1.0), st.floats(0.3, 1.0))
 def test_exact_distance_on_random_robots(m, f1, f2, f3):
     center = np.array([f1, f2, f3]) * m.scale * 1.2 + 2.0
-    d = distance.exact_distance(m, center)
+    d = exact_distance(m, center)
     assert d.status == "certified"
     assert_exact(m, center, d)
     assert_singular(m, d.witness, d.pose)
@@ -74,49 +80,52 @@ def test_exact_distance_on_random_robots(m, f1, f2, f3):
 @pytest.mark.slow
 def test_sampled_distance_is_an_upper_bound_that_converges():
     q0 = PAPER["ex1.Q0"]
-    exact = distance.exact_distance(PAPER_ROBOT, q0, certify=False).distance
-    coarse = distance.sampled_distance(PAPER_ROBOT, q0, resolution=1.0).distance
-    fine = distance.sampled_distance(PAPER_ROBOT, q0, resolution=0.1).distance
+    exact = exact_distance(PAPER_ROBOT, q0, certify=False).distance
+    coarse = sampled_distance(PAPER_ROBOT, q0, resolution=1.0).distance
+    fine = sampled_distance(PAPER_ROBOT, q0, resolution=0.1).distance
     assert exact <= fine <= coarse
     assert fine - exact < coarse - exact
 
 
+@pytest.mark.slow
 def test_distance_functions_take_the_same_keywords():
     """weights and resolution are keyword-only in both, so they cannot be swapped by position."""
     q0 = PAPER["ex2.Q0"]
     w = (1.0, 2.0, 0.5)
-    a = distance.sampled_distance(PAPER_ROBOT, q0, weights=w, resolution=1.0)
-    b = distance.exact_distance(PAPER_ROBOT, q0, weights=w, resolution=1.0, certify=False)
+    a = sampled_distance(PAPER_ROBOT, q0, weights=w, resolution=1.0)
+    b = exact_distance(PAPER_ROBOT, q0, weights=w, spacing=1.0, certify=False)
     assert a.weights == b.weights == w and b.distance <= a.distance
-    assert (a.status, b.status) == ("not tried", "not tried")
+    assert (a.status, b.status) == ("uncertified", "uncertified")
     with pytest.raises(TypeError):
-        distance.exact_distance(PAPER_ROBOT, q0, w)
+        exact_distance(PAPER_ROBOT, q0, w)
 
 
+@pytest.mark.slow
 def test_the_papers_published_cubes_contain_singular_points():
     for example in ("ex1", "ex2"):
-        centre, d_min, s = PAPER[f"{example}.center_optimized"], PAPER[f"{example}.dmin_optimized"], PAPER[f"{example}.margin"]
-        cert = certify.box(PAPER_ROBOT, centre, [d_min - s] * 3)
+        center, d_min, s = PAPER[f"{example}.center_optimized"], PAPER[f"{example}.dmin_optimized"], PAPER[f"{example}.margin"]
+        cert = certify_box(PAPER_ROBOT, center, [d_min - s] * 3)
         assert cert.status == "refuted"
-        assert np.max(np.abs(np.array(cert.witness) - centre)) < d_min - s
+        assert np.max(np.abs(np.array(cert.witness) - center)) < d_min - s
         assert_singular(PAPER_ROBOT, cert.witness, cert.witness_pose)
 
 
 def test_certifier_refutes_boxes_around_known_singular_points():
-    s = slices.trace(PAPER_ROBOT, 30.0)
+    s = trace_slice(PAPER_ROBOT, 30.0)
     rng = np.random.default_rng(3)
     points = s.points[rng.choice(len(s.points), 8, replace=False)]
     for p in points:
         if p.min() < 2.0:
             continue
-        c = certify.box(PAPER_ROBOT, [30.0, *p], [0.05, 0.05, 0.05])
+        c = certify_box(PAPER_ROBOT, [30.0, *p], [0.05, 0.05, 0.05])
         assert c.status == "refuted"
 
 
+@pytest.mark.slow
 def test_certifier_certifies_clearly_regular_boxes_with_constant_modes():
     c = np.array(PAPER["ex2.Q0"])
-    d = distance.exact_distance(PAPER_ROBOT, c, certify=False).distance
-    cert = certify.box(PAPER_ROBOT, c, [d / 2] * 3)
+    d = exact_distance(PAPER_ROBOT, c, certify=False).distance
+    cert = certify_box(PAPER_ROBOT, c, [d / 2] * 3)
     assert cert.status == "certified"
     rng = np.random.default_rng(4)
     inside = c + rng.uniform(-d / 2, d / 2, (30, 3))
@@ -124,55 +133,56 @@ def test_certifier_certifies_clearly_regular_boxes_with_constant_modes():
 
 
 def test_certifier_budget_gives_undecided():
-    c = certify.box(PAPER_ROBOT, PAPER["ex1.Q0"], [5.2, 5.2, 5.2], max_boxes=3000)
+    c = certify_box(PAPER_ROBOT, PAPER["ex1.Q0"], [5.2, 5.2, 5.2], max_subboxes=3000)
     assert c.status == "undecided" and c.witness is None
 
 
 @pytest.mark.slow
 def test_seven_unit_cube_with_a_tiny_margin_certifies():
-    b = distance.exact_distance(PAPER_ROBOT, (41.8457, 25.0, 44.3438))
+    b = exact_distance(PAPER_ROBOT, (41.8457, 25.0, 44.3438))
     assert b.distance > 7.0
-    cert = certify.box(PAPER_ROBOT, b.center, [b.distance * (1 - 1e-3)] * 3)
+    cert = certify_box(PAPER_ROBOT, b.center, [b.distance * (1 - 1e-3)] * 3)
     assert cert.status == "certified"
 
 
 @pytest.mark.parametrize(
     "call, message",
     [
-        (lambda: certify.box(PAPER_ROBOT, [35, 25, float("nan")], [1, 1, 1]), "not finite"),
-        (lambda: certify.box(PAPER_ROBOT, [35, -25, 45], [1, 1, 1]), "leg length <= 0"),
-        (lambda: certify.box(PAPER_ROBOT, [35, 25, 45], [1, 0, 1]), "must be > 0"),
-        (lambda: certify.box(PAPER_ROBOT, [3, 25, 45], [4, 1, 1]), "reaches a leg length <= 0"),
-        (lambda: distance.distance(PAPER_ROBOT, [35, 25, 45], method="guess"), "unknown distance method"),
-        (lambda: distance.exact_distance(PAPER_ROBOT, [0, 25, 45]), "leg length <= 0"),
-        (lambda: distance.sampled_distance(PAPER_ROBOT, [35, 25, 45], resolution=-1.0), "resolution = -1.0"),
-        (lambda: distance.sampled_distance(PAPER_ROBOT, [35, 25, 45], weights=[1, 1]), "weights"),
+        (lambda: certify_box(PAPER_ROBOT, [35, 25, float("nan")], [1, 1, 1]), "not finite"),
+        (lambda: certify_box(PAPER_ROBOT, [35, -25, 45], [1, 1, 1]), "leg length <= 0"),
+        (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 0, 1]), "must be > 0"),
+        (lambda: certify_box(PAPER_ROBOT, [3, 25, 45], [4, 1, 1]), "reaches a leg length <= 0"),
+        (lambda: distance(PAPER_ROBOT, [35, 25, 45], method="guess"), "unknown distance method"),
+        (lambda: exact_distance(PAPER_ROBOT, [0, 25, 45]), "leg length <= 0"),
+        (lambda: sampled_distance(PAPER_ROBOT, [35, 25, 45], resolution=-1.0), "resolution = -1.0"),
+        (lambda: sampled_distance(PAPER_ROBOT, [35, 25, 45], weights=[1, 1]), "weights"),
     ],
 )
 def test_bad_input_is_rejected(call, message):
-    with pytest.raises((certify.InvalidBoxError, distance.InvalidCubeError, ValueError)) as info:
+    with pytest.raises((InvalidBoxError, InvalidCubeError, ValueError)) as info:
         call()
     assert message in str(info.value)
 
 
+@pytest.mark.slow
 def test_distance_and_certify_cli(capsys):
     assert main(["distance", "30", "50", "35", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert set(data) >= {"center", "distance", "witness", "contact", "method", "status"} and data["method"] == "exact"
     assert data["status"] == "certified"
-    assert main(["certify", "--center", "30", "50", "35", "--half-widths", "1", "1", "1", "--json"]) == 0
+    assert main(["certify", "30", "50", "35", "--half-widths", "1", "1", "1", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["status"] == "certified" and data["witness"] is None and data["modes"] >= 2 and data["boxes"] > 0
-    assert main(["certify", "--center", "30", "50", "35", "--half-widths", "1", "1", "1"]) == 0
+    assert data["status"] == "certified" and data["witness"] is None and data["modes"] >= 2 and data["subboxes"] > 0
+    assert main(["certify", "30", "50", "35", "--half-widths", "1", "1", "1"]) == 0
     assert "certified" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["certify", "--center", "35", "25", "45", "--half-widths", "1", "-1", "1"], "must be > 0"),
+        (["certify", "35", "25", "45", "--half-widths", "1", "-1", "1"], "must be > 0"),
         (["distance", "35", "inf", "45"], "not a finite number"),
-        (["distance", "35", "25", "45", "--resolution", "0"], "resolution = 0.0 must be a finite length > 0"),
+        (["distance", "35", "25", "45", "--method", "sampled", "--resolution", "0"], "resolution = 0.0 must be a finite length > 0"),
     ],
 )
 def test_cli_errors(capsys, argv, message):
@@ -181,8 +191,9 @@ def test_cli_errors(capsys, argv, message):
     assert err.count("\n") == 1 and message in err
 
 
+@pytest.mark.slow
 def test_a_manipulator_is_accepted_where_a_robot_is():
     q0 = PAPER["ex2.Q0"]
-    a = distance.sampled_distance(Manipulator.paper(), q0, resolution=1.0)
-    b = distance.sampled_distance(PAPER_ROBOT, q0, resolution=1.0)
+    a = sampled_distance(Manipulator.paper(), q0, resolution=1.0)
+    b = sampled_distance(PAPER_ROBOT, q0, resolution=1.0)
     assert a == b

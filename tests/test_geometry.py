@@ -5,7 +5,7 @@ import math
 import pytest
 from hypothesis import given
 
-from rprsym.paper import PAPER
+from rprsym.model.paper import PAPER
 from rprsym import GeometryFileError, InvalidGeometryError, Manipulator
 
 from conftest import manipulators

@@ -6,7 +6,8 @@ import inspect
 import numpy as np
 import pytest
 
-from rprsym import Manipulator, Robot, kernels, trigpoly
+from rprsym import Manipulator, Robot, kernels
+from rprsym.kinematics import trigpoly
 
 ANGLES = {"alpha", "theta1", "theta2", "theta3"}
 G = Manipulator.paper().kernel_geometry

@@ -17,10 +17,9 @@ from rprsym import (
     direct_kinematics,
     direct_kinematics_batch,
     kernels,
-    kinematics,
     leg_lengths,
-    trigpoly,
 )
+from rprsym.kinematics import direct, trigpoly
 
 from conftest import manipulators, random_poses
 
@@ -34,6 +33,7 @@ def pose_distance(m, a, b):
     return d.max(axis=-1)
 
 
+@pytest.mark.slow
 @settings(max_examples=200)
 @given(manipulators(), st.integers(0, 2**32 - 1))
 def test_dk_inverts_ik_over_random_robots_and_poses(m, seed):
@@ -50,7 +50,7 @@ def test_dk_inverts_ik_over_random_robots_and_poses(m, seed):
         assert pose_distance(m, sols, poses[i]).min() <= 1e-6 * m.scale
         # the solutions are distinct
         for j in range(len(sols)):
-            assert np.all(pose_distance(m, sols[j + 1 :], sols[j]) > kinematics.DUPLICATE_RTOL * m.scale)
+            assert np.all(pose_distance(m, sols[j + 1 :], sols[j]) > direct.DUPLICATE_RTOL * m.scale)
         # aspects as reported
         assert np.array_equal(batch.det_sign[i, : batch.count[i]], aspect(m, sols))
 
@@ -150,7 +150,7 @@ def test_double_root_on_the_singularity_is_found(y, alpha):
 
 
 def test_pose_where_the_linear_elimination_degenerates():
-    """D(alpha) = 0: the centres of the three leg circles are collinear, x = X/D is 0/0."""
+    """D(alpha) = 0: the centers of the three leg circles are collinear, x = X/D is 0/0."""
     m = Manipulator.paper()
     rho_any = (20.0, 20.0, 20.0)  # D does not depend on rho
     d = lambda a: float(kernels.platform_position(a, *rho_any, **m.kernel_geometry)[2])
@@ -184,9 +184,10 @@ def test_batch_and_single_agree():
         assert [s.det_sign for s in single] == list(batch.det_sign[i, : batch.count[i]])
 
 
+@pytest.mark.slow
 def test_batch_of_many_chunks_on_threads_equals_serial():
     m = Manipulator.paper()
-    rho = leg_lengths(m, random_poses(np.random.default_rng(4), 3 * kinematics.CHUNK + 17, m))
+    rho = leg_lengths(m, random_poses(np.random.default_rng(4), 3 * direct.CHUNK + 17, m))
     a = direct_kinematics_batch(m, rho, threads=1)
     b = direct_kinematics_batch(m, rho, threads=2)
     assert np.array_equal(a.count, b.count)

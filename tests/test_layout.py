@@ -1,7 +1,9 @@
-"""The design card, checked on the source: one way in to the generated code, no private name used
-from another module, data flowing one way (the model below the numeric modules below CLI/report)."""
+"""The design card, checked on the source: the layers are folders and every import goes down (or stays
+in its folder), only rprsym.kernels imports rprsym._generated, no module uses another's private name,
+numeric code never imports SymPy, and no module is longer than about 400 lines."""
 
 import ast
+import pathlib
 
 import pytest
 
@@ -9,25 +11,48 @@ from conftest import ROOT
 
 PACKAGE = ROOT / "rprsym"
 MODULES = sorted(p for p in PACKAGE.rglob("*.py") if "_generated" not in p.parts)
-# Lower layers never import higher ones.
-LAYERS = [
-    {"errors", "version", "checks", "output", "angles", "geometry", "kernels", "threads", "jsonable", "paper", "waypoints"},
-    {"model"},
-    {"evaluate", "trigpoly"},
-    {"kinematics"},
-    {"slices", "certify", "continuation"},
-    {"surface", "surface_index", "pattern_search", "tracking"},
-    {"distance", "planning"},
-    {"ascent"},
-    {"optimum"},
-    {"boxes"},
-    {"workspace", "examples", "design", "plots", "motion_plots", "markup", "derive"},
-    {"report", "cli", "__main__", "__init__"},
-]
+# The house: each folder (or top-level module) and its layer; an import may only go to a lower layer
+# or stay inside its own folder.  README.md's table "What is there" lists the same folders.
+LAYERS = {
+    "core": 0, "version": 0, "kernels": 0,
+    "model": 1,
+    "kinematics": 2,
+    "singular": 3,
+    "distance": 4,
+    "cubes": 5,
+    "workspace": 6, "motion": 6, "design": 6,
+    "plotting": 7,
+    "report": 8, "cli": 8, "__init__": 8, "__main__": 8,
+}
+MAX_LINES = 420
 
 
-def layer(name):
-    return next(i for i, names in enumerate(LAYERS) if name in names)
+def room(relative):
+    """The folder (or the top-level module) of a module, given its path relative to rprsym/."""
+    parts = pathlib.PurePath(relative).parts
+    return parts[0] if len(parts) > 1 else pathlib.PurePath(relative).stem
+
+
+def imported_rooms(source, relative):
+    """(line, room) of every import of the package's own modules in `source`, the text of the module
+    at `relative` (its path inside rprsym/): relative imports resolved against its folder, absolute
+    `rprsym.` ones as they are written."""
+    tree = ast.parse(source)
+    depth = len(pathlib.PurePath(relative).parts) - 1  # 0 for rprsym/x.py, 1 for rprsym/room/x.py
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                if node.level == 1 and depth == 1:
+                    out.append((node.lineno, room(relative)))
+                    continue
+                names = (node.module or "").split(".") if node.module else [a.name for a in node.names]
+                out += [(node.lineno, names[0])] if node.module else [(node.lineno, n) for n in names]
+            elif (node.module or "").startswith("rprsym."):
+                out.append((node.lineno, node.module.split(".")[1]))
+        elif isinstance(node, ast.Import):
+            out += [(node.lineno, a.name.split(".")[1]) for a in node.names if a.name.startswith("rprsym.")]
+    return out
 
 
 def private_uses(source, filename="module.py"):
@@ -49,28 +74,51 @@ def private_uses(source, filename="module.py"):
     return out
 
 
-def test_the_private_name_check_can_fail():
-    assert private_uses("from . import slices\nslices._SliceFunction(1, 2)") == ["slices._SliceFunction"]
-    assert private_uses("from .plots import _cube_edges") == ["_cube_edges"]
+def test_the_checks_can_fail():
+    assert private_uses("from . import tracer\ntracer._refine(1, 2)") == ["tracer._refine"]
+    assert private_uses("from .files import _closed") == ["_closed"]
     assert private_uses("from ._generated import pose") == ["_generated"]
     assert private_uses("from ._generated import pose", "kernels.py") == []
+    source = "from ..cubes.optimum import largest_cube\nfrom . import geometry\nfrom .. import kernels\nimport rprsym.cli.main\n"
+    assert [r for _, r in imported_rooms(source, "model/robot.py")] == ["cubes", "model", "kernels", "cli"]
+    assert [r for _, r in imported_rooms("from .core import errors\n", "__init__.py")] == ["core"]
+
+
+def test_every_folder_has_a_layer():
+    rooms = {room(p.relative_to(PACKAGE)) for p in MODULES}
+    assert rooms <= set(LAYERS), rooms - set(LAYERS)
+    assert {"core", "model", "kinematics", "singular", "distance", "cubes", "workspace", "motion", "design", "plotting",
+            "report", "cli"} <= rooms
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_imports_go_down(path):
+    """derivations -> kernels -> model -> numeric layers -> plotting -> CLI and report: no import upward."""
+    relative = path.relative_to(PACKAGE)
+    here = LAYERS[room(relative)]
+    for line, target in imported_rooms(path.read_text(), relative):
+        if target == "_generated":
+            assert path.name == "kernels.py", f"{path.name}:{line} imports rprsym._generated (only rprsym.kernels may)"
+            continue
+        assert LAYERS[target] <= here, f"{path.relative_to(ROOT)}:{line} ({room(relative)}, layer {here}) imports {target} (layer {LAYERS[target]})"
 
 
 @pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(ROOT)))
 def test_no_private_name_from_another_module(path):
-    """Only rprsym.kernels imports rprsym._generated; no module uses another's private name."""
     assert private_uses(path.read_text(), path.name) == []
 
 
-@pytest.mark.parametrize("path", [p for p in MODULES if p.parent == PACKAGE], ids=lambda p: p.name)
-def test_data_flows_one_way(path):
-    """A module imports only from its own layer or below (derivations -> kernels -> model -> numeric -> CLI/report)."""
-    here = layer(path.stem)
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_modules_of_one_idea_stay_short(path):
+    assert len(path.read_text().splitlines()) <= MAX_LINES
+
+
+NUMERIC = [p for p in MODULES if room(p.relative_to(PACKAGE)) != "cli"]
+
+
+@pytest.mark.parametrize("path", NUMERIC, ids=lambda p: str(p.relative_to(ROOT)))
+def test_numeric_code_never_imports_sympy(path):
     tree = ast.parse(path.read_text())
-    for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom) and node.level == 1:
-            names = [node.module.split(".")[0]] if node.module else [a.name for a in node.names]
-            for name in names:
-                if name == "_generated":
-                    continue
-                assert layer(name) <= here, f"{path.name} (layer {here}) imports {name} (layer {layer(name)})"
+    names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
+    names += [n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and not n.level]
+    assert not [n for n in names if n.split(".")[0] == "sympy"]

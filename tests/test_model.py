@@ -11,8 +11,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from rprsym import InvalidGeometryError, InvalidLengthError, Manipulator, Robot, distance, slices, threads
-from rprsym.angles import wrap
+from rprsym import InvalidGeometryError, InvalidLengthError, Manipulator, Robot
+from rprsym.core import threads
+from rprsym.core.angles import wrap
+from rprsym.core.errors import InvalidThreadsError
+from rprsym.distance import sampled
+from rprsym.distance.sampled import sampled_distance
+from rprsym.singular.tracer import trace_slice
 
 from conftest import manipulators
 
@@ -34,30 +39,31 @@ def test_a_robot_needs_a_manipulator(value):
 
 def test_cached_arrays_are_read_only_so_no_caller_changes_a_later_result():
     robot = Robot(PAPER)
-    s = slices.trace(robot, 17.0)
+    s = trace_slice(robot, 17.0)
     before = s.branches[0].points.copy()
     with pytest.raises(ValueError, match="read-only"):
         s.branches[0].points[0, 0] = 1e6
     with pytest.raises(ValueError, match="read-only"):
         robot.fourier_matrix[0, 0] = 0.0
-    pts, cfg = distance.sampled_surface(robot, (16.0, 18.0), 1.0)
+    pts, cfg = sampled.sampled_surface(robot, (16.0, 18.0), 1.0)
     with pytest.raises(ValueError, match="read-only"):
         pts[0] = 0.0
     with pytest.raises(AttributeError):
         s.branches.append(None)  # a tuple
-    again = slices.trace(robot, 17.0)
+    again = trace_slice(robot, 17.0)
     assert again is s and np.array_equal(again.branches[0].points, before)
-    assert np.array_equal(slices.trace(Robot(PAPER), 17.0).branches[0].points, before)
+    assert np.array_equal(trace_slice(Robot(PAPER), 17.0).branches[0].points, before)
 
 
+@pytest.mark.slow
 def test_clear_forgets_and_results_do_not_depend_on_the_cache():
     robot = Robot(PAPER)
-    warm = distance.sampled_distance(robot, (35, 25, 45), resolution=1.0)
-    assert distance.sampled_distance(robot, (35, 25, 45), resolution=1.0) == warm
-    first = slices.trace(robot, 17.0)
+    warm = sampled_distance(robot, (35, 25, 45), resolution=1.0)
+    assert sampled_distance(robot, (35, 25, 45), resolution=1.0) == warm
+    first = trace_slice(robot, 17.0)
     robot.clear()
-    assert slices.trace(robot, 17.0) is not first
-    assert distance.sampled_distance(robot, (35, 25, 45), resolution=1.0) == warm
+    assert trace_slice(robot, 17.0) is not first
+    assert sampled_distance(robot, (35, 25, 45), resolution=1.0) == warm
 
 
 def test_the_cache_keeps_at_most_its_limit():
@@ -70,7 +76,7 @@ def test_the_cache_keeps_at_most_its_limit():
 
 def test_a_pickled_robot_carries_its_geometry_only():
     robot = Robot(PAPER)
-    slices.trace(robot, 17.0)
+    trace_slice(robot, 17.0)
     copy = pickle.loads(pickle.dumps(robot))
     assert copy == robot and copy.manipulator.name == "paper"
     assert len(pickle.dumps(robot)) < 1000
@@ -91,7 +97,7 @@ def test_config_pose_and_joint_conversions_agree(m, seed):
 def test_projection_lands_on_the_singular_set():
     robot = Robot(PAPER)
     rng = np.random.default_rng(1)
-    s = slices.trace(robot, 25.0)
+    s = trace_slice(robot, 25.0)
     c = s.branches[0].configs
     t, a = robot.project(25.0, c[:, 0] + rng.uniform(-1e-3, 1e-3, len(c)), c[:, 1] + rng.uniform(-1e-3, 1e-3, len(c)))
     assert np.max(np.abs(robot.kernels.slice_function(25.0, t, a))) / robot.slice_scale(25.0) <= 1e-12
@@ -122,14 +128,14 @@ def test_thread_count(monkeypatch):
         assert threads.count() == 1
     assert threads.count() == 3
     monkeypatch.setenv(threads.ENVIRONMENT, "many")
-    with pytest.raises(threads.InvalidThreadsError, match="RPRSYM_THREADS"):
+    with pytest.raises(InvalidThreadsError, match="RPRSYM_THREADS"):
         threads.count()
-    with pytest.raises(threads.InvalidThreadsError):
+    with pytest.raises(InvalidThreadsError):
         threads.count(0)
 
 
 def test_importing_rprsym_selects_no_matplotlib_backend():
-    code = ("import matplotlib, rprsym, rprsym.plots, rprsym.cli, rprsym.design\n"
+    code = ("import matplotlib, rprsym, rprsym.plotting.joint_space, rprsym.plotting.motion, rprsym.cli.main, rprsym.design.sweep, rprsym.report.figures\n"
             "import sys\n"
             "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'\n")
     subprocess.run([sys.executable, "-c", code], check=True)

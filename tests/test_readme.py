@@ -18,6 +18,7 @@ def test_readme_begins_with_the_two_set_up_commands():
     assert len(first) == 2 and first[0].endswith("rprsym reproduce") and "pytest" in first[1]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("index", range(len(python_blocks())))
 def test_python_examples_run(index, capsys):
     exec(compile(python_blocks()[index], f"README.md python block {index + 1}", "exec"), {})

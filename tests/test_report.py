@@ -17,9 +17,9 @@ import numpy as np
 import pytest
 
 from rprsym import Manipulator, det_a, direct_kinematics, leg_lengths
-from rprsym.cli import main
-from rprsym.paper import PAPER
-from rprsym import markup
+from rprsym.cli.main import main
+from rprsym.core import markup
+from rprsym.model.paper import PAPER
 from rprsym.report import render, reproduce
 
 from headline import RECORDS, lookup
@@ -118,9 +118,9 @@ def test_the_reported_refutations_are_real_singular_points(runs):
     for name, e in data["examples"].items():
         cube = e["published_cube"]
         assert cube["status"] == "refuted"
-        centre, half = np.array(PAPER[f"{name}.center_optimized"]), PAPER[f"{name}.dmin_after_margin"]
+        center, half = np.array(PAPER[f"{name}.center_optimized"]), PAPER[f"{name}.dmin_after_margin"]
         w = np.array(cube["witness"])
-        assert np.all(np.abs(w - centre) <= half)
+        assert np.all(np.abs(w - center) <= half)
         pose = np.array(cube["witness_pose"])
         np.testing.assert_allclose(leg_lengths(m, pose), w, rtol=1e-9)
         nearby = abs(det_a(m, pose + [0.5, 0.0, 0.0]))
@@ -134,7 +134,7 @@ def test_the_reported_cubes_are_certified_and_beat_the_sampled_values(runs):
         best = e[e["best"]]
         assert best["certificate"]["status"] == "certified"
         assert math.isclose(best["half_width"], best["distance"]["distance"] - best["margin"], rel_tol=1e-12)
-        # the sampled distance is an upper bound of the exact one at the same centre
+        # the sampled distance is an upper bound of the exact one at the same center
         assert e["sampled_at_q0"]["distance"] >= e["exact_at_q0"]["distance"] - 1e-9
         assert e["hooke_jeeves_sampled"]["value"] >= e["hooke_jeeves_sampled"]["exact"]["distance"] - 1e-9
         # the maximal box starts from the cube and only accepts improvements
@@ -153,9 +153,9 @@ def test_the_reported_cubes_are_certified_and_beat_the_sampled_values(runs):
     whole = data["optimum"]
     assert whole["optimality"]["status"] == "certified" and whole["certificate"]["status"] == "certified"
     lo, hi = np.array(data["settings"]["joint_range"]).T
-    for e in data["examples"].values():  # a cube centred in the whole range is no larger than its proved bound
-        centre = np.array(e["global"]["center"])
-        if np.all((centre >= lo) & (centre <= hi)):
+    for e in data["examples"].values():  # a cube centered in the whole range is no larger than its proved bound
+        center = np.array(e["global"]["center"])
+        if np.all((center >= lo) & (center <= hi)):
             assert e["global"]["distance"]["distance"] <= whole["optimality"]["upper_bound"]
 
 
@@ -176,7 +176,11 @@ def test_html_is_offline(runs):
 def test_html_in_headless_chromium_makes_no_request_and_logs_no_error(runs):
     """Chromium loads index.html from disk; every request must stay in the report's directory."""
     need("chromium", CHROMIUM)
-    playwright = pytest.importorskip("playwright.sync_api")
+    try:
+        import playwright.sync_api as playwright
+    except ImportError:
+        playwright = None
+    need("playwright (pip install 'rprsym[test]')", playwright)
     _, b, _ = runs
     base = b.resolve().as_uri()
     requests, errors = [], []
@@ -248,9 +252,9 @@ def test_other_robot_without_tex_says_how_to_get_it(other_robot):
 
 
 @pytest.mark.parametrize("argv, needle", [
-    (["--q0", "1", "2"], "3 numbers per centre"),
+    (["--q0", "1", "2"], "3 numbers per center"),
     (["--q0", "1", "1", "60"], "no assembly mode"),  # rho3 > rho1 + |A1A3| + d3: unreachable
-    (["--q0", "-1", "20", "20"], "centre"),
+    (["--q0", "-1", "20", "20"], "center"),
     (["--out", "/proc/rprsym-report"], "cannot write report folder /proc/rprsym-report"),
 ])
 def test_bad_reproduce_input_is_one_line_and_exit_2(capsys, argv, needle):

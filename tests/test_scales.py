@@ -11,25 +11,30 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rprsym import Manipulator, Robot, boxes, certify, direct_kinematics, distance, leg_lengths, slices, surface
-from rprsym.paper import PAPER
+from rprsym import Manipulator, Robot, direct_kinematics, leg_lengths
+from rprsym.cubes import boxes
+from rprsym.distance.certificates import certify_box
+from rprsym.distance.exact import distance
+from rprsym.model.paper import PAPER
+from rprsym.singular import surface
+from rprsym.singular.tracer import trace_slice
 
-from conftest import manipulators, scaled
+from conftest import PAPER_ROBOT, manipulators, scaled
 
 SCALES = (1e-3, 1e3)
 RTOL = 1e-9
-PAPER_ROBOT = Robot.paper()
 
 
 def close(a, b, k):
     np.testing.assert_allclose(np.asarray(a) / k, b, rtol=RTOL, atol=RTOL * 50)
 
 
+@pytest.mark.slow
 @settings(max_examples=8)
 @given(manipulators(), st.sampled_from(SCALES), st.floats(0.1, 1.5))
 def test_slices_scale(m, k, fraction):
     rho1 = fraction * m.scale
-    ref, other = slices.trace(m, rho1), slices.trace(scaled(m, k), k * rho1)
+    ref, other = trace_slice(m, rho1), trace_slice(scaled(m, k), k * rho1)
     assert [len(b.points) for b in other.branches] == [len(b.points) for b in ref.branches]
     assert len(other.cusps) == len(ref.cusps)
     for a, b in zip(other.branches, ref.branches):
@@ -51,18 +56,19 @@ def test_assembly_modes_scale(m, k, seed):
         np.testing.assert_allclose([a.x / k, a.y / k, a.alpha], b.pose, rtol=1e-7, atol=1e-7 * m.scale)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("k", SCALES)
 def test_distances_and_certificates_scale(k):
     robot = Robot(scaled(PAPER_ROBOT.manipulator, k))
     q0 = np.array(PAPER["ex1.Q0"])
     for method in ("sampled", "exact"):
-        ref, other = distance.distance(PAPER_ROBOT, q0, method), distance.distance(robot, k * q0, method)
+        ref, other = distance(PAPER_ROBOT, q0, method), distance(robot, k * q0, method)
         assert other.distance / k == pytest.approx(ref.distance, rel=RTOL)
         close(other.witness, ref.witness, k)
         assert (other.status, other.contact) == (ref.status, ref.contact)
-    centre, half = np.array(PAPER["ex1.center_optimized"]), PAPER["ex1.dmin_after_margin"]
-    ref, other = certify.box(PAPER_ROBOT, centre, [half] * 3), certify.box(robot, k * centre, [k * half] * 3)
-    assert (other.status, other.boxes) == (ref.status, ref.boxes) == ("refuted", ref.boxes)
+    center, half = np.array(PAPER["ex1.center_optimized"]), PAPER["ex1.dmin_after_margin"]
+    ref, other = certify_box(PAPER_ROBOT, center, [half] * 3), certify_box(robot, k * center, [k * half] * 3)
+    assert (other.status, other.subboxes) == (ref.status, ref.subboxes) == ("refuted", ref.subboxes)
     close(other.witness, ref.witness, k)
 
 
@@ -78,8 +84,8 @@ def test_optimized_cubes_and_surfaces_scale(k):
         close(other.center, ref.center, k)
         close(other.half_widths, ref.half_widths, k)
         assert other.margin / k == pytest.approx(ref.margin, rel=RTOL)
-        assert (other.certificate.status, other.certificate.boxes) == (ref.certificate.status, ref.certificate.boxes)
-    a, b = surface.mesh(robot, levels=20, grid=48), surface.mesh(PAPER_ROBOT, levels=20, grid=48)
+        assert (other.certificate.status, other.certificate.subboxes) == (ref.certificate.status, ref.certificate.subboxes)
+    a, b = surface.mesh_surface(robot, levels=20, grid=48), surface.mesh_surface(PAPER_ROBOT, levels=20, grid=48)
     assert a[1].shape == b[1].shape
     close(a[0], b[0], k)
 

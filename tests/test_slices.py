@@ -9,17 +9,22 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
-from rprsym import Manipulator, Robot, direct_kinematics_batch, kinematics, slices, surface, trigpoly
-from rprsym.angles import wrap
-from rprsym.cli import main
-from rprsym.output import InvalidOutputError
+from rprsym import Manipulator, Robot, det_a, direct_kinematics, direct_kinematics_batch, leg_lengths
+from rprsym.cli.main import main
+from rprsym.core.angles import wrap
+from rprsym.core.errors import InvalidOutputError, InvalidSliceError, InvalidSurfaceError
+from rprsym.kinematics import trigpoly
+from rprsym.singular import surface, tracer
+from rprsym.singular.regions import mode_regions
+from rprsym.singular.sampling import grid_sample
+from rprsym.singular.tracer import slice_residuals, trace_slice
 
 from conftest import manipulators
 
 
 @pytest.fixture(scope="module")
 def paper_slice():
-    return slices.trace(Manipulator.paper(), 17.0)
+    return trace_slice(Manipulator.paper(), 17.0)
 
 
 def densified(s, step=2e-3):
@@ -40,16 +45,16 @@ def assert_complete(m, rho1, s):
     scale: 0.0104 and 0.52 for the paper's robot).
     """
     L = Robot(m).length_scale
-    brute = slices.grid_sample(m, rho1)
+    brute = grid_sample(m, rho1)
     assert len(brute) > 0 and s.branches
     assert cKDTree(densified(s)).query(brute)[0].max() <= 5e-4 * L
     assert cKDTree(brute).query(s.points)[0].max() <= 0.025 * L
     # and every vertex is on S = 0 (the tracer's own check, on random robots too)
-    assert slices.residuals(s).max() <= slices.RESIDUAL_RTOL
+    assert slice_residuals(s).max() <= tracer.RESIDUAL_RTOL
 
 
 def test_every_vertex_is_on_the_curve(paper_slice):
-    assert slices.residuals(paper_slice).max() <= slices.RESIDUAL_RTOL
+    assert slice_residuals(paper_slice).max() <= tracer.RESIDUAL_RTOL
 
 
 def test_chords_are_within_tolerance(paper_slice):
@@ -64,7 +69,7 @@ def test_chords_are_within_tolerance(paper_slice):
         p, q = b.points, np.roll(b.points, -1, axis=0)
         chord = q - p
         t = np.clip(np.sum((r - p) * chord, axis=1) / np.maximum(np.sum(chord**2, axis=1), 1e-300), 0, 1)
-        assert np.max(np.hypot(*(r - p - t[:, None] * chord).T)) <= slices.CHORD_RTOL * robot.length_scale * 1.01
+        assert np.max(np.hypot(*(r - p - t[:, None] * chord).T)) <= tracer.CHORD_RTOL * robot.length_scale * 1.01
 
 
 def test_traced_points_are_dk_double_roots(paper_slice):
@@ -90,11 +95,12 @@ def test_paper_slice_is_complete(paper_slice):
     assert_complete(Manipulator.paper(), 17.0, paper_slice)
 
 
+@pytest.mark.slow
 @settings(max_examples=12)
 @given(manipulators(), st.floats(0.05, 1.5))
 def test_random_slices_are_complete(m, fraction):
     rho1 = fraction * m.scale
-    assert_complete(m, rho1, slices.trace(m, rho1))
+    assert_complete(m, rho1, trace_slice(m, rho1))
 
 
 @pytest.mark.xfail(strict=True, reason="known limitation: with a platform 4.5x the base the tracer returns 3 small "
@@ -103,7 +109,7 @@ def test_random_slices_are_complete(m, fraction):
 def test_a_platform_much_larger_than_the_base():
     m = Manipulator(a2x=3.0, a3x=0.0, a3y=5.0, d1=4.5, d2=22.079191886210946, d3=26.0, name="large platform")
     rho1 = 1.46875 * m.scale
-    assert_complete(m, rho1, slices.trace(m, rho1))
+    assert_complete(m, rho1, trace_slice(m, rho1))
 
 
 def test_cusps_are_triple_roots(paper_slice):
@@ -112,7 +118,7 @@ def test_cusps_are_triple_roots(paper_slice):
         assert max(c.triple_root) <= 1e-10
         # a cusp is on the curve and the DK at its joint vector has the pose with alpha
         assert c.rho[0] == paper_slice.rho1
-        np.testing.assert_allclose(kinematics.leg_lengths(paper_slice.manipulator, c.pose), c.rho, rtol=1e-9)
+        np.testing.assert_allclose(leg_lengths(paper_slice.manipulator, c.pose), c.rho, rtol=1e-9)
 
 
 def test_cusp_detector_rejects_an_ordinary_point(paper_slice):
@@ -126,13 +132,13 @@ def test_cusp_detector_rejects_an_ordinary_point(paper_slice):
 
 
 def test_regions_have_even_mode_counts_and_include_six(paper_slice):
-    r = slices.regions(paper_slice, resolution=120)
+    r = mode_regions(paper_slice, grid=120)
     counts = {x["modes"] for x in r.regions}
     assert counts <= {0, 2, 4, 6} and {0, 2, 4, 6} <= counts
     # a region's sample point has that many modes, by the DK directly
     for x in r.regions:
         q = [paper_slice.rho1, *x["point"]]
-        assert len(kinematics.direct_kinematics(paper_slice.manipulator, q)) == x["modes"]
+        assert len(direct_kinematics(paper_slice.manipulator, q)) == x["modes"]
 
 
 def test_tracer_benchmark_geometry_has_turning_points(paper_slice):
@@ -147,20 +153,21 @@ def test_tracer_benchmark_geometry_has_turning_points(paper_slice):
 
 @pytest.mark.parametrize("rho1", [0.0, -3.0, float("nan"), float("inf")])
 def test_bad_rho1_is_rejected(rho1):
-    with pytest.raises(slices.InvalidSliceError, match="rho1"):
-        slices.trace(Manipulator.paper(), rho1)
+    with pytest.raises(InvalidSliceError, match="rho1"):
+        trace_slice(Manipulator.paper(), rho1)
 
 
+@pytest.mark.slow
 def test_surface_mesh_vertices_are_on_the_surface(tmp_path):
     m = Manipulator.paper()
-    surf = surface.build(m, (0.0, 50.0), slices=5, levels=40, grid=96, progress=False)
+    surf = surface.build_surface(m, (0.0, 50.0), slices=5, levels=40, grid=96, progress=False)
     assert len(surf.faces) > 1000
-    assert surface.residuals(surf).max() <= slices.RESIDUAL_RTOL
+    assert surface.surface_residuals(surf).max() <= tracer.RESIDUAL_RTOL
     # mesh vertices are singular joint vectors: det A = 0 at their configuration
     r, t, a = surf.configs[::97].T
     pose = np.column_stack([r * np.cos(t), r * np.sin(t), a])
-    det = kinematics.det_a(m, pose)
-    rho = kinematics.leg_lengths(m, pose)
+    det = det_a(m, pose)
+    rho = leg_lengths(m, pose)
     assert np.max(np.abs(det) / (8 * rho.prod(axis=1) * m.scale)) <= 1e-9
     for suffix in (".ply", ".stl", ".obj"):
         path = surf.save_mesh(tmp_path / f"s{suffix}")
@@ -178,8 +185,8 @@ def test_surface_mesh_vertices_are_on_the_surface(tmp_path):
     [({"rho1_range": (10.0, 5.0)}, "non-empty"), ({"rho1_range": (3.0, 3.0)}, "non-empty"), ({"slices": 0}, "must be >= 1")],
 )
 def test_bad_surface_requests_are_rejected(kwargs, message):
-    with pytest.raises(surface.InvalidSurfaceError, match=message):
-        surface.build(Manipulator.paper(), **{"progress": False, **kwargs})
+    with pytest.raises(InvalidSurfaceError, match=message):
+        surface.build_surface(Manipulator.paper(), **{"progress": False, **kwargs})
 
 
 def test_unknown_mesh_suffix_is_rejected():
@@ -188,7 +195,7 @@ def test_unknown_mesh_suffix_is_rejected():
 
 
 def test_slice_cli_json_and_plot(capsys, tmp_path):
-    code = main(["slice", "17", "--json", "--resolution", "60", "--plot", str(tmp_path / "f3.png")])
+    code = main(["slice", "17", "--json", "--grid", "60", "--plot", str(tmp_path / "f3.png")])
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and data["rho1"] == 17.0
     assert len(data["cusps"]) >= 4 and all(len(p) == 2 for p in data["cusps"])

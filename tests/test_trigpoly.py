@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rprsym import trigpoly
+from rprsym.kinematics import trigpoly
 
 from conftest import ROOT
 

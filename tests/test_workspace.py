@@ -5,8 +5,11 @@ import json
 import numpy as np
 import pytest
 
-from rprsym import Manipulator, det_a, leg_lengths, workspace
-from rprsym.cli import main
+from rprsym import Manipulator, det_a, leg_lengths
+from rprsym.cli.main import main
+from rprsym.workspace import regular
+from rprsym.workspace.images import workspace_image
+from rprsym.workspace.singularities import singularity_conic
 
 M = Manipulator.paper()
 CENTRE, HALF = (41.8457, 25.0, 44.3438), (6.955, 6.955, 6.955)  # Example 1's exact Hooke-Jeeves cube
@@ -14,15 +17,17 @@ CENTRE, HALF = (41.8457, 25.0, 44.3438), (6.955, 6.955, 6.955)  # Example 1's ex
 
 @pytest.fixture(scope="module")
 def image():
-    return workspace.image(M, CENTRE, HALF)
+    return workspace_image(M, CENTRE, HALF)
 
 
+@pytest.mark.slow
 def test_two_components_one_per_aspect(image):
     assert image.box_status == "certified"
     assert len(image.components) == 2 and image.aspects_constant
     assert {c.aspect for c in image.components} == {1, -1}
 
 
+@pytest.mark.slow
 def test_volumes_agree_by_two_methods(image):
     """Monte Carlo (2e5 samples) against the divergence theorem on the boundary mesh.
 
@@ -43,9 +48,9 @@ def test_sampled_image_poses_map_into_the_box_with_one_aspect(image):
 
 def test_regular_box_and_disc_lie_inside_their_component(image):
     for c in image.components:
-        box_ok, disc_ok = workspace.verify_regular(M, CENTRE, HALF, c, samples=20000)
+        box_ok, disc_ok = regular.verify_regular(M, CENTRE, HALF, c, samples=20000)
         assert box_ok == 1.0 and disc_ok == 1.0
-        assert workspace.regular_volume(c) > 0 and c.regular_disc["radius"] > 0
+        assert regular.regular_volume(c) > 0 and c.regular_disc["radius"] > 0
 
 
 def test_mesh_vertices_are_on_the_image_of_the_box_faces(image):
@@ -59,15 +64,16 @@ def test_mesh_vertices_are_on_the_image_of_the_box_faces(image):
 def test_singularity_conic_matches_det_a():
     rng = np.random.default_rng(0)
     for alpha in rng.uniform(-np.pi, np.pi, 5):
-        c = workspace.singularity_conic(M, alpha)
+        c = singularity_conic(M, alpha)
         xy = rng.uniform(-40, 40, (50, 2))
         x, y = xy.T
         conic = c[0] * x * x + c[1] * x * y + c[2] * y * y + c[3] * x + c[4] * y + c[5]
         np.testing.assert_allclose(conic, det_a(M, np.column_stack([xy, np.full(50, alpha)])), rtol=1e-9, atol=1e-6)
 
 
+@pytest.mark.slow
 def test_workspace_cli(capsys, tmp_path):
-    code = main(["workspace", "--center", *map(str, CENTRE), "--half-widths", *map(str, HALF), "--grid", "64", "--json", "--plot", str(tmp_path / "w.png")])
+    code = main(["workspace", *map(str, CENTRE), "--half-widths", *map(str, HALF), "--grid", "64", "--json", "--plot", str(tmp_path / "w.png")])
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and len(data["components"]) == 2
     c = data["components"][0]
@@ -78,11 +84,11 @@ def test_workspace_cli(capsys, tmp_path):
 
 @pytest.mark.parametrize("half", [(1.0, 0.0, 1.0), (1.0, float("nan"), 1.0)])
 def test_bad_box_is_rejected(capsys, half):
-    assert main(["workspace", "--center", "35", "25", "45", "--half-widths", *map(str, half)]) == 2
+    assert main(["workspace", "35", "25", "45", "--half-widths", *map(str, half)]) == 2
     assert "rprsym: error:" in capsys.readouterr().err
 
 
 def test_a_box_with_singularities_is_not_merged_into_branches():
     m = Manipulator(10.0, 4.0, 8.0, 6.0, 5.0, 7.0)
-    im = workspace.image(m, (9.0, 8.0, 7.5), (0.3, 0.3, 0.3), grid=48, samples=2000)
+    im = workspace_image(m, (9.0, 8.0, 7.5), (0.3, 0.3, 0.3), grid=48, samples=2000)
     assert im.box_status == "refuted"

@@ -8,9 +8,10 @@ import numpy
 
 
 def _stack(*outputs):
-    # object arrays (python-flint balls, for rprsym.certify) keep their type
+    # object arrays (python-flint balls, for the proofs) and complex arrays keep their type;
+    # integer and boolean inputs give floats
     out = numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1)
-    return out if out.dtype == object else out.astype(float)
+    return out if out.dtype.kind in "Oc" else out.astype(float)
 
 
 def singularity_conic(alpha, a2x, a3x, a3y, d1, b3x, b3y):

@@ -14,9 +14,9 @@ import os
 import pathlib
 import time
 
-from .. import output
-from ..jsonable import dumps
-from ..model import Robot
+from ..core import output
+from ..core.jsonable import dumps
+from ..model.robot import Robot
 from . import compute, document, figures, render, results
 
 FILES = ("results.json", "report.tex", "report.pdf", "index.html", "timings.json", "surface.ply")
@@ -47,8 +47,8 @@ def check_directory(out):
 def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, pdf=True):
     """Run every computation of the report for `robot` (Robot or Manipulator; default the paper's) and write it to `out`.
 
-    q0s : optional initial centres of the cube searches (default: the paper's Q0 of Examples
-    1 and 2, scaled to the robot's size).  workers : processes of the pool (rprsym.threads.count()).
+    q0s : optional initial centers of the cube searches (default: the paper's Q0 of Examples
+    1 and 2, scaled to the robot's size).  workers : processes of the pool (rprsym.core.threads.count()).
     pdf : compile report.pdf when a TeX engine is present.  Every file is written atomically
     (a failed or interrupted run leaves the earlier files whole); a report.pdf of an earlier run
     that this run does not rebuild is removed, so it cannot be mistaken for this run's.

@@ -1,12 +1,12 @@
 """The computations behind `rprsym reproduce`, as independent tasks run on a process pool.
 
-Every task is a pure function of its arguments evaluated with one thread (rprsym.threads.single),
+Every task is a pure function of its arguments evaluated with one thread (rprsym.core.threads.single),
 so its result does not depend on which process ran it or in which order (a threaded BLAS
 rounds small products differently with the thread count).  The paper's settings (the slice
 rho1 = 17, the surface over rho1 in (0, 50], Examples 1 and 2 with Q0 = (35, 25, 45) and
 (30, 50, 35), margin s = 0.1, the sampled surface's resolution 1) are lengths for the paper's
 robot; for another robot they are scaled by the ratio of the robots' length scales
-(rprsym.examples.length_ratio), which is exactly 1 for the paper's.  The tasks receive the
+(rprsym.cubes.examples.length_ratio), which is exactly 1 for the paper's.  The tasks receive the
 Robot pickled (its geometry only); each worker process rebuilds its caches.
 """
 
@@ -14,18 +14,25 @@ import concurrent.futures
 import dataclasses
 import time
 
-from .. import boxes, examples, optimum, planning, slices, surface, surface_index, threads, workspace
-from ..kinematics import direct_kinematics
-from ..model import Robot
-from ..paper import PAPER
+from ..core import threads
+from ..cubes import boxes, examples, optimum
+from ..distance import index
+from ..kinematics.direct import direct_kinematics
+from ..model.paper import PAPER
+from ..model.robot import Robot
+from ..motion.mode_change import connections
+from ..singular import surface
+from ..singular.regions import mode_regions
+from ..singular.tracer import slice_residuals, trace_slice
+from ..workspace import images, regular
 
 SURFACE_LEVELS = 200  # marching-cubes rho1 levels over (0, 50]: 0.25 apart
 SURFACE_GRID = 128  # angle samples per turn for the mesh
 OVERLAY_SLICES = 10  # traced slices drawn on the Fig. 4 equivalent
-REGION_RESOLUTION = 200  # DK mode-count grid of the Fig. 3 equivalent
+REGION_GRID = 200  # DK mode-count grid of the Fig. 3 equivalent
 INDEX_REACH = 1.0  # the surface index covers rho1 up to the searched ranges' top + this x L
 LANDSCAPE = 33  # samples per axis of the map of d through Example 2's optimum
-MOTION_RESOLUTION = 120  # the mode-count grid that picks the joint vector of the mode changes
+MOTION_GRID = 120  # the mode-count grid that picks the joint vector of the mode changes
 # The progress bar's weight of each task: its share of a run's work (seconds on one core of the
 # development machine, rounded), so the bar moves with the work done rather than the tasks counted
 # (the longest tasks are submitted first and finish late).
@@ -41,7 +48,7 @@ class Plan:
     paper: bool  # the paper's robot: the report compares with the paper
     slice_rho1: float
     surface_range: tuple
-    examples: tuple  # of rprsym.examples.Example
+    examples: tuple  # of rprsym.cubes.examples.Example
     settings: examples.Settings
     joint_range: tuple  # the robot-wide search for the largest cube: ((lo, hi),) * 3
 
@@ -50,16 +57,16 @@ class Plan:
         """The plan's numbers, for results.json."""
         return {
             "slice_rho1": self.slice_rho1, "surface_range": list(self.surface_range), "surface_levels": SURFACE_LEVELS,
-            "surface_grid": SURFACE_GRID, "overlay_slices": OVERLAY_SLICES, "region_resolution": REGION_RESOLUTION,
+            "surface_grid": SURFACE_GRID, "overlay_slices": OVERLAY_SLICES, "region_grid": REGION_GRID,
             "margin": self.settings.margin, "paper_resolution": self.settings.resolution,
-            "global_radius": self.settings.global_radius, "workspace_grid": workspace.GRID, "joint_range": [list(b) for b in self.joint_range],
+            "global_radius": self.settings.global_radius, "workspace_grid": images.GRID, "joint_range": [list(b) for b in self.joint_range],
             "tolerance": optimum.TOLERANCE * self.robot.length_scale, "landscape": LANDSCAPE,
             "length_scale": examples.length_ratio(self.robot), "examples": {e.name: list(e.q0) for e in self.examples},
         }
 
 
 def plan(robot, q0s=None):
-    """The report's plan for `robot` (Robot or Manipulator); `q0s` overrides the examples' initial centres."""
+    """The report's plan for `robot` (Robot or Manipulator); `q0s` overrides the examples' initial centers."""
     robot = Robot.of(robot)
     k = examples.length_ratio(robot)
     return Plan(robot, examples.is_paper_robot(robot), k * PAPER["fig3.rho1"], (0.0, k * PAPER["fig4.rho1_range"][1]),
@@ -75,13 +82,13 @@ def index_range(p):
 # --- tasks (module level: they are pickled to the workers) -------------------------------------
 
 def slice_task(robot, rho1):
-    s = slices.trace(robot, rho1)
-    return s, slices.regions(s, REGION_RESOLUTION), slices.residuals(s)
+    s = trace_slice(robot, rho1)
+    return s, mode_regions(s, REGION_GRID), slice_residuals(s)
 
 
 def surface_task(robot, rho1_range):
-    surf = surface.build(robot, rho1_range, slices=OVERLAY_SLICES, levels=SURFACE_LEVELS, grid=SURFACE_GRID, progress=False, workers=1)
-    return surf, surface.residuals(surf)
+    surf = surface.build_surface(robot, rho1_range, slices=OVERLAY_SLICES, levels=SURFACE_LEVELS, grid=SURFACE_GRID, progress=False, workers=1)
+    return surf, surface.surface_residuals(surf)
 
 
 def example_task(robot, example, step, settings):
@@ -89,13 +96,13 @@ def example_task(robot, example, step, settings):
 
 
 def workspace_task(robot, center, half_widths):
-    image = workspace.image(robot, center, half_widths)
-    checks = [workspace.verify_regular(robot, center, half_widths, c) for c in image.components]
+    image = images.workspace_image(robot, center, half_widths)
+    checks = [regular.verify_regular(robot, center, half_widths, c) for c in image.components]
     return image, checks, direct_kinematics(robot, center)
 
 
 def box_task(robot, center, margin, bounds):
-    """The maximal box (unequal half-widths) from a cube's centre: Section V's boxes beyond cubes (local)."""
+    """The maximal box (unequal half-widths) from a cube's center: Section V's boxes beyond cubes (local)."""
     return boxes.optimize_box(robot, center, margin=margin, bounds=bounds)
 
 
@@ -107,10 +114,10 @@ def optimum_task(robot, start, bounds, margin):
 def landscape_task(robot, center, direction, bounds):
     """The distance d on the plane through `center` spanned by `direction` (the ridge's) and the
     perpendicular direction within the (rho1, rho2) plane: (s, t, d) grids of LANDSCAPE^2 points,
-    s and t in length units from the centre, d 0 where there is no assembly mode."""
+    s and t in length units from the center, d 0 where there is no assembly mode."""
     import numpy as np
 
-    from ..distance import exact_distance
+    from ..distance.exact import exact_distance
 
     u = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
     v = np.cross(u, [0.0, 0.0, 1.0])
@@ -130,12 +137,12 @@ def landscape_task(robot, center, direction, bounds):
 
 def motion_task(robot, rho1):
     """Non-singular assembly-mode changes in the slice rho1: at a joint vector of its region with the
-    most assembly modes (the largest such region's cell), every pair of modes (rprsym.planning)."""
-    regions = slices.regions(slices.trace(robot, rho1), MOTION_RESOLUTION)
+    most assembly modes (the largest such region's cell), every pair of modes (rprsym.motion.mode_change)."""
+    regions = mode_regions(trace_slice(robot, rho1), MOTION_GRID)
     most = max(r["modes"] for r in regions.regions)
     region = max((r for r in regions.regions if r["modes"] == most), key=lambda r: r["area"])
     q = (rho1, *region["point"])
-    return q, direct_kinematics(robot, q), planning.connections(robot, q)
+    return q, direct_kinematics(robot, q), connections(robot, q)
 
 
 def showcase(pairs):
@@ -156,7 +163,7 @@ def example_results(raw, name):
 
 
 def best_cube(raw, name):
-    """The best certified cube of example `name` (rprsym.examples.best_cube), or None."""
+    """The best certified cube of example `name` (rprsym.cubes.examples.best_cube), or None."""
     return examples.best_cube(example_results(raw, name))
 
 
@@ -166,13 +173,13 @@ def run(p, workers=None, progress=True, on_result=None):
     Keys: ("optimum",), ("slice",), ("surface",), ("motion",), ("example", name, step), ("workspace", name),
     ("box", name), ("landscape", name).  The workspace, box and landscape tasks start when their
     example's cubes are known.  Longest tasks are submitted first so the pool stays busy;
-    `workers` processes (rprsym.threads.count()).
+    `workers` processes (rprsym.core.threads.count()).
     """
     from tqdm import tqdm
 
     r, s = p.robot.share(), p.settings
     # the surface index first, in this process (on the pool's cores): the workers fork from it
-    surface_index.build(r, index_range(p), workers=workers, progress=progress)
+    index.build(r, index_range(p), workers=workers, progress=progress)
     start_all = p.examples[0].q0 if all(lo <= v <= hi for v, (lo, hi) in zip(p.examples[0].q0, p.joint_range)) else None
     jobs = [(("optimum",), optimum_task, (r, start_all, p.joint_range, s.margin))]
     jobs += [(("example", e.name, "global"), example_task, (r, e, "global", s)) for e in p.examples]

@@ -3,12 +3,13 @@
 Both templates (report.tex.j2, index.html.j2) render the same blocks, so the PDF and the
 HTML say the same thing.  Block kinds: section, para, derivation (a fragment written by
 derivations/), table, figure, interactive (HTML only: the 3-D view), timings.  Text is in the
-markup of `rprsym.report.markup`.  Comparisons with the paper appear only for the paper's robot.
+markup of `rprsym.core.markup`.  Comparisons with the paper appear only for the paper's robot.
 """
 
-from .. import examples, kernels
-from ..markup import escape_tex, listed, plural, printed, scientific, vector as vec
-from ..markup import number as numeral
+from .. import kernels
+from ..core.markup import escape_tex, listed, plural, printed, scientific, vector as vec
+from ..core.markup import number as numeral
+from ..cubes import comparison
 
 FIGURE_OF = {"slice": 3, "surface": 4, "cube_ex1": 5, "workspace_ex1": 6, "workspace_singularities_ex1": 7, "cube_ex2": 8, "workspace_ex2": 9}
 STEP_NAMES = {"hooke_jeeves_exact": "Hooke-Jeeves on the exact distance", "ascent": "max-min ascent", "global": "certified global search"}
@@ -63,7 +64,7 @@ def _robot(results):
         intro += ("This is the robot of the paper (Section IV). Every number below was computed by rprsym from the "
                   "derivations up; the paper's printed values appear only in the comparison columns, never as input.")
     else:
-        intro += (f"The paper's settings (slice, surface range, initial centres, margin) are lengths for its robot; "
+        intro += (f"The paper's settings (slice, surface range, initial centers, margin) are lengths for its robot; "
                   f"here they are scaled by the ratio of the robots' sizes, {f(results['settings']['length_scale'], 4)}.")
     out.append(para(intro))
     return out
@@ -88,7 +89,7 @@ def _slice(results):
     text = (f"The tracer finds {plural(s['branches'], 'closed singular curve')} with {plural(len(s['cusps']), 'cusp')} and "
             f"{plural(s['turning_points'], 'turning point')} of $\\theta_1$; its {s['vertices']} vertices satisfy paper Eq.~(4) to "
             f"$|S|/\\text{{scale}} \\le {scientific(s['max_residual'])}$. Regions are shaded by their number of real assembly "
-            f"modes (direct kinematics on a {s['region_resolution']} $\\times$ {s['region_resolution']} grid). ")
+            f"modes (direct kinematics on a {s['region_grid']} $\\times$ {s['region_grid']} grid). ")
     if results["paper_robot"]:
         text += "The paper's Fig.~3 shows the same slice: a curve with cusps bounding regions of 2, 4 and 6 modes; it prints no numbers for it."
     out += [para(text), figure("slice", f"Singular curves of the slice $\\rho_1 = {s['rho1']:g}$, cusps circled.", results)]
@@ -126,9 +127,9 @@ def _example(results, name):
     e = results["examples"][name]
     number = name[2:]
     out = [section(f"Example {number}: $Q_0 = {printed(e['q0'])}$")]
-    rows = examples.comparison(e, results["settings"]["paper_resolution"], results["settings"]["global_radius"])
-    out.append(table(f"Example {number}: distances $d$ from each centre to the singularity surface (Chebyshev, paper Eq.~(7)) and "
-                     "the certificates of the cubes.", list(examples.COLUMNS), rows, "lllll>{\\raggedright\\arraybackslash}p{0.16\\linewidth}"))
+    rows = comparison.comparison(e, results["settings"]["paper_resolution"], results["settings"]["global_radius"])
+    out.append(table(f"Example {number}: distances $d$ from each center to the singularity surface (Chebyshev, paper Eq.~(7)) and "
+                     "the certificates of the cubes.", list(comparison.COLUMNS), rows, "lllll>{\\raggedright\\arraybackslash}p{0.16\\linewidth}"))
     out.append(para(_example_explanation(results, name)))
     best = e["best"]
     if best is not None:
@@ -151,7 +152,7 @@ def _example_explanation(results, name):
         cube = e["published_cube"]
         gap = paper["dmin_optimized"] - e["exact_at_published_center"]["distance"]
         text += (f"The paper's {printed(paper['dmin_at_Q0'])} is {f(paper['dmin_at_Q0'] - exact['distance'], 3)} above the exact value. "
-                 f"At the paper's optimized centre the exact distance is {f(e['exact_at_published_center']['distance'])}, "
+                 f"At the paper's optimized center the exact distance is {f(e['exact_at_published_center']['distance'])}, "
                  f"{f(gap, 3)} below the printed {printed(paper['dmin_optimized'])}")
         if gap > paper["margin"]:
             text += f", more than the margin $s = {printed(paper['margin'])}$"
@@ -171,15 +172,15 @@ def _example_explanation(results, name):
              f"at {vec(asc['center'])} ({len(asc['contacts'])} active contacts). ")
     o = glob["optimality"]
     if o["status"] == "certified":
-        text += (f"Branch and bound over the centres in $Q_0 \\pm {radius:g}$ proves it the largest there: no cube centred in that "
-                 f"range is larger than {f(o['upper_bound'])} (gap {f(o['gap'])}, {o['boxes']} boxes). ")
+        text += (f"Branch and bound over the centers in $Q_0 \\pm {radius:g}$ proves it the largest there: no cube centered in that "
+                 f"range is larger than {f(o['upper_bound'])} (gap {f(o['gap'])}, {o['center_boxes']} boxes). ")
     else:
-        text += (f"Branch and bound over the centres in $Q_0 \\pm {radius:g}$ ran out of its budget ({o['boxes']} boxes): the "
+        text += (f"Branch and bound over the centers in $Q_0 \\pm {radius:g}$ ran out of its budget ({o['center_boxes']} boxes): the "
                  f"largest cube there lies between {f(glob['distance']['distance'])} and {f(o['upper_bound'])}. ")
     on_face = [i for i, (lo, hi) in enumerate(o["bounds"])
                if min(abs(glob["center"][i] - lo), abs(glob["center"][i] - hi)) <= 1e-9 * (hi - lo)]
     if on_face:
-        text += ("Its centre lies on the face " + ", ".join(f"$\\rho_{i + 1} = {glob['center'][i]:g}$" for i in on_face)
+        text += ("Its center lies on the face " + ", ".join(f"$\\rho_{i + 1} = {glob['center'][i]:g}$" for i in on_face)
                  + " of that range: the ridge climbs on out of it, so the answer depends on the joint range allowed.")
     return text
 
@@ -192,16 +193,16 @@ def _boxes(results):
         cube = results["examples"][name][results["examples"][name]["best"]]
         cube_volume = (2 * cube["half_width"]) ** 3
         rows.append((name[2:], vec(b["center"]), vec(b["half_widths"], 3), f(b["volume"], 1), f(cube_volume, 1),
-                     f"{100 * (b['volume'] / cube_volume - 1):+.1f}\\%", f"{b['certificate']['status']} ({b['certificate']['boxes']} boxes)"))
+                     f"{100 * (b['volume'] / cube_volume - 1):+.1f}\\%", f"{b['certificate']['status']} ({b['certificate']['subboxes']} boxes)"))
     if not rows:
         return []
-    text = ("Beyond cubes: a box of shape $w$ ($w_1 w_2 w_3 = 1$) centred at $c$ is free up to the weighted Chebyshev distance "
-            "$t(c, w) = \\min_{Q_s} \\max_i |Q_{s,i} - c_i| / w_i$, so its volume is $8 t^3$. The max-min ascent over the centre and "
+    text = ("Beyond cubes: a box of shape $w$ ($w_1 w_2 w_3 = 1$) centered at $c$ is free up to the weighted Chebyshev distance "
+            "$t(c, w) = \\min_{Q_s} \\max_i |Q_{s,i} - c_i| / w_i$, so its volume is $8 t^3$. The max-min ascent over the center and "
             "$(\\log w_1, \\log w_2)$, started at the best cube, climbs it until no step gains (a local result: no global claim); "
             "then the half-widths are $(t - s) w_i$ and the box is certified.")
     return [section("Maximal boxes"), para(text),
             table("Maximal boxes (unequal half-widths) from the best cubes, compared with the cubes.",
-                  ["example", "centre", "half-widths", "volume", "cube volume", "gain", "certificate"], rows, "llrrrrl")]
+                  ["example", "center", "half-widths", "volume", "cube volume", "gain", "certificate"], rows, "llrrrrl")]
 
 
 def _landscape(results):
@@ -211,7 +212,7 @@ def _landscape(results):
     out = [section("The landscape of the distance")]
     for name in shown:
         v = results["landscape"][name]
-        out.append(para(f"Example {name[2:]}: the distance $d$ on the plane through the best cube's centre spanned by the direction "
+        out.append(para(f"Example {name[2:]}: the distance $d$ on the plane through the best cube's center spanned by the direction "
                         f"of the ascent ({vec(v['direction'], 3)}) and a perpendicular direction in the $(\\rho_1, \\rho_2)$ plane; "
                         f"the rectangle is the searched range $Q_0 \\pm {results['settings']['global_radius']:g}$ cut by the plane, "
                         f"the line the ascent's path, projected. The largest value sampled is {f(v['max'])}."))
@@ -225,16 +226,16 @@ def _optimum(results):
     opt = o["optimality"]
     text = (f"Over the whole joint range $[{lo:.4g}, {hi:.4g}]^3$ ($[0.2 L, 2.5 L]^3$, $L = {results['robot']['scale']:g}$ the robot's "
             "length scale; a designer's actuator strokes) the search for the largest cube is a branch and bound on the cube's "
-            "centre: the distance $d(c)$ to the singularity surface is 1-Lipschitz in the Chebyshev norm, so no centre of a box "
-            "of centres $c \\pm r$ holds a cube larger than $U(c) + r$, $U$ any proved upper bound of $d(c)$ (the distance to a "
+            "center: the distance $d(c)$ to the singularity surface is 1-Lipschitz in the Chebyshev norm, so no center of a box "
+            "of centers $c \\pm r$ holds a cube larger than $U(c) + r$, $U$ any proved upper bound of $d(c)$ (the distance to a "
             "singular point verified in ball arithmetic, or 0 where $c$ provably has no assembly mode); the lower bound is a "
-            "certified cube at the best centre found by the max-min ascent. ")
+            "certified cube at the best center found by the max-min ascent. ")
     if opt["status"] == "certified":
-        text += (f"The largest cube is centred at {vec(o['center'])} with $d = {f(o['distance']['distance'])}$, and none is larger "
-                 f"than {f(opt['upper_bound'])}: proved to within {f(opt['gap'])} ({opt['boxes']} boxes of centres).")
+        text += (f"The largest cube is centered at {vec(o['center'])} with $d = {f(o['distance']['distance'])}$, and none is larger "
+                 f"than {f(opt['upper_bound'])}: proved to within {f(opt['gap'])} ({opt['center_boxes']} boxes of centers).")
     else:
-        text += (f"The budget ran out after {opt['boxes']} boxes: the largest cube has $d$ between {f(o['distance']['distance'])} "
-                 f"(centre {vec(o['center'])}) and {f(opt['upper_bound'])}.")
+        text += (f"The budget ran out after {opt['center_boxes']} boxes: the largest cube has $d$ between {f(o['distance']['distance'])} "
+                 f"(center {vec(o['center'])}) and {f(opt['upper_bound'])}.")
     rows = [(f"$\\rho_{i + 1}$", f(lo_i, 4), f(hi_i, 4)) for i, (lo_i, hi_i) in enumerate(o["joint_limits"])]
     return [section("The largest cube over the joint range"), para(text),
             table(f"Joint limits, paper Eq.~(9), of the largest cube (margin $s = {numeral(o['margin'], True)}$).", ["leg", "min", "max"], rows)]
@@ -264,12 +265,12 @@ def _workspace(results):
                  f(c["regular_box_volume"], 2), f"{100 * c['regular_box_verified']:.1f}\\%",
                  f(c["regular_disc"]["radius"] or 0.0, 3), f"{100 * c['regular_disc_verified']:.1f}\\%")
                 for i, c in enumerate(w["components"])]
-        out.append(table(f"Example {n}: components of the image of the cube centred at {vec(w['center'])} ({w['box_status']}); "
+        out.append(table(f"Example {n}: components of the image of the cube centered at {vec(w['center'])} ({w['box_status']}); "
                          "volumes in length unit$^2$ rad; regular box and disc (radius) with the fraction of sampled poses "
                          "that map into the cube with the component's aspect.",
                          ["component", "aspect", "volume (MC)", "volume (mesh)", "regular box", "checked", "disc radius", "checked"], rows))
         rows = [(i + 1, f(md["x"], 4), f(md["y"], 4), f(md["alpha"], 5), f"{md['aspect']:+d}") for i, md in enumerate(w["modes_at_center"])]
-        out.append(table(f"Example {n}: the assembly modes at the cube's centre (one per component).", ["mode", "$x$", "$y$", "$\\alpha$ [rad]", "aspect"], rows))
+        out.append(table(f"Example {n}: the assembly modes at the cube's center (one per component).", ["mode", "$x$", "$y$", "$\\alpha$ [rad]", "aspect"], rows))
     return out
 
 

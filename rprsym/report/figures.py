@@ -4,20 +4,25 @@ import time
 
 import numpy as np
 
-from .. import examples, motion_plots, plots, slices, workspace
+from ..cubes import examples
+from ..plotting import files, joint_space
+from ..plotting import motion as motion_plots
+from ..plotting import workspace as workspace_plots
+from ..singular.tracer import trace_slice
+from ..workspace.singularities import singularity_mesh
 from .compute import best_cube, showcase
 
 
 def _cube_slices(robot, box):
     """The slices at the bottom, middle and top rho1 of a box, traced."""
     c, h = box.center[0], box.half_widths[0]
-    return [slices.trace(robot, rho1) for rho1 in (c - h, c, c + h)]
+    return [trace_slice(robot, rho1) for rho1 in (c - h, c, c + h)]
 
 
 def _singularities(robot, image):
     """The workspace singularity surface over the (x, y) range of a box image's grid."""
     x, y, _ = image.grid
-    return workspace.singularity_mesh(robot, ((x[0], x[-1]), (y[0], y[-1])))
+    return singularity_mesh(robot, ((x[0], x[-1]), (y[0], y[-1])))
 
 
 def specs(p):
@@ -26,23 +31,23 @@ def specs(p):
     through a cube, the workspace singularity surface) is computed here, then drawn by rprsym.plots."""
     r = p.robot
     out = {
-        "slice": ([("slice",)], lambda raw: plots.slice_figure(*raw[("slice",)][:2])),
-        "surface": ([("surface",)], lambda raw: plots.surface_figure(raw[("surface",)][0])),
+        "slice": ([("slice",)], lambda raw: joint_space.slice_figure(*raw[("slice",)][:2])),
+        "surface": ([("surface",)], lambda raw: joint_space.surface_figure(raw[("surface",)][0])),
         "motion": ([("slice",), ("motion",)], lambda raw: _motion_figure(r, raw)),
         "motion_surface": ([("surface",), ("motion",)], lambda raw: _motion_surface(raw)),
     }
     for i, e in enumerate(p.examples):
         n = e.name
         cubes = [("example", n, step) for step in examples.CUBES] + [("workspace", n)]
-        out[f"cube_{n}"] = ([("surface",), *cubes], lambda raw, n=n: plots.cube_figure(
-            raw[("surface",)][0], best_cube(raw, n), slices.trace(r, best_cube(raw, n).distance.witness[0])))
-        out[f"cube_slices_{n}"] = (cubes, lambda raw, n=n: plots.cube_slices_figure(_cube_slices(r, best_cube(raw, n)), best_cube(raw, n)))
-        out[f"workspace_{n}"] = (cubes, lambda raw, n=n: plots.workspace_figure(raw[("workspace", n)][0]))
-        out[f"landscape_{n}"] = ([("landscape", n), ("example", n, "ascent")], lambda raw, n=n, e=e: plots.landscape_figure(
+        out[f"cube_{n}"] = ([("surface",), *cubes], lambda raw, n=n: joint_space.cube_figure(
+            raw[("surface",)][0], best_cube(raw, n), trace_slice(r, best_cube(raw, n).distance.witness[0])))
+        out[f"cube_slices_{n}"] = (cubes, lambda raw, n=n: joint_space.cube_slices_figure(_cube_slices(r, best_cube(raw, n)), best_cube(raw, n)))
+        out[f"workspace_{n}"] = (cubes, lambda raw, n=n: workspace_plots.workspace_figure(raw[("workspace", n)][0]))
+        out[f"landscape_{n}"] = ([("landscape", n), ("example", n, "ascent")], lambda raw, n=n, e=e: joint_space.landscape_figure(
             raw[("landscape", n)], best_cube(raw, n).center, examples.search_range(r, e, p.settings),
             raw[("example", n, "ascent")].cube.optimality.path))
         if i == 0:  # Fig. 7 shows the first example only
-            out[f"workspace_singularities_{n}"] = (cubes, lambda raw, n=n: plots.workspace_singularities_figure(
+            out[f"workspace_singularities_{n}"] = (cubes, lambda raw, n=n: workspace_plots.workspace_singularities_figure(
                 raw[("workspace", n)][0], _singularities(r, raw[("workspace", n)][0])))
     return out
 
@@ -84,7 +89,7 @@ class Drawer:
             fig = make(raw)
             if fig is None:  # nothing to draw (no mode change found)
                 continue
-            plots.save(fig, self.directory / f"{name}.png", self.directory / f"{name}.pdf")
+            files.save(fig, self.directory / f"{name}.png", self.directory / f"{name}.pdf")
             self.seconds += time.perf_counter() - start
             self.names.append(name)
 
@@ -92,7 +97,7 @@ class Drawer:
 def _cube_lines(center, half):
     """The 12 edges of a cube as one polyline with None breaks, in plot axes (rho2, rho3, rho1)."""
     xs, ys, zs = [], [], []
-    for edge in plots.cube_edges(center, half):
+    for edge in files.cube_edges(center, half):
         for point in edge:
             xs.append(float(point[1]))
             ys.append(float(point[2]))

@@ -9,17 +9,14 @@ import tempfile
 import jinja2
 from markupsafe import Markup
 
-from .. import kernels, markup
-from ..errors import RprsymError
+from .. import kernels
+from ..core import markup
+from ..core.errors import LatexError
 
 TEMPLATES = pathlib.Path(__file__).resolve().parent / "templates"
 TEX_PACKAGES = "texlive-latex-base texlive-latex-recommended latexmk lmodern"
 TEX_HINT = ("no TeX engine found (pdflatex with the Latin Modern fonts): report.pdf not built; on Debian/Ubuntu: "
             f"apt-get install -y --no-install-recommends {TEX_PACKAGES}")
-
-
-class LatexError(RprsymError, RuntimeError):
-    """pdflatex failed on report.tex (the message gives its first error)."""
 
 
 def _environment(latex):

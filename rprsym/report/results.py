@@ -10,9 +10,11 @@ import platform
 
 import numpy as np
 
-from .. import examples, kernels, planning
+from .. import kernels
+from ..core.jsonable import plain
+from ..cubes import examples
+from ..motion import mode_change
 from ..version import __version__
-from ..jsonable import plain
 from . import compute
 
 PACKAGES = ("numpy", "scipy", "matplotlib", "python-flint", "scikit-image", "trimesh", "jinja2", "plotly", "latex2mathml", "tqdm", "threadpoolctl")
@@ -34,7 +36,7 @@ def _slice(raw):
         "max_residual": float(residuals.max()) if len(residuals) else 0.0,
         "cusps": [plain(c) for c in s.cusps],
         "regions": sorted((plain(r) for r in regions.regions), key=lambda r: (-r["area"], r["modes"])),
-        "region_resolution": len(regions.rho2),
+        "region_grid": len(regions.rho2),
     }
 
 
@@ -90,7 +92,7 @@ def _motion(raw):
                 "steps": t.steps if t else None, "min_closeness": t.min_closeness if t else None,
                 "det_a_bound": t.det_a_bound if t else None, "waypoints": len(m.waypoints) if m.waypoints is not None else None}
     shown = compute.showcase(pairs)
-    return {"rho": list(q), "pairs": [pair(m) for m in pairs], "levels": list(planning.LEVELS),
+    return {"rho": list(q), "pairs": [pair(m) for m in pairs], "levels": list(mode_change.LEVELS),
             "modes": [{"x": m.x, "y": m.y, "alpha": m.alpha, "aspect": m.det_sign} for m in modes],
             "showcase": None if shown is None else {**pair(shown), "start_pose": list(shown.motion.samples[0].pose),
                                                    "end_pose": list(shown.motion.end_pose)}}

@@ -1,0 +1,101 @@
+"""`rprsym distance`, `box`, `certify` and `examples`: distances, cubes and boxes, their certificates,
+and the paper's examples."""
+
+from ..core.errors import UsageError
+from ..core.jsonable import plain
+from ..core.markup import to_text
+from ..cubes import boxes, comparison, examples
+from ..distance.certificates import certify_box
+from ..distance.exact import distance
+from .tables import emit, robot_of, table, vector
+
+
+def cmd_distance(args):
+    robot = robot_of(args)
+    if args.resolution is not None and args.method != "sampled":
+        raise UsageError("--resolution (the sampled surface's spacing) applies to --method sampled, not exact")
+    d = distance(robot, [args.rho1, args.rho2, args.rho3], method=args.method, resolution=args.resolution)
+    rows = [("center", vector(d.center)), ("distance", d.distance), ("witness (rho)", vector(d.witness)),
+            ("witness pose (x, y, alpha)", vector(d.pose)), ("contact", d.contact), ("method", d.method), ("status", d.status)]
+    emit(args, plain(d), table(["quantity", "value"], rows))
+    return 0
+
+
+def joint_range(args):
+    """--range: None (the default range), 2 numbers (every leg) or 6 (lo, hi per leg)."""
+    if args.range is None:
+        return None
+    if len(args.range) == 2:
+        return [tuple(args.range)] * 3
+    if len(args.range) == 6:
+        return [tuple(args.range[i:i + 2]) for i in (0, 2, 4)]
+    raise UsageError(f"--range takes 2 numbers (every leg) or 6 (lo hi per leg), got {len(args.range)}")
+
+
+# The options of `box` that only one optimizer reads: given to another, they would be silently ignored.
+OPTIMIZER_OPTIONS = {"step": "hooke-jeeves", "reduction": "hooke-jeeves", "final_step": "hooke-jeeves", "method": "hooke-jeeves",
+                     "tolerance": "global", "max_center_boxes": "global", "inside": "global"}
+
+
+def optimizer_options(args):
+    """The optimizer-specific options given (the others keep the API's defaults), checked against --optimizer."""
+    given = {name: getattr(args, name) for name in OPTIMIZER_OPTIONS if getattr(args, name) is not None and getattr(args, name) is not False}
+    for name in given:
+        if args.optimizer != OPTIMIZER_OPTIONS[name]:
+            raise UsageError(f"--{name.replace('_', '-')} applies to --optimizer {OPTIMIZER_OPTIONS[name]}, not {args.optimizer}")
+    return given
+
+
+def cmd_box(args):
+    robot = robot_of(args)
+    start = [args.rho1, args.rho2, args.rho3]
+    bounds = joint_range(args)
+    options = optimizer_options(args)
+    if args.shape == "cube":
+        if args.optimizer == "global":
+            options["progress"] = not args.json
+        b = boxes.optimize_cube(robot, start, optimizer=args.optimizer, margin=args.margin, bounds=bounds, **options)
+    elif args.optimizer == "ascent":
+        b = boxes.optimize_box(robot, start, margin=args.margin, bounds=bounds)
+    else:
+        raise UsageError("--shape box takes --optimizer ascent (a box's shape is optimized locally)")
+    o = b.optimality
+    rows = [("status", b.status), ("start", vector(b.start, 6)), ("optimized center", vector(b.center, 6)),
+            ("exact distance d (before margin)", b.distance.distance),
+            ("contacts", ", ".join(k.kind for k in b.contacts) or b.distance.contact)]
+    if o.upper_bound is not None:
+        rows += [("largest cube over the range", f"{o.status}: d <= {o.upper_bound:.6f}, gap {o.gap:.6f} ({o.center_boxes} boxes of centers)")]
+    else:
+        rows += [("optimality", f"local ({o.stop})")]
+    rows += [("margin s", b.margin), ("half-widths (d - s) w", vector(b.half_widths, 6))]
+    rows += [(f"rho{i + 1} limits", f"[{lo:.6f}, {hi:.6f}]") for i, (lo, hi) in enumerate(b.joint_limits)]
+    rows += [("certificate", f"{b.certificate.status} ({b.certificate.subboxes} sub-boxes)"),
+             ("assembly modes in the box", str(b.certificate.modes) if b.certificate.modes is not None else "-")]
+    emit(args, plain(b), table(["quantity", "value"], rows))
+    return 0
+
+
+def cmd_certify(args):
+    robot = robot_of(args)
+    c = certify_box(robot, [args.rho1, args.rho2, args.rho3], args.half_widths, max_subboxes=args.max_subboxes)
+    rows = [("status", c.status), ("sub-boxes examined", c.subboxes),
+            ("witness (rho)", vector(c.witness) if c.witness else "-"),
+            ("witness pose", vector(c.witness_pose) if c.witness_pose else "-"),
+            ("assembly modes", str(c.modes) if c.modes is not None else "-")]
+    emit(args, plain(c), table(["quantity", "value"], rows))
+    return 0
+
+
+def cmd_examples(args):
+    from tqdm import tqdm
+
+    robot = robot_of(args)
+    settings = examples.Settings.scaled(robot)
+    payload, text = {}, []
+    for e in tqdm(examples.paper_examples(robot), desc="examples", unit="example", disable=args.json):
+        summary = examples.summary(e, examples.run(robot, e, settings))
+        payload[e.name] = summary
+        rows = [[to_text(c) for c in row] for row in comparison.comparison(summary, settings.resolution, settings.global_radius)]
+        text.append(f"Example {e.name[2:]}: Q0 = {vector(e.q0, 6)}\n" + table([to_text(c) for c in comparison.COLUMNS], rows))
+    emit(args, payload, "\n\n".join(text))
+    return 0

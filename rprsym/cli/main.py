@@ -1,0 +1,74 @@
+"""Command-line interface: ``rprsym COMMAND ...`` (also ``python -m rprsym``).
+
+Every command prints a readable table, or JSON with --json (angles in radians).
+Usage errors and bad input print one line on stderr and exit with code 2; a failed
+derivation check exits with code 1; Ctrl-C exits with 130 and SIGTERM with 143 (one line, the
+finished part of a sweep kept); a closed output pipe (``rprsym dk ... | head``) exits with 141.
+Every input is checked, and every output path, before the work starts.
+"""
+
+import importlib
+import os
+import signal
+import sys
+import threading
+import warnings
+
+import numpy as np
+
+from ..core.errors import RprsymError
+from .parser import build_parser
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread: handled as Ctrl-C is (process pools stopped, finished work kept)."""
+
+
+def _terminate(signum, frame):
+    raise Terminated
+
+
+def main(argv=None):
+    """Entry point; returns the exit code (0 ok, 1 failed check, 2 bad input, 130/143 interrupted, 141 closed pipe).
+
+    Floating-point warnings are silenced: every input is range-checked first, so what remains
+    are the expected ones of sampling far from the robot (a NaN sample that is then discarded).
+    """
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if in_main else None
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            try:
+                args = build_parser().parse_args(argv)
+            except SystemExit as exc:  # --help, --version: printed, to be flushed inside these handlers
+                sys.stdout.flush()
+                return exc.code
+            module, name = args.func.rsplit(".", 1)  # the command's module, imported only when it runs
+            code = getattr(importlib.import_module(f"{__package__}.{module}"), name)(args)
+            sys.stdout.flush()  # a full disk or a closed pipe shows here, inside the handlers below
+            return code
+    except RprsymError as exc:
+        print(f"rprsym: error: {exc}", file=sys.stderr)
+        return 2
+    except Terminated:
+        print("rprsym: terminated", file=sys.stderr)
+        return 143
+    except KeyboardInterrupt:
+        print("rprsym: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # the reader went away (| head): nothing more to say; stop Python's flush at exit failing again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
+    except OSError as exc:  # stdout on a full disk (`rprsym ... --json > /full/x`): one line, not a traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        print(f"rprsym: error: cannot write the output: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, previous)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,183 @@
+"""The command line's grammar: every command, its arguments and options, and the function that runs it.
+
+Joint vectors (a distance's or a cube's center, a certificate's box center, a mode change's joint
+vector) are positional everywhere: three leg lengths RHO1 RHO2 RHO3.
+"""
+
+import argparse
+import math
+import sys
+
+from ..core.errors import UsageError
+from ..version import __version__
+
+# Defaults printed in the help (tests/test_cli.py checks them against the constants they document,
+# which the parser does not import: `rprsym --version` and `rprsym dk` start without SciPy).
+MAX_SUBBOXES = 400_000  # rprsym.distance.certificates.MAX_SUBBOXES
+MAX_CENTER_BOXES = 100_000  # rprsym.cubes.optimum.BUDGET
+
+
+class Parser(argparse.ArgumentParser):
+    """An argparse parser that raises UsageError (one line, exit 2) instead of exiting."""
+
+    def error(self, message):
+        raise UsageError(message)
+
+
+class Version(argparse.Action):
+    """--version, printed so that a failed write is an error (argparse's own action ignores it)."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, help="print the version and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        sys.stdout.write(f"rprsym {__version__}\n")
+        sys.stdout.flush()
+        parser.exit()
+
+
+def number(text):
+    """A finite float."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"not a finite number: {text!r}")
+    return value
+
+
+def positive_int(text):
+    """An integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def joint_vector(p, help_text):
+    for name in ("rho1", "rho2", "rho3"):
+        p.add_argument(name, type=number, metavar=name.upper(), help=help_text if name == "rho1" else None)
+
+
+def motion_options(p):
+    p.add_argument("--plot", metavar="FILE", help="the path on its slice, the robot, the closeness (.png, .pdf, .svg)")
+    p.add_argument("--animate", metavar="FILE.gif", help="an animation of the motion")
+
+
+def build_parser():
+    parser = Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
+    parser.add_argument("--version", action=Version)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    output_format = Parser(add_help=False)
+    output_format.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    common = Parser(add_help=False, parents=[output_format])
+    common.add_argument("--geometry", metavar="FILE.toml", help="robot geometry (default: the paper's robot)")
+
+    p = sub.add_parser("derive", parents=[output_format], help="run the SymPy derivations and print their checks (geometry-free)")
+    p.add_argument("--write", action="store_true", help="also regenerate rprsym/_generated (kernels and LaTeX fragments)")
+    p.set_defaults(func="studies.cmd_derive")
+
+    p = sub.add_parser("ik", parents=[common], help="inverse kinematics of a pose (x, y, alpha [rad])")
+    for name in ("x", "y", "alpha"):
+        p.add_argument(name, type=number)
+    p.set_defaults(func="kinematics.cmd_ik")
+
+    p = sub.add_parser("dk", parents=[common], help="all assembly modes of a joint vector")
+    joint_vector(p, "the joint vector's leg lengths")
+    p.set_defaults(func="kinematics.cmd_dk")
+
+    p = sub.add_parser("slice", parents=[common], help="singular curves, cusps and mode regions of a slice rho1 = const")
+    p.add_argument("rho1", type=number, metavar="RHO1")
+    p.add_argument("--plot", metavar="FILE", help="write the Fig. 3 equivalent (.png, .pdf, .svg)")
+    p.add_argument("--grid", type=positive_int, default=200, help="cells per axis of the mode-region grid (default 200)")
+    p.set_defaults(func="singular.cmd_slice")
+
+    p = sub.add_parser("surface", parents=[common], help="the joint-space singularity surface for rho1 in (A, B]")
+    p.add_argument("--rho1-min", type=number, default=0.0, metavar="A", help="the lower end of the rho1 range, excluded (default 0)")
+    p.add_argument("--rho1-max", type=number, metavar="B", help="the upper end (default 2.4 L, L the robot's length scale: 50 for the paper's robot)")
+    p.add_argument("--slices", type=positive_int, default=50, help="traced slices (default 50)")
+    p.add_argument("--levels", type=positive_int, default=100, help="rho1 levels of the mesh (default 100)")
+    p.add_argument("--mesh", metavar="FILE", help="write the mesh (.ply, .stl, .obj)")
+    p.add_argument("--points", metavar="FILE.npz", help="write the traced slice points")
+    p.add_argument("--plot", metavar="FILE", help="write the Fig. 4 equivalent (.png, .pdf, .svg)")
+    p.set_defaults(func="singular.cmd_surface")
+
+    p = sub.add_parser("distance", parents=[common], help="Chebyshev distance from a joint vector to the singularities")
+    joint_vector(p, "the center's leg lengths")
+    p.add_argument("--method", choices=["exact", "sampled"], default="exact")
+    p.add_argument("--resolution", type=number, help="sampled: the surface's spacing (default L / 40, L the robot's length scale)")
+    p.set_defaults(func="cubes.cmd_distance")
+
+    p = sub.add_parser("box", parents=[common], help="maximal singularity-free cube or box and its joint limits")
+    joint_vector(p, "the start center's leg lengths")
+    p.add_argument("--optimizer", choices=["ascent", "hooke-jeeves", "global"], default="ascent",
+                   help="ascent: local max-min ascent (default); hooke-jeeves: the paper's; global: the certified largest cube")
+    p.add_argument("--shape", choices=["cube", "box"], default="cube")
+    p.add_argument("--range", type=number, nargs="+", metavar="RHO",
+                   help="joint range of the center: LO HI for every leg, or LO1 HI1 LO2 HI2 LO3 HI3 (default [0.2 L, 2.5 L])")
+    p.add_argument("--inside", action="store_true", help="global: the whole cube must lie inside the range")
+    p.add_argument("--tolerance", type=number, help="global: the gap to prove (default L / 10000)")
+    p.add_argument("--max-center-boxes", type=positive_int, metavar="N",
+                   help=f"global: boxes of centers examined before 'undecided' (default {MAX_CENTER_BOXES})")
+    p.add_argument("--method", choices=["exact", "sampled"], help="hooke-jeeves: the distance it climbs (default exact)")
+    p.add_argument("--margin", type=number, help="security value s of Eq. (9) (default L / 200, L the robot's length scale)")
+    p.add_argument("--step", type=number, help="hooke-jeeves: initial step (default L / 20)")
+    p.add_argument("--reduction", type=number, help="hooke-jeeves: step reduction factor (default 0.5)")
+    p.add_argument("--final-step", type=number, help="hooke-jeeves: final step (default L / 20000)")
+    p.set_defaults(func="cubes.cmd_box")
+
+    p = sub.add_parser("certify", parents=[common], help="prove a joint-space box singularity-free, or refute it")
+    joint_vector(p, "the box's center")
+    p.add_argument("--half-widths", type=number, nargs=3, required=True, metavar="H")
+    p.add_argument("--max-subboxes", type=positive_int, default=MAX_SUBBOXES, metavar="N",
+                   help=f"sub-boxes of the cover examined before 'undecided' (default {MAX_SUBBOXES})")
+    p.set_defaults(func="cubes.cmd_certify")
+
+    p = sub.add_parser("workspace", parents=[common], help="DK images of a joint-space box: components, aspects, regular workspace")
+    joint_vector(p, "the box's center")
+    p.add_argument("--half-widths", type=number, nargs=3, required=True, metavar="H")
+    p.add_argument("--grid", type=positive_int, default=128, help="voxels per axis (default 128)")
+    p.add_argument("--plot", metavar="FILE", help="write the Fig. 6 / Fig. 9 equivalent")
+    p.set_defaults(func="studies.cmd_workspace")
+
+    p = sub.add_parser("sweep", parents=[common], help="largest certified cube over a grid of link dimensions")
+    p.add_argument("--param", action="append", required=True, metavar="NAME=START:STOP:COUNT",
+                   help="a swept parameter (a2x, a3x, a3y, d1, d2, d3 or scale); repeat for a grid")
+    p.add_argument("--backend", choices=["serial", "processes", "dask"], default="serial")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="dask scheduler address (default: a local cluster)")
+    p.add_argument("--workers", type=positive_int, help="processes or Dask workers (default: the CPU count)")
+    p.add_argument("--margin-fraction", type=number, default=0.005,
+                   help="security value s of Eq. (9) as a fraction of each robot's length scale L (default 0.005)")
+    p.add_argument("--tolerance-fraction", type=number,
+                   help="the gap each robot's certified search proves, a fraction of its L (default 0.001)")
+    p.add_argument("--out", metavar="DIR", help="write sweep.csv, sweep.jsonl (resumable) and the map")
+    p.set_defaults(func="studies.cmd_sweep")
+
+    p = sub.add_parser("examples", parents=[common], help="Examples 1 and 2 of Section V.B, paper vs computed (Q0 scaled to another robot)")
+    p.set_defaults(func="cubes.cmd_examples")
+
+    p = sub.add_parser("path", parents=[common], help="track an assembly mode along a joint path, every step certified")
+    p.add_argument("waypoints", metavar="WAYPOINTS.csv", help="columns rho1, rho2, rho3, a waypoint a row (an optional header line)")
+    start = p.add_mutually_exclusive_group(required=True)
+    start.add_argument("--start-mode", type=positive_int, metavar="MODE", help="the mode at the first waypoint, as rprsym dk numbers them")
+    start.add_argument("--start-pose", type=number, nargs=3, metavar=("X", "Y", "ALPHA"), help="the start pose instead")
+    motion_options(p)
+    p.set_defaults(func="motions.cmd_path")
+
+    p = sub.add_parser("mode-change", parents=[common], help="a non-singular assembly-mode change: a closed joint path between two modes")
+    joint_vector(p, "the joint vector's leg lengths")
+    p.add_argument("--from", dest="from_mode", type=positive_int, required=True, metavar="MODE", help="the start mode (rprsym dk numbering)")
+    p.add_argument("--to", dest="to_mode", type=positive_int, required=True, metavar="MODE", help="the end mode")
+    motion_options(p)
+    p.set_defaults(func="motions.cmd_mode_change")
+
+    p = sub.add_parser("reproduce", parents=[common], help="the whole paper: report.tex/pdf, offline index.html, results.json, figures")
+    p.add_argument("--out", metavar="DIR", default="reports", help="output directory (default reports/)")
+    p.add_argument("--q0", type=number, nargs="+", metavar="RHO", help="initial cube centers, 3 numbers each (default: the paper's, scaled)")
+    p.add_argument("--no-pdf", action="store_true", help="do not compile report.pdf")
+    p.set_defaults(func="studies.cmd_reproduce")
+    return parser

@@ -1,0 +1,80 @@
+"""`rprsym slice` and `rprsym surface`: a slice's singular curves, cusps and mode regions; the surface."""
+
+from ..core.checks import require
+from ..core.markup import plural
+from ..plotting import files, joint_space
+from ..singular import surface
+from ..singular.regions import mode_regions
+from ..singular.tracer import trace_slice
+from .tables import emit, robot_of, table
+
+
+def cmd_slice(args):
+    robot = robot_of(args)
+    if args.plot is not None:
+        files.check_path(args.plot)
+    s = trace_slice(robot, args.rho1)
+    regions = mode_regions(s, grid=args.grid)
+    payload = {
+        "rho1": s.rho1,
+        "geometry": robot.manipulator.name,
+        "branches": [b.points.tolist() for b in s.branches],
+        "cusps": [list(c.rho[1:]) for c in s.cusps],
+        "turning_points": s.turning_points.tolist(),
+        "regions": regions.regions,
+    }
+    if args.plot is not None:
+        files.save(joint_space.slice_figure(s, regions), args.plot)
+    rows = [(i + 1, len(b.points), float(b.points[:, 0].min()), float(b.points[:, 0].max()), float(b.points[:, 1].min()),
+             float(b.points[:, 1].max())) for i, b in enumerate(s.branches)]
+    text = (
+        f"slice rho1 = {s.rho1:g}: {plural(len(s.branches), 'branch', 'branches')}, {plural(len(s.cusps), 'cusp')}\n"
+        + table(["branch", "vertices", "rho2 min", "rho2 max", "rho3 min", "rho3 max"], rows)
+        + "\n\n"
+        + table(["cusp", "rho2", "rho3", "|P|", "|P'|", "|P''|"], [(i + 1, c.rho[1], c.rho[2], *c.triple_root) for i, c in enumerate(s.cusps)])
+        + "\n\n"
+        + table(["region", "modes", "area", "rho2", "rho3"], [(i + 1, r["modes"], r["area"], *r["point"]) for i, r in enumerate(regions.regions)])
+    )
+    emit(args, payload, text)
+    return 0
+
+
+def cmd_surface(args):
+    robot = robot_of(args)
+    require("skimage", *(["trimesh"] if args.mesh else []), purpose="rprsym surface")
+    paths = {"mesh": surface.mesh_path, "points": surface.points_path, "plot": files.check_path}
+    for name, check in paths.items():
+        if getattr(args, name) is not None:
+            check(getattr(args, name))
+    rho1_max = args.rho1_max if args.rho1_max is not None else surface.DEFAULT_RANGE * robot.length_scale
+    surf = surface.build_surface(robot, (args.rho1_min, rho1_max), slices=args.slices, levels=args.levels, progress=not args.json)
+    residual = float(surface.surface_residuals(surf).max()) if len(surf.vertices) else 0.0
+    written = {}
+    if args.mesh is not None:
+        written["mesh"] = str(surf.save_mesh(args.mesh))
+    if args.points is not None:
+        written["points"] = str(surf.save_points(args.points))
+    if args.plot is not None:
+        written["plot"] = str(files.save(joint_space.surface_figure(surf), args.plot))
+    payload = {
+        "rho1_range": list(surf.rho1_range),
+        "geometry": robot.manipulator.name,
+        "slices": len(surf.slices),
+        "points": int(len(surf.points)),
+        "cusps": [list(c.rho) for s in surf.slices for c in s.cusps],
+        "vertices": int(len(surf.vertices)),
+        "faces": int(len(surf.faces)),
+        "max_vertex_residual": residual,
+        "files": written,
+    }
+    rows = [
+        ("rho1 range", f"({surf.rho1_range[0]:g}, {surf.rho1_range[1]:g}]"),
+        ("traced slices", len(surf.slices)),
+        ("slice points", payload["points"]),
+        ("cusps", len(payload["cusps"])),
+        ("mesh vertices", payload["vertices"]),
+        ("mesh faces", payload["faces"]),
+        ("max |S|/scale at vertices", f"{residual:.2e}"),
+    ] + [(f"wrote {k}", v) for k, v in written.items()]
+    emit(args, payload, table(["quantity", "value"], rows))
+    return 0

@@ -1,0 +1,39 @@
+"""What every command shares: the robot of --geometry, the plain-text table, and table-or-JSON output."""
+
+import json
+
+from ..model.geometry import Manipulator
+from ..model.robot import Robot
+
+
+def table(headers, rows):
+    """Plain-text table: numbers right-aligned (floats to 10 significant digits), text left-aligned."""
+    cells = [[f"{v:.10g}" if isinstance(v, float) else str(v) for v in row] for row in rows]
+    numeric = [bool(rows) and all(isinstance(r[i], (int, float)) for r in rows) for i in range(len(headers))]
+    widths = [max([len(h)] + [len(r[i]) for r in cells]) for i, h in enumerate(headers)]
+
+    def line(values):
+        return "  ".join(v.rjust(w) if num else v.ljust(w) for v, w, num in zip(values, widths, numeric)).rstrip()
+
+    return "\n".join([line(headers), line(["-" * w for w in widths])] + [line(r) for r in cells])
+
+
+def robot_of(args):
+    """The robot of --geometry (default: the paper's; an empty path is an error, not the default),
+    sharing the caches of a robot of that geometry this process already holds (Robot.shared)."""
+    return Robot.shared(Manipulator.from_toml(args.geometry) if args.geometry is not None else Manipulator.paper())
+
+
+def emit(args, payload, text):
+    """Print the JSON payload (--json: sorted keys, never NaN) or the text."""
+    print(json.dumps(payload, indent=2, sort_keys=True, allow_nan=False) if args.json else text)
+
+
+def vector(v, digits=9):
+    """A vector rounded for a table cell: [1.0, 2.5, 3.125]."""
+    return str([round(float(x), digits) for x in v])
+
+
+def parenthesized(v, digits=4):
+    """A vector as (1.0000, 2.5000, 3.1250)."""
+    return "(" + ", ".join(f"{x:.{digits}f}" for x in v) + ")"

@@ -1,0 +1,90 @@
+"""Threads: how many rprsym's own loops use, and one thread per process inside parallel pools.
+
+Two kinds of work run on threads: the chunked kernel evaluation (rprsym.core.evaluate) and the
+direct kinematics of many joint vectors.  By default they use every CPU.  Where the work is
+already parallel -- a task on a process pool (`rprsym reproduce`, surface tracing, design
+sweeps) or on a Dask worker -- each process must use one thread, or two pools multiply
+and oversubscribe the cores; `single()` sets that for rprsym (the RPRSYM_THREADS
+environment variable, which a user may also set) and for BLAS (threadpoolctl).  One BLAS
+thread also makes results independent of the process that computed them: a threaded BLAS
+rounds some products differently with its thread count.
+
+`pool` is the process pool every parallel loop uses: its workers ignore Ctrl-C, and when the
+parent is interrupted it stops them at once (the finished results are the caller's to keep),
+so an interrupt gives one line, not a traceback per worker, and no wait for running tasks.
+"""
+
+import concurrent.futures
+import contextlib
+import multiprocessing
+import numbers
+import os
+import signal
+
+from .errors import InvalidThreadsError
+
+ENVIRONMENT = "RPRSYM_THREADS"
+MAX_THREADS = 1024
+
+
+def count(threads=None):
+    """The number of threads to use: `threads` if given, else RPRSYM_THREADS, else the CPU count."""
+    if threads is None:
+        threads = os.environ.get(ENVIRONMENT) or os.cpu_count() or 1
+        source = ENVIRONMENT if os.environ.get(ENVIRONMENT) else "the CPU count"
+    else:
+        source = "threads"
+    if isinstance(threads, str):
+        threads = int(threads) if threads.strip().isdigit() else threads
+    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or not 1 <= threads <= MAX_THREADS:
+        raise InvalidThreadsError(f"{source} = {threads!r} must be an integer from 1 to {MAX_THREADS}")
+    return int(threads)
+
+
+@contextlib.contextmanager
+def single():
+    """Run the block with one rprsym thread and one BLAS thread (a task of a parallel pool)."""
+    from threadpoolctl import threadpool_limits
+
+    previous = os.environ.get(ENVIRONMENT)
+    os.environ[ENVIRONMENT] = "1"
+    try:
+        with threadpool_limits(limits=1, user_api="blas"):
+            yield
+    finally:
+        if previous is None:
+            os.environ.pop(ENVIRONMENT, None)
+        else:
+            os.environ[ENVIRONMENT] = previous
+
+
+def call_single(fn, *args, **kwargs):
+    """fn(*args, **kwargs) inside `single()`: the function a process pool or Dask runs."""
+    with single():
+        return fn(*args, **kwargs)
+
+
+def _worker_signals():
+    """Worker initializer: Ctrl-C goes to the whole process group and the parent alone handles it; a
+    termination signal ends the worker at once.  (A forked worker inherits the parent's SIGTERM
+    handler, which raises an exception: the pool would catch it as a task's error, and the worker
+    would outlive the signal.)"""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+@contextlib.contextmanager
+def pool(workers):
+    """A ProcessPoolExecutor of `workers` processes; on an interrupt of the block (KeyboardInterrupt,
+    or SystemExit from a termination signal) its pending tasks are cancelled and its workers stopped."""
+    before = {child.pid for child in multiprocessing.active_children()}
+    executor = concurrent.futures.ProcessPoolExecutor(workers, initializer=_worker_signals)
+    try:
+        yield executor
+    except (KeyboardInterrupt, SystemExit):
+        executor.shutdown(wait=False, cancel_futures=True)
+        for child in multiprocessing.active_children():
+            if child.pid not in before:
+                child.terminate()
+        raise
+    executor.shutdown()

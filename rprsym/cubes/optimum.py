@@ -1,0 +1,283 @@
+"""The largest singularity-free cube over a joint range, proved: branch and bound on the distance.
+
+The distance d(c) from a center c to the singularity surface is 1-Lipschitz in the Chebyshev norm,
+so over a box B of centers (center c, half-width r) no center holds a cube larger than
+U(c) + r, for any rigorous upper bound U(c) >= d(c):
+
+- the distance to a verified singular point: the nearest point of the surface index
+  (rprsym.distance.index, verified in ball arithmetic), or the witness of the exact distance at c
+  once it is verified the same way (rprsym.distance.index.verify);
+- 0 when c provably has no assembly mode (rprsym.kinematics.reachability.unreachable): every reachable center of
+  B is then within r of c, and the segment between them crosses the boundary of the reachable
+  joint space, which is singular, so the bound of B is r.
+
+With `inside` the cube must also lie in the range: the objective is min(d(c), the distance from
+c to the range's faces), 1-Lipschitz too.  The lower bound is a certified cube (rprsym.distance.certificates) at
+the best center found, by the local ascent (rprsym.cubes.ascent) from the start and from every box
+whose center beats the lower bound.  Boxes are split in eight, the one of largest upper bound
+first; a box whose bound is within `tolerance` of the lower bound is set aside (its bound still
+counts in the proved upper bound).  The search ends when the proved upper bound is within
+`tolerance` of the lower bound -- status "certified", the gap proved -- or when `max_center_boxes` boxes
+have been examined: status "undecided", with both bounds, never a gap that was not proved.
+Lengths default to fractions of the robot's length scale L: the tolerance TOLERANCE x L (0.002
+for the paper's robot), the joint range rprsym.model.robot.JOINT_RANGE x L.
+"""
+
+import dataclasses
+import heapq
+
+import numpy as np
+
+from ..core.checks import count
+from ..core.errors import InvalidCubeError, InvalidSearchError
+from ..distance import index
+from ..distance.certificates import certify_box
+from ..distance.chebyshev import check_center
+from ..distance.contacts import follow, nearby_contacts
+from ..distance.exact import CERTIFY_GAP, exact_distance
+from ..kinematics.direct import direct_kinematics, direct_kinematics_batch
+from ..kinematics.reachability import unreachable
+from ..model.robot import Robot
+from . import ascent
+
+TOLERANCE = 1e-4  # the default gap to prove, a fraction of L
+BUDGET = 100_000  # boxes examined before the search ends undecided (about 1.4 ms each)
+MAX_BUDGET = 10**7  # about four hours
+MAX_SAMPLES = 100  # per axis of reachable_start's grid
+REDISCOVER = 2  # halvings of a kept box after which its contacts are searched for again
+
+
+@dataclasses.dataclass(frozen=True)
+class Optimum:
+    """The result of the certified search for the largest cube.
+
+    center : the best center found; distance : the exact, certified Distance there; lower_bound :
+    the proved lower bound of the largest cube's half-width over the range (the certified cube:
+    d - CERTIFY_GAP x L, or with `inside` the smaller distance to the range's faces); upper_bound :
+    the proved upper bound; gap : upper_bound - lower_bound; status : "certified" (gap <= tolerance)
+    or "undecided" (the budget ran out, or the lower bound could not be certified); center_boxes :
+    boxes of centers examined; exact_distances : exact distances computed; ascents : local ascents
+    run; contacts : the
+    active contacts at the center; bounds : the joint range ((lo, hi),) * 3; inside : whether the
+    cube had to lie inside it; tolerance : the gap asked for.
+    """
+
+    center: tuple
+    distance: object
+    lower_bound: float
+    upper_bound: float
+    gap: float
+    status: str
+    center_boxes: int
+    exact_distances: int
+    ascents: int
+    contacts: tuple
+    bounds: tuple
+    inside: bool
+    tolerance: float
+
+
+class _Search:
+    """The state of a branch and bound: the lower bound, its center, the counters, and the bounds of boxes."""
+
+    def __init__(self, robot, bounds, inside, tolerance, spacing):
+        self.robot, self.range, self.inside, self.tolerance, self.spacing = robot, bounds, inside, tolerance, spacing
+        self.L = robot.length_scale
+        self.lower, self.best = 0.0, None
+        self.exact = self.ascents = 0
+
+    def faces(self, c):
+        """The distance from centers (n, 3) to the range's faces (inf unless `inside`)."""
+        if not self.inside:
+            return np.full(len(c), np.inf)
+        return np.min(np.minimum(c - self.range[:, 0], self.range[:, 1] - c), axis=1)
+
+    def in_range(self, c):
+        return np.all((c >= self.range[:, 0]) & (c <= self.range[:, 1]), axis=1)
+
+    def center_bounds(self, c, contacts):
+        """Rigorous upper bounds of the objective at centers (n, 3), and each center's followed
+        contacts: the nearest verified index point, the followed contacts (the closest one's
+        singular point verified in ball arithmetic), 0 where the center provably has no assembly
+        mode, and the distance to the range's faces (with `inside`)."""
+        upper, _, _ = index.nearest(self.robot, c, self.spacing)
+        kept = [[] for _ in c]
+        if contacts:
+            followed, configs = follow(self.robot, c, contacts)
+            rows = np.arange(len(c))
+            k = np.argmin(followed, axis=1)
+            landed = rows[np.isfinite(followed[rows, k])]
+            ok, slack = index.verify(self.robot, configs[landed, k[landed]])
+            good = landed[ok]
+            upper[good] = np.minimum(upper[good], followed[good, k[good]] + index.SLACK_FACTOR * slack[ok])
+            for i, j in zip(*np.nonzero(np.isfinite(followed))):
+                q = self.robot.joints_of(configs[i, j])
+                kept[i].append(dataclasses.replace(contacts[j], distance=float(followed[i, j]), witness=tuple(map(float, q)),
+                                                   config=tuple(map(float, configs[i, j]))))
+        positive = np.all(c > 0, axis=1)
+        if positive.any():
+            modes = direct_kinematics_batch(self.robot, c[positive], threads=1).count
+            for i in np.flatnonzero(positive)[modes == 0]:
+                if unreachable(self.robot, c[i]):
+                    upper[i] = 0.0
+        return np.minimum(upper, self.faces(c)), kept
+
+    def discover(self, c, kept):
+        """The exact distance at a center: its contacts join the kept ones.  Returns (the objective
+        there, a rigorous upper bound of it: the exact contact's point verified, else inf)."""
+        self.exact += 1
+        found = nearby_contacts(self.robot, c, spacing=self.spacing, known=kept)
+        kept[:] = found
+        faces = float(self.faces(c[None])[0])
+        ok, slack = index.verify(self.robot, [found[0].config])
+        bound = found[0].distance + index.SLACK_FACTOR * float(slack[0]) if ok[0] else np.inf
+        return min(found[0].distance, faces), min(bound, faces)
+
+    def improve(self, c, first=False):
+        """Ascend from c; when it ends higher, its (uncertified) distance is the lower bound the
+        search prunes with.  That is safe: every pruned box's bound is kept (set aside), so the
+        proved upper bound never depends on it; only the final lower bound must be proved (`prove`).
+        A center the ascent cannot start from is skipped, except the first (the user's start)."""
+        self.ascents += 1
+        try:
+            a = ascent.ascend(self.robot, c, bounds=self.range, inside=self.inside, spacing=self.spacing, certify=False)
+        except InvalidCubeError:
+            if first:
+                raise
+            return
+        half = a.objective - CERTIFY_GAP * self.L
+        if half > self.lower and np.all(np.array(a.center) - half > 0):
+            self.lower, self.best = half, a
+
+    def prove(self):
+        """The proved lower bound at the best center: (lower, its certified Distance).  The exact
+        distance there is certified (its cube of half-width d - CERTIFY_GAP x L is free); failing
+        that, the cube a tolerance smaller; failing that too, 0."""
+        a = self.best
+        d = exact_distance(self.robot, a.center, spacing=self.spacing)
+        limit = float(self.faces(np.array([a.center]))[0])
+        if d.status == "certified":
+            return min(d.distance, limit) - CERTIFY_GAP * self.L, d
+        half = min(d.distance, limit) - self.tolerance
+        cert = certify_box(self.robot, a.center, [half] * 3) if half > 0 and np.all(np.array(a.center) - half > 0) else None
+        return (half if cert is not None and cert.status == "certified" else 0.0), d
+
+
+def reachable_start(robot, bounds, samples=9):
+    """A center of the range with an assembly mode: the range's center if it has one, else the
+    reachable point of a samples^3 grid over the range nearest to it; InvalidCubeError if none."""
+    robot = Robot.of(robot)
+    b = robot.joint_range(bounds)
+    samples = count(samples, "samples per axis", 2, MAX_SAMPLES, InvalidSearchError)
+    center = b.mean(axis=1)
+    grid = np.stack(np.meshgrid(*[np.linspace(lo, hi, samples) for lo, hi in b], indexing="ij"), axis=-1).reshape(-1, 3)
+    grid = np.vstack([center, grid[np.argsort(np.max(np.abs(grid - center), axis=1), kind="stable")]])
+    counts = direct_kinematics_batch(robot, grid, threads=1).count
+    if not counts.any():
+        raise InvalidCubeError(f"no center of the joint range {b.tolist()} has an assembly mode")
+    return grid[int(np.argmax(counts > 0))]
+
+
+def _children(c, r):
+    offsets = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], dtype=float)
+    return c + offsets * (r / 2), r / 2
+
+
+def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None, max_center_boxes=BUDGET, spacing=None, progress=False):
+    """The certified largest singularity-free cube over a joint range (see the module docstring).
+
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+    start : 3 leg lengths, optional
+        Where the first ascent starts (default: the range's center).
+    bounds : [(lo, hi)] * 3, optional
+        The joint range the center lies in (default rprsym.model.robot.JOINT_RANGE x L).  A range that
+        is not a cube is covered by cubes of its largest side.
+    inside : bool
+        The whole cube must lie inside the range.
+    tolerance : float, optional
+        The gap to prove (default TOLERANCE x L).
+    max_center_boxes : int
+        Boxes of centers examined before ending undecided.
+    spacing : float, optional
+        The surface index's spacing (default rprsym.distance.index.SPACING x L): coarser is
+        cheaper to build and bounds less tightly.
+    progress : bool
+        Show tqdm progress bars (the surface index's build, then the boxes of centers).
+
+    Returns
+    -------
+    Optimum
+    """
+    from tqdm import tqdm
+
+    robot = Robot.of(robot)
+    b = robot.joint_range(bounds)
+    tolerance = robot.length(tolerance, TOLERANCE, "tolerance", low=1e-9, high=1.0)
+    budget = count(max_center_boxes, "max_center_boxes", 1, MAX_BUDGET, InvalidSearchError)
+    c0 = reachable_start(robot, b) if start is None else check_center(start, robot)
+    if np.any(c0 < b[:, 0]) or np.any(c0 > b[:, 1]):
+        raise InvalidCubeError(f"start {c0.tolist()} lies outside the joint range {b.tolist()}")
+    if not direct_kinematics(robot, c0):
+        raise InvalidCubeError(f"start {c0.tolist()} has no assembly mode: choose a reachable start")
+    spacing = index.check_spacing(robot, spacing)
+    search = _Search(robot, b, inside, tolerance, spacing)
+    search.improve(c0, first=True)
+    if search.best is None:
+        raise InvalidCubeError(f"the ascent from {c0.tolist()} found no cube inside the joint range")
+    index.build(robot, tuple(b[0]), spacing, progress=progress)  # on every core; tiles beyond are built when first needed
+    half = float(np.max(b[:, 1] - b[:, 0])) / 2
+    root = (b[:, 0] + b[:, 1]) / 2
+    heap, set_aside, examined, order = [], 0.0, 0, 0
+    bar = tqdm(total=budget, desc="largest cube", unit="box", disable=not progress)
+
+    def push(centers, r, contacts, discovered):
+        """Bound boxes of half-width r around centers, improve the lower bound where a center may
+        beat it, and queue the boxes that may hold a cube larger than lower + tolerance.
+
+        A box's contacts are followed from its parent's; the exact distance at its center (which
+        finds every nearby contact) runs where the center may beat the lower bound, where the index
+        sees a point nearer than every known contact, and at least every REDISCOVER halvings of a
+        kept box (a contact nobody knew of may have become the closest)."""
+        nonlocal set_aside, examined, order
+        examined += len(centers)
+        bar.update(len(centers))
+        upper, kept = search.center_bounds(centers, contacts)
+        searchable = search.in_range(centers) & np.all(centers > 0, axis=1)
+        for i, c in enumerate(centers):
+            u, found_at = upper[i], discovered
+            if u + r <= search.lower + tolerance:
+                set_aside = max(set_aside, u + r)
+                continue
+            known = min((k.distance for k in kept[i]), default=np.inf)
+            stale = r <= discovered * 0.5**REDISCOVER
+            if searchable[i] and (stale or u > search.lower + tolerance or known > u + 1e-9 * search.L):
+                value, bound = search.discover(c, kept[i])
+                u, found_at = min(u, bound), r
+                if value > search.lower + tolerance:
+                    search.improve(c)
+            if u + r <= search.lower + tolerance:
+                set_aside = max(set_aside, u + r)
+                continue
+            reach = min((k.distance for k in kept[i]), default=np.inf) + 2 * r
+            order += 1
+            heapq.heappush(heap, (-(u + r), order, tuple(c), r, tuple(k for k in kept[i] if k.distance <= reach), found_at))
+
+    push(root[None], half, [], np.inf)
+    while heap and examined < budget:
+        bound, _, c, r, contacts, discovered = heap[0]
+        if -bound <= search.lower + tolerance:
+            break
+        heapq.heappop(heap)
+        centers, rc = _children(np.array(c), r)
+        meets = np.all(centers - rc < b[:, 1], axis=1) & np.all(centers + rc > b[:, 0], axis=1)
+        push(centers[meets], rc, list(contacts), discovered)
+    bar.close()
+    lower, d = search.prove()
+    upper = max(lower, set_aside, max((-h[0] for h in heap), default=0.0))
+    gap = upper - lower
+    status = "certified" if gap <= tolerance else "undecided"
+    a = search.best
+    return Optimum(a.center, d, float(lower), float(upper), float(gap), status, examined, search.exact, search.ascents, a.contacts,
+                   tuple(map(tuple, b)), inside, tolerance)

@@ -1,0 +1,264 @@
+"""Certification that a joint-space box holds no singularity (ball arithmetic, branch and prune).
+
+A pose is described by the slice coordinates (rho1, theta1, alpha): B1 = rho1 (cos
+theta1, sin theta1), alpha the platform angle; rho2, rho3 follow by Eq. (6) and the
+pose is singular iff S(rho1, theta1, alpha) = 0 (derivations/elimination.py).  The
+preimage of the box B = prod [lo_i, hi_i] is covered by [lo1, hi1] x [-pi, pi]^2.
+Each sub-box X of that cover is evaluated in ball arithmetic (python-flint's arb,
+through the same generated kernels, which accept object arrays of balls):
+
+- pruned if the enclosure of rho2 or rho3 over X misses [lo_i, hi_i] (no pose of X
+  has its leg lengths in B), or if the enclosure of S over X excludes 0 (no pose of X
+  is singular).  S is enclosed both directly and by the mean-value form
+  S(m) + grad S(X) . (X - m), whose width shrinks quadratically with X;
+- refuted if S changes sign between two points of X whose leg lengths are in B: the
+  zero on the segment between them is located by bisection and verified in ball
+  arithmetic (S of opposite certain signs at the ends of a tiny segment whose rho
+  enclosures lie in B: a singular pose in B exists by the intermediate value theorem);
+- otherwise split along the coordinate that contributes most to the mean-value width.
+
+`certified` means every sub-box was pruned: arb's enclosures are rigorous, so no
+pose with leg lengths in B is singular.  Nothing on that path is a float comparison: the
+box's bounds are rounded outwards, the cover of theta1 and alpha reaches past +/- pi (the
+float pi is below pi), sub-boxes are balls holding their end points (arb union), the
+mean-value offsets are X - m with m exact, the leg bounds are squared in arb, and the
+platform point B3 is computed in arb from d1, d2, d3 -- so the certificate is about the
+robot as given, at any magnitude the checks accept (centers within REACH x L).  The box is connected and free of
+singularities, so its number of real assembly modes is constant: it is counted at
+the center.  The budget (sub-boxes examined) ends the search as `undecided`, never
+silently.
+"""
+
+import dataclasses
+
+import numpy as np
+from flint import arb
+
+from ..core.checks import REACH, count, vector, within
+from ..core.errors import InvalidBoxError
+from ..kinematics.direct import direct_kinematics
+from ..model.balls import BallKernels
+from ..model.robot import Robot
+
+INITIAL_SPLITS = 48  # of theta1 and of alpha
+MAX_SUBBOXES = 400_000
+BUDGET_LIMIT = 10**8  # sub-boxes: about a day of work
+
+
+@dataclasses.dataclass(frozen=True)
+class Certificate:
+    """Result of `box`.
+
+    status : "certified" (no singular pose in the box, proved), "refuted" (a verified
+        singular pose in it: the witness) or "undecided" (the budget ran out)
+    subboxes : number of sub-boxes examined
+    witness : joint vector (rho1, rho2, rho3) of a verified singular pose in the box, or None
+    witness_pose : its pose (x, y, alpha), or None
+    modes : the constant number of real assembly modes over a certified box, else None
+    """
+
+    status: str
+    subboxes: int
+    witness: tuple
+    witness_pose: tuple
+    modes: int
+    center: tuple
+    half_widths: tuple
+
+
+def check_box(robot, center, half_widths):
+    """Center and half-widths as float arrays; InvalidBoxError naming a bad value (not 3 finite
+    numbers, a half-width <= 0, a leg length <= 0 in the box, a corner beyond REACH x L)."""
+    robot = Robot.of(robot)
+    c = vector(center, "center", InvalidBoxError)
+    h = vector(half_widths, "half-widths", InvalidBoxError)
+    if c.shape != (3,) or h.shape != (3,):
+        raise InvalidBoxError(f"center and half-widths need 3 values each, got {c.tolist()} and {h.tolist()}")
+    if np.any(h <= 0):
+        raise InvalidBoxError(f"half-widths {h.tolist()} must be > 0")
+    if np.any(c - h <= 0):
+        raise InvalidBoxError(f"box {c.tolist()} +/- {h.tolist()} reaches a leg length <= 0")
+    within(c + h, REACH * robot.length_scale, f"box {c.tolist()} +/- {h.tolist()} with corner", InvalidBoxError)
+    return c, h
+
+
+def rounded(c, h, outwards):
+    """Float bounds (lo, hi) of the exact box c +/- h, each rounded once and then moved one ulp
+    outwards (holding the box: for pruning) or inwards (inside it: for a witness)."""
+    sign = 1 if outwards else -1
+    return np.nextafter(c - h, -sign * np.inf), np.nextafter(c + h, sign * np.inf)
+
+
+def _balls(lo, hi):
+    """Object array of arb balls holding [lo, hi] elementwise (the union of the exact end points)."""
+    return np.array([arb(float(a)).union(arb(float(b))) for a, b in zip(lo, hi)], dtype=object)
+
+
+def _points(values):
+    return np.array([arb(float(v)) for v in values], dtype=object)
+
+
+def _certain(balls, op):
+    """Elementwise rigorous comparison of balls (True only if certain)."""
+    return np.array([op(b) for b in balls], dtype=bool)
+
+
+class _Problem:
+    def __init__(self, robot, c, h):
+        self.k, self.float_k = BallKernels(robot.manipulator), robot.kernels
+        self.lo, self.hi = rounded(c, h, outwards=True)
+        self.inner = rounded(c, h, outwards=False)
+        # the bounds squared in arb (never overflowing): outer ones to prune, inner ones for a witness
+        self.lo_sq, self.hi_sq = ([arb(float(v)) ** 2 for v in b] for b in (self.lo, self.hi))
+        self.inner_sq = [[arb(float(v)) ** 2 for v in b] for b in self.inner]
+        # config-space distances: rho1 in units of L, angles in rad
+        self.units = np.array([robot.length_scale, 1.0, 1.0])
+
+    def legs_outside(self, X):
+        """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously)."""
+        r = self.k.slice_leg_lengths_squared(*X)  # no square roots: valid balls near rho = 0
+        out = np.zeros(len(X[0]), dtype=bool)
+        for k, i in ((0, 1), (1, 2)):
+            b = r[:, k]
+            out |= _certain(b, lambda v, lo=self.lo_sq[i]: v < lo) | _certain(b, lambda v, hi=self.hi_sq[i]: v > hi)
+        return out
+
+    def legs_inside(self, X):
+        """True when the ball box X certainly lies in the joint box (rho1, and the enclosures of rho2^2, rho3^2)."""
+        (lo, hi), (lo_sq, hi_sq) = self.inner, self.inner_sq
+        if not (X[0][0] >= lo[0] and X[0][0] <= hi[0]):
+            return False
+        legs = self.k.slice_leg_lengths_squared(*X)[0]
+        return all(legs[k] >= lo_sq[i] and legs[k] <= hi_sq[i] for k, i in ((0, 1), (1, 2)))
+
+    def singular_free(self, X, mids, widths):
+        """Sub-boxes where S certainly has no zero; also the split scores |grad S| * width."""
+        naive = self.k.slice_function(*X)
+        grad = self.k.slice_function_gradient(*X)
+        at_mid = self.k.slice_function(*[_points(m) for m in mids])
+        offsets = [X[j] - _points(mids[j]) for j in range(3)]  # holds x - m for every x of the sub-box
+        mv = at_mid + sum(grad[:, j] * offsets[j] for j in range(3))
+        free = np.zeros(len(naive), dtype=bool)
+        for s in (naive, mv):
+            free |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
+        # Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j.
+        J = np.abs(self.float_k.slice_leg_lengths_jacobian(*mids)).sum(axis=1)
+        J[:, 0] += 1.0
+        return free, J * np.column_stack(widths)
+
+    def float_state(self, points):
+        """S and 'leg lengths in the box' at float points (n, 3)."""
+        r1, t1, a = points.T
+        s = self.float_k.slice_function(r1, t1, a)
+        legs = self.float_k.slice_leg_lengths(r1, t1, a)
+        inside = (r1 >= self.lo[0]) & (r1 <= self.hi[0])
+        for k, i in ((0, 1), (1, 2)):
+            inside &= (legs[:, k] >= self.lo[i]) & (legs[:, k] <= self.hi[i])
+        return s, inside
+
+    def witness(self, p, q):
+        """A verified singular configuration between float points p and q (S of opposite signs), or None."""
+        s_p = self.float_state(p[None])[0][0]
+        for _ in range(80):
+            mid = 0.5 * (p + q)
+            s_m = self.float_state(mid[None])[0][0]
+            if s_m == 0:
+                p = q = mid
+                break
+            if np.sign(s_m) == np.sign(s_p):
+                p, s_p = mid, s_m
+            else:
+                q = mid
+        # verify: certain opposite signs at the ends of a tiny segment whose enclosure is in the box
+        d = (q - p) / self.units
+        unit = d / np.max(np.abs(d)) if np.any(d) else np.array([0.0, 1.0, 0.0])
+        a_end, b_end = p - 1e-9 * unit * self.units, q + 1e-9 * unit * self.units
+        s_a, s_b = (self.k.slice_function(*_points(e)).item() for e in (a_end, b_end))
+        if not ((s_a > 0 and s_b < 0) or (s_a < 0 and s_b > 0)):
+            return None
+        if not self.legs_inside([_balls([u], [v]) for u, v in zip(a_end, b_end)]):
+            return None
+        z = 0.5 * (p + q)
+        legs = self.float_k.slice_leg_lengths(*z)
+        return z, (float(z[0]), float(legs[0]), float(legs[1]))
+
+
+def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES):
+    """Certify, refute or leave undecided that the box center +/- half_widths is singularity-free.
+
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+    center, half_widths : sequences of 3 floats
+        The joint-space box prod [c_i - h_i, c_i + h_i] (length unit), inside rho_i > 0 and
+        within REACH x L of the base (L the robot's length scale).
+    max_subboxes : int
+        Budget of sub-boxes examined before giving up as "undecided" (1 to BUDGET_LIMIT).
+
+    Returns
+    -------
+    Certificate
+    """
+    robot = Robot.of(robot)
+    c, h = check_box(robot, center, half_widths)
+    max_boxes = count(max_subboxes, "max_subboxes", 1, BUDGET_LIMIT, InvalidBoxError)
+    problem = _Problem(robot, c, h)
+    lo, hi = problem.lo, problem.hi
+    edges = np.linspace(-np.pi, np.pi, INITIAL_SPLITS + 1)
+    edges[0], edges[-1] = np.nextafter(-np.pi, -np.inf), np.nextafter(np.pi, np.inf)  # |float pi| < pi: cover the seam
+    T0, A0 = np.meshgrid(np.arange(INITIAL_SPLITS), np.arange(INITIAL_SPLITS), indexing="ij")
+    box_lo = np.column_stack([np.full(T0.size, lo[0]), edges[T0.ravel()], edges[A0.ravel()]])
+    box_hi = np.column_stack([np.full(T0.size, hi[0]), edges[T0.ravel() + 1], edges[A0.ravel() + 1]])
+    examined = 0
+    while len(box_lo):
+        if examined + len(box_lo) > max_boxes:
+            return Certificate("undecided", examined, None, None, None, tuple(c), tuple(h))
+        examined += len(box_lo)
+        X = [_balls(box_lo[:, j], box_hi[:, j]) for j in range(3)]
+        keep = ~problem.legs_outside(X)
+        box_lo, box_hi = box_lo[keep], box_hi[keep]
+        if not len(box_lo):
+            break
+        X = [x[keep] for x in X]
+        mids = 0.5 * (box_lo + box_hi)
+        widths = box_hi - box_lo
+        free, score = problem.singular_free(X, mids.T, widths.T)
+        box_lo, box_hi, mids, score = box_lo[~free], box_hi[~free], mids[~free], score[~free]
+        found = _refute(problem, box_lo, box_hi, mids)
+        if found is not None:
+            z, rho = found
+            pose = tuple(map(float, robot.pose_of(z)))
+            return Certificate("refuted", examined, rho, pose, None, tuple(c), tuple(h))
+        box_lo, box_hi = _split(box_lo, box_hi, np.argmax(score, axis=1) if len(score) else np.zeros(0, int))
+    modes = len(direct_kinematics(robot, c))
+    return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h))
+
+
+def _refute(problem, box_lo, box_hi, mids):
+    """A verified singular configuration in one of the boxes, from sign changes of S among
+    each box's center and corners that have their leg lengths in the joint box."""
+    if not len(box_lo):
+        return None
+    corners = np.array([[i, j, k] for i in (0, 1) for j in (0, 1) for k in (0, 1)], dtype=float)
+    pts = np.concatenate([mids[:, None, :], box_lo[:, None, :] + corners[None] * (box_hi - box_lo)[:, None, :]], axis=1)
+    s, inside = problem.float_state(pts.reshape(-1, 3))
+    s, inside = s.reshape(pts.shape[:2]), inside.reshape(pts.shape[:2])
+    positive = np.any(inside & (s > 0), axis=1)
+    negative = np.any(inside & (s < 0), axis=1)
+    for b in np.flatnonzero(positive & negative)[:8]:
+        p = pts[b][np.flatnonzero(inside[b] & (s[b] > 0))[0]]
+        q = pts[b][np.flatnonzero(inside[b] & (s[b] < 0))[0]]
+        found = problem.witness(p, q)
+        if found is not None:
+            return found
+    return None
+
+
+def _split(box_lo, box_hi, axis):
+    """Halve each box along its axis."""
+    mid = 0.5 * (box_lo + box_hi)
+    rows = np.arange(len(box_lo))
+    lo2, hi1 = box_lo.copy(), box_hi.copy()
+    lo2[rows, axis] = mid[rows, axis]
+    hi1[rows, axis] = mid[rows, axis]
+    return np.concatenate([box_lo, lo2]), np.concatenate([hi1, box_hi])

@@ -1,0 +1,87 @@
+"""The weighted Chebyshev distance from a joint vector to the singularity surface: its record and checks.
+
+The distance from a center c in the weighted norm max_i |q_i - c_i| / w_i (w = (1, 1, 1): the
+paper's cube, Eq. (7); other w: a box of shape w) to the nearest singular joint vector q.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from ..core.checks import vector, within
+from ..core.errors import InvalidCubeError
+from ..model.robot import SEARCH_REACH
+
+ACTIVE_TOL = 1e-7  # a bound |q_i - Q0_i| <= r w_i is active within this (relative to d)
+MAX_WEIGHT_RATIO = 1e6
+STATUSES = ("certified", "refuted", "undecided", "uncertified")
+CONTACT_KINDS = {1: "face", 2: "edge", 3: "vertex"}
+
+
+def contact_kind(active):
+    """The kind of a contact with `active` active bounds: "face" (1), "edge" (2) or "vertex" (3)."""
+    return CONTACT_KINDS.get(active, "face")
+
+
+@dataclasses.dataclass(frozen=True)
+class Distance:
+    """Weighted Chebyshev distance from `center` to the singularity surface.
+
+    center : the joint vector Q0; distance : d (length unit); witness : joint vector
+    (rho1, rho2, rho3) of the closest singular point found; config : its (rho1, theta1,
+    alpha); pose : (x, y, alpha); contact : "vertex", "edge" or "face"; method : "sampled"
+    or "exact"; weights : the box shape w; status : of the proof that the box (d -
+    CERTIFY_GAP L) w is singularity-free: "certified", "refuted" (a closer singular point
+    exists: d is only an upper bound), "undecided" (the certifier's budget ran out) or
+    "uncertified" (no proof tried: a sampled distance, certify=False, or a box reaching rho <= 0).
+    """
+
+    center: tuple
+    distance: float
+    witness: tuple
+    config: tuple
+    pose: tuple
+    contact: str
+    method: str
+    weights: tuple = (1.0, 1.0, 1.0)
+    status: str = "uncertified"
+
+
+def check_center(center, robot=None):
+    """The center as a float array (3,); InvalidCubeError unless 3 finite leg lengths > 0 and, given
+    the robot, within rprsym.model.robot.SEARCH_REACH x L."""
+    c = vector(center, "center", InvalidCubeError)
+    if c.shape != (3,):
+        raise InvalidCubeError(f"center must be 3 finite leg lengths, got {np.asarray(center).tolist()}")
+    if np.any(c <= 0):
+        raise InvalidCubeError(f"center {c.tolist()} has a leg length <= 0")
+    if robot is not None:
+        within(c, SEARCH_REACH * robot.length_scale, "center", InvalidCubeError)
+    return c
+
+
+def check_weights(weights):
+    """Box shape weights as a float array (3,) (None: the cube, (1, 1, 1)); InvalidCubeError unless
+    finite, > 0 and within a ratio of MAX_WEIGHT_RATIO of each other."""
+    if weights is None:
+        return np.ones(3)
+    w = vector(weights, "box shape weights", InvalidCubeError)
+    if w.shape != (3,) or np.any(w <= 0):
+        raise InvalidCubeError(f"box shape weights must be 3 finite values > 0, got {np.asarray(weights).tolist()}")
+    if w.max() > MAX_WEIGHT_RATIO * w.min():
+        raise InvalidCubeError(f"box shape weights {w.tolist()} differ by more than the supported ratio {MAX_WEIGHT_RATIO:g}")
+    return w
+
+
+def chebyshev(points, center, weights):
+    """Weighted Chebyshev distances max_i |q_i - c_i| / w_i of points (n, 3) from a center (3,)."""
+    return np.max(np.abs(points - center) / weights, axis=1)
+
+
+def record(robot, c, w, d, q, cfg, method, status="uncertified"):
+    """The Distance d from center c (weights w) with witness q at configuration cfg."""
+    gaps = np.abs(np.asarray(q) - c) / w
+    contact = contact_kind(int(np.sum(gaps >= d * (1 - ACTIVE_TOL))))
+    pose = tuple(map(float, robot.pose_of(cfg)))
+    return Distance(tuple(map(float, c)), float(d), tuple(map(float, q)), tuple(map(float, cfg)), pose, contact, method,
+                    tuple(map(float, w)), status)

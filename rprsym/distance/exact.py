@@ -1,0 +1,85 @@
+"""The exact distance from a joint vector to the singularity surface (Section V.A), with its proof.
+
+`exact_distance`: the minimum over the continuous surface.  The nearest contacts are found from the
+seeds of the surface index (rprsym.distance.contacts); that no contact anywhere is closer is then
+*proved*: rprsym.distance.certificates.certify_box certifies the box of half-widths
+(d - CERTIFY_GAP L) w; if it finds a singular witness instead, the witness seeds a new refinement
+and the loop repeats.  With status "certified" the distance is exact to CERTIFY_GAP L (1.04e-6 for
+the paper's robot) and its witness is a singular configuration at distance d.
+"""
+
+import numpy as np
+
+from ..core.checks import count
+from ..core.errors import InvalidCubeError
+from ..model.robot import Robot
+from . import index
+from .certificates import certify_box
+from .chebyshev import check_center, check_weights, record
+from .contacts import local_contact, nearby_contacts
+from .sampled import sampled_distance
+
+CERTIFY_GAP = 5e-8  # the box certified to prove a distance d is (d - CERTIFY_GAP x L) w
+MAX_ROUNDS = 100  # refinement rounds from witnesses (each one certificate)
+
+
+def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, max_rounds=6):
+    """The exact weighted Chebyshev distance (see the module docstring), with its certificate.
+
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+    center : 3 leg lengths, the center Q0
+    weights : 3 values > 0, optional
+        The box shape (default the cube, (1, 1, 1)).
+    spacing : float, optional
+        Spacing of the surface index that seeds the refinement (default
+        rprsym.distance.index.SPACING x L).
+    certify : bool
+        Prove the result with rprsym.distance.certificates.certify_box (status "certified"); False
+        skips the proof (status "uncertified"), for optimizers that only compare values.
+    max_rounds : int
+        Refinement rounds from certifier witnesses before giving up (status "refuted").
+
+    Returns
+    -------
+    Distance (method "exact")
+    """
+    robot = Robot.of(robot)
+    c, w = check_center(center, robot), check_weights(weights)
+    max_rounds = count(max_rounds, "max_rounds", 1, MAX_ROUNDS, InvalidCubeError)
+    best = nearby_contacts(robot, c, weights=w, spacing=spacing)[0]
+    best = (best.distance, np.array(best.witness), np.array(best.config))
+    status = "uncertified"
+    for _ in range(max_rounds if certify else 0):
+        half = (best[0] - CERTIFY_GAP * robot.length_scale) * w
+        if best[0] <= CERTIFY_GAP * robot.length_scale:
+            # on (or within the gap of) the surface: 0 <= d <= the witness's distance < the gap, which
+            # proves d to the gap once the witness is a true singular point
+            ok, _ = index.verify(robot, [best[2]])
+            status = "certified" if ok[0] else "undecided"
+            break
+        if np.any(c - half <= 0):
+            break
+        cert = certify_box(robot, c, half)
+        status = cert.status
+        if status != "refuted":
+            break
+        # a singular point inside the box: refine from it
+        contact = local_contact(robot, c, robot.config_of(cert.witness_pose), w)
+        witness = (float(np.max(np.abs(np.array(cert.witness) - c) / w)), np.array(cert.witness), robot.config_of(cert.witness_pose))
+        best = min(witness, (contact.distance, np.array(contact.witness), np.array(contact.config)), key=lambda b: b[0])
+    return record(robot, c, w, *best, "exact", status)
+
+
+def distance(robot, center, method="exact", *, weights=None, resolution=None, certify=True):
+    """Chebyshev distance from `center` to the singularity surface by `method`: "exact" (certified
+    unless certify=False) or "sampled" (on the surface sampled every `resolution`, which only the
+    sampled method reads)."""
+    if method == "sampled":
+        return sampled_distance(robot, center, weights=weights, resolution=resolution)
+    if method == "exact":
+        if resolution is not None:
+            raise InvalidCubeError("resolution is the sampled surface's spacing: it applies to method 'sampled', not 'exact'")
+        return exact_distance(robot, center, weights=weights, certify=certify)
+    raise InvalidCubeError(f"unknown distance method {method!r}: use 'exact' or 'sampled'")

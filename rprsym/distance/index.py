@@ -1,0 +1,246 @@
+"""The surface index: verified singular points of the joint space in k-d trees (Chebyshev norm).
+
+The singularity surface Sigma (the joint vectors with a singular assembly mode) is sampled by
+traced slices every `spacing` in rho1 (rprsym.singular.tracer.trace_slice), their curves resampled every
+`spacing` in (rho2, rho3) and projected back onto S = 0 (Robot.project).  Every point is then
+*verified* in ball arithmetic: S(rho1, ., .) takes opposite certain signs at the two ends of a
+tiny segment across the point, so a true zero of S -- a singular configuration -- lies on the
+segment, and the enclosure of its leg lengths bounds how far that singular joint vector is from
+the stored one (`slack`, about 1e-9 L).  Points that fail (near a critical point of S or a leg of
+length 0) are dropped.
+
+So for any joint vector c, the Chebyshev distance to the nearest index point plus the slack is a
+rigorous upper bound of the distance d(c) from c to Sigma, whatever the index misses; and the
+nearest points are the seeds of the exact distance (rprsym.distance).
+
+The points of a band of rho1 (TILE slices) form a tile: a scipy cKDTree with p = inf.  Tiles are
+built when first needed and kept by the robot (Robot.cached); `build` makes those of a range on
+processes.  All lengths scale with the robot: `spacing` defaults to SPACING x L.
+"""
+
+import dataclasses
+import functools
+import math
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..core import threads
+from ..model.robot import Robot
+from ..singular.tracer import trace_slice
+
+SPACING = 1 / 64  # slice spacing and point spacing along the curves, a fraction of L
+SPACING_RANGE = (1 / 256, 1 / 4)  # the spacings supported: a tile's cost grows as the inverse square
+TILE = 16  # slices per tile
+CROSSING = 1e-8  # half-length (rad) of the segment across a point whose end signs prove a zero
+SLACK_FACTOR = 2.0  # the slack stored is this times the largest verified distance (rounding of the bound itself)
+
+
+@dataclasses.dataclass(frozen=True)
+class Tile:
+    """The verified singular points of the slices k x spacing in one band of rho1.
+
+    band : (lo, hi] of rho1; points : (n, 3) joint vectors; configs : (n, 3) their (rho1,
+    theta1, alpha); slack : every point is within slack (Chebyshev) of a true singular joint
+    vector; tree : cKDTree of points.
+    """
+
+    band: tuple
+    points: np.ndarray
+    configs: np.ndarray
+    slack: float
+    tree: object
+
+
+def _resampled(robot, s, spacing):
+    """Configs (m, 3) along the branches of a traced slice, every `spacing` of arc in (rho2, rho3), on S = 0."""
+    out = []
+    for b in s.branches:
+        p = np.vstack([b.points, b.points[:1]])
+        c = np.vstack([b.configs, b.configs[:1]])
+        arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))])
+        t = np.arange(0.0, arc[-1], spacing)
+        theta, alpha = np.interp(t, arc, c[:, 0]), np.interp(t, arc, c[:, 1])
+        theta, alpha = robot.project(s.rho1, theta, alpha)
+        out.append(np.column_stack([np.full(len(t), s.rho1), theta, alpha]))
+    return np.concatenate(out) if out else np.zeros((0, 3))
+
+
+def verify(robot, configs):
+    """Ball-arithmetic proof that each configuration is within a small distance of a singular one.
+
+    Returns (ok (n,) bool, slack (n,)): where ok, S has opposite certain signs at the ends of the
+    segment configs +- CROSSING n (n the unit (theta1, alpha)-gradient of S, rho1 fixed), so a
+    singular configuration lies on it, and its joint vector is within slack (Chebyshev) of the
+    joint vector of the configuration.
+    """
+    from flint import arb
+
+    robot = Robot.of(robot)
+    z = np.asarray(configs, dtype=float).reshape(-1, 3)
+    if not len(z):
+        return np.zeros(0, dtype=bool), np.zeros(0)
+    g = robot.kernels.slice_function_gradient(*z.T)[:, 1:]
+    norm = np.hypot(*g.T)
+    n = g / np.where(norm > 0, norm, 1.0)[:, None]
+    lo = z.copy()
+    hi = z.copy()
+    lo[:, 1:] -= CROSSING * n
+    hi[:, 1:] += CROSSING * n
+
+    def points(a):
+        return [np.array([arb(float(v)) for v in a[:, j]], dtype=object) for j in range(3)]
+
+    s_lo, s_hi = robot.kernels.slice_function(*points(lo)), robot.kernels.slice_function(*points(hi))
+    sign = np.array([(a > 0 and b < 0) or (a < 0 and b > 0) for a, b in zip(s_lo, s_hi)], dtype=bool)
+    box_lo, box_hi = np.minimum(lo, hi), np.maximum(lo, hi)
+    balls = [np.array([arb(0.5 * (u + v), 0.5 * (v - u) * (1 + 1e-12) + 1e-300) for u, v in zip(box_lo[:, j], box_hi[:, j])], dtype=object)
+             for j in range(3)]
+    squared = robot.kernels.slice_leg_lengths_squared(*balls)
+    joints = robot.joints_of(z)
+    slack = np.full(len(z), np.inf)
+    for i in np.flatnonzero(sign & (norm > 0)):
+        widths = []
+        for k in range(2):
+            b = squared[i, k]
+            if not b > 0:
+                break
+            r = b.sqrt()
+            widths.append(abs(float(r.mid()) - joints[i, k + 1]) + float(r.rad()))
+        else:
+            slack[i] = max(widths)
+    ok = np.isfinite(slack)
+    return ok, np.where(ok, slack, 0.0)
+
+
+def _tile(robot, k, spacing):
+    levels = spacing * np.arange(k * TILE + 1, (k + 1) * TILE + 1)
+    configs = np.concatenate([_resampled(robot, trace_slice(robot, float(r)), spacing) for r in levels])
+    ok, slack = verify(robot, configs)
+    configs = configs[ok]
+    points = robot.joints_of(configs)
+    bound = SLACK_FACTOR * float(slack[ok].max()) if ok.any() else 0.0
+    tree = cKDTree(points) if len(points) else None
+    return Tile((float(k * TILE * spacing), float((k + 1) * TILE * spacing)), points, configs, bound, tree)
+
+
+def check_spacing(robot, spacing):
+    """The index spacing (length unit): SPACING x L by default; InvalidLengthError outside SPACING_RANGE x L."""
+    return robot.length(spacing, SPACING, "index spacing", *SPACING_RANGE)
+
+
+def tile(robot, k, spacing=None):
+    """Tile k (rho1 in (k, k + 1] x TILE x spacing) of the robot's index, built once and kept."""
+    robot = Robot.of(robot)
+    spacing = check_spacing(robot, spacing)
+    return robot.cached("surface index", (k, spacing), lambda: _tile(robot, k, spacing), limit=4096)
+
+
+def tile_numbers(rho1_lo, rho1_hi, spacing):
+    """The tiles whose band meets [rho1_lo, rho1_hi] (rho1 > 0)."""
+    width = TILE * spacing
+    return range(max(0, math.floor(rho1_lo / width)), max(0, math.ceil(rho1_hi / width)))
+
+
+def build(robot, rho1_range, spacing=None, workers=None, progress=False):
+    """Build the tiles covering rho1_range on `workers` processes (one thread each) and keep them
+    in the robot; returns the number of verified points."""
+    from tqdm import tqdm
+
+    robot = Robot.of(robot)
+    spacing = check_spacing(robot, spacing)
+    numbers = [k for k in tile_numbers(*rho1_range, spacing) if not robot.is_cached("surface index", (k, spacing))]
+    workers = threads.count(workers)
+    bar = dict(total=len(numbers), desc="surface index", unit="tile", disable=not progress)
+    if workers > 1 and len(numbers) > 1:
+        with threads.pool(min(workers, len(numbers))) as pool:
+            built = list(tqdm(pool.map(functools.partial(threads.call_single, _tile, robot, spacing=spacing), numbers), **bar))
+        for k, t in zip(numbers, built):
+            robot.cached("surface index", (k, spacing), lambda t=t: t, limit=4096)
+    else:
+        for k in tqdm(numbers, **bar):
+            tile(robot, k, spacing)
+    return sum(len(tile(robot, k, spacing).points) for k in tile_numbers(*rho1_range, spacing))
+
+
+def nearest(robot, centers, spacing=None, weights=None):
+    """The nearest verified singular points to joint vectors (weighted Chebyshev norm).
+
+    Parameters
+    ----------
+    centers : (n, 3) or (3,) joint vectors
+    weights : 3 values > 0, optional (default the cube)
+
+    Returns
+    -------
+    upper : (n,) max_i |q_i - c_i| / w_i + slack / min w, an upper bound of the (weighted)
+        distance to the singularity surface (inf where no tile holds a point)
+    points, configs : (n, 3) the nearest points and their configurations (NaN where none)
+    """
+    robot = Robot.of(robot)
+    spacing = check_spacing(robot, spacing)
+    c = np.atleast_2d(np.asarray(centers, dtype=float))
+    w = np.ones(3) if weights is None else np.asarray(weights, dtype=float)
+    n = len(c)
+    best = np.full(n, np.inf)
+    points, configs = np.full((n, 3), np.nan), np.full((n, 3), np.nan)
+    searched = set()
+    reach = np.full(n, TILE * spacing)
+    slack = 0.0
+    while True:
+        # every point nearer than best has |rho1 - c1| <= best w1: search the tiles of that band
+        band = np.where(np.isfinite(best), best * w[0], reach)
+        wanted = {k for i in range(n) for k in tile_numbers(c[i, 0] - band[i], c[i, 0] + band[i], spacing)} - searched
+        if not wanted:
+            missing = ~np.isfinite(best)
+            if not missing.any() or reach.max() > 64 * robot.length_scale:
+                break
+            reach[missing] *= 2
+            continue
+        for k in sorted(wanted):
+            searched.add(k)
+            t = tile(robot, k, spacing)
+            if t.tree is None:
+                continue
+            slack = max(slack, t.slack)
+            d, j = _query(t, c, w)
+            better = d < best
+            best[better], points[better], configs[better] = d[better], t.points[j[better]], t.configs[j[better]]
+    return best + slack / w.min(), points, configs
+
+
+def _query(t, centers, w):
+    """The nearest points of a tile to centers (n, 3) in the weighted Chebyshev norm: (distances, indices)."""
+    d0, j0 = t.tree.query(centers, p=np.inf)
+    if np.all(w == w[0]):
+        return d0 / w[0], j0
+    # the weighted nearest is among the points nearer than (weighted distance of the unweighted nearest) x max w
+    d, j = np.empty(len(centers)), np.empty(len(centers), dtype=int)
+    for i, center in enumerate(centers):
+        first = np.max(np.abs(t.points[j0[i]] - center) / w)
+        candidates = t.tree.query_ball_point(center, first * w.max(), p=np.inf)
+        dist = np.max(np.abs(t.points[candidates] - center) / w, axis=1)
+        k = int(np.argmin(dist))
+        d[i], j[i] = dist[k], candidates[k]
+    return d, j
+
+
+def neighbours(robot, center, radius, spacing=None):
+    """Indices into the concatenated tiles: configs (m, 3) and points (m, 3) of every index point
+    within `radius` (Chebyshev) of `center`, sorted by distance."""
+    robot = Robot.of(robot)
+    spacing = check_spacing(robot, spacing)
+    c = np.asarray(center, dtype=float)
+    pts, cfg = [], []
+    for k in tile_numbers(c[0] - radius, c[0] + radius, spacing):
+        t = tile(robot, k, spacing)
+        if t.tree is None:
+            continue
+        ids = t.tree.query_ball_point(c, radius, p=np.inf)
+        pts.append(t.points[ids])
+        cfg.append(t.configs[ids])
+    if not pts:
+        return np.zeros((0, 3)), np.zeros((0, 3))
+    p, q = np.concatenate(pts), np.concatenate(cfg)
+    order = np.argsort(np.max(np.abs(p - c), axis=1), kind="stable")
+    return p[order], q[order]

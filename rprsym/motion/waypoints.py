@@ -1,0 +1,40 @@
+"""Joint-path files: CSV with columns rho1, rho2, rho3, one waypoint a row, an optional header line."""
+
+import csv
+import io
+
+import numpy as np
+
+from ..core.checks import read_regular_file
+from ..core.errors import WaypointFileError
+
+MAX_FILE_SIZE = 1 << 26  # bytes (about a million waypoints)
+HEADER = ("rho1", "rho2", "rho3")
+
+
+def read_csv(path):
+    """Waypoints (n, 3) from a CSV file (see the module docstring); WaypointFileError naming the line otherwise.
+
+    The values are only parsed here: rprsym.motion.tracking.check_waypoints checks them (finite, > 0, n >= 2).
+    """
+    data = read_regular_file(path, "waypoint file", WaypointFileError, MAX_FILE_SIZE)
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise WaypointFileError(f"waypoint file {path} is not UTF-8 text") from None
+    rows = []
+    for number, row in enumerate(csv.reader(io.StringIO(text)), 1):
+        cells = [c.strip() for c in row]
+        if not any(cells) or cells[0].startswith("#"):
+            continue
+        if not rows and tuple(c.lower() for c in cells) == HEADER:
+            continue
+        if len(cells) != 3:
+            raise WaypointFileError(f"{path} line {number}: expected 3 values rho1, rho2, rho3, got {len(cells)}")
+        try:
+            rows.append([float(c) for c in cells])
+        except ValueError:
+            raise WaypointFileError(f"{path} line {number}: not a number in {row!r}") from None
+    if not rows:
+        raise WaypointFileError(f"{path} holds no waypoint")
+    return np.array(rows)

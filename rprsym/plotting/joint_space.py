@@ -1,0 +1,186 @@
+"""Joint-space figures (Figs. 3, 4, 5, 8 and the report's own): each draws what it is given (traced
+slices, meshes, cubes, a sweep's rows) and computes nothing."""
+
+import numpy as np
+from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.patches import Rectangle
+from matplotlib.ticker import MaxNLocator
+
+from .files import MODE_COLOURS, closed_polyline, cube_edges, joint_axes
+
+
+def slice_figure(slice_, regions=None):
+    """Fig. 3: singular curves of a slice in (rho2, rho3), cusps marked, regions shaded by mode count."""
+    fig = Figure(figsize=(6.4, 6.0))
+    ax = fig.add_subplot()
+    if regions is not None:
+        modes = np.where(regions.modes % 2 == 0, regions.modes, np.nan)
+        cmap = ListedColormap(MODE_COLOURS)
+        norm = BoundaryNorm([-1, 1, 3, 5, 7], cmap.N)
+        d2, d3 = regions.rho2[1] - regions.rho2[0], regions.rho3[1] - regions.rho3[0]
+        extent = (regions.rho2[0] - d2 / 2, regions.rho2[-1] + d2 / 2, regions.rho3[0] - d3 / 2, regions.rho3[-1] + d3 / 2)
+        im = ax.imshow(modes.T, origin="lower", extent=extent, cmap=cmap, norm=norm, interpolation="nearest")
+        bar = fig.colorbar(im, ax=ax, ticks=[0, 2, 4, 6], fraction=0.046, pad=0.04)
+        bar.set_label("real assembly modes")
+    for branch in slice_.branches:
+        closed = closed_polyline(branch.points)
+        ax.plot(closed[:, 0], closed[:, 1], "k-", lw=0.9)
+    if slice_.cusps:
+        c = np.array([cusp.rho[1:] for cusp in slice_.cusps])
+        ax.plot(c[:, 0], c[:, 1], "o", ms=5, mfc="none", mec="crimson", mew=1.4, label=f"cusps ({len(c)})")
+        ax.legend(loc="upper left")
+    ax.set_xlabel(r"$\rho_2$")
+    ax.set_ylabel(r"$\rho_3$")
+    ax.set_title(rf"Singular curves of the slice $\rho_1 = {slice_.rho1:g}$")
+    ax.set_aspect("equal")
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+    return fig
+
+
+def surface_figure(surface, elev=22, azim=-125):
+    """Fig. 4: the joint-space singularity surface (its mesh) and its traced slices, rho1 vertical."""
+    fig = Figure(figsize=(7.0, 6.4))
+    ax = fig.add_subplot(projection="3d")
+    v, f = surface.vertices, surface.faces
+    # Translucent, so the cuspidal inner sheets show through the outer (reach) sheet.
+    ax.plot_trisurf(v[:, 1], v[:, 2], f, v[:, 0], cmap="viridis", linewidth=0, antialiased=False, alpha=0.3, rasterized=True)
+    for s in surface.slices:
+        for b in s.branches:
+            closed = closed_polyline(b.points)
+            ax.plot(closed[:, 0], closed[:, 1], np.full(len(closed), s.rho1), "k-", lw=0.9)
+    joint_axes(ax)
+    ax.view_init(elev=elev, azim=azim)
+    lo, hi = surface.rho1_range
+    ax.set_title(rf"Joint-space singularity surface, $\rho_1 \in ({lo:g}, {hi:g}]$")
+    return fig
+
+
+def cube_figure(surface, box, contact_slice=None, elev=22, azim=-125, window=2.0):
+    """Fig. 5 / Fig. 8: the singularity surface near a cube, the cube and its contact point; with
+    `contact_slice` (the slice traced at the contact's rho1), a second panel shows that slice: the
+    cube's square section, the singular curves outside it and the contact on its boundary, so the
+    clearance the 3-D projection hides is plain."""
+    fig = Figure(figsize=(12.4, 5.8) if contact_slice is not None else (7.0, 6.4))
+    ax = fig.add_subplot(1, 2 if contact_slice is not None else 1, 1, projection="3d")
+    ax.computed_zorder = False  # draw in the order given: the cube and the contact over the surface
+    c, h = np.asarray(box.center), np.asarray(box.half_widths)
+    lo, hi = c - window * h, c + window * h
+    v, f = surface.vertices, surface.faces
+    near = np.all((v[f].mean(axis=1) >= lo) & (v[f].mean(axis=1) <= hi), axis=1)
+    if np.any(near):
+        ax.plot_trisurf(v[:, 1], v[:, 2], f[near], v[:, 0], color="#7aa6c2", linewidth=0, antialiased=False, alpha=0.22,
+                        rasterized=True, zorder=1)
+    for e in cube_edges(c, h):
+        ax.plot(e[:, 1], e[:, 2], e[:, 0], "k-", lw=1.4, zorder=3)
+    w = box.distance.witness
+    ax.plot([w[1]], [w[2]], [w[0]], "o", color="crimson", mec="white", mew=1.2, ms=9, zorder=4,
+            label=f"closest singular point ({box.distance.contact} contact)")
+    ax.set_xlim(lo[1], hi[1])
+    ax.set_ylim(lo[2], hi[2])
+    ax.set_zlim(lo[0], hi[0])
+    joint_axes(ax)
+    ax.view_init(elev=elev, azim=azim)
+    ax.legend(loc="upper left", fontsize=8)
+    center = ", ".join(f"{x:.3f}" for x in c)
+    ax.set_title(f"Singularity-free cube\ncenter ({center}), half-width {h[0]:.3f}", fontsize=10)
+    if contact_slice is not None:
+        _contact_panel(fig.add_subplot(1, 2, 2), contact_slice, c, h, w, window)
+    return fig
+
+
+def _contact_panel(ax, s, c, h, w, window):
+    """The slice through the contact point: the cube's section (a square) and the curves outside it."""
+    for b in s.branches:
+        p = closed_polyline(b.points)
+        ax.plot(p[:, 0], p[:, 1], "k-", lw=0.9)
+    ax.add_patch(Rectangle((c[1] - h[1], c[2] - h[2]), 2 * h[1], 2 * h[2], fc="#fde0dd", ec="crimson", lw=1.5, alpha=0.8,
+                           label="the cube's section"))
+    ax.plot([w[1]], [w[2]], "o", color="crimson", mec="white", mew=1.2, ms=9, label="contact")
+    ax.set_xlim(c[1] - window * h[1], c[1] + window * h[1])
+    ax.set_ylim(c[2] - window * h[2], c[2] + window * h[2])
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"$\rho_2$")
+    ax.set_ylabel(r"$\rho_3$")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.set_title(rf"The slice through the contact, $\rho_1 = {s.rho1:.3f}$:" + "\nthe singular curves stay outside the cube's section",
+                 fontsize=10)
+
+
+def cube_slices_figure(slices, box, window=1.6):
+    """Slices through a box (traced at its bottom, middle and top rho1): singular curves and the box's section."""
+    c, h = np.asarray(box.center), np.asarray(box.half_widths)
+    fig = Figure(figsize=(13.5, 4.6))
+    axes = fig.subplots(1, len(slices), sharey=True)
+    for ax, s in zip(np.atleast_1d(axes), slices):
+        for b in s.branches:
+            p = closed_polyline(b.points)
+            ax.plot(p[:, 0], p[:, 1], "k-", lw=0.9)
+        ax.add_patch(Rectangle((c[1] - h[1], c[2] - h[2]), 2 * h[1], 2 * h[2], fill=False, ec="crimson", lw=1.5))
+        ax.set_xlim(c[1] - window * 2 * h[1], c[1] + window * 2 * h[1])
+        ax.set_ylim(c[2] - window * 2 * h[2], c[2] + window * 2 * h[2])
+        ax.set_aspect("equal")
+        ax.xaxis.set_major_locator(MaxNLocator(5))  # the panels are narrow: fewer labels, none overlapping
+        ax.yaxis.set_major_locator(MaxNLocator(5))
+        ax.set_title(rf"$\rho_1 = {s.rho1:.3f}$")
+        ax.set_xlabel(r"$\rho_2$")
+    np.atleast_1d(axes)[0].set_ylabel(r"$\rho_3$")
+    fig.suptitle("Slices through the box (red): no singular curve enters it")
+    return fig
+
+
+def sweep_map(rows, x, y, base, value="half_width"):
+    """A design sweep's objective over two swept parameters, the base robot (a Manipulator) marked."""
+    xs = sorted({float(r[x]) for r in rows})
+    ys = sorted({float(r[y]) for r in rows})
+    Z = np.full((len(ys), len(xs)), np.nan)
+    for r in rows:
+        if r["status"] == "certified":
+            Z[ys.index(float(r[y])), xs.index(float(r[x]))] = float(r[value])
+    fig = Figure(figsize=(6.4, 5.2))
+    ax = fig.add_subplot()
+    dx = (xs[1] - xs[0]) / 2 if len(xs) > 1 else 0.5
+    dy = (ys[1] - ys[0]) / 2 if len(ys) > 1 else 0.5
+    im = ax.imshow(Z, origin="lower", extent=(xs[0] - dx, xs[-1] + dx, ys[0] - dy, ys[-1] + dy), aspect="auto", cmap="viridis")
+    fig.colorbar(im, ax=ax, label="certified cube half-width" if value == "half_width" else value)
+    def at_base(name):  # `scale` multiplies every length of the base: 1 there
+        return 1.0 if name == "scale" else getattr(base, name)
+
+    ax.plot([at_base(x)], [at_base(y)], "r*", ms=14, label="the base robot")
+    ax.set_xlabel(x)
+    ax.set_ylabel(y)
+    ax.legend(loc="upper left")
+    ax.set_title("Largest certified singularity-free cube over the sweep")
+    return fig
+
+
+def landscape_figure(landscape, center, bounds, path=()):
+    """The distance d on a plane through a center (rprsym.report's landscape: grids S, T in length
+    units along directions u, v, and d), the searched range's section and an ascent path projected."""
+    S, T, d, u, v = landscape
+    c = np.asarray(center, dtype=float)
+    fig = Figure(figsize=(7.4, 4.6))
+    ax = fig.add_subplot()
+    shown = np.where(d > 0, d, np.nan)
+    im = ax.pcolormesh(S, T, shown, shading="nearest", cmap="viridis", rasterized=True)
+    fig.colorbar(im, ax=ax, label="distance $d$ to the singularity surface")
+    levels = np.linspace(np.nanmin(shown), np.nanmax(shown), 12) if np.isfinite(shown).any() else []
+    if len(levels):
+        ax.contour(S, T, np.nan_to_num(shown, nan=0.0), levels=levels[1:], colors="white", linewidths=0.4)
+    # the range's section: the points of the plane inside the box of bounds, on a fine grid
+    b = np.asarray(bounds, dtype=float)
+    fs, ft = np.meshgrid(np.linspace(S.min(), S.max(), 400), np.linspace(T.min(), T.max(), 200), indexing="ij")
+    points = c + fs[..., None] * np.asarray(u) + ft[..., None] * np.asarray(v)
+    inside = np.all((points >= b[:, 0]) & (points <= b[:, 1]), axis=-1).astype(float)
+    ax.contourf(fs, ft, inside, levels=[-0.5, 0.5], colors=["white"], alpha=0.35)
+    ax.contour(fs, ft, inside, levels=[0.5], colors="crimson", linewidths=1.2)
+    if len(path):
+        p = np.array([step[0] for step in path]) - c
+        ax.plot(p @ np.asarray(u), p @ np.asarray(v), ".-", color="darkorange", lw=1.2, ms=4, label="ascent from Q0 (projected)")
+        ax.legend(loc="lower left")
+    ax.plot([0], [0], "r*", ms=10)
+    ax.set_xlabel("along the ascent's direction (length unit)")
+    ax.set_ylabel("across it (length unit)")
+    ax.set_title("$d$ on a plane through the best center (red: the searched range; outside it, veiled)")
+    return fig
