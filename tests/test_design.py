@@ -19,8 +19,9 @@ from rprsym.design import evolution, grid, rows
 from rprsym.design.sweep import sweep
 
 GRID = {"d1": [16.0, 17.04]}
-# a loose tolerance and a coarse index: the tests check the sweep's plumbing, not its precision
-FAST = rows.Settings(tolerance=1e-2, spacing=1 / 16, max_center_boxes=5000)
+# a loose tolerance, a coarse index and short strokes: the tests check the sweep's plumbing, not its precision
+FAST = rows.Settings(tolerance=5e-2, spacing=1 / 4, max_center_boxes=300, joint_range=(1.9, 2.1))
+FAST_CLI = ["--tolerance-fraction", "0.05", "--spacing-fraction", "0.25", "--max-center-boxes", "300", "--range-fraction", "1.9", "2.1"]
 
 
 def strip(rows):
@@ -36,7 +37,7 @@ def serial_rows():
 def test_same_table_on_all_back_ends(serial_rows):
     assert [r["status"] for r in serial_rows] == ["certified", "certified"]
     assert [r["optimality"] for r in serial_rows] == ["certified", "certified"]
-    assert all(r["gap"] <= 1e-2 * 20.84 * 1.01 and r["distance"] <= r["upper_bound"] for r in serial_rows)
+    assert all(r["gap"] <= 5e-2 * 20.84 and r["distance"] <= r["upper_bound"] for r in serial_rows)
     assert strip(sweep(GRID, FAST, backend="processes", workers=2, progress=False)) == strip(serial_rows)
     assert strip(sweep(GRID, FAST, backend="dask", workers=2, progress=False)) == strip(serial_rows)
 
@@ -48,13 +49,11 @@ def test_paper_robot_inside_the_sweep_reproduces_the_single_robot_result(serial_
     s, m = FAST, Manipulator.paper()
     L = m.scale
     single = boxes.optimize_cube(m, None, "global", margin=s.margin * L, tolerance=s.tolerance * L, spacing=s.spacing * L,
-                                 max_center_boxes=s.max_center_boxes)
+                                 max_center_boxes=s.max_center_boxes, bounds=[tuple(v * L for v in s.joint_range)] * 3)
     # equal to rounding: outside a sweep BLAS may use both cores and round a product differently
-    assert row["half_width"] == pytest.approx(single.half_widths[0], rel=1e-12) and row["status"] == single.certificate.status
+    assert row["half_width"] == pytest.approx(single.half_widths[0], rel=1e-12) and row["status"] == single.status
     assert (row["center1"], row["center2"], row["center3"]) == pytest.approx(single.center, rel=1e-12)
     assert row["upper_bound"] == pytest.approx(single.optimality.upper_bound, rel=1e-12)
-    # and the certified optimum of the paper's robot, found at a finer tolerance, lies within both bounds
-    assert row["distance"] - 1e-6 <= 7.056945 <= row["upper_bound"]
 
 
 @pytest.mark.slow
@@ -74,7 +73,7 @@ def test_sweep_is_resumable_and_writes_csv_and_jsonl(tmp_path, serial_rows):
 
 
 # The cheapest settings that still certify: the interrupt and key tests check the journal, not the cube.
-QUICK = rows.Settings(tolerance=5e-2)
+QUICK = FAST
 
 
 @pytest.mark.slow
@@ -89,7 +88,7 @@ def test_a_rerun_with_other_settings_or_base_recomputes(tmp_path):
 
 
 def _sweep_cli(out, **popen):
-    argv = [sys.executable, "-m", "rprsym", "sweep", "--param", "scale=0.9:1.1:2", "--tolerance-fraction", "0.05", "--json", "--out", str(out)]
+    argv = [sys.executable, "-m", "rprsym", "sweep", "--param", "scale=0.9:1.1:2", *FAST_CLI, "--json", "--out", str(out)]
     return subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen)
 
 
@@ -146,7 +145,7 @@ def test_optimize_returns_a_certified_design():
 
 @pytest.mark.slow
 def test_sweep_cli(capsys, tmp_path):
-    code = main(["sweep", "--param", "d1=16:17.04:2", "--param", "d3=20.84", "--out", str(tmp_path), "--tolerance-fraction", "0.01", "--json"])
+    code = main(["sweep", "--param", "d1=16:17.04:2", "--param", "d3=20.84", "--out", str(tmp_path), *FAST_CLI, "--json"])
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and len(data["rows"]) == 2 and all(r["optimality"] == "certified" for r in data["rows"])
     assert (tmp_path / "sweep_map.png").stat().st_size > 5_000

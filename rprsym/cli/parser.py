@@ -154,6 +154,10 @@ def build_parser():
                    help="security value s of Eq. (9) as a fraction of each robot's length scale L (default 0.005)")
     p.add_argument("--tolerance-fraction", type=number,
                    help="the gap each robot's certified search proves, a fraction of its L (default 0.001)")
+    p.add_argument("--range-fraction", type=number, nargs=2, metavar=("LO", "HI"),
+                   help="every leg's stroke [LO L, HI L] in which the cube's center lies (default 0.2 2.5)")
+    p.add_argument("--spacing-fraction", type=number, help="the surface index's spacing, a fraction of L (default 1/32)")
+    p.add_argument("--max-center-boxes", type=positive_int, metavar="N", help="boxes of centers per robot before 'undecided' (default 20000)")
     p.add_argument("--out", metavar="DIR", help="write sweep.csv, sweep.jsonl (resumable) and the map")
     p.set_defaults(func="studies.cmd_sweep")
 

@@ -1,8 +1,6 @@
 """`rprsym workspace`, `sweep`, `reproduce` and `derive`: the workspace side, design sweeps, the whole
 report, and the derivations' checks."""
 
-import dataclasses
-
 import numpy as np
 
 from ..core.checks import require
@@ -51,9 +49,9 @@ def cmd_sweep(args):
     if len(params) != len(args.param):
         raise UsageError("a parameter is given twice")
     base = robot_of(args).manipulator
-    settings = Settings(margin=args.margin_fraction)
-    if args.tolerance_fraction is not None:
-        settings = dataclasses.replace(settings, tolerance=args.tolerance_fraction)
+    given = {"margin": args.margin_fraction, "tolerance": args.tolerance_fraction, "spacing": args.spacing_fraction,
+             "max_center_boxes": args.max_center_boxes, "joint_range": tuple(args.range_fraction) if args.range_fraction else None}
+    settings = Settings(**{k: v for k, v in given.items() if v is not None})
     design_grid.grid(params)  # its size is checked before the output folder and the work
     if args.out is not None:
         check_out_dir(args.out)

@@ -134,17 +134,17 @@ def objective(robot, method, resolution, weights=None, bounds=None):
     return f
 
 
-def _finish(robot, start, center, weights, margin, optimizer, shape, optimality, limit=np.inf, d=None):
+def _finish(robot, start, center, weights, margin, optimizer, shape, optimality, limit=np.inf, d=None, spacing=None):
     """The certified Distance (d if given), the box after the margin (its half-width at most `limit`
     before the margin: the range's faces for a cube that must lie inside) and its certificate, the
-    active contacts."""
-    d = d or exact_distance(robot, center, weights=weights)
+    active contacts (from the surface index of `spacing`, the one the optimizer used)."""
+    d = d or exact_distance(robot, center, weights=weights, spacing=spacing)
     size = min(d.distance, limit)
     if margin >= size:
         raise InvalidCubeError(f"margin s = {margin} must be smaller than the distance d = {size:.6g}")
     half_widths = (size - margin) * np.asarray(weights)
     cert = certify_box(robot, center, half_widths)
-    active = tuple(k for k in nearby_contacts(robot, center, weights=weights) if k.distance <= d.distance * (1 + ascent.ACTIVE))
+    active = tuple(k for k in nearby_contacts(robot, center, weights=weights, spacing=spacing) if k.distance <= d.distance * (1 + ascent.ACTIVE))
     return SafeBox(box_status(cert.status, optimality.status), tuple(map(float, start)), tuple(map(float, center)), d,
                    tuple(map(float, half_widths)), margin, joint_limits(center, half_widths), cert, optimizer, shape, optimality, active)
 
@@ -226,7 +226,7 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
     optimality = Optimality(o.status, o.upper_bound, o.gap, o.center_boxes, bounds=o.bounds)
     b = np.array(o.bounds)
     limit = float(np.min(np.minimum(np.array(o.center) - b[:, 0], b[:, 1] - np.array(o.center)))) if inside else np.inf
-    return _finish(robot, c0, o.center, w, margin, optimizer, "cube", optimality, limit, o.distance)
+    return _finish(robot, c0, o.center, w, margin, optimizer, "cube", optimality, limit, o.distance, spacing)
 
 
 def optimize_box(robot, start, *, margin=None, bounds=None):

@@ -21,6 +21,7 @@ from ..core.checks import count, positive
 from ..core.errors import InvalidSweepError, RprsymError
 from ..cubes.boxes import optimize_cube
 from ..model.geometry import LENGTH_FIELDS, Manipulator
+from ..model.robot import JOINT_RANGE, SEARCH_REACH
 from ..version import __version__
 from .grid import PARAMETERS, geometry
 
@@ -35,15 +36,21 @@ class Settings:
 
     margin, tolerance, spacing : fractions of each geometry's length scale L (for the paper's
     robot, L = 20.84: margin 0.104, tolerance 0.021, index spacing 0.65); max_center_boxes : the
-    certified search's boxes of centers per geometry.
+    certified search's boxes of centers per geometry; joint_range : (lo, hi), every leg's stroke as
+    fractions of L (rprsym.model.robot.JOINT_RANGE by default).
     """
 
     margin: float = 0.005  # security value s of Eq. (9)
     tolerance: float = 1e-3  # the gap each geometry's certified search proves
     spacing: float = 1 / 32  # the surface index's spacing: coarser than a single robot's, cheaper to build
     max_center_boxes: int = 20_000
+    joint_range: tuple = JOINT_RANGE
 
     def __post_init__(self):
+        lo, hi = (positive(v, "joint range fraction", InvalidSweepError, high=SEARCH_REACH) for v in self.joint_range)
+        if hi <= lo:
+            raise InvalidSweepError(f"joint range fractions {self.joint_range} must be (lo, hi) with lo < hi")
+        object.__setattr__(self, "joint_range", (lo, hi))
         positive(self.margin, "margin fraction", InvalidSweepError, high=1.0)
         positive(self.tolerance, "tolerance fraction", InvalidSweepError, low=1e-9, high=1.0)
         positive(self.spacing, "index spacing fraction", InvalidSweepError)
@@ -68,7 +75,8 @@ def _evaluate(point, settings, base):
         m = geometry(point, base)
         L = m.scale
         b = optimize_cube(m, None, "global", margin=settings.margin * L, tolerance=settings.tolerance * L,
-                          spacing=settings.spacing * L, max_center_boxes=settings.max_center_boxes)
+                          spacing=settings.spacing * L, max_center_boxes=settings.max_center_boxes,
+                          bounds=[tuple(v * L for v in settings.joint_range)] * 3)
         o = b.optimality
         row.update(status=b.status, reason="", center1=b.center[0], center2=b.center[1], center3=b.center[2],
                    distance=b.distance.distance, upper_bound=o.upper_bound, gap=o.gap, optimality=o.status, half_width=b.half_widths[0],
