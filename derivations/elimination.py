@@ -65,12 +65,17 @@ def slice_part():
     det_a = -8 * m.eq4([px, u2[0], u3[0]], [py, u2[1], u3[1]])  # velocity_model.py's det(A)
     angles = [m.theta1, m.alpha, beta]
     s_alpha = fourier(S, 2)
+    # each alpha-coefficient is a trigonometric polynomial of degree 2 in theta1 too: S = T(theta1)^T M U(alpha)
+    s_2d = [fourier(c, 2, m.theta1) for c in s_alpha]  # s_2d[k][j]: alpha-harmonic k, theta1-harmonic j
     checks = {
         "Eq. (6) for $\\rho_2$ equals $|B_2 - A_2|$ from Eq. (5)": m.identical(u2.dot(u2), rho2_sq, angles),
         "Eq. (6) for $\\rho_3$ equals $|B_3 - A_3|$ from Eq. (5)": m.identical(u3.dot(u3).subs(polar), rho3_sq, angles),
         "the slice function $S = \\rho_2 \\rho_3 \\, \\mathrm{Eq4} = -\\det \\mathbf{A} / (8 \\rho_1)$": m.identical(-8 * m.rho1 * S, det_a, angles),
         "$S$ is a trigonometric polynomial of degree 2 in $\\alpha$ (at most 4 singular $\\alpha$ per $\\theta_1$)": m.identical(
             S, fourier_sum(s_alpha, m.alpha), angles
+        ),
+        "$S$ is a trigonometric polynomial of degree 2 in $\\theta_1$ and in $\\alpha$": m.identical(
+            S, sum(fourier_sum(s_2d[k], m.theta1) * h for k, h in enumerate(harmonics(m.alpha, 2))), angles
         ),
     }
     args = (m.rho1, m.theta1, m.alpha) + m.GEOMETRY
@@ -128,6 +133,16 @@ def slice_part():
             (5,),
         ),
         _codegen.Kernel(
+            "slice_fourier",
+            (m.rho1,) + m.GEOMETRY,
+            [s_2d[k][j] for j in range(5) for k in range(5)],
+            "S(rho1, ., .) as a trigonometric polynomial of degree 2 in theta1 and in alpha.",
+            "M (5 x 5) with S = T(theta1) M U(alpha)^T, T = (1, cos theta1, sin theta1, cos 2 theta1,\n"
+            "sin 2 theta1) and U the same of alpha (length unit^3): row j is theta1's harmonic, column k\n"
+            "alpha's, so M[:, k] holds the theta1-coefficients of slice_alpha_fourier's k-th entry.",
+            (5, 5),
+        ),
+        _codegen.Kernel(
             "slice_alpha_fourier_dtheta1",
             (m.rho1, m.theta1) + m.GEOMETRY,
             [sp.diff(c, m.theta1) for c in s_alpha],
@@ -162,13 +177,13 @@ def linear_position():
     return X, Y, D, linear
 
 
-def fourier(expr, degree):
-    """Fourier coefficients (a0, a1, b1, ..., a_n, b_n), n = degree, of a trig polynomial in alpha.
+def fourier(expr, degree, angle=m.alpha):
+    """Fourier coefficients (a0, a1, b1, ..., a_n, b_n), n = degree, of a trig polynomial in `angle`.
 
     Other angles stay in the coefficients.  Harmonics above `degree` are not returned:
     callers check them with `identical`.
     """
-    poly, ((ca, sa),) = m.trig_to_poly(expr, [m.alpha])
+    poly, ((ca, sa),) = m.trig_to_poly(expr, [angle])
     laurent = sp.expand(poly.subs({ca: (z + 1 / z) / 2, sa: (z - 1 / z) / (2 * sp.I)}) * z**degree)
     c = sp.Poly(laurent, z).all_coeffs()[::-1]  # c[j] multiplies z**(j - degree)
     c = c + [0] * (2 * degree + 1 - len(c))
@@ -176,6 +191,11 @@ def fourier(expr, degree):
     for k in range(1, degree + 1):
         out += [sp.expand(c[degree + k] + c[degree - k]), sp.expand(sp.I * (c[degree + k] - c[degree - k]))]
     return out
+
+
+def harmonics(angle, degree):
+    """(1, cos angle, sin angle, ..., cos(degree angle), sin(degree angle))."""
+    return [sp.Integer(1)] + [f(k * angle) for k in range(1, degree + 1) for f in (sp.cos, sp.sin)]
 
 
 def fourier_sum(coeffs, angle):

@@ -24,6 +24,7 @@ slice_leg_lengths_squared      Eq. (6) squared (no square roots: safe on balls n
 slice_leg_lengths_jacobian     d(rho2, rho3)/d(rho1, theta1, alpha)
 slice_alpha_fourier            S as a trigonometric polynomial of degree 2 in alpha
 slice_alpha_fourier_dtheta1    its theta1-derivative
+slice_fourier                  S as a trigonometric polynomial of degree 2 in theta1 and alpha (5 x 5)
 dk_fourier_matrix              direct kinematics: P(alpha) as a 7 x 10 matrix (RHO_MONOMIALS)
 platform_position              B1 = (X/D, Y/D) at a root of P
 singularity_conic              det(A) as a conic in (x, y) at fixed alpha
@@ -43,6 +44,7 @@ from ._generated.pose import constraint_residuals, det_a, det_a_gradient, jacobi
 from ._generated.slice import (
     slice_alpha_fourier,
     slice_alpha_fourier_dtheta1,
+    slice_fourier,
     slice_function,
     slice_function_gradient,
     slice_leg_lengths,
@@ -91,6 +93,7 @@ __all__ = [
     "singularity_conic",
     "slice_alpha_fourier",
     "slice_alpha_fourier_dtheta1",
+    "slice_fourier",
     "slice_function",
     "slice_function_gradient",
     "slice_leg_lengths",
