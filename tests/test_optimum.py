@@ -18,7 +18,7 @@ from rprsym.cubes import ascent, boxes, optimum
 from rprsym.distance import contacts, index
 from rprsym.distance.certificates import certify_box
 from rprsym.distance.exact import exact_distance
-from rprsym.kinematics.reachability import unreachable
+from rprsym.kinematics.verified import unreachable
 from rprsym.model.paper import PAPER
 
 from conftest import PAPER_ROBOT, ROOT, manipulators

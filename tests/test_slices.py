@@ -1,6 +1,7 @@
 """Slices: vertices on the curve, traced points are DK double roots, completeness against brute force,
 cusps are DK triple roots, mode regions; and the surface mesh."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -14,7 +15,7 @@ from rprsym.cli.main import main
 from rprsym.core.angles import wrap
 from rprsym.core.errors import InvalidOutputError, InvalidSliceError, InvalidSurfaceError
 from rprsym.kinematics import trigpoly
-from rprsym.singular import surface, tracer
+from rprsym.singular import completeness, surface, tracer
 from rprsym.singular.regions import mode_regions
 from rprsym.singular.sampling import grid_sample
 from rprsym.singular.tracer import slice_residuals, trace_slice
@@ -103,13 +104,50 @@ def test_random_slices_are_complete(m, fraction):
     assert_complete(m, rho1, trace_slice(m, rho1))
 
 
-@pytest.mark.xfail(strict=True, reason="known limitation: with a platform 4.5x the base the tracer returns 3 small "
-                   "branches (80 vertices, 2 turning points) of a curve whose brute-force sample spans rho2 in [31, 46], "
-                   "rho3 in [7, 69]; cause not yet found")
 def test_a_platform_much_larger_than_the_base():
+    """Once a known limitation (the sweep returned 3 small pieces of a curve spanning rho2 in [31, 46],
+    rho3 in [7, 69]): the completeness proof names the theta1 ranges the sweep missed, the tracer traces
+    them again, and the slice is proved complete and matches the brute-force sample."""
     m = Manipulator(a2x=3.0, a3x=0.0, a3y=5.0, d1=4.5, d2=22.079191886210946, d3=26.0, name="large platform")
     rho1 = 1.46875 * m.scale
-    assert_complete(m, rho1, trace_slice(m, rho1))
+    s = trace_slice(m, rho1)
+    assert s.status == "complete"
+    assert_complete(m, rho1, s)
+
+
+def test_paper_slice_is_proved_complete(paper_slice):
+    proof = paper_slice.completeness
+    assert proof.status == "complete" and not proof.missed and proof.undecided_area == 0
+    assert {c.reason for c in proof.cells} == {"excluded", "strand"}
+    # the tree's tokens: one per node, its leaves in the order of the cells
+    assert [t for t in proof.tree if t in "ESU"] == [{"excluded": "E", "strand": "S"}[c.reason] for c in proof.cells]
+    assert proof.tree.count("T") + proof.tree.count("A") == len(proof.cells) - 1
+
+
+def test_a_slice_missing_a_piece_is_not_proved(paper_slice):
+    """Tampering: the proof of a slice with a fifth of a branch cut out (its chord jumps across the
+    gap) or with a branch left out must fail and name where."""
+    b = paper_slice.branches[0]
+    n = len(b.configs)
+    for start in (0, n // 3, 2 * n // 3):
+        keep = np.r_[0:start, start + n // 5:n]
+        cut = dataclasses.replace(b, configs=b.configs[keep], points=b.points[keep])
+        tampered = dataclasses.replace(paper_slice, branches=(cut, *paper_slice.branches[1:]))
+        proof = completeness.prove(Robot(paper_slice.manipulator), tampered)
+        assert proof.status == "undecided" and proof.missed
+    proof = completeness.prove(Robot(paper_slice.manipulator), dataclasses.replace(paper_slice, branches=paper_slice.branches[1:]))
+    assert proof.status == "undecided"
+
+
+def test_a_branch_moved_off_the_curve_is_not_proved(paper_slice):
+    """Tampering: a branch shifted by 0.3 rad in alpha (its vertices and chords no longer meet the arcs;
+    a small shift is repaired, not rejected: the prover inserts the zeros it finds where a chord
+    crosses a strand cell)."""
+    b = paper_slice.branches[0]
+    moved = dataclasses.replace(b, configs=b.configs + [0.0, 0.3])
+    tampered = dataclasses.replace(paper_slice, branches=(moved, *paper_slice.branches[1:]))
+    proof = completeness.prove(Robot(paper_slice.manipulator), tampered)
+    assert proof.status == "undecided" and proof.missed
 
 
 def test_cusps_are_triple_roots(paper_slice):

@@ -23,7 +23,7 @@ def slice_samples(robot, k, resolution):
     """Points (n, 3) and configs (n, 3) of the traced slice rho1 = k x resolution, resampled every `resolution`."""
     rho1 = k * resolution
     pts, cfg = [], []
-    for b in trace_slice(robot, rho1).branches:
+    for b in trace_slice(robot, rho1, prove=False).branches:
         p = np.vstack([b.points, b.points[:1]])
         c = np.vstack([b.configs, b.configs[:1]])
         arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))])

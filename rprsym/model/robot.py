@@ -212,6 +212,14 @@ class Robot:
         """Forget every cached value."""
         self._caches.clear()
 
+    @property
+    def balls(self):
+        """The kernels bound to the exact geometry in ball arithmetic (rprsym.model.balls.BallKernels):
+        what every proof evaluates, on the robot as given."""
+        from .balls import BallKernels
+
+        return self.cached("balls", None, lambda: BallKernels(self.manipulator))
+
     # --- direct kinematics data --------------------------------------------------------------
 
     @property

@@ -2,7 +2,8 @@
 
 They are where the image velocity J T (T the tangent of the curve on the torus, J = d(rho2, rho3)/
 d(theta1, alpha)) vanishes and reverses: sign changes of J T . J T_previous along the traced
-curve, located by the Illinois method on the projected segment.
+curve, located by the Illinois method on the projected segment; each is then proved a triple root by
+a Krawczyk test (rprsym.kinematics.verified.cusp_box).
 """
 
 import dataclasses
@@ -11,6 +12,7 @@ import numpy as np
 
 from ..core.angles import wrap
 from ..kinematics import trigpoly
+from ..kinematics.verified import cusp_box
 
 # A sign flip of the image velocity within this distance (relative to the robot) of
 # rho2 = 0 or rho3 = 0 is the fold of rho_i = |u_i| through u_i = 0, not a cusp.
@@ -22,7 +24,8 @@ class Cusp:
     """A cusp of a slice: joint vector, configuration and the DK triple-root residuals.
 
     rho : (rho1, rho2, rho3); theta1, alpha : configuration (radians); pose : (x, y, alpha)
-    of B1; triple_root : |P|, |P'|, |P''| at alpha over the DK coefficient scale.
+    of B1; triple_root : |P|, |P'|, |P''| at alpha over the DK coefficient scale; box : the
+    rprsym.kinematics.verified.CuspBox in which a triple root is proved to lie (None: not proved).
     """
 
     rho: tuple
@@ -30,6 +33,7 @@ class Cusp:
     alpha: float
     pose: tuple
     triple_root: tuple
+    box: object = None
 
 
 def image_velocity(f, theta1, alpha):
@@ -88,4 +92,4 @@ def cusp_record(f, theta1, alpha):
     scale = trigpoly.coefficient_scale(coeffs)
     pose = tuple(map(float, f.robot.pose_of(config)))
     residual = tuple(float(abs(trigpoly.evaluate(coeffs, pose[2], k)) / scale) for k in range(3))
-    return Cusp(rho, float(wrap(theta1)), pose[2], pose, residual)
+    return Cusp(rho, float(wrap(theta1)), pose[2], pose, residual, cusp_box(f.robot, f.rho1, pose[2], rho[1], rho[2]))

@@ -22,7 +22,14 @@ found exactly (rprsym.singular.function).  The tracer is a sweep in theta1:
    S = 0 (Robot.project).
 5. Cusps (three assembly modes coalesce, a triple root of the DK polynomial) are
    where the image velocity J T (T the tangent of the curve, J = d(rho2, rho3)/
-   d(theta1, alpha)) vanishes and reverses: sign changes of J T . J T_previous.
+   d(theta1, alpha)) vanishes and reverses: sign changes of J T . J T_previous; each is
+   proved a triple root (rprsym.singular.cusps).
+6. The slice is then proved complete (rprsym.singular.completeness): a cover of the torus in
+   ball arithmetic shows that every singular configuration lies on an arc that a traced vertex
+   lies on.  Where it is not -- the sweep's samples stepped over a narrow feature -- the theta1
+   ranges it names are sampled densely (MISSED_SAMPLES), the whole circle four times more
+   densely than before, and the slice traced again, up to RETRACES times; a slice whose proof still fails is returned "undecided", with the proof's
+   undecided area and missed ranges.
 
 Units: lengths in the robot's unit, angles in radians.  Traced slices are kept by the
 robot (`Robot.cached`): tracing the same slice of the same Robot twice costs nothing, and
@@ -38,6 +45,7 @@ from ..core.checks import REACH, number
 from ..core.errors import InvalidSliceError
 from ..model.geometry import Manipulator
 from ..model.robot import Robot
+from . import completeness
 from .cusps import cusp_record, find_cusps
 from .function import SliceFunction
 from .turning import critical_thetas, turning_points
@@ -47,6 +55,9 @@ SAMPLES = 360  # initial theta1 samples over the circle
 # (about 1e-3 for the paper's robot, L = 20.84).
 CHORD_RTOL = 5e-5
 RESIDUAL_RTOL = 1e-10  # |S| / (coefficient scale of S) on every vertex
+RETRACES = 4  # traces again after a completeness proof names what the sweep missed
+MISSED_SAMPLES = 256  # theta1 samples added across each missed range (widened by MISSED_PAD rad each side)
+MISSED_PAD = 0.02
 
 
 @dataclasses.dataclass(frozen=True)
@@ -69,7 +80,8 @@ class Slice:
     """All singular curves of the slice rho1 = const of a manipulator.
 
     branches : tuple of Branch; cusps : tuple of Cusp; turning_points : (k, 2) array of
-    (theta1, alpha) where the curve folds back in theta1.
+    (theta1, alpha) where the curve folds back in theta1; completeness : the
+    rprsym.singular.completeness.Completeness proof (its status "complete" or "undecided").
     """
 
     manipulator: Manipulator
@@ -77,6 +89,12 @@ class Slice:
     branches: tuple
     cusps: tuple
     turning_points: np.ndarray
+    completeness: object = None
+
+    @property
+    def status(self):
+        """"complete" (proved: no singular configuration of the slice escapes the branches) or "undecided"."""
+        return self.completeness.status if self.completeness is not None else "undecided"
 
     @property
     def points(self):
@@ -216,32 +234,69 @@ def refine(f, curve):
     return curve
 
 
-def trace_slice(robot, rho1):
-    """All singular curves of the slice rho1 = const, their turning points and cusps.
+def trace_slice(robot, rho1, prove=True):
+    """All singular curves of the slice rho1 = const, their turning points and cusps, proved complete.
 
     Parameters
     ----------
     robot : Robot or Manipulator
     rho1 : float
         Length of leg 1, > 0.
+    prove : bool
+        Prove the slice complete (and trace again where the proof names what the sweep missed).
+        False returns the sweep's slice unproved (its status "undecided", unless a proved one is
+        kept already): for the surface index and the sampled surface, whose points are verified or
+        bounded one by one, and which trace hundreds of slices.
 
     Returns
     -------
     Slice
         branches: closed polylines in (rho2, rho3) (and their (theta1, alpha)), every
-        vertex on S = 0 to RESIDUAL_RTOL and chords within CHORD_RTOL x L; cusps.
+        vertex on S = 0 to RESIDUAL_RTOL and chords within CHORD_RTOL x L; cusps, each proved;
+        the completeness proof (status "complete", or "undecided" with what it could not show).
         Kept by the robot: the same Robot returns the same (read-only) Slice again.
     """
     robot = Robot.of(robot)
     rho1 = check_rho1(rho1, robot)
-    return robot.cached("slice", rho1, lambda: traced(robot, rho1))
+    if prove or robot.is_cached("slice", rho1):
+        return robot.cached("slice", rho1, lambda: complete(robot, rho1))
+    return robot.cached("traced slice", rho1, lambda: traced(robot, rho1))
 
 
-def traced(robot, rho1):
-    """The Slice of rho1 computed afresh (trace_slice keeps it in the robot)."""
+def complete(robot, rho1):
+    """The slice traced, proved complete, and traced again with denser samples where the proof names
+    a missed range (see the module docstring)."""
+    extra = np.zeros(0)
+    for attempt in range(RETRACES + 1):
+        s = traced(robot, rho1, extra)
+        proof = completeness.prove(robot, s)
+        if proof.status == "complete" or not proof.missed:
+            break
+        # where the proof says, densely; and everywhere, four times denser each time (a feature the
+        # sweep stepped over may spoil tracks far from it)
+        dense = [wrap(np.linspace(lo - MISSED_PAD, hi + MISSED_PAD, MISSED_SAMPLES)) for lo, hi in merged(proof.missed)]
+        extra = np.concatenate([extra, np.linspace(-np.pi, np.pi, SAMPLES * 4 ** (attempt + 1), endpoint=False), *dense])
+    f = SliceFunction(robot, rho1)
+    branches = tuple(Branch(np.unwrap(c, axis=0), f.image(c[:, 0], c[:, 1])) for c in proof.branches)
+    return dataclasses.replace(s, branches=branches, completeness=proof)
+
+
+def merged(ranges):
+    """Overlapping (lo, hi) ranges of theta1 merged (each lo in [-pi, pi), hi >= lo)."""
+    out = []
+    for lo, hi in sorted(ranges):
+        if out and lo <= out[-1][1] + MISSED_PAD:
+            out[-1] = (out[-1][0], max(out[-1][1], hi))
+        else:
+            out.append((lo, hi))
+    return out
+
+
+def traced(robot, rho1, extra=()):
+    """The Slice of rho1 traced afresh, not yet proved complete; `extra`: more theta1 samples."""
     f = SliceFunction(robot, rho1)
     theta = np.linspace(-np.pi, np.pi, SAMPLES, endpoint=False)
-    extra = critical_thetas(f, theta)
+    extra = np.concatenate([critical_thetas(f, theta), wrap(np.asarray(extra, dtype=float))])
     theta = np.unique(np.concatenate([theta, extra])) if extra.size else theta
     counts = np.array([len(r) for r in f.roots(theta)])
     turning = turning_points(f, theta, counts)
