@@ -7,7 +7,7 @@ U(c) + r, for any rigorous upper bound U(c) >= d(c):
 - the distance to a verified singular point: the nearest point of the surface index
   (rprsym.distance.index, verified in ball arithmetic), or the witness of the exact distance at c
   once it is verified the same way (rprsym.distance.index.verify);
-- 0 when c provably has no assembly mode (rprsym.kinematics.reachability.unreachable): every reachable center of
+- 0 when c provably has no assembly mode (rprsym.kinematics.verified.unreachable): every reachable center of
   B is then within r of c, and the segment between them crosses the boundary of the reachable
   joint space, which is singular, so the bound of B is r.
 
@@ -28,6 +28,7 @@ import heapq
 
 import numpy as np
 
+from ..core.bounds import down, up
 from ..core.checks import count
 from ..core.errors import InvalidCubeError, InvalidSearchError
 from ..distance import index
@@ -36,7 +37,7 @@ from ..distance.chebyshev import check_center
 from ..distance.contacts import follow, nearby_contacts
 from ..distance.exact import CERTIFY_GAP, exact_distance
 from ..kinematics.direct import direct_kinematics, direct_kinematics_batch
-from ..kinematics.reachability import unreachable
+from ..kinematics.verified import unreachable
 from ..model.robot import Robot
 from . import ascent
 
@@ -52,9 +53,10 @@ class Optimum:
     """The result of the certified search for the largest cube.
 
     center : the best center found; distance : the exact, certified Distance there; lower_bound :
-    the proved lower bound of the largest cube's half-width over the range (the certified cube:
-    d - CERTIFY_GAP x L, or with `inside` the smaller distance to the range's faces); upper_bound :
-    the proved upper bound; gap : upper_bound - lower_bound; status : "certified" (gap <= tolerance)
+    the proved lower bound of the largest cube's half-width over the range (the distance's proved
+    lower bound, its certified cube, or with `inside` the smaller distance to the range's faces,
+    rounded down); upper_bound : the proved upper bound (every operation rounded up); gap :
+    upper_bound - lower_bound, rounded up; status : "certified" (gap <= tolerance)
     or "undecided" (the budget ran out, or the lower bound could not be certified); center_boxes :
     boxes of centers examined; exact_distances : exact distances computed; ascents : local ascents
     run; contacts : the
@@ -86,11 +88,12 @@ class _Search:
         self.lower, self.best = 0.0, None
         self.exact = self.ascents = 0
 
-    def faces(self, c):
-        """The distance from centers (n, 3) to the range's faces (inf unless `inside`)."""
+    def faces(self, c, rounding=up):
+        """The distance from centers (n, 3) to the range's faces (inf unless `inside`), each
+        subtraction rounded by `rounding` (up: for upper bounds; down: for the proved lower bound)."""
         if not self.inside:
             return np.full(len(c), np.inf)
-        return np.min(np.minimum(c - self.range[:, 0], self.range[:, 1] - c), axis=1)
+        return np.min(np.minimum(rounding(c - self.range[:, 0]), rounding(self.range[:, 1] - c)), axis=1)
 
     def in_range(self, c):
         return np.all((c >= self.range[:, 0]) & (c <= self.range[:, 1]), axis=1)
@@ -107,9 +110,7 @@ class _Search:
             rows = np.arange(len(c))
             k = np.argmin(followed, axis=1)
             landed = rows[np.isfinite(followed[rows, k])]
-            ok, slack = index.verify(self.robot, configs[landed, k[landed]])
-            good = landed[ok]
-            upper[good] = np.minimum(upper[good], followed[good, k[good]] + index.SLACK_FACTOR * slack[ok])
+            upper[landed] = np.minimum(upper[landed], index.witness_upper(self.robot, configs[landed, k[landed]], c[landed]))
             for i, j in zip(*np.nonzero(np.isfinite(followed))):
                 q = self.robot.joints_of(configs[i, j])
                 kept[i].append(dataclasses.replace(contacts[j], distance=float(followed[i, j]), witness=tuple(map(float, q)),
@@ -129,8 +130,7 @@ class _Search:
         found = nearby_contacts(self.robot, c, spacing=self.spacing, known=kept)
         kept[:] = found
         faces = float(self.faces(c[None])[0])
-        ok, slack = index.verify(self.robot, [found[0].config])
-        bound = found[0].distance + index.SLACK_FACTOR * float(slack[0]) if ok[0] else np.inf
+        bound = index.witness_upper(self.robot, [found[0].config], [c])[0]
         return min(found[0].distance, faces), min(bound, faces)
 
     def improve(self, c, first=False):
@@ -150,14 +150,14 @@ class _Search:
             self.lower, self.best = half, a
 
     def prove(self):
-        """The proved lower bound at the best center: (lower, its certified Distance).  The exact
-        distance there is certified (its cube of half-width d - CERTIFY_GAP x L is free); failing
-        that, the cube a tolerance smaller; failing that too, 0."""
+        """The proved lower bound at the best center: (lower, its Distance).  The exact distance's
+        proved lower bound there (its certified cube), capped by the faces (rounded down); failing
+        a certified distance, the cube a tolerance smaller certified on its own; failing that, 0."""
         a = self.best
         d = exact_distance(self.robot, a.center, spacing=self.spacing)
-        limit = float(self.faces(np.array([a.center]))[0])
-        if d.status == "certified":
-            return min(d.distance, limit) - CERTIFY_GAP * self.L, d
+        limit = float(self.faces(np.array([a.center]), rounding=down)[0])
+        if d.lower > 0:
+            return min(d.lower, limit), d
         half = min(d.distance, limit) - self.tolerance
         cert = certify_box(self.robot, a.center, [half] * 3) if half > 0 and np.all(np.array(a.center) - half > 0) else None
         return (half if cert is not None and cert.status == "certified" else 0.0), d
@@ -179,8 +179,18 @@ def reachable_start(robot, bounds, samples=9):
 
 
 def _children(c, r):
+    """The eight boxes (centers (8, 3), half-width) covering the box c +/- r: the float centers
+    c +/- r/2 are rounded, so the half-width is r/2 plus the largest ulp of a child's coordinate,
+    rounded up (r/2 itself is exact)."""
     offsets = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], dtype=float)
-    return c + offsets * (r / 2), r / 2
+    centers = c + offsets * (r / 2)
+    return centers, float(up(r / 2 + np.max(np.spacing(np.abs(centers)))))
+
+
+def _meets(centers, r, b):
+    """Boxes centers (n, 3) +/- r that may meet the range b (3, 2): a box is dropped only when
+    one of its exact faces lies beyond the range (each bound rounded towards the range)."""
+    return np.all(down(centers - r) <= b[:, 1], axis=1) & np.all(up(centers + r) >= b[:, 0], axis=1)
 
 
 def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None, max_center_boxes=BUDGET, spacing=None, progress=False):
@@ -227,8 +237,8 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
     if search.best is None:
         raise InvalidCubeError(f"the ascent from {c0.tolist()} found no cube inside the joint range")
     index.build(robot, tuple(b[0]), spacing, progress=progress)  # on every core; tiles beyond are built when first needed
-    half = float(np.max(b[:, 1] - b[:, 0])) / 2
     root = (b[:, 0] + b[:, 1]) / 2
+    half = float(np.max(np.maximum(up(b[:, 1] - root), up(root - b[:, 0]))))  # the root box holds the range
     heap, set_aside, examined, order = [], 0.0, 0, 0
     bar = tqdm(total=budget, desc="largest cube", unit="box", disable=not progress)
 
@@ -247,8 +257,8 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
         searchable = search.in_range(centers) & np.all(centers > 0, axis=1)
         for i, c in enumerate(centers):
             u, found_at = upper[i], discovered
-            if u + r <= search.lower + tolerance:
-                set_aside = max(set_aside, u + r)
+            if up(u + r) <= search.lower + tolerance:
+                set_aside = max(set_aside, up(u + r))
                 continue
             known = min((k.distance for k in kept[i]), default=np.inf)
             stale = r <= discovered * 0.5**REDISCOVER
@@ -257,12 +267,12 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
                 u, found_at = min(u, bound), r
                 if value > search.lower + tolerance:
                     search.improve(c)
-            if u + r <= search.lower + tolerance:
-                set_aside = max(set_aside, u + r)
+            if up(u + r) <= search.lower + tolerance:
+                set_aside = max(set_aside, up(u + r))
                 continue
             reach = min((k.distance for k in kept[i]), default=np.inf) + 2 * r
             order += 1
-            heapq.heappush(heap, (-(u + r), order, tuple(c), r, tuple(k for k in kept[i] if k.distance <= reach), found_at))
+            heapq.heappush(heap, (-float(up(u + r)), order, tuple(c), r, tuple(k for k in kept[i] if k.distance <= reach), found_at))
 
     push(root[None], half, [], np.inf)
     while heap and examined < budget:
@@ -271,12 +281,12 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
             break
         heapq.heappop(heap)
         centers, rc = _children(np.array(c), r)
-        meets = np.all(centers - rc < b[:, 1], axis=1) & np.all(centers + rc > b[:, 0], axis=1)
+        meets = _meets(centers, rc, b)
         push(centers[meets], rc, list(contacts), discovered)
     bar.close()
     lower, d = search.prove()
     upper = max(lower, set_aside, max((-h[0] for h in heap), default=0.0))
-    gap = upper - lower
+    gap = float(up(upper - lower))
     status = "certified" if gap <= tolerance else "undecided"
     a = search.best
     return Optimum(a.center, d, float(lower), float(upper), float(gap), status, examined, search.exact, search.ascents, a.contacts,

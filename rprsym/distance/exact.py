@@ -10,6 +10,7 @@ the paper's robot) and its witness is a singular configuration at distance d.
 
 import numpy as np
 
+from ..core.bounds import down
 from ..core.checks import count
 from ..core.errors import InvalidCubeError
 from ..model.robot import Robot
@@ -50,26 +51,30 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
     max_rounds = count(max_rounds, "max_rounds", 1, MAX_ROUNDS, InvalidCubeError)
     best = nearby_contacts(robot, c, weights=w, spacing=spacing)[0]
     best = (best.distance, np.array(best.witness), np.array(best.config))
-    status = "uncertified"
+    status, lower = "uncertified", 0.0
     for _ in range(max_rounds if certify else 0):
         half = (best[0] - CERTIFY_GAP * robot.length_scale) * w
         if best[0] <= CERTIFY_GAP * robot.length_scale:
             # on (or within the gap of) the surface: 0 <= d <= the witness's distance < the gap, which
             # proves d to the gap once the witness is a true singular point
-            ok, _ = index.verify(robot, [best[2]])
-            status = "certified" if ok[0] else "undecided"
+            status = "certified"
             break
         if np.any(c - half <= 0):
             break
         cert = certify_box(robot, c, half)
         status = cert.status
+        if status == "certified":  # the float box c +/- half is free: d >= min half_i / w_i
+            lower = float(np.min(down(half / w)))
         if status != "refuted":
             break
         # a singular point inside the box: refine from it
         contact = local_contact(robot, c, robot.config_of(cert.witness_pose), w)
         witness = (float(np.max(np.abs(np.array(cert.witness) - c) / w)), np.array(cert.witness), robot.config_of(cert.witness_pose))
         best = min(witness, (contact.distance, np.array(contact.witness), np.array(contact.config)), key=lambda b: b[0])
-    return record(robot, c, w, *best, "exact", status)
+    upper = index.witness_upper(robot, [best[2]], [c], w)[0] if status == "certified" else np.inf
+    if not np.isfinite(upper):
+        status = "undecided" if status == "certified" else status  # the witness is not proved singular
+    return record(robot, c, w, *best, "exact", status, (lower, upper))
 
 
 def distance(robot, center, method="exact", *, weights=None, resolution=None, certify=True):

@@ -1,16 +1,19 @@
 """The surface index: verified singular points of the joint space in k-d trees (Chebyshev norm).
 
 The singularity surface Sigma (the joint vectors with a singular assembly mode) is sampled by
-traced slices every `spacing` in rho1 (rprsym.singular.tracer.trace_slice), their curves resampled every
+traced slices every `spacing` in rho1 (rprsym.singular.tracer.trace_slice, not proved complete:
+the index traces hundreds of slices, and its bounds need no completeness, only verified points;
+a branch the sweep misses only costs seeds), their curves resampled every
 `spacing` in (rho2, rho3) and projected back onto S = 0 (Robot.project).  Every point is then
 *verified* in ball arithmetic: S(rho1, ., .) takes opposite certain signs at the two ends of a
 tiny segment across the point, so a true zero of S -- a singular configuration -- lies on the
 segment, and the enclosure of its leg lengths bounds how far that singular joint vector is from
-the stored one (`slack`, about 1e-9 L).  Points that fail (near a critical point of S or a leg of
+the stored one (`slack`, about 1e-9 L, rounded up).  Points that fail (near a critical point of S or a leg of
 length 0) are dropped.
 
-So for any joint vector c, the Chebyshev distance to the nearest index point plus the slack is a
-rigorous upper bound of the distance d(c) from c to Sigma, whatever the index misses; and the
+So for any joint vector c, the Chebyshev distance to the nearest index point plus the slack, each
+operation rounded up, is a rigorous upper bound of the distance d(c) from c to Sigma, whatever the
+index misses; and the
 nearest points are the seeds of the exact distance (rprsym.distance).
 
 The points of a band of rho1 (TILE slices) form a tile: a scipy cKDTree with p = inf.  Tiles are
@@ -26,6 +29,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..core import threads
+from ..core.bounds import chebyshev_upper, interval, up, upper
 from ..model.robot import Robot
 from ..singular.tracer import trace_slice
 
@@ -33,7 +37,6 @@ SPACING = 1 / 64  # slice spacing and point spacing along the curves, a fraction
 SPACING_RANGE = (1 / 256, 1 / 4)  # the spacings supported: a tile's cost grows as the inverse square
 TILE = 16  # slices per tile
 CROSSING = 1e-8  # half-length (rad) of the segment across a point whose end signs prove a zero
-SLACK_FACTOR = 2.0  # the slack stored is this times the largest verified distance (rounding of the bound itself)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -69,10 +72,12 @@ def _resampled(robot, s, spacing):
 def verify(robot, configs):
     """Ball-arithmetic proof that each configuration is within a small distance of a singular one.
 
-    Returns (ok (n,) bool, slack (n,)): where ok, S has opposite certain signs at the ends of the
-    segment configs +- CROSSING n (n the unit (theta1, alpha)-gradient of S, rho1 fixed), so a
-    singular configuration lies on it, and its joint vector is within slack (Chebyshev) of the
-    joint vector of the configuration.
+    Returns (ok (n,) bool, slack (n,)): where ok, S (of the robot as given: its geometry in balls)
+    has opposite certain signs at the two float ends of the segment configs +- CROSSING n (n the unit
+    (theta1, alpha)-gradient of S, rho1 fixed), so a singular configuration lies on that segment,
+    and slack is a float bound (rounded up) of the Chebyshev distance from its joint vector to the
+    stored one, `robot.joints_of(configs)`: the enclosure of the leg lengths over the segment's box
+    minus the stored ones.
     """
     from flint import arb
 
@@ -80,46 +85,55 @@ def verify(robot, configs):
     z = np.asarray(configs, dtype=float).reshape(-1, 3)
     if not len(z):
         return np.zeros(0, dtype=bool), np.zeros(0)
+    balls = robot.balls
     g = robot.kernels.slice_function_gradient(*z.T)[:, 1:]
     norm = np.hypot(*g.T)
     n = g / np.where(norm > 0, norm, 1.0)[:, None]
-    lo = z.copy()
-    hi = z.copy()
+    lo, hi = z.copy(), z.copy()
     lo[:, 1:] -= CROSSING * n
     hi[:, 1:] += CROSSING * n
-
-    def points(a):
-        return [np.array([arb(float(v)) for v in a[:, j]], dtype=object) for j in range(3)]
-
-    s_lo, s_hi = robot.kernels.slice_function(*points(lo)), robot.kernels.slice_function(*points(hi))
-    sign = np.array([(a > 0 and b < 0) or (a < 0 and b > 0) for a, b in zip(s_lo, s_hi)], dtype=bool)
-    box_lo, box_hi = np.minimum(lo, hi), np.maximum(lo, hi)
-    balls = [np.array([arb(0.5 * (u + v), 0.5 * (v - u) * (1 + 1e-12) + 1e-300) for u, v in zip(box_lo[:, j], box_hi[:, j])], dtype=object)
-             for j in range(3)]
-    squared = robot.kernels.slice_leg_lengths_squared(*balls)
     joints = robot.joints_of(z)
     slack = np.full(len(z), np.inf)
-    for i in np.flatnonzero(sign & (norm > 0)):
-        widths = []
-        for k in range(2):
-            b = squared[i, k]
-            if not b > 0:
-                break
-            r = b.sqrt()
-            widths.append(abs(float(r.mid()) - joints[i, k + 1]) + float(r.rad()))
-        else:
-            slack[i] = max(widths)
+    for i in np.flatnonzero(norm > 0):
+        rho1 = arb(float(z[i, 0]))
+        s_lo = balls.slice_function(rho1, arb(float(lo[i, 1])), arb(float(lo[i, 2])))
+        s_hi = balls.slice_function(rho1, arb(float(hi[i, 1])), arb(float(hi[i, 2])))
+        if not ((s_lo > 0 and s_hi < 0) or (s_lo < 0 and s_hi > 0)):
+            continue
+        box = (interval(lo[i, 1], hi[i, 1]), interval(lo[i, 2], hi[i, 2]))
+        squared = np.asarray(balls.slice_leg_lengths_squared(rho1, *box)).ravel()
+        if not all(b > 0 for b in squared):
+            continue  # a leg through 0 on the segment: rho = |u| is not smooth there
+        slack[i] = max(upper(abs(b.sqrt() - arb(float(q)))) for b, q in zip(squared, joints[i, 1:]))
     ok = np.isfinite(slack)
     return ok, np.where(ok, slack, 0.0)
 
 
+def witness_upper(robot, configs, centers, weights=None):
+    """Rigorous upper bounds (n,) of the weighted distances from centers (n, 3) to the singularity
+    surface, from candidate singular configurations (n, 3), one per center: where `verify` proves
+    a singular point within slack of the configuration's joint vector q, max_i |q_i - c_i| / w_i
+    + slack / min w, every operation rounded up; inf where it does not."""
+    robot = Robot.of(robot)
+    z = np.asarray(configs, dtype=float).reshape(-1, 3)
+    c = np.asarray(centers, dtype=float).reshape(-1, 3)
+    w = np.ones(3) if weights is None else np.asarray(weights, dtype=float)
+    bound = np.full(len(z), np.inf)
+    finite = np.all(np.isfinite(z), axis=1)
+    ok, slack = verify(robot, z[finite])
+    rows = np.flatnonzero(finite)[ok]
+    if len(rows):
+        bound[rows] = up(chebyshev_upper(robot.joints_of(z[rows]), c[rows], w) + up(slack[ok] / w.min()))
+    return bound
+
+
 def _tile(robot, k, spacing):
     levels = spacing * np.arange(k * TILE + 1, (k + 1) * TILE + 1)
-    configs = np.concatenate([_resampled(robot, trace_slice(robot, float(r)), spacing) for r in levels])
+    configs = np.concatenate([_resampled(robot, trace_slice(robot, float(r), prove=False), spacing) for r in levels])
     ok, slack = verify(robot, configs)
     configs = configs[ok]
     points = robot.joints_of(configs)
-    bound = SLACK_FACTOR * float(slack[ok].max()) if ok.any() else 0.0
+    bound = float(slack[ok].max()) if ok.any() else 0.0
     tree = cKDTree(points) if len(points) else None
     return Tile((float(k * TILE * spacing), float((k + 1) * TILE * spacing)), points, configs, bound, tree)
 
@@ -173,8 +187,8 @@ def nearest(robot, centers, spacing=None, weights=None):
 
     Returns
     -------
-    upper : (n,) max_i |q_i - c_i| / w_i + slack / min w, an upper bound of the (weighted)
-        distance to the singularity surface (inf where no tile holds a point)
+    upper : (n,) max_i |q_i - c_i| / w_i + slack / min w, every operation rounded up: an upper
+        bound of the (weighted) distance to the singularity surface (inf where no tile holds a point)
     points, configs : (n, 3) the nearest points and their configurations (NaN where none)
     """
     robot = Robot.of(robot)
@@ -206,7 +220,11 @@ def nearest(robot, centers, spacing=None, weights=None):
             d, j = _query(t, c, w)
             better = d < best
             best[better], points[better], configs[better] = d[better], t.points[j[better]], t.configs[j[better]]
-    return best + slack / w.min(), points, configs
+    found = np.isfinite(best)
+    upper_bound = np.full(n, np.inf)
+    if found.any():  # the float distances to the points found, and the slack, added rounded up
+        upper_bound[found] = up(chebyshev_upper(points[found], c[found], w) + up(slack / w.min()))
+    return upper_bound, points, configs
 
 
 def _query(t, centers, w):
