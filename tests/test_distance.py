@@ -11,7 +11,8 @@ from rprsym import Manipulator, Robot, direct_kinematics, leg_lengths
 from rprsym.cli.main import main
 from rprsym.core.errors import InvalidBoxError, InvalidCubeError
 from rprsym.distance.certificates import certify_box
-from rprsym.distance.exact import distance, exact_distance
+from rprsym.distance import index
+from rprsym.distance.exact import CERTIFY_GAP, distance, exact_distance
 from rprsym.distance.sampled import sampled_distance
 from rprsym.kinematics import trigpoly
 from rprsym.model.paper import PAPER
@@ -35,6 +36,13 @@ def assert_exact(m, center, d):
     dense sampling of the surface around the witness finds nothing closer."""
     robot = Robot.of(m)
     c = np.array(center)
+    L = robot.length_scale
+    # the proved bounds: the lower one's cube certifies again; a cube 1e-9 L past the upper one holds
+    # the verified singular point, so no certificate may pass it.  Their width: the certified gap and
+    # the witness's slack (its crossing segment, +- CROSSING rad, moves the legs by a few CROSSING L)
+    assert d.lower <= d.distance <= d.upper and d.upper - d.lower <= (CERTIFY_GAP + 4 * index.CROSSING) * L
+    assert certify_box(robot, c, [d.lower] * 3).status == "certified"
+    assert certify_box(robot, c, [d.upper + 1e-9 * L] * 3).status != "certified"
     assert certify_box(robot, c, [d.distance * (1 - 1e-4)] * 3).status == "certified"
     over = certify_box(robot, c, [d.distance * (1 + 1e-3)] * 3)
     assert over.status == "refuted"

@@ -176,9 +176,12 @@ def test_mode_change_cli_json_and_animation(tmp_path, capsys):
     assert json.loads(capsys.readouterr().out)["status"] == "impossible"
 
 
-def test_a_start_at_a_cusp_is_singular_not_an_error():
+def test_a_start_at_a_cusp_is_undecided_not_an_error():
     # at a cusp the start pose is a triple root: Newton cannot polish it and A is singular there
     cusp = trace_slice(PAPER, 17.0).cusps[0]
     w = np.array([cusp.rho, np.array(cusp.rho) + [0.0, 0.5, 0.5]])
     motion = tracking.track(PAPER, w, start_pose=cusp.pose)
-    assert (motion.status, motion.certified, motion.reason) == ("singular", False, "the start configuration is singular")
+    # no float test decides "singular": the start's Krawczyk test fails and a cusp is no fold the
+    # crossing's Krawczyk test proves, so the motion is undecided, and says why
+    assert (motion.status, motion.certified) == ("undecided", False)
+    assert motion.reason.startswith("the start configuration could not be certified")

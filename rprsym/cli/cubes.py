@@ -15,8 +15,10 @@ def cmd_distance(args):
     if args.resolution is not None and args.method != "sampled":
         raise UsageError("--resolution (the sampled surface's spacing) applies to --method sampled, not exact")
     d = distance(robot, [args.rho1, args.rho2, args.rho3], method=args.method, resolution=args.resolution)
-    rows = [("center", vector(d.center)), ("distance", d.distance), ("witness (rho)", vector(d.witness)),
-            ("witness pose (x, y, alpha)", vector(d.pose)), ("contact", d.contact), ("method", d.method), ("status", d.status)]
+    proved = f"[{d.lower:.12g}, {d.upper:.12g}] (width {d.upper - d.lower:.3g})" if d.status == "certified" else "none"
+    rows = [("center", vector(d.center)), ("distance", d.distance), ("proved bounds [lower, upper]", proved),
+            ("witness (rho)", vector(d.witness)), ("witness pose (x, y, alpha)", vector(d.pose)), ("contact", d.contact),
+            ("method", d.method), ("status", d.status)]
     emit(args, plain(d), table(["quantity", "value"], rows))
     return 0
 

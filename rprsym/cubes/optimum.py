@@ -156,7 +156,7 @@ class _Search:
         a = self.best
         d = exact_distance(self.robot, a.center, spacing=self.spacing)
         limit = float(self.faces(np.array([a.center]), rounding=down)[0])
-        if d.lower > 0:
+        if d.status == "certified" and d.lower > 0:
             return min(d.lower, limit), d
         half = min(d.distance, limit) - self.tolerance
         cert = certify_box(self.robot, a.center, [half] * 3) if half > 0 and np.all(np.array(a.center) - half > 0) else None

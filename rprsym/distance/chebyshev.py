@@ -34,7 +34,7 @@ class Distance:
     CERTIFY_GAP L) w is singularity-free: "certified", "refuted" (a closer singular point
     exists: d is only an upper bound), "undecided" (the certifier's budget ran out) or
     "uncertified" (no proof tried: a sampled distance, certify=False, or a box reaching rho <= 0);
-    lower, upper : proved bounds of the true distance (0 and inf where nothing is proved): lower the
+    lower, upper : proved bounds of the true distance (None where not proved): lower the
     certified box's half-width, upper the distance to the witness once it is verified singular
     (rprsym.distance.index.witness_upper), both rounded outwards.  "certified" means both hold
     and upper - lower <= CERTIFY_GAP x L plus rounding.
@@ -49,8 +49,8 @@ class Distance:
     method: str
     weights: tuple = (1.0, 1.0, 1.0)
     status: str = "uncertified"
-    lower: float = 0.0
-    upper: float = float("inf")
+    lower: float = None
+    upper: float = None
 
 
 def check_center(center, robot=None):
@@ -84,11 +84,11 @@ def chebyshev(points, center, weights):
     return np.max(np.abs(points - center) / weights, axis=1)
 
 
-def record(robot, c, w, d, q, cfg, method, status="uncertified", bounds=(0.0, float("inf"))):
+def record(robot, c, w, d, q, cfg, method, status="uncertified", bounds=(None, None)):
     """The Distance d from center c (weights w) with witness q at configuration cfg and proved
     bounds (lower, upper)."""
     gaps = np.abs(np.asarray(q) - c) / w
     contact = contact_kind(int(np.sum(gaps >= d * (1 - ACTIVE_TOL))))
     pose = tuple(map(float, robot.pose_of(cfg)))
     return Distance(tuple(map(float, c)), float(d), tuple(map(float, q)), tuple(map(float, cfg)), pose, contact, method,
-                    tuple(map(float, w)), status, float(bounds[0]), float(bounds[1]))
+                    tuple(map(float, w)), status, *(None if b is None else float(b) for b in bounds))

@@ -51,13 +51,13 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
     max_rounds = count(max_rounds, "max_rounds", 1, MAX_ROUNDS, InvalidCubeError)
     best = nearby_contacts(robot, c, weights=w, spacing=spacing)[0]
     best = (best.distance, np.array(best.witness), np.array(best.config))
-    status, lower = "uncertified", 0.0
+    status, lower = "uncertified", None
     for _ in range(max_rounds if certify else 0):
         half = (best[0] - CERTIFY_GAP * robot.length_scale) * w
         if best[0] <= CERTIFY_GAP * robot.length_scale:
             # on (or within the gap of) the surface: 0 <= d <= the witness's distance < the gap, which
             # proves d to the gap once the witness is a true singular point
-            status = "certified"
+            status, lower = "certified", 0.0
             break
         if np.any(c - half <= 0):
             break
@@ -72,9 +72,10 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
         witness = (float(np.max(np.abs(np.array(cert.witness) - c) / w)), np.array(cert.witness), robot.config_of(cert.witness_pose))
         best = min(witness, (contact.distance, np.array(contact.witness), np.array(contact.config)), key=lambda b: b[0])
     upper = index.witness_upper(robot, [best[2]], [c], w)[0] if status == "certified" else np.inf
-    if not np.isfinite(upper):
-        status = "undecided" if status == "certified" else status  # the witness is not proved singular
-    return record(robot, c, w, *best, "exact", status, (lower, upper))
+    if status == "certified" and not np.isfinite(upper):
+        status, lower = "undecided", None  # the witness is not proved singular: one side only
+    bounds = (lower, upper) if status == "certified" else (None, None)
+    return record(robot, c, w, *best, "exact", status, bounds)
 
 
 def distance(robot, center, method="exact", *, weights=None, resolution=None, certify=True):

@@ -13,7 +13,8 @@ from flint import arb, arb_mat
 from .. import kernels
 from ..core.angles import wrap
 from ..kinematics.direct import direct_kinematics
-from .krawczyk import NEWTON_STEPS, identity
+from ..kinematics.verified import BOX_RTOL
+from .krawczyk import NEWTON_STEPS, direction, identity
 
 
 @dataclasses.dataclass(frozen=True)
@@ -57,7 +58,7 @@ def find_crossing(tr, path, p, k, t, dq):
             break
     else:
         return None
-    aspects = merging_aspects(tr.robot, z, rad, path.q(k, t))
+    aspects = merging_aspects(tr, z, rad, path, k, t)
     if aspects is None:
         return None
     return Crossing(path.s(k, z[3]), tuple(map(float, path.q(k, z[3]))), (float(z[0]), float(z[1]), float(wrap(z[2]))),
@@ -87,18 +88,37 @@ def fold_krawczyk(tr, z, rad, path, k, dq):
     G = list(kernels.constraint_residuals(*M[:3], *qm, **tr.balls)) + [np.asarray(kernels.det_a(*M[:3], **tr.balls)).item()]
     J = fold_jacobian(tr, None, qX, dq, X=X[:3])
     q = path.q(k, z[3])
-    Y = arb_mat(np.linalg.inv(fold_jacobian(tr, z[:3], q, dq, float_=True)).tolist())
+    try:
+        Y = np.linalg.inv(fold_jacobian(tr, z[:3], q, dq, float_=True))
+    except np.linalg.LinAlgError:  # a degenerate fold (a cusp of the path): no box contracts
+        return False
+    if not np.all(np.isfinite(Y)):
+        return False
+    Y = arb_mat(Y.tolist())
     D = arb_mat([[x - m] for x, m in zip(X, M)])
     K = arb_mat([[m] for m in M]) - Y * arb_mat([[g] for g in G]) + (identity(4) - Y * J) * D
     return all(x.contains_interior(K[i, 0]) for i, x in enumerate(X))
 
 
-def merging_aspects(robot, z, rad, q):
-    """The aspects of the two modes at q (just before the fold) inside the crossing's pose box: a
-    double root has one of each; None unless exactly two, of opposite signs."""
-    inside = []
-    for m in direct_kinematics(robot, q):
-        d = np.array([m.x - z[0], m.y - z[1], wrap(m.alpha - z[2])])
-        if np.all(np.abs(d) <= rad[:3] * 1.0001):
-            inside.append(m.det_sign)
-    return tuple(sorted(inside)) if sorted(inside) == [-1, 1] else None
+def merging_aspects(tr, z, rad, path, k, t):
+    """The aspects of the two modes at q(t) (the last certified step end, just before the fold) inside
+    the crossing's pose box z[:3] +- rad[:3]: (-1, 1) when exactly two float modes lie near it and
+    each is proved (a Krawczyk box at q(t) in ball arithmetic, inside the crossing's box) with a
+    certain sign of det A -- opposite signs, so two distinct solutions; None otherwise."""
+    box = [arb(float(v), float(r)) for v, r in zip(z[:3], rad[:3])]
+    small = BOX_RTOL * tr.units
+    w0, d = path.w[k], direction(path, k)
+    found = []
+    for m in direct_kinematics(tr.robot, path.q(k, t)):
+        p = np.array([m.x, m.y, z[2] + wrap(m.alpha - z[2])])
+        if np.any(np.abs(p - z[:3]) > 2 * rad[:3]):
+            continue
+        ok, _ = tr.krawczyk(p, small, w0, d, t, 0.0, arb(0))
+        det = tr.det_enclosure(p, small)
+        inside = all(b.contains(arb(float(v), float(r))) for b, v, r in zip(box, p, small))
+        if not (ok and inside and (det > 0 or det < 0)):
+            return None
+        found.append((1 if det > 0 else -1, p))
+    if len(found) != 2 or found[0][0] == found[1][0]:
+        return None
+    return (-1, 1)

@@ -80,12 +80,13 @@ class Tracker:
         F(m, q_m) - 2 tau (q_m o e) - tau^2 (e o e) with q_m = w0 + t_mid d, e = half d, so Y F(m, Q)
         is Y F(m, q_m) minus the point vectors Y (2 q_m o e) and Y (e o e) times tau and tau^2:
         no interval matrix-vector overestimation along the step.  tau : an arb ball ([-1, 1] for a
-        step, a point for its end).
+        step, a point for its end); t_mid, half : floats or balls.
         """
         X = [arb(float(m), float(r)) for m, r in zip(mid, rad)]
         M = [arb(float(m)) for m in mid]
-        qm = [arb(float(a)) + arb(float(t_mid)) * b for a, b in zip(w0, d)]
-        e = [arb(float(half)) * b for b in d]
+        t_mid, half = (v if isinstance(v, arb) else arb(float(v)) for v in (t_mid, half))
+        qm = [arb(float(a)) + t_mid * b for a, b in zip(w0, d)]
+        e = [half * b for b in d]
         F0 = arb_mat([[v] for v in kernels.constraint_residuals(*M, *qm, **self.balls)])
         J = arb_mat(kernels.jacobian_a(*X, **self.balls).tolist())
         try:

@@ -21,6 +21,7 @@ import numpy as np
 from ..core.checks import count, vector
 from ..core.errors import InvalidPlanError
 from ..kinematics.direct import direct_kinematics
+from ..kinematics.verified import disjoint, mode_box
 from ..model.robot import Robot, check_joint_vectors
 from ..singular.tracer import trace_slice
 from . import continuation, tracking
@@ -37,7 +38,8 @@ STATUSES = ("found", "impossible", "undecided")
 @dataclasses.dataclass(frozen=True)
 class ModeChange:
     """status: found | impossible | undecided; reason: why (the det signs, or what was searched);
-    rho: the joint vector; from_mode, to_mode: 1-based (rprsym dk order); aspects: their det signs;
+    rho: the joint vector; from_mode, to_mode: 1-based (rprsym dk order); aspects: their det signs,
+    proved (rprsym.kinematics.verified.mode_box; 0 where not);
     loop: the description of the loop found; waypoints: (n, 3) or None; motion: the certified
     tracking (rprsym.motion.tracking.Motion) of the loop, or None; searched: loops screened."""
 
@@ -162,12 +164,17 @@ def mode_change(robot, rho, from_mode, to_mode, *, levels=LEVELS, radii=RADII, m
     modes = _modes(robot, rho, from_mode, to_mode)
     if from_mode == to_mode:
         raise InvalidPlanError(f"from and to are the same mode ({from_mode}): nothing to change")
-    aspects = (modes[from_mode - 1].det_sign, modes[to_mode - 1].det_sign)
+    boxes = [mode_box(robot, rho, modes[k - 1].pose) for k in (from_mode, to_mode)]
+    aspects = tuple(b.aspect if b is not None else 0 for b in boxes)
     base = dict(rho=tuple(map(float, rho)), from_mode=from_mode, to_mode=to_mode, aspects=aspects)
+    if 0 in aspects or not disjoint(*boxes):
+        return ModeChange("undecided", f"modes {from_mode} and {to_mode} are not proved distinct modes of certain aspects (a "
+                          "Krawczyk box with det A of one sign each, disjoint): rho is singular or nearly so", loop=None,
+                          waypoints=None, motion=None, searched=0, **base)
     if aspects[0] != aspects[1]:
         return ModeChange("impossible", f"modes {from_mode} and {to_mode} have different aspects (det A signs {aspects[0]:+d}, "
-                          f"{aspects[1]:+d}): a motion between them would pass det A = 0", loop=None, waypoints=None, motion=None,
-                          searched=0, **base)
+                          f"{aspects[1]:+d}, proved in ball arithmetic on a Krawczyk box of each): a motion between them "
+                          "would pass det A = 0", loop=None, waypoints=None, motion=None, searched=0, **base)
     search = search or _Search(robot, rho, modes, levels, radii, max_cusps)
     while (chain := search.route(from_mode, to_mode)) is not None:
         found = _certify(robot, chain, search.edges, from_mode, to_mode, max_steps)

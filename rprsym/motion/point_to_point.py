@@ -3,16 +3,20 @@
 The poses are joined by a path in pose space -- straight if that stays in the aspect and within
 the joint limits, otherwise the shortest path through a grid of the pose space restricted to the
 aspect and the limits -- whose leg lengths are the joint path; the tracker certifies the motion
-and that it ends at the goal pose.
+and that it ends at the goal pose (the goal's Krawczyk box at the last waypoint lies in the last
+certified step's box).  "impossible" rests on det A's signs at the two poses, proved in ball
+arithmetic.
 """
 
 import dataclasses
 
 import numpy as np
+from flint import arb
 
 from ..core.angles import wrap
 from ..core.checks import count
 from ..core.errors import InvalidPlanError
+from ..kinematics.verified import BOX_RTOL
 from ..model.robot import Robot, check_poses
 from . import tracking
 
@@ -30,6 +34,13 @@ class PoseMotion:
     poses: np.ndarray
     waypoints: np.ndarray
     motion: object
+
+
+def proved_aspect(robot, pose):
+    """The sign of det A at a float pose, proved in ball arithmetic on the exact geometry (0 when not certain)."""
+    det = Robot.of(robot).balls.det_a(*(arb(float(v)) for v in pose))
+    det = np.asarray(det).item()
+    return 1 if det > 0 else -1 if det < 0 else 0
 
 
 def _admissible(robot, poses, aspect, limits):
@@ -53,23 +64,28 @@ def point_to_point(robot, start_pose, goal_pose, limits=None, grid=GRID, max_ste
         raise InvalidPlanError("start and goal must each be one pose (x, y, alpha)")
     lim = np.array(robot.joint_range(limits), dtype=float)
     p1 = np.array([p1[0], p1[1], p0[2] + wrap(p1[2] - p0[2])])  # the nearer way round in alpha
-    a0, a1 = (int(np.sign(robot.kernels.det_a(*p))) for p in (p0, p1))
+    a0, a1 = (proved_aspect(robot, p) for p in (p0, p1))
+    for name, p, a in (("start", p0, a0), ("goal", p1, a1)):
+        if a == 0:
+            raise InvalidPlanError(f"the {name} pose {p.tolist()} is singular or nearly so (the sign of det A is not certain)")
     if a0 != a1:
-        return PoseMotion("impossible", f"the poses have different aspects (det A signs {a0:+d}, {a1:+d})", None, None, None)
+        return PoseMotion("impossible", f"the poses have different aspects (det A signs {a0:+d}, {a1:+d}, proved in ball "
+                          "arithmetic)", None, None, None)
     for name, p in (("start", p0), ("goal", p1)):
         if not _admissible(robot, p, a0, lim):
-            raise InvalidPlanError(f"the {name} pose {p.tolist()} is singular or outside the joint limits {lim.tolist()}")
+            raise InvalidPlanError(f"the {name} pose {p.tolist()} is outside the joint limits {lim.tolist()}")
+    if np.array_equal(p0, p1):
+        return PoseMotion("found", "the start is the goal: no motion", np.array([p0]), robot.kernels.leg_lengths(*p0)[None], None)
     poses = _pose_path(robot, p0, p1, a0, lim, count(grid, "grid", 4, 64, InvalidPlanError))
     if poses is None:
         return PoseMotion("undecided", f"no path in the aspect within the limits on a {grid}^3 pose grid", None, None, None)
     dense = np.concatenate([a + np.linspace(0, 1, CHECKS, endpoint=False)[:, None] * (b - a) for a, b in zip(poses[:-1], poses[1:])] + [poses[-1:]])
     w = robot.kernels.leg_lengths(dense[:, 0], dense[:, 1], dense[:, 2])
     motion = tracking.track(robot, w, start_pose=p0, max_steps=max_steps)
-    end = np.array(motion.end_pose)
-    arrived = motion.status == "regular" and np.max(np.abs(np.r_[end[:2] - p1[:2], wrap(end[2] - p1[2])])) <= 1e-6 * robot.length_scale
+    arrived = motion.status == "regular" and tracking.ends_at(robot, motion, p1)
     status = "found" if arrived else "undecided"
-    reason = "the certified tracker follows the path, regular, to the goal pose" if arrived else \
-        f"the pose path's joint path was not certified to the goal ({motion.status}: {motion.reason})"
+    reason = (f"the certified tracker follows the path, regular, to the goal pose (within {BOX_RTOL:g} L and rad, proved)" if arrived else
+              f"the pose path's joint path was not certified to the goal ({motion.status}: {motion.reason})")
     return PoseMotion(status, reason, poses, w, motion)
 
 

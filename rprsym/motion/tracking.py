@@ -40,6 +40,7 @@ from ..core.angles import wrap
 from ..core.checks import count
 from ..core.errors import InvalidPathError, RprsymError
 from ..kinematics.direct import direct_kinematics
+from ..kinematics.verified import BOX_RTOL, mode_box
 from ..model.robot import Robot, check_joint_vectors, check_poses
 from .crossings import Crossing, find_crossing
 from .krawczyk import JointPath, Tracker, direction
@@ -49,6 +50,7 @@ FIRST_STEP = 0.02  # the first step, in units of L of joint-space length
 MAX_STEP = 0.25  # the longest step, in units of L
 MIN_STEP = 1e-10  # below this (units of L) a step that still fails makes the motion undecided
 START_TOLERANCE = 1e-6  # a start pose must close the loop at q_0 to this fraction of L
+START_BOX = 4 * BOX_RTOL  # the start pose's Krawczyk box: its pose +- this fraction of L (rad for alpha)
 STATUSES = ("regular", "singular", "undecided")
 MAX_WAYPOINTS = 100_000  # each segment takes at least one certified step (about 1 ms)
 
@@ -77,9 +79,13 @@ class Motion:
     "undecided" (a step that could not be certified, at `samples[-1]`; `reason` says why).
     certified : True when the status is proved (regular, or singular with a verified crossing).
     start_mode, end_mode : 1-based indices in the direct-kinematics order of rprsym dk at the
-    first and last waypoint (end_mode None unless regular).  end_pose : the tracked pose at the end
+    first and last waypoint, each proved (`proved_mode`: the mode's ModeBox lies in the Krawczyk box
+    that holds the tracked configuration there); None where that is not proved (a start given as a
+    mode index is that mode by definition), end_mode None unless regular.  end_pose : the tracked pose at the end
     (or where it stopped).  min_closeness : the smallest sample closeness.  det_a_bound : a certified
     lower bound of |det A| over every certified step.  steps, rejected : accepted and refused steps.
+    end_box : (mid, rad), the last certified step's pose box, which holds exactly one solution at
+    the last waypoint (None unless regular).
     """
 
     status: str
@@ -95,6 +101,7 @@ class Motion:
     steps: int
     rejected: int
     reason: str
+    end_box: tuple = None
 
 
 def check_waypoints(waypoints, robot=None):
@@ -152,6 +159,30 @@ def start_configuration(robot, w0, start_mode, start_pose):
     return pose, mode_index(robot, w0, pose, modes)
 
 
+def holds(robot, rho, pose, box):
+    """True when the ModeBox (rprsym.kinematics.verified) of a float pose at rho lies inside the
+    pose box (mid, rad): the one solution at rho that a Krawczyk test proved in the box is then
+    the pose's mode, within BOX_RTOL x L (rad for alpha) of it."""
+    mid, rad = box
+    pose = np.array(pose, dtype=float)
+    pose[2] = mid[2] + wrap(pose[2] - mid[2])  # the representative of alpha next to the box's
+    b = mode_box(robot, rho, pose)
+    return b is not None and all(arb(float(m), float(r)).contains(arb(c, e)) for m, r, c, e in zip(mid, rad, b.center, b.radius))
+
+
+def proved_mode(robot, rho, box):
+    """The 1-based index (rprsym dk's order) of the mode at rho proved to be the one solution a
+    Krawczyk box (mid, rad) holds (the start's, or the last certified step's; see `holds`), or None."""
+    return next((i + 1 for i, m in enumerate(direct_kinematics(robot, rho)) if holds(robot, rho, m.pose, box)), None)
+
+
+def ends_at(robot, motion, pose):
+    """True when it is proved that a regular Motion ends at `pose` (within BOX_RTOL x L and rad): the
+    pose's ModeBox at the last waypoint lies in the last certified step's box."""
+    return motion.status == "regular" and motion.end_box is not None and holds(Robot.of(robot), motion.waypoints[-1], pose,
+                                                                               motion.end_box)
+
+
 def mode_index(robot, rho, pose, modes=None):
     """The 1-based index (rprsym dk's order) of the assembly mode at rho nearest `pose`, or None."""
     robot = Robot.of(robot)
@@ -194,14 +225,14 @@ def track(robot, waypoints, *, start_mode=None, start_pose=None, max_steps=MAX_S
     max_steps = count(max_steps, "max_steps", 1, 10**8, InvalidPathError)
     p, start_index = start_configuration(robot, w[0], start_mode, start_pose)
     with tqdm(total=1.0, desc="tracking", bar_format="{l_bar}{bar}| s = {n:.4f} [{elapsed}]", disable=not progress) as bar:
-        return _Run(robot, JointPath(w), max_steps, bar).go(p, start_index)
+        return _Run(robot, JointPath(w), max_steps, bar, by_index=start_mode is not None).go(p, start_index)
 
 
 class _Run:
     """One tracking run: the state between certified steps."""
 
-    def __init__(self, robot, path, max_steps, bar):
-        self.tr, self.path, self.max_steps, self.bar = Tracker(robot), path, max_steps, bar
+    def __init__(self, robot, path, max_steps, bar, by_index):
+        self.tr, self.path, self.max_steps, self.bar, self.by_index = Tracker(robot), path, max_steps, bar, by_index
         self.robot, self.L = robot, robot.length_scale
         self.samples, self.steps, self.rejected, self.bound = [], 0, 0, np.inf
 
@@ -212,53 +243,55 @@ class _Run:
             p = polished  # near a singular pose Newton may reach another mode: then keep the pose given
         # the start's enclosure: a point Krawczyk test at q_0 around the polished start pose
         d0 = direction(path, 0)
-        ok, link = tr.krawczyk(p, 1e-9 * tr.units, path.w[0], d0, 0.0, 0.0, arb(0))
+        ok, link = tr.krawczyk(p, START_BOX * tr.units, path.w[0], d0, 0.0, 0.0, arb(0))
         if not ok:
-            singular = self._singular_at(p, path.w[0])
-            return self._stop("singular" if singular else "undecided", p, 0.0, path.w[0], start_index,
-                              "the start configuration is singular" if singular else "the start configuration could not be certified")
+            return self._unproved_start(p, start_index)
+        # a start given as a pose is the mode whose ModeBox (a quarter of the start's box) lies in it
+        proved = proved_mode(self.robot, path.w[0], (p, START_BOX * tr.units))
+        start_index = start_index if self.by_index and proved is None else proved
         link = tr.tighten(p, link, path.w[0], d0, 0.0)
         self.samples.append(sample(self.robot, 0.0, path.w[0], p))
-        h = FIRST_STEP * self.L
+        h, box = FIRST_STEP * self.L, None
         for k in range(len(path.w) - 1):
             t, dq = 0.0, path.w[k + 1] - path.w[k]
             seg = path.lengths[k]
             while t < 1.0:
                 if self.steps >= self.max_steps:
                     return self._stop("undecided", p, path.s(k, t), path.q(k, t), start_index, f"the step budget ({self.max_steps}) ran out")
-                dt = min(h / seg, 1.0 - t)
-                step = self._step(p, k, t, dt, dq, link)
+                t1 = 1.0 if h / seg >= 1.0 - t else t + h / seg
+                step = self._step(p, k, t, t1, dq, link)
                 if step is None:
                     self.rejected += 1
                     h /= 2
                     if h < MIN_STEP * self.L:
                         return self._blocked(p, k, t, dq, start_index)
                     continue
-                p, link, t = step[0], step[1], (1.0 if dt == 1.0 - t else t + dt)
+                p, link, box, t = *step, t1
                 self.steps += 1
                 self.samples.append(sample(self.robot, path.s(k, t), path.q(k, t), p))
                 self.bar.update(self.samples[-1].s - self.bar.n)
                 h = min(1.5 * h, MAX_STEP * self.L)
-        end = mode_index(self.robot, path.w[-1], p)
-        return self._result("regular", True, start_index, end, p, None, "")
+        end = proved_mode(self.robot, path.w[-1], box)
+        reason = "" if end is not None else "the end configuration is not proved to be one of rprsym dk's modes"
+        return self._result("regular", True, start_index, end, p, None, reason, box)
 
-    def _step(self, p, k, t, dt, dq, link):
-        """(pose at the step end, its enclosure) when the step [t, t + dt] of segment k is certified, else None."""
+    def _step(self, p, k, t, t1, dq, link):
+        """(pose at the step end, its enclosure, the step's pose box (mid, rad)) when the step [t, t1]
+        of segment k is certified, else None."""
         tr, path = self.tr, self.path
-        t1 = min(t + dt, 1.0)
         q0, q1 = path.q(k, t), path.q(k, t1)
-        p1 = tr.newton(p + dt * tr.tangent(p, q0, dq), q1)
+        p1 = tr.newton(p + (t1 - t) * tr.tangent(p, q0, dq), q1)
         if p1 is None:
             return None
-        pm = tr.newton(0.5 * (p + p1), path.q(k, t + dt / 2))
+        pm = tr.newton(0.5 * (p + p1), path.q(k, 0.5 * (t + t1)))
         if pm is None:
             return None
         spread = np.maximum(np.abs(p1 - pm), np.abs(p - pm))
         rad = 1.5 * spread + 0.25 * np.max(spread / tr.units) * tr.units + 1e-12 * tr.units
         w0, d = path.w[k], direction(path, k)
-        t_mid, half = 0.5 * (t + t1), 0.5 * (t1 - t)
-        # tau slightly beyond [-1, 1]: the float t_mid +- half may miss t or t1 by a rounding
-        ok, _ = tr.krawczyk(pm, rad, w0, d, t_mid, half, arb(0, 1 + 1e-9))
+        # the step's parameters in balls: t_mid + tau half with tau in [-1, 1] holds exactly [t, t1]
+        t_mid, half = (arb(t) + arb(t1)) / 2, (arb(t1) - arb(t)) / 2
+        ok, _ = tr.krawczyk(pm, rad, w0, d, t_mid, half, arb(0, 1))
         if not ok or not all(arb(float(m), float(r)).contains(v) for m, r, v in zip(pm, rad, link)):
             return None
         det = tr.det_enclosure(pm, rad)
@@ -269,10 +302,19 @@ class _Run:
             return None
         end = tr.tighten(p1, end, w0, d, t1)
         self.bound = min(self.bound, float(abs(det).lower()))
-        return p1, end
+        return p1, end, (pm, rad)
 
-    def _singular_at(self, p, q):
-        return closeness(self.robot, q, p) < 1e-6
+    def _unproved_start(self, p, start_index):
+        """The start pose's Krawczyk test failed: a verified fold of the start mode at s >= 0 makes the
+        motion singular there; otherwise it is undecided (no float test decides it)."""
+        path = self.path
+        crossing = find_crossing(self.tr, path, p, 0, 0.0, path.w[1] - path.w[0])
+        if crossing is not None:
+            return self._stop("singular", p, crossing.s, path.w[0], start_index, "the start configuration is at a fold of its mode",
+                              crossing)
+        return self._stop("undecided", p, 0.0, path.w[0], start_index,
+                          "the start configuration could not be certified (singular or nearly so: no Krawczyk test "
+                          "of its pose and no crossing proved)")
 
     def _blocked(self, p, k, t, dq, start_index):
         """No step is certifiable from (k, t): a verified crossing of the tracked mode's fold, or undecided."""
@@ -283,13 +325,14 @@ class _Run:
         return self._stop("undecided", p, self.path.s(k, t), q, start_index, f"no step certified at s = {self.path.s(k, t):.9g} "
                           f"down to {MIN_STEP:g} L and no crossing proved there")
 
-    def _stop(self, status, p, s, q, start_index, reason):
+    def _stop(self, status, p, s, q, start_index, reason, crossing=None):
         if not self.samples:
             self.samples.append(sample(self.robot, s, q, p))
-        return self._result(status, False, start_index, None, p, None, reason)
+        return self._result(status, crossing is not None, start_index, None, p, crossing, reason)
 
-    def _result(self, status, certified, start_index, end, p, crossing, reason):
+    def _result(self, status, certified, start_index, end, p, crossing, reason, box=None):
         samples = tuple(self.samples)
+        box = None if box is None else tuple(tuple(map(float, v)) for v in box)
         return Motion(status, certified, start_index, end, (float(p[0]), float(p[1]), float(wrap(p[2]))),
                       min(x.closeness for x in samples), float(self.bound) if self.steps else 0.0, crossing, samples,
-                      self.path.w, self.steps, self.rejected, reason)
+                      self.path.w, self.steps, self.rejected, reason, box)
