@@ -42,6 +42,7 @@ ENTRY_POINTS = {
     "sampled_distance": "distance.sampled",
     "exact_distance": "distance.exact",
     "certify_box": "distance.certificates",
+    "check": "proofs.checker",
     "ascend": "cubes.ascent",
     "largest_cube": "cubes.optimum",
     "optimize_cube": "cubes.boxes",

@@ -42,6 +42,23 @@ def manipulators(draw):
     return Manipulator(a2x=a2x, a3x=a3x, a3y=a3y, d1=d1, d2=d2, d3=d3, name="random")
 
 
+@st.composite
+def any_proportions(draw):
+    """Valid random geometries whose platform is 0.1 to 10 times the base (log-uniform): the
+    proportions where slice tracing once missed branches, for the proofs that must cover them all."""
+    a2x = draw(st.floats(3.0, 30.0))
+    a3x = draw(st.floats(-15.0, 30.0))
+    a3y = draw(st.floats(-20.0, 20.0))
+    if math.hypot(a3x, a3y) < 1.0 or math.hypot(a3x - a2x, a3y) < 1.0:
+        a3y += 5.0
+    d1, d3 = draw(st.floats(0.3, 1.0)), draw(st.floats(0.3, 1.0))
+    beta = draw(st.floats(0.2, math.pi - 0.2))
+    d2 = math.sqrt(d1**2 + d3**2 - 2 * d1 * d3 * math.cos(beta))
+    base = max(a2x, math.hypot(a3x, a3y), math.hypot(a3x - a2x, a3y))
+    k = 10.0 ** draw(st.floats(-1.0, 1.0)) * base / max(d1, d2, d3)
+    return Manipulator(a2x=a2x, a3x=a3x, a3y=a3y, d1=k * d1, d2=k * d2, d3=k * d3, name="random")
+
+
 def scaled(manipulator, k):
     """The same robot with every length multiplied by k (as if given in another unit)."""
     from rprsym.model.geometry import LENGTH_FIELDS

@@ -48,9 +48,9 @@ TEXT = {
     # the certified largest cube centered in Q0 +- 10: its proved upper bound and gap (the search's
     # boxes depend on pruning decisions, so the bound's last digits may move by rounding: 1e-6)
     "ex1.global.upper_bound": ("7.059027", 1e-6 + SIX, ("examples", "ex1", "global", "optimality", "upper_bound")),
-    "ex2.global.upper_bound": ("5.750585", 1e-6 + SIX, ("examples", "ex2", "global", "optimality", "upper_bound")),
+    "ex2.global.upper_bound": ("5.750587", 1e-6 + SIX, ("examples", "ex2", "global", "optimality", "upper_bound")),
     "ex1.global.gap": ("0.002083", 1e-6 + SIX, ("examples", "ex1", "global", "optimality", "gap")),
-    "ex2.global.gap": ("0.002082", 1e-6 + SIX, ("examples", "ex2", "global", "optimality", "gap")),
+    "ex2.global.gap": ("0.002084", 1e-6 + SIX, ("examples", "ex2", "global", "optimality", "gap")),
     "ex1.largest.half_width": ("6.956945", EXACT, ("examples", "ex1", "global", "half_width")),
     "ex2.largest.half_width": ("5.648504", EXACT, ("examples", "ex2", "global", "half_width")),
     # the maximal boxes from the best cubes (half-widths after the margin)

@@ -172,6 +172,12 @@ OUTPUT_PATHS = [
     (["reproduce", "--out", "/proc/rep"], "cannot write report folder /proc/rep"),
     (["reproduce", "--out", "a-file"], "it is a file"),
     (["reproduce", "--out", ""], "report folder must be a path"),
+    (["certify", "40", "50", "40", "--half-widths", "1", "1", "1", "--proof", "/proc/p.json"], "cannot write proof file"),
+    (["certify", "40", "50", "40", "--half-widths", "1", "1", "1", "--proof", "p.txt"], "unknown format '.txt'"),
+    (["distance", "40", "50", "40", "--proof", "p.gz"], "must end in .json.gz"),
+    (["distance", "40", "50", "40", "--method", "sampled", "--proof", "p.json"], "a sampled distance proves nothing"),
+    (["check", "/nonexistent/proof.json"], "cannot read proof"),
+    (["check", "a-file"], "cannot read proof"),
 ]
 
 MOTIONS = [

@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 import rprsym
-
 from rprsym import Manipulator, leg_lengths
 from rprsym.cli.main import main
 
@@ -82,14 +81,6 @@ def test_module_entry_point_has_no_traceback():
     result = subprocess.run([sys.executable, "-m", "rprsym", "dk", "0", "1", "2"], capture_output=True, text=True)
     assert result.returncode == 2
     assert "Traceback" not in result.stderr and result.stderr.count("\n") == 1
-
-
-@pytest.mark.slow
-def test_derive_json_reports_all_checks_passing():
-    result = subprocess.run([sys.executable, "-m", "rprsym", "derive", "--json"], capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
-    data = json.loads(result.stdout)
-    assert data["passed"] and len(data["checks"]) >= 15 and all(data["checks"].values())
 
 
 def test_version(capsys):

@@ -1,11 +1,86 @@
-"""The derivations: every exact check passes and the checked-in kernels are what they generate."""
+"""The derivations: every exact check passes, the checked-in kernels are what they generate, every
+generated kernel is public and agrees with SymPy at 30 digits, and `rprsym derive --json` reports
+the checks (all of it in one test file, so that one worker runs the derivations once)."""
 
+import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
-
 from conftest import ROOT
+
+from rprsym import Manipulator, kernels
+from rprsym.cli import derive
+from rprsym.cli.main import main
+
+ANGLES = {"alpha", "theta1", "theta2", "theta3"}
+
+
+def random_arguments(rng, symbols, n):
+    """n random values per argument: geometry from random robots, angles in [-pi, pi], lengths in [2, 40]."""
+    robots = []
+    for _ in range(n):
+        d1, d3, beta = rng.uniform(8, 25), rng.uniform(8, 25), rng.uniform(0.3, 2.8)
+        d2 = np.sqrt(d1**2 + d3**2 - 2 * d1 * d3 * np.cos(beta))
+        robots.append(Manipulator(rng.uniform(5, 25), rng.uniform(-10, 20), rng.uniform(3, 20), d1, d2, d3))
+    values = {}
+    for s in symbols:
+        name = str(s)
+        if name in robots[0].kernel_geometry:
+            values[name] = np.array([r.kernel_geometry[name] for r in robots])
+        elif name in ANGLES:
+            values[name] = rng.uniform(-np.pi, np.pi, n)
+        else:
+            values[name] = rng.uniform(2, 40, n)
+    return values
+
+
+def derived_kernels(derivations):
+    for d in derivations.values():
+        for _, items in d.modules.values():
+            yield from (item for item in items if hasattr(item, "outputs"))
+
+
+@pytest.mark.slow
+def test_every_generated_kernel_is_public(derivations):
+    assert {k.name for k in derived_kernels(derivations)} <= set(kernels.__all__)
+    assert all(hasattr(kernels, n) for n in kernels.__all__)
+
+
+@pytest.mark.slow
+def test_kernels_agree_with_sympy_at_30_digits(derivations):
+    """Relative error <= 1e-12 against evalf(30); the scale is the output's largest sampled magnitude
+    where the value itself cancels to near zero (then only absolute accuracy is meaningful)."""
+    import sympy as sp
+
+    rng = np.random.default_rng(7)
+    n = 12
+    checked = 0
+    for kernel in derived_kernels(derivations):
+        args = random_arguments(rng, kernel.args, n)
+        numeric = getattr(kernels, kernel.name)(**args).reshape(n, -1)
+        exact = np.array(
+            [
+                [float(e.evalf(30, subs={s: sp.Float(float(args[str(s)][i]), 30) for s in kernel.args})) for e in kernel.outputs]
+                for i in range(n)
+            ]
+        )
+        scale = np.maximum(np.abs(exact), 1e-6 * np.max(np.abs(exact), axis=0))
+        worst = np.max(np.abs(numeric - exact) / np.where(scale > 0, scale, 1.0))
+        assert worst <= 1e-12, f"{kernel.name}: relative error {worst:.2e}"
+        checked += 1
+    assert checked >= 10
+
+
+@pytest.mark.slow
+def test_derive_json_reports_all_checks_passing(derivations, monkeypatch, capsys):
+    monkeypatch.setattr(derive, "run", lambda: derivations)  # the session's run: the command prints it
+    assert main(["derive", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["passed"] and len(data["checks"]) >= 15 and all(data["checks"].values())
+    assert data["checks"] == {c: ok for d in derivations.values() for c, ok in d.checks.items()}
+
 
 
 @pytest.mark.slow

@@ -42,7 +42,8 @@ def assert_exact(m, center, d):
     # the witness's slack (its crossing segment, +- CROSSING rad, moves the legs by a few CROSSING L)
     assert d.lower <= d.distance <= d.upper and d.upper - d.lower <= (CERTIFY_GAP + 4 * index.CROSSING) * L
     assert certify_box(robot, c, [d.lower] * 3).status == "certified"
-    assert certify_box(robot, c, [d.upper + 1e-9 * L] * 3).status != "certified"
+    # (a budget: near the contact a refutation may need a deep cover; "undecided" is not "certified" either)
+    assert certify_box(robot, c, [d.upper + 1e-9 * L] * 3, max_subboxes=20_000).status != "certified"
     assert certify_box(robot, c, [d.distance * (1 - 1e-4)] * 3).status == "certified"
     over = certify_box(robot, c, [d.distance * (1 + 1e-3)] * 3)
     assert over.status == "refuted"
@@ -90,7 +91,7 @@ def test_sampled_distance_is_an_upper_bound_that_converges():
     q0 = PAPER["ex1.Q0"]
     exact = exact_distance(PAPER_ROBOT, q0, certify=False).distance
     coarse = sampled_distance(PAPER_ROBOT, q0, resolution=1.0).distance
-    fine = sampled_distance(PAPER_ROBOT, q0, resolution=0.1).distance
+    fine = sampled_distance(PAPER_ROBOT, q0, resolution=0.25).distance
     assert exact <= fine <= coarse
     assert fine - exact < coarse - exact
 

@@ -1,5 +1,6 @@
-"""The public kernels (rprsym.kernels): against SymPy at 30 digits, every Jacobian against central
-differences, identities between them, and their documentation."""
+"""The public kernels (rprsym.kernels): every Jacobian against central differences, identities between
+them, and their documentation (against SymPy at 30 digits: tests/test_derivations.py, which shares
+the session's derivations in one worker)."""
 
 import inspect
 
@@ -9,39 +10,7 @@ import pytest
 from rprsym import Manipulator, Robot, kernels
 from rprsym.kinematics import trigpoly
 
-ANGLES = {"alpha", "theta1", "theta2", "theta3"}
 G = Manipulator.paper().kernel_geometry
-
-
-def random_arguments(rng, symbols, n):
-    """n random values per argument: geometry from random robots, angles in [-pi, pi], lengths in [2, 40]."""
-    robots = []
-    for _ in range(n):
-        d1, d3, beta = rng.uniform(8, 25), rng.uniform(8, 25), rng.uniform(0.3, 2.8)
-        d2 = np.sqrt(d1**2 + d3**2 - 2 * d1 * d3 * np.cos(beta))
-        robots.append(Manipulator(rng.uniform(5, 25), rng.uniform(-10, 20), rng.uniform(3, 20), d1, d2, d3))
-    values = {}
-    for s in symbols:
-        name = str(s)
-        if name in robots[0].kernel_geometry:
-            values[name] = np.array([r.kernel_geometry[name] for r in robots])
-        elif name in ANGLES:
-            values[name] = rng.uniform(-np.pi, np.pi, n)
-        else:
-            values[name] = rng.uniform(2, 40, n)
-    return values
-
-
-def derived_kernels(derivations):
-    for d in derivations.values():
-        for _, items in d.modules.values():
-            yield from (item for item in items if hasattr(item, "outputs"))
-
-
-@pytest.mark.slow
-def test_every_generated_kernel_is_public(derivations):
-    assert {k.name for k in derived_kernels(derivations)} <= set(kernels.__all__)
-    assert all(hasattr(kernels, n) for n in kernels.__all__)
 
 
 KERNELS = [n for n in kernels.__all__ if inspect.isfunction(getattr(kernels, n)) and getattr(kernels, n).__module__.startswith("rprsym._generated")]
@@ -53,31 +22,6 @@ def test_kernels_have_numpydoc_docstrings_naming_every_argument(name):
     assert "Parameters\n----------" in doc and "Returns\n-------" in doc and "arb" in doc and "broadcast" in doc
     for parameter in inspect.signature(getattr(kernels, name)).parameters:
         assert parameter in doc.split("Returns")[0], f"{name}: {parameter} undocumented"
-
-
-@pytest.mark.slow
-def test_kernels_agree_with_sympy_at_30_digits(derivations):
-    """Relative error <= 1e-12 against evalf(30); the scale is the output's largest sampled magnitude
-    where the value itself cancels to near zero (then only absolute accuracy is meaningful)."""
-    import sympy as sp
-
-    rng = np.random.default_rng(7)
-    n = 12
-    checked = 0
-    for kernel in derived_kernels(derivations):
-        args = random_arguments(rng, kernel.args, n)
-        numeric = getattr(kernels, kernel.name)(**args).reshape(n, -1)
-        exact = np.array(
-            [
-                [float(e.evalf(30, subs={s: sp.Float(float(args[str(s)][i]), 30) for s in kernel.args})) for e in kernel.outputs]
-                for i in range(n)
-            ]
-        )
-        scale = np.maximum(np.abs(exact), 1e-6 * np.max(np.abs(exact), axis=0))
-        worst = np.max(np.abs(numeric - exact) / np.where(scale > 0, scale, 1.0))
-        assert worst <= 1e-12, f"{kernel.name}: relative error {worst:.2e}"
-        checked += 1
-    assert checked >= 10
 
 
 def central_difference(f, x, steps):

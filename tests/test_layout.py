@@ -16,7 +16,7 @@ MODULES = sorted(p for p in PACKAGE.rglob("*.py") if "_generated" not in p.parts
 LAYERS = {
     "core": 0, "version": 0, "kernels": 0,
     "model": 1,
-    "kinematics": 2,
+    "kinematics": 2, "proofs": 2,
     "singular": 3,
     "distance": 4,
     "cubes": 5,
@@ -122,3 +122,13 @@ def test_numeric_code_never_imports_sympy(path):
     names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
     names += [n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and not n.level]
     assert not [n for n in names if n.split(".")[0] == "sympy"]
+
+
+def test_the_checker_trusts_only_flint_the_kernels_and_its_own_parsing():
+    """rprsym/proofs imports nothing of the search (distance, cubes, motion, singular, kinematics) nor
+    the Robot: only core (errors, output files), the generated kernels and its own format module."""
+    for path in sorted((PACKAGE / "proofs").glob("*.py")):
+        rooms = {r for _, r in imported_rooms(path.read_text(), path.relative_to(PACKAGE))}
+        assert rooms <= {"core", "kernels", "proofs"}, (path.name, rooms)
+    checker = (PACKAGE / "proofs" / "checker.py").read_text()
+    assert "from ..model" not in checker and "balls" not in checker.split('"""', 2)[2].split("def ")[0]

@@ -1,28 +1,37 @@
 """`rprsym reproduce`: byte-for-byte reproducibility, the report's claims, the offline HTML, other robots.
 
-Two full runs on the paper's robot (one through the CLI) and one on another robot, about a
-minute each.  pdflatex and Chromium are optional on a developer machine (the tests that need
-them skip); CI sets RPRSYM_REQUIRE_TOOLS=1, which turns a missing tool into a failure.
+One draft run on the paper's robot (`--draft`: every task, coarse settings, through the CLI) and two
+on another robot (one through the CLI on the default pool, one through the API on one process), whose
+bytes must agree.
+The full-detail run is the README's first command; its results.json is committed as
+reports/results.json, and the README's headline numbers are checked against it here, its claims
+re-verified independently; `pytest -m full` regenerates it and checks that it is what the code
+writes.  pdflatex and Chromium are optional on a developer machine (the tests that need them
+skip); CI sets RPRSYM_REQUIRE_TOOLS=1, which turns a missing tool into a failure.
 """
 
 import html
 import json
 import math
 import os
+import pathlib
 import re
 import shutil
 import subprocess
 
 import numpy as np
 import pytest
+from headline import RECORDS, lookup
 
 from rprsym import Manipulator, det_a, direct_kinematics, leg_lengths
 from rprsym.cli.main import main
 from rprsym.core import markup
+from rprsym.cubes.examples import length_ratio
+from rprsym.distance.certificates import certify_box
 from rprsym.model.paper import PAPER
 from rprsym.report import render, reproduce
 
-from headline import RECORDS, lookup
+ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 REQUIRE_TOOLS = os.environ.get("RPRSYM_REQUIRE_TOOLS") == "1"
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -36,38 +45,53 @@ def need(tool, found):
         pytest.skip(f"{tool} not installed")
 
 
+COMMITTED = ROOT / "reports" / "results.json"
+
+
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """Two reproduce runs of the paper's robot: the CLI into a/, the API into b/."""
-    a, b = tmp_path_factory.mktemp("a"), tmp_path_factory.mktemp("b")
-    assert main(["reproduce", "--out", str(a), "--json"]) == 0
-    outcome = reproduce(out=b, progress=False)
-    return a, b, outcome
+    """A draft run of the paper's robot through the CLI: (None, its folder, None), the shape the tests unpack."""
+    b = tmp_path_factory.mktemp("paper")
+    assert main(["reproduce", "--draft", "--out", str(b), "--json"]) == 0
+    return None, b, None
+
+
+@pytest.fixture(scope="module")
+def committed():
+    """The committed results.json of the full-detail run (`rprsym reproduce`)."""
+    return json.loads(COMMITTED.read_text())
 
 
 @pytest.mark.slow
-def test_two_runs_give_the_same_bytes(runs):
-    a, b, outcome = runs
+def test_two_runs_give_the_same_bytes(other_robot):
+    """The CLI on the default pool and the API on one process: the same files, byte for byte."""
+    _, b, _, a = other_robot
     names = BYTE_IDENTICAL + sorted(str(p.relative_to(a)) for p in (a / "figures").iterdir())
-    if outcome.pdf is not None:
-        names.append("report.pdf")
     different = [n for n in names if (a / n).read_bytes() != (b / n).read_bytes()]
     assert not different
-    assert len(names) >= 20
+    assert len(names) >= 15
+
+
+@pytest.mark.slow
+def test_the_pdf_is_the_same_bytes_when_built_twice(runs, tmp_path):
+    need("pdflatex", render.tex_engine())
+    _, b, _ = runs
+    copy = tmp_path / "copy"
+    shutil.copytree(b, copy, ignore=shutil.ignore_patterns("report.pdf"))
+    assert render.compile_pdf(copy).read_bytes() == (b / "report.pdf").read_bytes()
 
 
 @pytest.mark.slow
 def test_the_pdf_is_built_when_tex_is_present(runs):
-    _, b, outcome = runs
+    _, b, _ = runs
     need("pdflatex", render.tex_engine())
-    assert outcome.pdf == b / "report.pdf"
     assert (b / "report.pdf").read_bytes().startswith(b"%PDF")
     assert not list(b.glob("report.aux")), "latexmk's auxiliary files are removed"
 
 
 @pytest.mark.slow
 def test_the_pdf_has_scalable_fonts_and_searchable_text(runs):
-    _, b, outcome = runs
+    _, b, _ = runs
     need("pdflatex", render.tex_engine())
     need("pdffonts and pdftotext (poppler-utils)", shutil.which("pdffonts") and shutil.which("pdftotext"))
     fonts = subprocess.run(["pdffonts", str(b / "report.pdf")], capture_output=True, text=True, check=True).stdout
@@ -102,11 +126,34 @@ def test_the_report_numbers_come_from_results_json(runs):
             assert f"{value:.6f}" in tex
 
 
-@pytest.mark.slow
-def test_the_readme_headline_numbers_are_those_of_results_json(runs):
-    data = json.loads((runs[1] / "results.json").read_text())
+def test_the_readme_headline_numbers_are_those_of_the_committed_results(committed):
+    assert committed["settings"]["detail"] == "full" and committed["paper_robot"] is True
     for name, (value, tolerance, path) in RECORDS.items():
-        np.testing.assert_allclose(lookup(data, path), value, rtol=0, atol=tolerance, err_msg=name)
+        np.testing.assert_allclose(lookup(committed, path), value, rtol=0, atol=tolerance, err_msg=name)
+
+
+@pytest.mark.slow
+def test_the_committed_cubes_are_certified_again_and_their_witnesses_singular(committed):
+    """Independent of the run that wrote them: every best cube and the whole range's optimum of
+    the committed results is certified again by the certifier, and every distance's witness is a
+    singular point (IK reproduces it, det A vanishes there relative to a nearby pose)."""
+    m = Manipulator.paper()
+    cubes = [e[e["best"]] for e in committed["examples"].values()] + [committed["optimum"]]
+    for cube in cubes:
+        assert certify_box(m, cube["center"], [cube["half_width"]] * 3).status == "certified"
+        lower, upper, d = (cube["distance"][k] for k in ("lower", "upper", "distance"))
+        assert lower <= d <= upper and cube["half_width"] <= lower
+        pose = np.array(cube["distance"]["pose"])
+        np.testing.assert_allclose(leg_lengths(m, pose), cube["distance"]["witness"], rtol=1e-9)
+        assert abs(det_a(m, pose)) <= 1e-8 * abs(det_a(m, pose + [0.5, 0.0, 0.0]))
+
+
+@pytest.mark.full
+def test_the_committed_results_are_what_reproduce_writes(tmp_path, committed):
+    """The full-detail run (minutes): results.json as committed, but for the library versions."""
+    reproduce(out=tmp_path, progress=False, pdf=False)
+    fresh = json.loads((tmp_path / "results.json").read_text())
+    assert {k: v for k, v in fresh.items() if k != "versions"} == {k: v for k, v in committed.items() if k != "versions"}
 
 
 @pytest.mark.slow
@@ -208,21 +255,29 @@ NAME = "test_robot #1 {a}% \\ $x$ ~^& \u03a9\u540d \u201cq\u201d \u00e9"
 
 @pytest.fixture(scope="module")
 def other_robot(tmp_path_factory):
-    """Another robot (not the paper's), with TeX hidden: the paper columns and the PDF are left out."""
+    """Another robot (not the paper's), with TeX hidden (the paper columns and the PDF are left out),
+    one example (Example 1's Q0 scaled to it): the API on one process into other/, the CLI with a
+    geometry file on the default pool into other_cli/.  (m, other/, the API's outcome, other_cli/)."""
     m = Manipulator(a2x=14.0, a3x=1.0, a3y=11.0, d1=15.5, d2=15.0, d3=19.0, name=NAME)
-    out = tmp_path_factory.mktemp("other")
+    out, cli = tmp_path_factory.mktemp("other"), tmp_path_factory.mktemp("other_cli")
+    q0 = [length_ratio(m) * v for v in PAPER["ex1.Q0"]]
+    toml = cli.parent / "other.toml"
+    toml.write_text("[manipulator]\n" + f"name = {json.dumps(NAME)}\n"
+                    + "".join(f"{k} = {getattr(m, k)!r}\n" for k in ("a2x", "a3x", "a3y", "d1", "d2", "d3")))
     mp = pytest.MonkeyPatch()
     mp.setattr(render, "tex_engine", lambda: None)
     try:
-        outcome = reproduce(m, out, progress=False)
+        outcome = reproduce(m, out, q0s=[q0], progress=False, draft=True, workers=1)
+        argv = ["reproduce", "--draft", "--geometry", str(toml), "--out", str(cli), "--json", "--q0", *map(repr, q0)]
+        assert main(argv) == 0
     finally:
         mp.undo()
-    return m, out, outcome
+    return m, out, outcome, cli
 
 
 @pytest.mark.slow
 def test_other_robot_report_leaves_out_the_paper(other_robot):
-    m, out, outcome = other_robot
+    m, out, _, _ = other_robot
     data = json.loads((out / "results.json").read_text())
     tex = (out / "report.tex").read_text()
     assert data["paper_robot"] is False and data["robot"]["d1"] == m.d1
@@ -235,7 +290,7 @@ def test_other_robot_report_leaves_out_the_paper(other_robot):
 
 @pytest.mark.slow
 def test_any_printable_name_compiles_and_titles_the_pdf(other_robot):
-    _, out, _ = other_robot
+    _, out, _, _ = other_robot
     need("pdflatex", render.tex_engine())
     pdf = render.compile_pdf(out)
     info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True).stdout if shutil.which("pdfinfo") else ""
@@ -246,7 +301,7 @@ def test_any_printable_name_compiles_and_titles_the_pdf(other_robot):
 
 @pytest.mark.slow
 def test_other_robot_without_tex_says_how_to_get_it(other_robot):
-    _, out, outcome = other_robot
+    _, _, outcome, _ = other_robot
     assert outcome.pdf is None and "apt-get install" in outcome.pdf_message
     assert (out / "report.tex").exists() and (out / "index.html").exists() and not (out / "report.pdf").exists()
 

@@ -20,7 +20,7 @@ from rprsym.singular.regions import mode_regions
 from rprsym.singular.sampling import grid_sample
 from rprsym.singular.tracer import slice_residuals, trace_slice
 
-from conftest import manipulators
+from conftest import any_proportions
 
 
 @pytest.fixture(scope="module")
@@ -98,7 +98,7 @@ def test_paper_slice_is_complete(paper_slice):
 
 @pytest.mark.slow
 @settings(max_examples=12)
-@given(manipulators(), st.floats(0.05, 1.5))
+@given(any_proportions(), st.floats(0.05, 1.5))
 def test_random_slices_are_complete(m, fraction):
     rho1 = fraction * m.scale
     assert_complete(m, rho1, trace_slice(m, rho1))

@@ -6,7 +6,8 @@ from ..core.jsonable import plain
 from ..core.markup import to_text
 from ..cubes import boxes, comparison, examples
 from ..distance.certificates import certify_box
-from ..distance.exact import distance
+from ..distance.exact import distance, exact_distance
+from ..proofs import format as proof_format
 from .tables import emit, robot_of, table, vector
 
 
@@ -14,13 +15,31 @@ def cmd_distance(args):
     robot = robot_of(args)
     if args.resolution is not None and args.method != "sampled":
         raise UsageError("--resolution (the sampled surface's spacing) applies to --method sampled, not exact")
-    d = distance(robot, [args.rho1, args.rho2, args.rho3], method=args.method, resolution=args.resolution)
+    if args.proof is not None:
+        if args.method != "exact":
+            raise UsageError("--proof needs --method exact: a sampled distance proves nothing")
+        proof_format.check_path(args.proof)
+    center = [args.rho1, args.rho2, args.rho3]
+    if args.proof is not None:
+        d = exact_distance(robot, center, proof=True)
+    else:
+        d = distance(robot, center, method=args.method, resolution=args.resolution)
     proved = f"[{d.lower:.12g}, {d.upper:.12g}] (width {d.upper - d.lower:.3g})" if d.status == "certified" else "none"
     rows = [("center", vector(d.center)), ("distance", d.distance), ("proved bounds [lower, upper]", proved),
             ("witness (rho)", vector(d.witness)), ("witness pose (x, y, alpha)", vector(d.pose)), ("contact", d.contact),
             ("method", d.method), ("status", d.status)]
-    emit(args, plain(d), table(["quantity", "value"], rows))
+    rows += written(args, d.proof, d.status)
+    emit(args, {**plain(d), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
     return 0
+
+
+def written(args, proof, status):
+    """Write the proof (--proof) if there is one: the table row saying where, or why not."""
+    if args.proof is None:
+        return []
+    if proof is None:
+        return [("proof", f"none written: the status is {status}, not proved")]
+    return [("proof", str(proof_format.write(args.proof, proof)))]
 
 
 def joint_range(args):
@@ -79,12 +98,16 @@ def cmd_box(args):
 
 def cmd_certify(args):
     robot = robot_of(args)
-    c = certify_box(robot, [args.rho1, args.rho2, args.rho3], args.half_widths, max_subboxes=args.max_subboxes)
+    if args.proof is not None:
+        proof_format.check_path(args.proof)
+    c = certify_box(robot, [args.rho1, args.rho2, args.rho3], args.half_widths, max_subboxes=args.max_subboxes,
+                    proof=args.proof is not None)
     rows = [("status", c.status), ("sub-boxes examined", c.subboxes),
             ("witness (rho)", vector(c.witness) if c.witness else "-"),
             ("witness pose", vector(c.witness_pose) if c.witness_pose else "-"),
             ("assembly modes", str(c.modes) if c.modes is not None else "-")]
-    emit(args, plain(c), table(["quantity", "value"], rows))
+    rows += written(args, c.proof, c.status)
+    emit(args, {**plain(c), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
     return 0
 
 

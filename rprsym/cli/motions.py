@@ -6,7 +6,8 @@ import sys
 from ..core.jsonable import plain
 from ..motion import tracking, waypoints
 from ..motion.mode_change import mode_change
-from ..plotting import files, motion as motion_plots
+from ..plotting import files
+from ..plotting import motion as motion_plots
 from ..singular.regions import mode_regions
 from ..singular.tracer import trace_slice
 from .tables import emit, robot_of, table, vector

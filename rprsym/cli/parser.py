@@ -68,6 +68,11 @@ def motion_options(p):
     p.add_argument("--animate", metavar="FILE.gif", help="an animation of the motion")
 
 
+def proof_option(p, what):
+    p.add_argument("--proof", metavar="FILE.json[.gz]",
+                   help=f"write the proof of {what} (rprsym-proof/1; verify it with `rprsym check`)")
+
+
 def build_parser():
     parser = Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
     parser.add_argument("--version", action=Version)
@@ -110,6 +115,7 @@ def build_parser():
     joint_vector(p, "the center's leg lengths")
     p.add_argument("--method", choices=["exact", "sampled"], default="exact")
     p.add_argument("--resolution", type=number, help="sampled: the surface's spacing (default L / 40, L the robot's length scale)")
+    proof_option(p, "a certified distance's lower and upper bounds")
     p.set_defaults(func="cubes.cmd_distance")
 
     p = sub.add_parser("box", parents=[common], help="maximal singularity-free cube or box and its joint limits")
@@ -135,7 +141,12 @@ def build_parser():
     p.add_argument("--half-widths", type=number, nargs=3, required=True, metavar="H")
     p.add_argument("--max-subboxes", type=positive_int, default=MAX_SUBBOXES, metavar="N",
                    help=f"sub-boxes of the cover examined before 'undecided' (default {MAX_SUBBOXES})")
+    proof_option(p, "a certified (free) or refuted (singular point) box")
     p.set_defaults(func="cubes.cmd_certify")
+
+    p = sub.add_parser("check", parents=[output_format], help="verify proof files (rprsym-proof/1) with the independent checker")
+    p.add_argument("files", nargs="+", metavar="FILE", help="proof files (.json or .json.gz)")
+    p.set_defaults(func="proofs.cmd_check")
 
     p = sub.add_parser("workspace", parents=[common], help="DK images of a joint-space box: components, aspects, regular workspace")
     joint_vector(p, "the box's center")
@@ -183,5 +194,8 @@ def build_parser():
     p.add_argument("--out", metavar="DIR", default="reports", help="output directory (default reports/)")
     p.add_argument("--q0", type=number, nargs="+", metavar="RHO", help="initial cube centers, 3 numbers each (default: the paper's, scaled)")
     p.add_argument("--no-pdf", action="store_true", help="do not compile report.pdf")
+    p.add_argument("--draft", action="store_true",
+                   help="every task at coarse settings (the searches' gap 1e-2 L, coarser grids): checks the pipeline in a "
+                        "fraction of the time; its claims are proved but less tight, and the report is titled a draft")
     p.set_defaults(func="studies.cmd_reproduce")
     return parser

@@ -9,6 +9,21 @@ from ..singular.tracer import trace_slice
 from .tables import emit, robot_of, table
 
 
+def _completeness(s):
+    """The completeness proof's summary: status, cells of the cover, undecided area (rad^2)."""
+    c = s.completeness
+    if c is None:
+        return {"status": "undecided", "cells": 0, "undecided_area": None, "missed": []}
+    return {"status": c.status, "cells": len(c.cells), "undecided_area": c.undecided_area, "missed": [list(m) for m in c.missed]}
+
+
+def _said(c):
+    if c["status"] == "complete":
+        return f"proved complete (a ball-arithmetic cover of the torus, {plural(c['cells'], 'cell')})"
+    area = "" if c["undecided_area"] is None else f", {c['undecided_area']:.3g} rad^2 of the torus left"
+    return f"completeness undecided{area}: a branch may be missing"
+
+
 def cmd_slice(args):
     robot = robot_of(args)
     if args.plot is not None:
@@ -19,7 +34,10 @@ def cmd_slice(args):
         "rho1": s.rho1,
         "geometry": robot.manipulator.name,
         "branches": [b.points.tolist() for b in s.branches],
+        "status": s.status,
+        "completeness": _completeness(s),
         "cusps": [list(c.rho[1:]) for c in s.cusps],
+        "cusps_proved": [c.box is not None for c in s.cusps],
         "turning_points": s.turning_points.tolist(),
         "regions": regions.regions,
     }
@@ -28,10 +46,12 @@ def cmd_slice(args):
     rows = [(i + 1, len(b.points), float(b.points[:, 0].min()), float(b.points[:, 0].max()), float(b.points[:, 1].min()),
              float(b.points[:, 1].max())) for i, b in enumerate(s.branches)]
     text = (
-        f"slice rho1 = {s.rho1:g}: {plural(len(s.branches), 'branch', 'branches')}, {plural(len(s.cusps), 'cusp')}\n"
+        f"slice rho1 = {s.rho1:g}: {plural(len(s.branches), 'branch', 'branches')}, {plural(len(s.cusps), 'cusp')}; "
+        f"{_said(payload['completeness'])}\n"
         + table(["branch", "vertices", "rho2 min", "rho2 max", "rho3 min", "rho3 max"], rows)
         + "\n\n"
-        + table(["cusp", "rho2", "rho3", "|P|", "|P'|", "|P''|"], [(i + 1, c.rho[1], c.rho[2], *c.triple_root) for i, c in enumerate(s.cusps)])
+        + table(["cusp", "rho2", "rho3", "|P|", "|P'|", "|P''|", "triple root"],
+                [(i + 1, c.rho[1], c.rho[2], *c.triple_root, "proved" if c.box is not None else "undecided") for i, c in enumerate(s.cusps)])
         + "\n\n"
         + table(["region", "modes", "area", "rho2", "rho3"], [(i + 1, r["modes"], r["area"], *r["point"]) for i, r in enumerate(regions.regions)])
     )

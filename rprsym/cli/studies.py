@@ -10,7 +10,8 @@ from ..design import grid as design_grid
 from ..design.journal import check_out_dir
 from ..design.rows import Settings
 from ..design.sweep import sweep
-from ..plotting import files, joint_space, workspace as workspace_plots
+from ..plotting import files, joint_space
+from ..plotting import workspace as workspace_plots
 from ..workspace.images import workspace_image
 from .tables import emit, parenthesized, robot_of, table
 
@@ -79,7 +80,7 @@ def cmd_reproduce(args):
 
     robot = robot_of(args)
     check_directory(args.out)
-    outcome = reproduce(robot, args.out, q0s, progress=not args.json, pdf=not args.no_pdf)
+    outcome = reproduce(robot, args.out, q0s, progress=not args.json, pdf=not args.no_pdf, draft=args.draft)
     res, t = outcome.results, outcome.timings
     rows = []
     for name, e in res["examples"].items():

@@ -110,3 +110,7 @@ class LatexError(RprsymError, RuntimeError):
 
 class DerivationError(RprsymError, RuntimeError):
     """The derivations cannot run: SymPy or the derivations/ folder of the source checkout is missing."""
+
+
+class InvalidProofError(RprsymError, ValueError):
+    """A file that is not an rprsym-proof/1 proof (unreadable, not JSON, missing or malformed fields)."""

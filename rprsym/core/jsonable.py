@@ -7,9 +7,10 @@ import numpy as np
 
 
 def plain(value):
-    """JSON-able copy: dataclasses to dicts, tuples to lists, NumPy to Python numbers and lists."""
+    """JSON-able copy: dataclasses to dicts (but for fields marked metadata={"plain": False}, such as
+    a proof, which goes to its own file), tuples to lists, NumPy to Python numbers and lists."""
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return {f.name: plain(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        return {f.name: plain(getattr(value, f.name)) for f in dataclasses.fields(value) if f.metadata.get("plain", True)}
     if isinstance(value, dict):
         return {str(k): plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):

@@ -36,6 +36,7 @@ from ..kinematics.direct import direct_kinematics
 from ..model.paper import PAPER
 from ..model.robot import Robot
 from . import boxes
+from .optimum import TOLERANCE
 from .pattern_search import hooke_jeeves
 
 NAMES = ("ex1", "ex2")
@@ -57,18 +58,20 @@ class Example:
 @dataclasses.dataclass(frozen=True)
 class Settings:
     """The examples' lengths (length unit): the paper's margin s, the spacing of the paper-style
-    sampled surface, and the half-width of the global search's range around Q0."""
+    sampled surface, the half-width of the global search's range around Q0, and the gap the
+    global search proves."""
 
     margin: float
     resolution: float
     global_radius: float
+    tolerance: float
 
     @classmethod
-    def scaled(cls, robot):
+    def scaled(cls, robot, tolerance=TOLERANCE):
         """The paper's settings (s = 0.1, spacing 1, and a search radius of 10, in its unit), scaled to `robot`
-        by length_ratio(robot) (exactly 1 for the paper's robot)."""
+        by length_ratio(robot) (exactly 1 for the paper's robot); `tolerance` is a fraction of L."""
         k = length_ratio(robot)
-        return cls(k * PAPER["ex1.margin"], k * 1.0, k * 10.0)
+        return cls(k * PAPER["ex1.margin"], k * 1.0, k * 10.0, tolerance * Robot.of(robot).length_scale)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -153,7 +156,8 @@ def run_step(robot, example, step, settings):
             # the paper's procedure with the exact distance: the same initial step, a finer final one
             cube = boxes.optimize_cube(robot, q0, "hooke-jeeves", "exact", margin=settings.margin, step=settings.resolution)
         else:
-            cube = boxes.optimize_cube(robot, q0, step, margin=settings.margin, bounds=search_range(robot, example, settings))
+            options = {"tolerance": settings.tolerance} if step == "global" else {}
+            cube = boxes.optimize_cube(robot, q0, step, margin=settings.margin, bounds=search_range(robot, example, settings), **options)
         return StepResult(step, cube.center, distance=cube.distance, cube=cube, certificate=cube.certificate)
     if step in ("published_cube", "exact_at_published_center") and example.published is not None:
         center, d_min = example.published

@@ -39,10 +39,12 @@ from ..core.errors import InvalidBoxError
 from ..kinematics.direct import direct_kinematics
 from ..model.balls import BallKernels
 from ..model.robot import Robot
+from ..proofs import format as proof_format
 
 INITIAL_SPLITS = 48  # of theta1 and of alpha
 MAX_SUBBOXES = 400_000
 BUDGET_LIMIT = 10**8  # sub-boxes: about a day of work
+AXES = "RTA"  # a proof's split tokens: rho1, theta1, alpha
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,6 +57,7 @@ class Certificate:
     witness : joint vector (rho1, rho2, rho3) of a verified singular pose in the box, or None
     witness_pose : its pose (x, y, alpha), or None
     modes : the constant number of real assembly modes over a certified box, else None
+    proof : the rprsym-proof/1 object of a certified or refuted box (certify_box(proof=True)), else None
     """
 
     status: str
@@ -64,6 +67,7 @@ class Certificate:
     modes: int
     center: tuple
     half_widths: tuple
+    proof: dict = dataclasses.field(default=None, repr=False, compare=False, metadata={"plain": False})
 
 
 def check_box(robot, center, half_widths):
@@ -180,10 +184,10 @@ class _Problem:
             return None
         z = 0.5 * (p + q)
         legs = self.float_k.slice_leg_lengths(*z)
-        return z, (float(z[0]), float(legs[0]), float(legs[1]))
+        return z, (float(z[0]), float(legs[0]), float(legs[1])), (a_end, b_end)
 
 
-def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES):
+def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=False):
     """Certify, refute or leave undecided that the box center +/- half_widths is singularity-free.
 
     Parameters
@@ -194,6 +198,10 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES):
         within REACH x L of the base (L the robot's length scale).
     max_subboxes : int
         Budget of sub-boxes examined before giving up as "undecided" (1 to BUDGET_LIMIT).
+    proof : bool
+        Keep the evidence and return it as Certificate.proof (rprsym-proof/1, kind "free box": the
+        cover, each leaf with its reason; or "singular point": the witness's segment), for
+        `rprsym check`.
 
     Returns
     -------
@@ -209,6 +217,7 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES):
     T0, A0 = np.meshgrid(np.arange(INITIAL_SPLITS), np.arange(INITIAL_SPLITS), indexing="ij")
     box_lo = np.column_stack([np.full(T0.size, lo[0]), edges[T0.ravel()], edges[A0.ravel()]])
     box_hi = np.column_stack([np.full(T0.size, hi[0]), edges[T0.ravel() + 1], edges[A0.ravel() + 1]])
+    cover = _Cover(T0.size) if proof else None
     examined = 0
     while len(box_lo):
         if examined + len(box_lo) > max_boxes:
@@ -217,6 +226,8 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES):
         X = [_balls(box_lo[:, j], box_hi[:, j]) for j in range(3)]
         keep = ~problem.legs_outside(X)
         box_lo, box_hi = box_lo[keep], box_hi[keep]
+        if cover:
+            cover.leaves(~keep, "L")
         if not len(box_lo):
             break
         X = [x[keep] for x in X]
@@ -224,14 +235,65 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES):
         widths = box_hi - box_lo
         free, score = problem.singular_free(X, mids.T, widths.T)
         box_lo, box_hi, mids, score = box_lo[~free], box_hi[~free], mids[~free], score[~free]
+        if cover:
+            cover.leaves(free, "S")
         found = _refute(problem, box_lo, box_hi, mids)
         if found is not None:
-            z, rho = found
+            z, rho, segment = found
             pose = tuple(map(float, robot.pose_of(z)))
-            return Certificate("refuted", examined, rho, pose, None, tuple(c), tuple(h))
-        box_lo, box_hi = _split(box_lo, box_hi, np.argmax(score, axis=1) if len(score) else np.zeros(0, int))
+            evidence = {"segment": [proof_format.hexes(e) for e in segment]}
+            return Certificate("refuted", examined, rho, pose, None, tuple(c), tuple(h),
+                               _proof(robot, "singular point in box", c, h, evidence) if proof else None)
+        axis = np.argmax(score, axis=1) if len(score) else np.zeros(0, int)
+        if cover:
+            cover.split(axis)
+        box_lo, box_hi = _split(box_lo, box_hi, axis)
     modes = len(direct_kinematics(robot, c))
-    return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h))
+    evidence = {"rho1": proof_format.hexes([lo[0], hi[0]]), "edges": proof_format.hexes(edges), "cells": cover.trees()} if proof else None
+    return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h),
+                       _proof(robot, "free box", c, h, evidence) if proof else None)
+
+
+def _proof(robot, kind, c, h, evidence):
+    claim = {"kind": kind, "geometry": proof_format.geometry(robot.manipulator), "center": proof_format.hexes(c),
+             "half_widths": proof_format.hexes(h)}
+    return proof_format.document(claim, evidence)
+
+
+class _Cover:
+    """The sub-boxes' places in the cover, for a proof: each live sub-box's initial cell and path
+    of splits (axis letter and side, e.g. "T0A1"); leaves are kept with their reason, and
+    `trees` writes each initial cell's tree in depth-first order, one token per node: R/T/A a
+    split at the midpoint of rho1/theta1/alpha (its lower half first), L a leaf whose rho2 or rho3
+    enclosure misses the box, S a leaf where S excludes 0."""
+
+    def __init__(self, n):
+        self.n, self.cell, self.path, self.done = n, np.arange(n), [""] * n, []
+
+    def leaves(self, mask, reason):
+        rows = np.flatnonzero(mask)
+        self.done += [(int(self.cell[i]), self.path[i], reason) for i in rows]
+        keep = np.flatnonzero(~np.asarray(mask))
+        self.cell, self.path = self.cell[keep], [self.path[i] for i in keep]
+
+    def split(self, axis):
+        letters = [AXES[a] for a in axis]
+        self.path = [p + a + "0" for p, a in zip(self.path, letters)] + [p + a + "1" for p, a in zip(self.path, letters)]
+        self.cell = np.concatenate([self.cell, self.cell])
+
+    def trees(self):
+        by_cell = [[] for _ in range(self.n)]
+        for cell, path, reason in self.done:
+            by_cell[cell].append((path, reason))
+        return ["".join(_tokens(path, reason) for path, reason in sorted(leaves)) for leaves in by_cell]
+
+
+def _tokens(path, reason):
+    """A leaf's tokens in its cell's depth-first order (leaves sorted by path, "0" before "1"): the
+    splits entered just before it -- the nodes below the last upper side ("1") of its path -- and its reason."""
+    pairs = [path[i:i + 2] for i in range(0, len(path), 2)]
+    last = max((i for i, p in enumerate(pairs) if p[1] == "1"), default=-1)
+    return "".join(p[0] for p in pairs[last + 1:]) + reason
 
 
 def _refute(problem, box_lo, box_hi, mids):

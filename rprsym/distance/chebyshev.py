@@ -51,6 +51,7 @@ class Distance:
     status: str = "uncertified"
     lower: float = None
     upper: float = None
+    proof: dict = dataclasses.field(default=None, repr=False, compare=False, metadata={"plain": False})
 
 
 def check_center(center, robot=None):
@@ -84,11 +85,11 @@ def chebyshev(points, center, weights):
     return np.max(np.abs(points - center) / weights, axis=1)
 
 
-def record(robot, c, w, d, q, cfg, method, status="uncertified", bounds=(None, None)):
-    """The Distance d from center c (weights w) with witness q at configuration cfg and proved
-    bounds (lower, upper)."""
+def record(robot, c, w, d, q, cfg, method, status="uncertified", bounds=(None, None), proof=None):
+    """The Distance d from center c (weights w) with witness q at configuration cfg, proved
+    bounds (lower, upper) and their proof object."""
     gaps = np.abs(np.asarray(q) - c) / w
     contact = contact_kind(int(np.sum(gaps >= d * (1 - ACTIVE_TOL))))
     pose = tuple(map(float, robot.pose_of(cfg)))
     return Distance(tuple(map(float, c)), float(d), tuple(map(float, q)), tuple(map(float, cfg)), pose, contact, method,
-                    tuple(map(float, w)), status, *(None if b is None else float(b) for b in bounds))
+                    tuple(map(float, w)), status, *(None if b is None else float(b) for b in bounds), proof)

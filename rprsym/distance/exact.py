@@ -14,6 +14,7 @@ from ..core.bounds import down
 from ..core.checks import count
 from ..core.errors import InvalidCubeError
 from ..model.robot import Robot
+from ..proofs import format as proof_format
 from . import index
 from .certificates import certify_box
 from .chebyshev import check_center, check_weights, record
@@ -24,7 +25,7 @@ CERTIFY_GAP = 5e-8  # the box certified to prove a distance d is (d - CERTIFY_GA
 MAX_ROUNDS = 100  # refinement rounds from witnesses (each one certificate)
 
 
-def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, max_rounds=6):
+def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, max_rounds=6, proof=False):
     """The exact weighted Chebyshev distance (see the module docstring), with its certificate.
 
     Parameters
@@ -41,6 +42,9 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
         skips the proof (status "uncertified"), for optimizers that only compare values.
     max_rounds : int
         Refinement rounds from certifier witnesses before giving up (status "refuted").
+    proof : bool
+        Return the proof of a certified distance as Distance.proof (rprsym-proof/1, kind
+        "distance": the free box's cover behind `lower`, the witness's segment behind `upper`).
 
     Returns
     -------
@@ -51,7 +55,7 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
     max_rounds = count(max_rounds, "max_rounds", 1, MAX_ROUNDS, InvalidCubeError)
     best = nearby_contacts(robot, c, weights=w, spacing=spacing)[0]
     best = (best.distance, np.array(best.witness), np.array(best.config))
-    status, lower = "uncertified", None
+    status, lower, free = "uncertified", None, None
     for _ in range(max_rounds if certify else 0):
         half = (best[0] - CERTIFY_GAP * robot.length_scale) * w
         if best[0] <= CERTIFY_GAP * robot.length_scale:
@@ -61,10 +65,10 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
             break
         if np.any(c - half <= 0):
             break
-        cert = certify_box(robot, c, half)
+        cert = certify_box(robot, c, half, proof=proof)
         status = cert.status
         if status == "certified":  # the float box c +/- half is free: d >= min half_i / w_i
-            lower = float(np.min(down(half / w)))
+            lower, free = float(np.min(down(half / w))), (half, cert.proof)
         if status != "refuted":
             break
         # a singular point inside the box: refine from it
@@ -75,7 +79,20 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
     if status == "certified" and not np.isfinite(upper):
         status, lower = "undecided", None  # the witness is not proved singular: one side only
     bounds = (lower, upper) if status == "certified" else (None, None)
-    return record(robot, c, w, *best, "exact", status, bounds)
+    evidence = _proof(robot, c, w, bounds, free, best[2]) if proof and status == "certified" else None
+    return record(robot, c, w, *best, "exact", status, bounds, evidence)
+
+
+def _proof(robot, c, w, bounds, free, config):
+    """The rprsym-proof/1 object of a certified distance: lower from the free box (none when lower
+    is 0), upper from the segment across the witness where S changes sign."""
+    lo, hi = index.segments(robot, [config])
+    claim = {"kind": "distance", "geometry": proof_format.geometry(robot.manipulator), "center": proof_format.hexes(c),
+             "weights": proof_format.hexes(w), "lower": float(bounds[0]).hex(), "upper": float(bounds[1]).hex()}
+    evidence = {"segment": [proof_format.hexes(lo[0]), proof_format.hexes(hi[0])]}
+    if free is not None:
+        evidence.update(half_widths=proof_format.hexes(free[0]), free_box=free[1]["evidence"])
+    return proof_format.document(claim, evidence)
 
 
 def distance(robot, center, method="exact", *, weights=None, resolution=None, certify=True):

@@ -4,17 +4,17 @@ The singularity surface Sigma (the joint vectors with a singular assembly mode) 
 traced slices every `spacing` in rho1 (rprsym.singular.tracer.trace_slice, not proved complete:
 the index traces hundreds of slices, and its bounds need no completeness, only verified points;
 a branch the sweep misses only costs seeds), their curves resampled every
-`spacing` in (rho2, rho3) and projected back onto S = 0 (Robot.project).  Every point is then
-*verified* in ball arithmetic: S(rho1, ., .) takes opposite certain signs at the two ends of a
-tiny segment across the point, so a true zero of S -- a singular configuration -- lies on the
-segment, and the enclosure of its leg lengths bounds how far that singular joint vector is from
-the stored one (`slack`, about 1e-9 L, rounded up).  Points that fail (near a critical point of S or a leg of
-length 0) are dropped.
+`spacing` in (rho2, rho3) and projected back onto S = 0 (Robot.project).  A point is *verified*
+in ball arithmetic when it is first used as a bound (`verify`; most points of a tile never are, and
+verifying all of them cost three times the tracing): S(rho1, ., .) takes opposite certain signs
+at the two ends of a tiny segment across the point, so a true zero of S -- a singular
+configuration -- lies on the segment, and the enclosure of its leg lengths bounds how far that
+singular joint vector is from the stored one (its slack, about 1e-9 L, rounded up).  A point that
+fails (near a critical point of S or a leg of length 0) is never used as a bound.
 
-So for any joint vector c, the Chebyshev distance to the nearest index point plus the slack, each
+So for any joint vector c, the Chebyshev distance to a verified index point plus its slack, each
 operation rounded up, is a rigorous upper bound of the distance d(c) from c to Sigma, whatever the
-index misses; and the
-nearest points are the seeds of the exact distance (rprsym.distance).
+index misses; and the nearest points are the seeds of the exact distance (rprsym.distance).
 
 The points of a band of rho1 (TILE slices) form a tile: a scipy cKDTree with p = inf.  Tiles are
 built when first needed and kept by the robot (Robot.cached); `build` makes those of a range on
@@ -37,22 +37,35 @@ SPACING = 1 / 64  # slice spacing and point spacing along the curves, a fraction
 SPACING_RANGE = (1 / 256, 1 / 4)  # the spacings supported: a tile's cost grows as the inverse square
 TILE = 16  # slices per tile
 CROSSING = 1e-8  # half-length (rad) of the segment across a point whose end signs prove a zero
+SLACK_CACHE = 2_000_000  # verified slacks kept per robot (a float each)
+FALLBACK = 16  # nearest points of its tile tried where a center's nearest point fails verification
 
 
 @dataclasses.dataclass(frozen=True)
 class Tile:
-    """The verified singular points of the slices k x spacing in one band of rho1.
+    """The singular points of the slices k x spacing in one band of rho1, verified when first used.
 
     band : (lo, hi] of rho1; points : (n, 3) joint vectors; configs : (n, 3) their (rho1,
-    theta1, alpha); slack : every point is within slack (Chebyshev) of a true singular joint
-    vector; tree : cKDTree of points.
+    theta1, alpha); tree : cKDTree of points.  Their slacks are verified when used (`slacks`).
     """
 
     band: tuple
     points: np.ndarray
     configs: np.ndarray
-    slack: float
     tree: object
+
+
+def slacks(robot, k, spacing, j):
+    """The slacks (m,) of points j of tile k: point i lies within slack (Chebyshev) of a true
+    singular joint vector, inf where `verify` fails; each verified once and kept by the robot."""
+    t = tile(robot, k, spacing)
+    j = [int(i) for i in j]
+    todo = sorted({i for i in j if not robot.is_cached("index slack", (k, spacing, i))})
+    if todo:
+        ok, slack = verify(robot, t.configs[todo])
+        for i, good, value in zip(todo, ok, slack):
+            robot.cached("index slack", (k, spacing, i), lambda v=float(value) if good else math.inf: v, limit=SLACK_CACHE)
+    return np.array([robot.cached("index slack", (k, spacing, i), None, limit=SLACK_CACHE) for i in j])
 
 
 def _resampled(robot, s, spacing):
@@ -86,12 +99,7 @@ def verify(robot, configs):
     if not len(z):
         return np.zeros(0, dtype=bool), np.zeros(0)
     balls = robot.balls
-    g = robot.kernels.slice_function_gradient(*z.T)[:, 1:]
-    norm = np.hypot(*g.T)
-    n = g / np.where(norm > 0, norm, 1.0)[:, None]
-    lo, hi = z.copy(), z.copy()
-    lo[:, 1:] -= CROSSING * n
-    hi[:, 1:] += CROSSING * n
+    lo, hi, norm = _segments(robot, z)
     joints = robot.joints_of(z)
     slack = np.full(len(z), np.inf)
     for i in np.flatnonzero(norm > 0):
@@ -107,6 +115,26 @@ def verify(robot, configs):
         slack[i] = max(upper(abs(b.sqrt() - arb(float(q)))) for b, q in zip(squared, joints[i, 1:]))
     ok = np.isfinite(slack)
     return ok, np.where(ok, slack, 0.0)
+
+
+def _segments(robot, z):
+    """The ends (lo, hi) of the segments z +- CROSSING n across configurations z (n, 3), n the unit
+    (theta1, alpha)-gradient of S (rho1 fixed), and the gradient's norm (0: no segment)."""
+    g = robot.kernels.slice_function_gradient(*z.T)[:, 1:]
+    norm = np.hypot(*g.T)
+    n = g / np.where(norm > 0, norm, 1.0)[:, None]
+    lo, hi = z.copy(), z.copy()
+    lo[:, 1:] -= CROSSING * n
+    hi[:, 1:] += CROSSING * n
+    return lo, hi, norm
+
+
+def segments(robot, configs):
+    """The segments `verify` checks across configurations (n, 3): their ends (lo, hi), (n, 3) each;
+    where verify proves a configuration, S has certain opposite signs at its segment's ends."""
+    robot = Robot.of(robot)
+    lo, hi, _ = _segments(robot, np.asarray(configs, dtype=float).reshape(-1, 3))
+    return lo, hi
 
 
 def witness_upper(robot, configs, centers, weights=None):
@@ -130,12 +158,9 @@ def witness_upper(robot, configs, centers, weights=None):
 def _tile(robot, k, spacing):
     levels = spacing * np.arange(k * TILE + 1, (k + 1) * TILE + 1)
     configs = np.concatenate([_resampled(robot, trace_slice(robot, float(r), prove=False), spacing) for r in levels])
-    ok, slack = verify(robot, configs)
-    configs = configs[ok]
     points = robot.joints_of(configs)
-    bound = float(slack[ok].max()) if ok.any() else 0.0
     tree = cKDTree(points) if len(points) else None
-    return Tile((float(k * TILE * spacing), float((k + 1) * TILE * spacing)), points, configs, bound, tree)
+    return Tile((float(k * TILE * spacing), float((k + 1) * TILE * spacing)), points, configs, tree)
 
 
 def check_spacing(robot, spacing):
@@ -188,7 +213,8 @@ def nearest(robot, centers, spacing=None, weights=None):
     Returns
     -------
     upper : (n,) max_i |q_i - c_i| / w_i + slack / min w, every operation rounded up: an upper
-        bound of the (weighted) distance to the singularity surface (inf where no tile holds a point)
+        bound of the (weighted) distance to the singularity surface (inf where no tile holds a
+        verified point)
     points, configs : (n, 3) the nearest points and their configurations (NaN where none)
     """
     robot = Robot.of(robot)
@@ -197,10 +223,9 @@ def nearest(robot, centers, spacing=None, weights=None):
     w = np.ones(3) if weights is None else np.asarray(weights, dtype=float)
     n = len(c)
     best = np.full(n, np.inf)
-    points, configs = np.full((n, 3), np.nan), np.full((n, 3), np.nan)
+    owner, index = np.full(n, -1), np.zeros(n, dtype=int)  # the winner's tile number and its index there
     searched = set()
     reach = np.full(n, TILE * spacing)
-    slack = 0.0
     while True:
         # every point nearer than best has |rho1 - c1| <= best w1: search the tiles of that band
         band = np.where(np.isfinite(best), best * w[0], reach)
@@ -216,14 +241,35 @@ def nearest(robot, centers, spacing=None, weights=None):
             t = tile(robot, k, spacing)
             if t.tree is None:
                 continue
-            slack = max(slack, t.slack)
             d, j = _query(t, c, w)
             better = d < best
-            best[better], points[better], configs[better] = d[better], t.points[j[better]], t.configs[j[better]]
-    found = np.isfinite(best)
+            best[better], owner[better], index[better] = d[better], k, j[better]
+    return _verified(robot, spacing, c, w, owner, index)
+
+
+def _verified(robot, spacing, c, w, owner, index):
+    """(upper, points, configs) of `nearest` from the winners (tile number, index), verified; a
+    winner that fails verification gives way to its tile's nearest verified point among FALLBACK."""
+    n = len(c)
     upper_bound = np.full(n, np.inf)
-    if found.any():  # the float distances to the points found, and the slack, added rounded up
-        upper_bound[found] = up(chebyshev_upper(points[found], c[found], w) + up(slack / w.min()))
+    points, configs = np.full((n, 3), np.nan), np.full((n, 3), np.nan)
+    slack = np.full(n, np.inf)
+    for k in np.unique(owner[owner >= 0]):
+        t = tile(robot, int(k), spacing)
+        rows = np.flatnonzero(owner == k)
+        j = index[rows]
+        sl = slacks(robot, int(k), spacing, j)
+        for r in rows[~np.isfinite(sl)]:  # rare: the nearest point is near a critical point of S
+            cand = t.tree.query(c[r], k=min(FALLBACK, len(t.points)), p=np.inf)[1]
+            good = np.flatnonzero(np.isfinite(slacks(robot, int(k), spacing, cand)))
+            index[r] = cand[good[np.argmin(np.max(np.abs(t.points[cand[good]] - c[r]) / w, axis=1))]] if len(good) else -1
+        keep = index[rows] >= 0
+        rows = rows[keep]
+        points[rows], configs[rows] = t.points[index[rows]], t.configs[index[rows]]
+        slack[rows] = slacks(robot, int(k), spacing, index[rows])
+    found = np.isfinite(slack)
+    if found.any():  # the float distances to the points found, and their slacks, added rounded up
+        upper_bound[found] = up(chebyshev_upper(points[found], c[found], w) + up(slack[found] / w.min()))
     return upper_bound, points, configs
 
 

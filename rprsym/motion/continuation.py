@@ -74,28 +74,37 @@ def follow_all(robot, waypoints, start_poses, spacing=None, jump=JUMP):
     if total / spacing > MAX_SAMPLES:
         raise InvalidPathError(f"the path of length {total:.4g} needs {total / spacing:.3g} samples at spacing {spacing:.3g}: "
                                f"more than the supported {MAX_SAMPLES:g}")
-    poses = [check_poses(p, robot) for p in start_poses]
+    poses = np.array([check_poses(p, robot) for p in start_poses]).reshape(-1, 3)
     s, rho = samples(w, spacing)
-    dk = direct_kinematics_batch(robot, rho)
-    return [_chain(robot, s, dk, p, jump) for p in poses]
+    return _chains(robot, s, direct_kinematics_batch(robot, rho), poses, jump)
 
 
-def _chain(robot, s, dk, pose, jump):
-    L = robot.length_scale
-    units = np.array([L, L, 1.0])
-    aspect = int(np.sign(robot.kernels.det_a(*pose)))
-    poses, j = [], None
+def _chains(robot, s, dk, start, jump):
+    """The nearest-root chains of the start poses (P, 3) along the samples, all at once: one pass
+    over the samples, each step the (P, 6) pose gaps (units of L, radians for alpha)."""
+    units = np.array([robot.length_scale, robot.length_scale, 1.0])
+    aspect = np.sign(robot.kernels.det_a(*start.T)).astype(int)
+    P = len(start)
+    track = np.empty((len(s), P, 3))
+    pose, alive, length, last = start.copy(), np.ones(P, bool), np.zeros(P, int), np.zeros(P, int)
     for i in range(len(s)):
         n = dk.count[i]
         if n == 0:
             break
-        cand = dk.poses[i, :n]
-        gap = np.abs(np.column_stack([cand[:, 0] - pose[0], cand[:, 1] - pose[1], wrap(cand[:, 2] - pose[2])])) / units
-        j = int(np.argmin(gap.max(axis=1)))
-        if gap[j].max() > jump or dk.det_sign[i, j] != aspect:
+        d = dk.poses[i, :n][None] - pose[:, None]  # (P, n, 3)
+        d[..., 2] = wrap(d[..., 2])
+        gap = (np.abs(d) / units).max(axis=2)
+        j = np.argmin(gap, axis=1)
+        ok = alive & (gap[np.arange(P), j] <= jump) & (dk.det_sign[i, j] == aspect)
+        alive = ok
+        if not alive.any():
             break
-        pose = cand[j]
-        poses.append(pose)
-    followed = len(poses) == len(s)
-    return Continuation("followed" if followed else "lost", s[:len(poses)], np.array(poses).reshape(-1, 3),
-                        np.full(len(poses), aspect, dtype=int), j + 1 if followed else None)
+        pose = np.where(ok[:, None], dk.poses[i, j], pose)
+        track[i], last = pose, np.where(ok, j, last)
+        length += ok
+    out = []
+    for k in range(P):
+        followed = length[k] == len(s)
+        out.append(Continuation("followed" if followed else "lost", s[:length[k]], track[:length[k], k].copy(),
+                                np.full(length[k], aspect[k], dtype=int), int(last[k]) + 1 if followed else None))
+    return out

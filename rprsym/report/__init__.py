@@ -44,18 +44,19 @@ def check_directory(out):
     return out
 
 
-def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, pdf=True):
+def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, pdf=True, draft=False):
     """Run every computation of the report for `robot` (Robot or Manipulator; default the paper's) and write it to `out`.
 
     q0s : optional initial centers of the cube searches (default: the paper's Q0 of Examples
     1 and 2, scaled to the robot's size).  workers : processes of the pool (rprsym.core.threads.count()).
-    pdf : compile report.pdf when a TeX engine is present.  Every file is written atomically
+    pdf : compile report.pdf when a TeX engine is present.  draft : every task at coarse settings
+    (rprsym.report.compute.DRAFT), to check the pipeline quickly; the report says it is a draft.  Every file is written atomically
     (a failed or interrupted run leaves the earlier files whole); a report.pdf of an earlier run
     that this run does not rebuild is removed, so it cannot be mistaken for this run's.
     """
     start = time.perf_counter()
     robot = Robot.of(robot) if robot is not None else Robot.paper()
-    p = compute.plan(robot, q0s)
+    p = compute.plan(robot, q0s, compute.DRAFT if draft else compute.FULL)
     out = check_directory(out)
     out.mkdir(parents=True, exist_ok=True)
     drawer = figures.Drawer(p, out / "figures")

@@ -20,24 +20,40 @@ from ..distance import index
 from ..kinematics.direct import direct_kinematics
 from ..model.paper import PAPER
 from ..model.robot import Robot
-from ..motion.mode_change import connections
+from ..motion import mode_change
 from ..singular import surface
 from ..singular.regions import mode_regions
 from ..singular.tracer import slice_residuals, trace_slice
 from ..workspace import images, regular
 
-SURFACE_LEVELS = 200  # marching-cubes rho1 levels over (0, 50]: 0.25 apart
-SURFACE_GRID = 128  # angle samples per turn for the mesh
 OVERLAY_SLICES = 10  # traced slices drawn on the Fig. 4 equivalent
-REGION_GRID = 200  # DK mode-count grid of the Fig. 3 equivalent
 INDEX_REACH = 1.0  # the surface index covers rho1 up to the searched ranges' top + this x L
-LANDSCAPE = 33  # samples per axis of the map of d through Example 2's optimum
 MOTION_GRID = 120  # the mode-count grid that picks the joint vector of the mode changes
 # The progress bar's weight of each task: its share of a run's work (seconds on one core of the
 # development machine, rounded), so the bar moves with the work done rather than the tasks counted
 # (the longest tasks are submitted first and finish late).
 WEIGHTS = {"optimum": 60, "global": 50, "motion": 40, "landscape": 20, "workspace": 8, "surface": 6, "box": 4}
 DEFAULT_WEIGHT = 3
+
+
+@dataclasses.dataclass(frozen=True)
+class Detail:
+    """How finely the report computes: FULL is the paper's reproduction; DRAFT runs every task of
+    it at coarse settings in a fraction of the time, to check the pipeline (its numbers are
+    proved all the same, only less tight, and the report says it is a draft)."""
+
+    name: str
+    tolerance: float  # the gap the certified searches prove, a fraction of L
+    surface_levels: int  # marching-cubes rho1 levels over the surface's range
+    surface_grid: int  # angle samples per turn for the mesh
+    region_grid: int  # DK mode-count grid of the Fig. 3 equivalent
+    landscape: int  # samples per axis of the map of d through each example's optimum
+    motion_levels: tuple  # the slices the mode-change search tries (rprsym.motion.mode_change.LEVELS)
+
+
+FULL = Detail("full", optimum.TOLERANCE, 200, 128, 200, 33, mode_change.LEVELS)
+DRAFT = Detail("draft", 1e-2, 40, 48, 60, 9, (0.0,))
+DETAILS = {d.name: d for d in (FULL, DRAFT)}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -51,26 +67,30 @@ class Plan:
     examples: tuple  # of rprsym.cubes.examples.Example
     settings: examples.Settings
     joint_range: tuple  # the robot-wide search for the largest cube: ((lo, hi),) * 3
+    detail: Detail = FULL
 
     @property
     def record(self):
         """The plan's numbers, for results.json."""
         return {
-            "slice_rho1": self.slice_rho1, "surface_range": list(self.surface_range), "surface_levels": SURFACE_LEVELS,
-            "surface_grid": SURFACE_GRID, "overlay_slices": OVERLAY_SLICES, "region_grid": REGION_GRID,
+            "detail": self.detail.name, "slice_rho1": self.slice_rho1, "surface_range": list(self.surface_range),
+            "surface_levels": self.detail.surface_levels, "surface_grid": self.detail.surface_grid,
+            "overlay_slices": OVERLAY_SLICES, "region_grid": self.detail.region_grid,
             "margin": self.settings.margin, "paper_resolution": self.settings.resolution,
             "global_radius": self.settings.global_radius, "workspace_grid": images.GRID, "joint_range": [list(b) for b in self.joint_range],
-            "tolerance": optimum.TOLERANCE * self.robot.length_scale, "landscape": LANDSCAPE,
+            "tolerance": self.settings.tolerance, "landscape": self.detail.landscape, "motion_levels": list(self.detail.motion_levels),
             "length_scale": examples.length_ratio(self.robot), "examples": {e.name: list(e.q0) for e in self.examples},
         }
 
 
-def plan(robot, q0s=None):
-    """The report's plan for `robot` (Robot or Manipulator); `q0s` overrides the examples' initial centers."""
+def plan(robot, q0s=None, detail=FULL):
+    """The report's plan for `robot` (Robot or Manipulator); `q0s` overrides the examples' initial
+    centers; `detail` is FULL or DRAFT."""
     robot = Robot.of(robot)
     k = examples.length_ratio(robot)
     return Plan(robot, examples.is_paper_robot(robot), k * PAPER["fig3.rho1"], (0.0, k * PAPER["fig4.rho1_range"][1]),
-                examples.paper_examples(robot, q0s), examples.Settings.scaled(robot), tuple(map(tuple, robot.joint_range())))
+                examples.paper_examples(robot, q0s), examples.Settings.scaled(robot, detail.tolerance),
+                tuple(map(tuple, robot.joint_range())), detail)
 
 
 def index_range(p):
@@ -81,13 +101,14 @@ def index_range(p):
 
 # --- tasks (module level: they are pickled to the workers) -------------------------------------
 
-def slice_task(robot, rho1):
+def slice_task(robot, rho1, detail):
     s = trace_slice(robot, rho1)
-    return s, mode_regions(s, REGION_GRID), slice_residuals(s)
+    return s, mode_regions(s, detail.region_grid), slice_residuals(s)
 
 
-def surface_task(robot, rho1_range):
-    surf = surface.build_surface(robot, rho1_range, slices=OVERLAY_SLICES, levels=SURFACE_LEVELS, grid=SURFACE_GRID, progress=False, workers=1)
+def surface_task(robot, rho1_range, detail):
+    surf = surface.build_surface(robot, rho1_range, slices=OVERLAY_SLICES, levels=detail.surface_levels,
+                                 grid=detail.surface_grid, progress=False, workers=1)
     return surf, surface.surface_residuals(surf)
 
 
@@ -106,14 +127,14 @@ def box_task(robot, center, margin, bounds):
     return boxes.optimize_box(robot, center, margin=margin, bounds=bounds)
 
 
-def optimum_task(robot, start, bounds, margin):
+def optimum_task(robot, start, bounds, margin, tolerance):
     """The certified largest cube over the robot's joint range (start: where the first ascent starts)."""
-    return boxes.optimize_cube(robot, start, "global", margin=margin, bounds=bounds)
+    return boxes.optimize_cube(robot, start, "global", margin=margin, bounds=bounds, tolerance=tolerance)
 
 
-def landscape_task(robot, center, direction, bounds):
+def landscape_task(robot, center, direction, bounds, samples):
     """The distance d on the plane through `center` spanned by `direction` (the ridge's) and the
-    perpendicular direction within the (rho1, rho2) plane: (s, t, d) grids of LANDSCAPE^2 points,
+    perpendicular direction within the (rho1, rho2) plane: (s, t, d) grids of samples x samples/2 points,
     s and t in length units from the center, d 0 where there is no assembly mode."""
     import numpy as np
 
@@ -123,8 +144,8 @@ def landscape_task(robot, center, direction, bounds):
     v = np.cross(u, [0.0, 0.0, 1.0])
     v /= np.linalg.norm(v)
     span = 0.5 * float(np.max(np.array(bounds)[:, 1] - np.array(bounds)[:, 0]))
-    s = np.linspace(-span, span, LANDSCAPE)
-    t = np.linspace(-span / 2, span / 2, (LANDSCAPE + 1) // 2)
+    s = np.linspace(-span, span, samples)
+    t = np.linspace(-span / 2, span / 2, (samples + 1) // 2)
     S, T = np.meshgrid(s, t, indexing="ij")
     points = np.asarray(center) + S[..., None] * u + T[..., None] * v
     d = np.zeros(S.shape)
@@ -135,14 +156,14 @@ def landscape_task(robot, center, direction, bounds):
     return S, T, d, u, v
 
 
-def motion_task(robot, rho1):
+def motion_task(robot, rho1, levels):
     """Non-singular assembly-mode changes in the slice rho1: at a joint vector of its region with the
     most assembly modes (the largest such region's cell), every pair of modes (rprsym.motion.mode_change)."""
     regions = mode_regions(trace_slice(robot, rho1), MOTION_GRID)
     most = max(r["modes"] for r in regions.regions)
     region = max((r for r in regions.regions if r["modes"] == most), key=lambda r: r["area"])
     q = (rho1, *region["point"])
-    return q, direct_kinematics(robot, q), connections(robot, q)
+    return q, direct_kinematics(robot, q), mode_change.connections(robot, q, levels=levels)
 
 
 def showcase(pairs):
@@ -181,12 +202,12 @@ def run(p, workers=None, progress=True, on_result=None):
     # the surface index first, in this process (on the pool's cores): the workers fork from it
     index.build(r, index_range(p), workers=workers, progress=progress)
     start_all = p.examples[0].q0 if all(lo <= v <= hi for v, (lo, hi) in zip(p.examples[0].q0, p.joint_range)) else None
-    jobs = [(("optimum",), optimum_task, (r, start_all, p.joint_range, s.margin))]
+    jobs = [(("optimum",), optimum_task, (r, start_all, p.joint_range, s.margin, s.tolerance))]
     jobs += [(("example", e.name, "global"), example_task, (r, e, "global", s)) for e in p.examples]
     jobs += [(("example", e.name, step), example_task, (r, e, step, s))
              for e in p.examples for step in examples.steps(e) if step != "global"]
-    jobs += [(("surface",), surface_task, (r, p.surface_range)), (("motion",), motion_task, (r, p.slice_rho1)),
-             (("slice",), slice_task, (r, p.slice_rho1))]
+    jobs += [(("surface",), surface_task, (r, p.surface_range, p.detail)), (("motion",), motion_task, (r, p.slice_rho1, p.detail.motion_levels)),
+             (("slice",), slice_task, (r, p.slice_rho1, p.detail))]
     after = [("workspace", e.name) for e in p.examples] + [("box", e.name) for e in p.examples] + [("landscape", e.name) for e in p.examples]
     total = sum(weight(key) for key, _, _ in jobs) + sum(weight(k) for k in after)
     results, seconds = {}, {}
@@ -230,5 +251,5 @@ def _after_cubes(p, name, results, pool, pending):
     direction = [b - a for a, b in zip(path[0][0], path[-1][0])] if len(path) > 1 else [1.0, 1.0, 1.0]
     pending[pool.submit(_timed, workspace_task, p.robot, best.center, best.half_widths)] = ("workspace", name)
     pending[pool.submit(_timed, box_task, p.robot, best.center, p.settings.margin, bounds)] = ("box", name)
-    pending[pool.submit(_timed, landscape_task, p.robot, best.center, direction, bounds)] = ("landscape", name)
+    pending[pool.submit(_timed, landscape_task, p.robot, best.center, direction, bounds, p.detail.landscape)] = ("landscape", name)
     return False

@@ -7,8 +7,9 @@ markup of `rprsym.core.markup`.  Comparisons with the paper appear only for the 
 """
 
 from .. import kernels
-from ..core.markup import escape_tex, listed, plural, printed, scientific, vector as vec
+from ..core.markup import escape_tex, listed, plural, printed, scientific
 from ..core.markup import number as numeral
+from ..core.markup import vector as vec
 from ..cubes import comparison
 
 FIGURE_OF = {"slice": 3, "surface": 4, "cube_ex1": 5, "workspace_ex1": 6, "workspace_singularities_ex1": 7, "cube_ex2": 8, "workspace_ex2": 9}
@@ -40,9 +41,10 @@ def section(title):
 
 def title(results):
     r = results["robot"]
+    draft = "Draft (coarse settings): " if results["settings"]["detail"] == "draft" else ""
     if results["paper_robot"]:
-        return "Zein, Wenger, Chablat reproduced: singularity surfaces and maximal singularity-free boxes of a planar 3-RPR manipulator"
-    return f"Singularity surface and maximal singularity-free cubes of the 3-RPR manipulator ``{escape_tex(r['name'])}''"
+        return draft + "Zein, Wenger, Chablat reproduced: singularity surfaces and maximal singularity-free boxes of a planar 3-RPR manipulator"
+    return draft + f"Singularity surface and maximal singularity-free cubes of the 3-RPR manipulator ``{escape_tex(r['name'])}''"
 
 
 def blocks(results):
@@ -88,16 +90,22 @@ def _slice(results):
     out = [section(f"The slice $\\rho_1 = {s['rho1']:g}$")]
     text = (f"The tracer finds {plural(s['branches'], 'closed singular curve')} with {plural(len(s['cusps']), 'cusp')} and "
             f"{plural(s['turning_points'], 'turning point')} of $\\theta_1$; its {s['vertices']} vertices satisfy paper Eq.~(4) to "
-            f"$|S|/\\text{{scale}} \\le {scientific(s['max_residual'])}$. Regions are shaded by their number of real assembly "
+            f"$|S|/\\text{{scale}} \\le {scientific(s['max_residual'])}$. "
+            + (f"The slice is proved complete: a cover of its torus $(\\theta_1, \\alpha)$ by {s['cover_cells']} cells, each "
+               "excluded by ball arithmetic ($S \\ne 0$) or crossed by one monotone arc of a traced branch, leaves no singular "
+               "configuration outside the curves drawn. " if s["status"] == "complete" else
+               "Its completeness is undecided: the ball-arithmetic cover of its torus did not close, and a curve may be missing. ")
+            + f"Regions are shaded by their number of real assembly "
             f"modes (direct kinematics on a {s['region_grid']} $\\times$ {s['region_grid']} grid). ")
     if results["paper_robot"]:
         text += "The paper's Fig.~3 shows the same slice: a curve with cusps bounding regions of 2, 4 and 6 modes; it prints no numbers for it."
     out += [para(text), figure("slice", f"Singular curves of the slice $\\rho_1 = {s['rho1']:g}$, cusps circled.", results)]
-    rows = [(i + 1, f(c["rho"][1], 4), f(c["rho"][2], 4), f(c["theta1"], 5), f(c["alpha"], 5), f"${scientific(max(c['triple_root']))}$")
-            for i, c in enumerate(s["cusps"])]
+    rows = [(i + 1, f(c["rho"][1], 4), f(c["rho"][2], 4), f(c["theta1"], 5), f(c["alpha"], 5), f"${scientific(max(c['triple_root']))}$",
+             "proved" if c.get("box") else "undecided") for i, c in enumerate(s["cusps"])]
     out.append(table("Cusps of the slice: each is a triple root of the direct-kinematics polynomial "
-                     "(largest of $|P|, |P'|, |P''|$ relative to the coefficients).",
-                     ["cusp", "$\\rho_2$", "$\\rho_3$", "$\\theta_1$ [rad]", "$\\alpha$ [rad]", "triple root"], rows))
+                     "(largest of $|P|, |P'|, |P''|$ relative to the coefficients), proved where a Krawczyk test "
+                     "encloses a unique triple root in a small box.",
+                     ["cusp", "$\\rho_2$", "$\\rho_3$", "$\\theta_1$ [rad]", "$\\alpha$ [rad]", "triple root", "proof"], rows))
     rows = [(r["modes"], f(r["area"], 2), vec(r["point"], 3)) for r in s["regions"] if r["area"] >= 1.0]
     small = sum(1 for r in s["regions"] if r["area"] < 1.0)
     out.append(table("Assembly-mode regions of the slice (area in length unit$^2$; a cell inside each)"
@@ -306,8 +314,9 @@ def _motions(results):
              escape_tex(p["loop"]) if p["loop"] else ("different aspects" if p["status"] == "impossible" else "none found"))
             for p in m["pairs"]]
     levels = ", ".join(f"{v:g} L" for v in m["levels"] if v > 0)
+    where = f"the slice and of slices $\\rho_1 \\pm$ {levels}" if levels else "the slice"
     out.append(table("Every pair of modes at $q$: connectable without a singularity (found, certified), impossible (different aspects) "
-                     f"or not found by the search (loops around the nearest cusps of the slice and of slices $\\rho_1 \\pm$ {levels}).",
+                     f"or not found by the search (loops around the nearest cusps of {where}).",
                      ["modes", "aspects", "status", "loop"], rows, "lllp{0.55\\linewidth}"))
     return out
 

@@ -13,7 +13,6 @@ import numpy as np
 from .. import kernels
 from ..core.jsonable import plain
 from ..cubes import examples
-from ..motion import mode_change
 from ..version import __version__
 from . import compute
 
@@ -30,6 +29,8 @@ def _slice(raw):
     s, regions, residuals = raw
     return {
         "rho1": s.rho1,
+        "status": s.status,  # "complete": proved by the ball-arithmetic cover of the torus
+        "cover_cells": len(s.completeness.cells) if s.completeness is not None else 0,
         "branches": len(s.branches),
         "vertices": int(sum(len(b.points) for b in s.branches)),
         "turning_points": len(s.turning_points),
@@ -83,7 +84,7 @@ def _workspace(raw):
             "modes_at_center": [{"x": md.x, "y": md.y, "alpha": md.alpha, "aspect": md.det_sign} for md in modes]}
 
 
-def _motion(raw):
+def _motion(raw, levels):
     """The mode changes at the chosen joint vector: every pair, and the one the report draws."""
     q, modes, pairs = raw
     def pair(m):
@@ -92,7 +93,7 @@ def _motion(raw):
                 "steps": t.steps if t else None, "min_closeness": t.min_closeness if t else None,
                 "det_a_bound": t.det_a_bound if t else None, "waypoints": len(m.waypoints) if m.waypoints is not None else None}
     shown = compute.showcase(pairs)
-    return {"rho": list(q), "pairs": [pair(m) for m in pairs], "levels": list(mode_change.LEVELS),
+    return {"rho": list(q), "pairs": [pair(m) for m in pairs], "levels": list(levels),
             "modes": [{"x": m.x, "y": m.y, "alpha": m.alpha, "aspect": m.det_sign} for m in modes],
             "showcase": None if shown is None else {**pair(shown), "start_pose": list(shown.motion.samples[0].pose),
                                                    "end_pose": list(shown.motion.end_pose)}}
@@ -124,6 +125,6 @@ def collect(p, raw, tex_engine):
         "boxes": {e.name: _box(raw[("box", e.name)]) for e in p.examples},
         "landscape": {e.name: _landscape(raw[("landscape", e.name)]) for e in p.examples},
         "optimum": _optimum(raw[("optimum",)]),
-        "motion": _motion(raw[("motion",)]),
+        "motion": _motion(raw[("motion",)], p.detail.motion_levels),
         "versions": {**versions(), "tex": tex_engine},
     }

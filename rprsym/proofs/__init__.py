@@ -1,0 +1,1 @@
+"""Proof files (rprsym-proof/1) and their independent checker."""
