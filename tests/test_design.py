@@ -92,7 +92,7 @@ def _sweep_cli(out, **popen):
     return subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen)
 
 
-@pytest.mark.slow
+@pytest.mark.full  # three sweeps in subprocesses (about a minute); a resumed journal: test_sweep_is_resumable...
 def test_a_sweep_interrupted_by_sigint_resumes_to_the_table_of_a_straight_run(tmp_path):
     proc = _sweep_cli(tmp_path / "a")
     journal = tmp_path / "a" / "sweep.jsonl"
@@ -137,7 +137,7 @@ def test_parse_and_grid():
     assert m.d1 == 0.5 * 17.04 and m.a2x == 0.5 * 15.91
 
 
-@pytest.mark.slow
+@pytest.mark.full  # differential evolution's smallest population is five geometries (about a minute)
 def test_optimize_returns_a_certified_design():
     point, row = evolution.optimize({"d1": (16.5, 17.5)}, FAST, maxiter=0, popsize=1)
     assert 16.5 <= point["d1"] <= 17.5 and row["status"] == "certified" and row["optimality"] == "certified"

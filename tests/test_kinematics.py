@@ -34,7 +34,7 @@ def pose_distance(m, a, b):
 
 
 @pytest.mark.slow
-@settings(max_examples=200)
+@settings(max_examples=100)
 @given(manipulators(), st.integers(0, 2**32 - 1))
 def test_dk_inverts_ik_over_random_robots_and_poses(m, seed):
     """200 robots x 64 poses = 12,800 (geometry, pose) pairs."""

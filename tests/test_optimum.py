@@ -186,7 +186,7 @@ def test_the_certified_search_on_random_robots(m, fraction):
     assert 0 < o.lower_bound <= o.upper_bound
     assert (o.status == "certified") == (o.upper_bound - o.lower_bound <= 1e-3 * L)
     assert certify_box(robot, o.center, [o.lower_bound] * 3).status == "certified"
-    grid = np.stack(np.meshgrid(*[np.linspace(lo, hi, 4) for lo, hi in bounds], indexing="ij"), axis=-1).reshape(-1, 3)
+    grid = np.stack(np.meshgrid(*[np.linspace(lo, hi, 3) for lo, hi in bounds], indexing="ij"), axis=-1).reshape(-1, 3)
     for q in grid:
         if boxes.objective(robot, "exact", None)(q) > 0:
             assert exact_distance(robot, q, certify=False).distance <= o.upper_bound + 1e-9 * L

@@ -1,8 +1,8 @@
 """`rprsym reproduce`: byte-for-byte reproducibility, the report's claims, the offline HTML, other robots.
 
-One draft run on the paper's robot (`--draft`: every task, coarse settings, through the CLI) and two
-on another robot (one through the CLI on the default pool, one through the API on one process), whose
-bytes must agree.
+One draft run on the paper's robot (`--draft`: every task, coarse settings, through the CLI) and one
+on another robot (through the API); `pytest -m full` adds a second run of that robot (the CLI, one
+process) whose bytes must agree with the first.
 The full-detail run is the README's first command; its results.json is committed as
 reports/results.json, and the README's headline numbers are checked against it here, its claims
 re-verified independently; `pytest -m full` regenerates it and checks that it is what the code
@@ -62,10 +62,22 @@ def committed():
     return json.loads(COMMITTED.read_text())
 
 
-@pytest.mark.slow
-def test_two_runs_give_the_same_bytes(other_robot):
-    """The CLI on the default pool and the API on one process: the same files, byte for byte."""
-    _, b, _, a = other_robot
+@pytest.mark.full
+def test_two_runs_give_the_same_bytes(other_robot, tmp_path):
+    """The API on the default pool (the fixture) and the CLI with a geometry file on one process: the
+    same files, byte for byte (a second run: in the `full` tier, for CI's time)."""
+    m, a, _ = other_robot
+    toml = tmp_path / "other.toml"
+    toml.write_text("[manipulator]\n" + f"name = {json.dumps(NAME)}\n"
+                    + "".join(f"{k} = {getattr(m, k)!r}\n" for k in ("a2x", "a3x", "a3y", "d1", "d2", "d3")))
+    b = tmp_path / "cli"
+    mp = pytest.MonkeyPatch()
+    mp.setattr(render, "tex_engine", lambda: None)
+    mp.setenv("RPRSYM_THREADS", "1")  # the pool of one process
+    try:
+        assert main(["reproduce", "--draft", "--geometry", str(toml), "--out", str(b), "--json", "--q0", *map(repr, other_q0(m))]) == 0
+    finally:
+        mp.undo()
     names = BYTE_IDENTICAL + sorted(str(p.relative_to(a)) for p in (a / "figures").iterdir())
     different = [n for n in names if (a / n).read_bytes() != (b / n).read_bytes()]
     assert not different
@@ -253,31 +265,32 @@ def test_html_in_headless_chromium_makes_no_request_and_logs_no_error(runs):
 NAME = "test_robot #1 {a}% \\ $x$ ~^& \u03a9\u540d \u201cq\u201d \u00e9"
 
 
+def other_manipulator():
+    return Manipulator(a2x=14.0, a3x=1.0, a3y=11.0, d1=15.5, d2=15.0, d3=19.0, name=NAME)
+
+
+def other_q0(m):
+    return [length_ratio(m) * v for v in PAPER["ex1.Q0"]]  # Example 1's Q0 scaled: one example keeps the draft short
+
+
 @pytest.fixture(scope="module")
 def other_robot(tmp_path_factory):
     """Another robot (not the paper's), with TeX hidden (the paper columns and the PDF are left out),
-    one example (Example 1's Q0 scaled to it): the API on one process into other/, the CLI with a
-    geometry file on the default pool into other_cli/.  (m, other/, the API's outcome, other_cli/)."""
-    m = Manipulator(a2x=14.0, a3x=1.0, a3y=11.0, d1=15.5, d2=15.0, d3=19.0, name=NAME)
-    out, cli = tmp_path_factory.mktemp("other"), tmp_path_factory.mktemp("other_cli")
-    q0 = [length_ratio(m) * v for v in PAPER["ex1.Q0"]]
-    toml = cli.parent / "other.toml"
-    toml.write_text("[manipulator]\n" + f"name = {json.dumps(NAME)}\n"
-                    + "".join(f"{k} = {getattr(m, k)!r}\n" for k in ("a2x", "a3x", "a3y", "d1", "d2", "d3")))
+    one example, a draft through the API: (m, its folder, the outcome)."""
+    m = other_manipulator()
+    out = tmp_path_factory.mktemp("other")
     mp = pytest.MonkeyPatch()
     mp.setattr(render, "tex_engine", lambda: None)
     try:
-        outcome = reproduce(m, out, q0s=[q0], progress=False, draft=True, workers=1)
-        argv = ["reproduce", "--draft", "--geometry", str(toml), "--out", str(cli), "--json", "--q0", *map(repr, q0)]
-        assert main(argv) == 0
+        outcome = reproduce(m, out, q0s=[other_q0(m)], progress=False, draft=True)
     finally:
         mp.undo()
-    return m, out, outcome, cli
+    return m, out, outcome
 
 
 @pytest.mark.slow
 def test_other_robot_report_leaves_out_the_paper(other_robot):
-    m, out, _, _ = other_robot
+    m, out, _ = other_robot
     data = json.loads((out / "results.json").read_text())
     tex = (out / "report.tex").read_text()
     assert data["paper_robot"] is False and data["robot"]["d1"] == m.d1
@@ -290,7 +303,7 @@ def test_other_robot_report_leaves_out_the_paper(other_robot):
 
 @pytest.mark.slow
 def test_any_printable_name_compiles_and_titles_the_pdf(other_robot):
-    _, out, _, _ = other_robot
+    _, out, _ = other_robot
     need("pdflatex", render.tex_engine())
     pdf = render.compile_pdf(out)
     info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True).stdout if shutil.which("pdfinfo") else ""
@@ -301,7 +314,7 @@ def test_any_printable_name_compiles_and_titles_the_pdf(other_robot):
 
 @pytest.mark.slow
 def test_other_robot_without_tex_says_how_to_get_it(other_robot):
-    _, _, outcome, _ = other_robot
+    _, out, outcome = other_robot
     assert outcome.pdf is None and "apt-get install" in outcome.pdf_message
     assert (out / "report.tex").exists() and (out / "index.html").exists() and not (out / "report.pdf").exists()
 

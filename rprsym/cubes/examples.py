@@ -58,20 +58,21 @@ class Example:
 @dataclasses.dataclass(frozen=True)
 class Settings:
     """The examples' lengths (length unit): the paper's margin s, the spacing of the paper-style
-    sampled surface, the half-width of the global search's range around Q0, and the gap the
-    global search proves."""
+    sampled surface, the half-width of the global search's range around Q0, the gap the global
+    search proves, and the final step of Hooke-Jeeves on the exact distance."""
 
     margin: float
     resolution: float
     global_radius: float
     tolerance: float
+    final_step: float
 
     @classmethod
-    def scaled(cls, robot, tolerance=TOLERANCE):
+    def scaled(cls, robot, tolerance=TOLERANCE, final_step=boxes.FINAL_STEP):
         """The paper's settings (s = 0.1, spacing 1, and a search radius of 10, in its unit), scaled to `robot`
-        by length_ratio(robot) (exactly 1 for the paper's robot); `tolerance` is a fraction of L."""
-        k = length_ratio(robot)
-        return cls(k * PAPER["ex1.margin"], k * 1.0, k * 10.0, tolerance * Robot.of(robot).length_scale)
+        by length_ratio(robot) (exactly 1 for the paper's robot); `tolerance` and `final_step` are fractions of L."""
+        k, L = length_ratio(robot), Robot.of(robot).length_scale
+        return cls(k * PAPER["ex1.margin"], k * 1.0, k * 10.0, tolerance * L, final_step * L)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -154,7 +155,8 @@ def run_step(robot, example, step, settings):
     if step in CUBES:
         if step == "hooke_jeeves_exact":
             # the paper's procedure with the exact distance: the same initial step, a finer final one
-            cube = boxes.optimize_cube(robot, q0, "hooke-jeeves", "exact", margin=settings.margin, step=settings.resolution)
+            cube = boxes.optimize_cube(robot, q0, "hooke-jeeves", "exact", margin=settings.margin, step=settings.resolution,
+                                       final_step=settings.final_step)
         else:
             options = {"tolerance": settings.tolerance} if step == "global" else {}
             cube = boxes.optimize_cube(robot, q0, step, margin=settings.margin, bounds=search_range(robot, example, settings), **options)

@@ -49,10 +49,12 @@ class Detail:
     region_grid: int  # DK mode-count grid of the Fig. 3 equivalent
     landscape: int  # samples per axis of the map of d through each example's optimum
     motion_levels: tuple  # the slices the mode-change search tries (rprsym.motion.mode_change.LEVELS)
+    final_step: float  # Hooke-Jeeves's final step on the exact distance, a fraction of L
+    workspace_grid: int  # voxels per axis of the cubes' DK images
 
 
-FULL = Detail("full", optimum.TOLERANCE, 200, 128, 200, 33, mode_change.LEVELS)
-DRAFT = Detail("draft", 1e-2, 40, 48, 60, 9, (0.0,))
+FULL = Detail("full", optimum.TOLERANCE, 200, 128, 200, 33, mode_change.LEVELS, boxes.FINAL_STEP, images.GRID)
+DRAFT = Detail("draft", 1e-2, 40, 48, 60, 9, (0.0,), 1e-2, 48)
 DETAILS = {d.name: d for d in (FULL, DRAFT)}
 
 
@@ -77,7 +79,8 @@ class Plan:
             "surface_levels": self.detail.surface_levels, "surface_grid": self.detail.surface_grid,
             "overlay_slices": OVERLAY_SLICES, "region_grid": self.detail.region_grid,
             "margin": self.settings.margin, "paper_resolution": self.settings.resolution,
-            "global_radius": self.settings.global_radius, "workspace_grid": images.GRID, "joint_range": [list(b) for b in self.joint_range],
+            "global_radius": self.settings.global_radius, "workspace_grid": self.detail.workspace_grid,
+            "final_step": self.settings.final_step, "joint_range": [list(b) for b in self.joint_range],
             "tolerance": self.settings.tolerance, "landscape": self.detail.landscape, "motion_levels": list(self.detail.motion_levels),
             "length_scale": examples.length_ratio(self.robot), "examples": {e.name: list(e.q0) for e in self.examples},
         }
@@ -89,7 +92,7 @@ def plan(robot, q0s=None, detail=FULL):
     robot = Robot.of(robot)
     k = examples.length_ratio(robot)
     return Plan(robot, examples.is_paper_robot(robot), k * PAPER["fig3.rho1"], (0.0, k * PAPER["fig4.rho1_range"][1]),
-                examples.paper_examples(robot, q0s), examples.Settings.scaled(robot, detail.tolerance),
+                examples.paper_examples(robot, q0s), examples.Settings.scaled(robot, detail.tolerance, detail.final_step),
                 tuple(map(tuple, robot.joint_range())), detail)
 
 
@@ -116,8 +119,8 @@ def example_task(robot, example, step, settings):
     return examples.run_step(robot, example, step, settings)
 
 
-def workspace_task(robot, center, half_widths):
-    image = images.workspace_image(robot, center, half_widths)
+def workspace_task(robot, center, half_widths, grid):
+    image = images.workspace_image(robot, center, half_widths, grid=grid)
     checks = [regular.verify_regular(robot, center, half_widths, c) for c in image.components]
     return image, checks, direct_kinematics(robot, center)
 
@@ -249,7 +252,7 @@ def _after_cubes(p, name, results, pool, pending):
     bounds = examples.search_range(p.robot, example, p.settings)
     path = rows["ascent"].cube.optimality.path
     direction = [b - a for a, b in zip(path[0][0], path[-1][0])] if len(path) > 1 else [1.0, 1.0, 1.0]
-    pending[pool.submit(_timed, workspace_task, p.robot, best.center, best.half_widths)] = ("workspace", name)
+    pending[pool.submit(_timed, workspace_task, p.robot, best.center, best.half_widths, p.detail.workspace_grid)] = ("workspace", name)
     pending[pool.submit(_timed, box_task, p.robot, best.center, p.settings.margin, bounds)] = ("box", name)
     pending[pool.submit(_timed, landscape_task, p.robot, best.center, direction, bounds, p.detail.landscape)] = ("landscape", name)
     return False
