@@ -1,6 +1,7 @@
 """Shared test set-up: the deterministic hypothesis profile, geometry strategies, the derivations."""
 
 import math
+import os
 import pathlib
 
 import numpy as np
@@ -57,6 +58,17 @@ def any_proportions(draw):
     base = max(a2x, math.hypot(a3x, a3y), math.hypot(a3x - a2x, a3y))
     k = 10.0 ** draw(st.floats(-1.0, 1.0)) * base / max(d1, d2, d3)
     return Manipulator(a2x=a2x, a3x=a3x, a3y=a3y, d1=k * d1, d2=k * d2, d3=k * d3, name="random")
+
+
+REQUIRE_TOOLS = os.environ.get("RPRSYM_REQUIRE_TOOLS") == "1"  # CI: a missing tool fails, not skips
+
+
+def need(tool, found):
+    """Skip when an optional system tool (pdflatex, Chromium, poppler) is missing; fail under RPRSYM_REQUIRE_TOOLS=1."""
+    if not found:
+        if REQUIRE_TOOLS:
+            pytest.fail(f"{tool} is required here (RPRSYM_REQUIRE_TOOLS=1) but not installed")
+        pytest.skip(f"{tool} not installed")
 
 
 def scaled(manipulator, k):

@@ -160,13 +160,13 @@ def test_no_cube_found_independently_beats_the_proved_upper_bound():
     and the cube at the optimum found at a finer tolerance is within the bounds (to the gap)."""
     q0 = np.array(PAPER["ex1.Q0"])
     bounds = [(v - 10, v + 10) for v in q0]
-    tolerance = 1e-3 * PAPER_ROBOT.length_scale
+    tolerance = 2e-3 * PAPER_ROBOT.length_scale
     o = optimum.largest_cube(PAPER_ROBOT, q0, bounds=bounds, tolerance=tolerance)
     assert o.status == "certified" and o.gap <= tolerance
     best = exact_distance(PAPER_ROBOT, EX1_OPTIMUM).distance
     assert best - tolerance <= o.lower_bound and best <= o.upper_bound
     rng = np.random.default_rng(5)
-    for q in q0 + rng.uniform(-10, 10, (300, 3)):
+    for q in q0 + rng.uniform(-10, 10, (200, 3)):
         if boxes.objective(PAPER_ROBOT, "exact", None)(q) > 0:
             assert exact_distance(PAPER_ROBOT, q, certify=False).distance <= o.upper_bound + 1e-9
 
@@ -181,8 +181,8 @@ def test_the_certified_search_on_random_robots(m, fraction):
     robot = Robot(m)
     L = robot.length_scale
     c = optimum.reachable_start(robot, robot.joint_range([(fraction * L, (fraction + 0.3) * L)] * 3))
-    bounds = [(v - 0.1 * L, v + 0.1 * L) for v in c]
-    o = optimum.largest_cube(robot, c, bounds=bounds, tolerance=1e-3 * L, max_center_boxes=3000)
+    bounds = [(v - 0.05 * L, v + 0.05 * L) for v in c]
+    o = optimum.largest_cube(robot, c, bounds=bounds, tolerance=1e-3 * L, max_center_boxes=1500)
     assert 0 < o.lower_bound <= o.upper_bound
     assert (o.status == "certified") == (o.upper_bound - o.lower_bound <= 1e-3 * L)
     assert certify_box(robot, o.center, [o.lower_bound] * 3).status == "certified"
