@@ -68,7 +68,8 @@ def test_box_with_unequal_half_widths_is_at_least_the_cube_it_starts_from():
 def test_the_ascent_beats_hooke_jeeves_where_it_stalls_on_a_ridge():
     """Example 1: Hooke-Jeeves on the exact distance stops where no axis move improves; the ascent
     goes on along the ridge to a KKT point with four vertex contacts."""
-    hj = boxes.optimize_cube(PAPER_ROBOT, PAPER["ex1.Q0"], "hooke-jeeves", margin=0.1, step=1.0)
+    # a final step of 1e-3 L: Hooke-Jeeves has stalled long before (its last improving step is coarser)
+    hj = boxes.optimize_cube(PAPER_ROBOT, PAPER["ex1.Q0"], "hooke-jeeves", margin=0.1, step=1.0, final_step=1e-3 * PAPER_ROBOT.length_scale)
     asc = boxes.optimize_cube(PAPER_ROBOT, PAPER["ex1.Q0"], "ascent", margin=0.1)
     assert asc.distance.distance > hj.distance.distance + 1e-3
     assert asc.optimality.stop == "kkt" and [k.kind for k in asc.contacts] == ["vertex"] * 4

@@ -181,8 +181,8 @@ def test_the_certified_search_on_random_robots(m, fraction):
     robot = Robot(m)
     L = robot.length_scale
     c = optimum.reachable_start(robot, robot.joint_range([(fraction * L, (fraction + 0.3) * L)] * 3))
-    bounds = [(v - 0.05 * L, v + 0.05 * L) for v in c]
-    o = optimum.largest_cube(robot, c, bounds=bounds, tolerance=1e-3 * L, max_center_boxes=1500)
+    bounds = [(v - 0.1 * L, v + 0.1 * L) for v in c]
+    o = optimum.largest_cube(robot, c, bounds=bounds, tolerance=1e-3 * L, max_center_boxes=3000)
     assert 0 < o.lower_bound <= o.upper_bound
     assert (o.status == "certified") == (o.upper_bound - o.lower_bound <= 1e-3 * L)
     assert certify_box(robot, o.center, [o.lower_bound] * 3).status == "certified"

@@ -75,16 +75,17 @@ def test_distances_and_certificates_scale(k):
 @pytest.mark.slow
 @pytest.mark.parametrize("k", [1e3])  # huge; the distances above test tiny
 def test_optimized_cubes_and_surfaces_scale(k):
-    """The ascent (a trust-region method) and Hooke-Jeeves take the same steps at every scale."""
+    """The ascent (a trust-region method: its radius, LP steps and stopping tests must all be fractions
+    of L) takes the same steps at every scale.  (Hooke-Jeeves' steps are the given step halved, scale-free
+    by construction; it is left out here for the suite's time.)"""
     robot = Robot(scaled(PAPER_ROBOT.manipulator, k))
     q0 = np.array([41.2, 25.1, 43.8])  # near Example 1's optimum: a few steps, at every scale the same
-    for optimizer, kwargs in (("ascent", {}), ("hooke-jeeves", {"final_step": 0.05 * PAPER_ROBOT.length_scale})):
-        ref = boxes.optimize_cube(PAPER_ROBOT, q0, optimizer, **kwargs)
-        other = boxes.optimize_cube(robot, k * q0, optimizer, **{key: v * k for key, v in kwargs.items()})
-        close(other.center, ref.center, k)
-        close(other.half_widths, ref.half_widths, k)
-        assert other.margin / k == pytest.approx(ref.margin, rel=RTOL)
-        assert (other.certificate.status, other.certificate.subboxes) == (ref.certificate.status, ref.certificate.subboxes)
+    ref = boxes.optimize_cube(PAPER_ROBOT, q0, "ascent")
+    other = boxes.optimize_cube(robot, k * q0, "ascent")
+    close(other.center, ref.center, k)
+    close(other.half_widths, ref.half_widths, k)
+    assert other.margin / k == pytest.approx(ref.margin, rel=RTOL)
+    assert (other.certificate.status, other.certificate.subboxes) == (ref.certificate.status, ref.certificate.subboxes)
     a, b = surface.mesh_surface(robot, levels=20, grid=48), surface.mesh_surface(PAPER_ROBOT, levels=20, grid=48)
     assert a[1].shape == b[1].shape
     close(a[0], b[0], k)

@@ -21,15 +21,16 @@ def check_path(path):
     return output.file(path, FORMATS, "figure")
 
 
-def save(fig, *paths):
-    """Save `fig` to each path (.png, .pdf or .svg) atomically, without time stamps; returns the first path."""
+def save(fig, *paths, dpi=150):
+    """Save `fig` to each path (.png, .pdf or .svg; `dpi` for the PNG) atomically, without time stamps;
+    returns the first path."""
     paths = [check_path(p) for p in paths]
     for path in paths:
         suffix = path.suffix.lower()
         metadata = {"CreationDate": None} if suffix == ".pdf" else {"Date": None} if suffix == ".svg" else {}
         # TrueType (42), not Type 3, fonts in PDF figures: their text stays searchable in report.pdf
         with output.atomic(path) as tmp, matplotlib.rc_context({"pdf.fonttype": 42}):
-            fig.savefig(tmp, dpi=150, metadata=metadata, bbox_inches="tight", format=suffix[1:])
+            fig.savefig(tmp, dpi=dpi, metadata=metadata, bbox_inches="tight", format=suffix[1:])
     return paths[0]
 
 

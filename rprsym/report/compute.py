@@ -51,10 +51,11 @@ class Detail:
     motion_levels: tuple  # the slices the mode-change search tries (rprsym.motion.mode_change.LEVELS)
     final_step: float  # Hooke-Jeeves's final step on the exact distance, a fraction of L
     workspace_grid: int  # voxels per axis of the cubes' DK images
+    figure_dpi: int  # the PNG figures' resolution (the PDF ones are vector graphics)
 
 
-FULL = Detail("full", optimum.TOLERANCE, 200, 128, 200, 33, mode_change.LEVELS, boxes.FINAL_STEP, images.GRID)
-DRAFT = Detail("draft", 1e-2, 40, 48, 60, 9, (0.0,), 1e-2, 48)
+FULL = Detail("full", optimum.TOLERANCE, 200, 128, 200, 33, mode_change.LEVELS, boxes.FINAL_STEP, images.GRID, 150)
+DRAFT = Detail("draft", 1e-2, 40, 48, 60, 9, (0.0,), 1e-2, 48, 60)
 DETAILS = {d.name: d for d in (FULL, DRAFT)}
 
 

@@ -75,6 +75,7 @@ class Drawer:
     def __init__(self, p, directory):
         self.pending = specs(p)
         self.directory = directory
+        self.dpi = p.detail.figure_dpi
         self.names = []
         self.seconds = 0.0
 
@@ -89,7 +90,7 @@ class Drawer:
             fig = make(raw)
             if fig is None:  # nothing to draw (no mode change found)
                 continue
-            files.save(fig, self.directory / f"{name}.png", self.directory / f"{name}.pdf")
+            files.save(fig, self.directory / f"{name}.png", self.directory / f"{name}.pdf", dpi=self.dpi)
             self.seconds += time.perf_counter() - start
             self.names.append(name)
 
