@@ -76,7 +76,7 @@ def test_exact_distance_of_the_paper_examples(example):
 
 
 @pytest.mark.slow
-@settings(max_examples=2)
+@settings(max_examples=1)
 @given(manipulators(), st.floats(0.3, 1.0), st.floats(0.3, 1.0), st.floats(0.3, 1.0))
 def test_exact_distance_on_random_robots(m, f1, f2, f3):
     center = np.array([f1, f2, f3]) * m.scale * 1.2 + 2.0

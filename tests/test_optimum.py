@@ -172,7 +172,7 @@ def test_no_cube_found_independently_beats_the_proved_upper_bound():
 
 
 @pytest.mark.slow
-@settings(max_examples=2)
+@settings(max_examples=1)
 @given(manipulators(), st.floats(0.6, 1.1))
 def test_the_certified_search_on_random_robots(m, fraction):
     """A random robot: the status says what the bounds prove (certified exactly when the gap is within

@@ -1,7 +1,8 @@
 """`rprsym reproduce` for a robot that is not the paper's: the paper left out, any printable name in
 the PDF, a missing TeX said in one line, and (`pytest -m full`) a second run, through the CLI on one
 process, byte-identical to the first.  One draft run (`--draft`, one example), in its own test file so
-that it runs beside the paper's report tests on another worker."""
+that it runs beside the paper's report tests on another worker.  All of it is in the `full` tier
+(`pytest -m full`): CI's ten minutes hold one draft report, the paper's."""
 
 import html
 import json
@@ -10,6 +11,8 @@ import subprocess
 
 import pytest
 from conftest import need
+
+pytestmark = pytest.mark.full
 
 BYTE_IDENTICAL = ["results.json", "report.tex", "surface.ply"]
 
@@ -46,7 +49,6 @@ def other_robot(tmp_path_factory):
     return m, out, outcome
 
 
-@pytest.mark.slow
 def test_other_robot_report_leaves_out_the_paper(other_robot):
     m, out, _ = other_robot
     data = json.loads((out / "results.json").read_text())
@@ -59,7 +61,6 @@ def test_other_robot_report_leaves_out_the_paper(other_robot):
     assert "paper, at" not in page and "Fig.\u00a03 equivalent" not in page and html.escape(NAME, quote=False) in page
 
 
-@pytest.mark.slow
 def test_any_printable_name_compiles_and_titles_the_pdf(other_robot):
     _, out, _ = other_robot
     need("pdflatex", render.tex_engine())
@@ -70,14 +71,12 @@ def test_any_printable_name_compiles_and_titles_the_pdf(other_robot):
     pdf.unlink()
 
 
-@pytest.mark.slow
 def test_other_robot_without_tex_says_how_to_get_it(other_robot):
     _, out, outcome = other_robot
     assert outcome.pdf is None and "apt-get install" in outcome.pdf_message
     assert (out / "report.tex").exists() and (out / "index.html").exists() and not (out / "report.pdf").exists()
 
 
-@pytest.mark.full
 def test_two_runs_give_the_same_bytes(other_robot, tmp_path):
     """The API on the default pool (the fixture) and the CLI with a geometry file on one process: the
     same files, byte for byte (a second run: in the `full` tier, for CI's time)."""
