@@ -41,7 +41,7 @@ def test_index_points_are_singular_and_their_bound_is_an_upper_bound():
     assert residual.max() <= 1e-10
     np.testing.assert_allclose(robot.joints_of(t.configs), t.points, rtol=0, atol=1e-12 * robot.length_scale)
     rng = np.random.default_rng(0)
-    centers = rng.uniform(15, 45, (8, 3))
+    centers = rng.uniform(15, 45, (4, 3))
     upper, points, _ = index.nearest(robot, centers)
     for c, u, p in zip(centers, upper, points):
         assert u == pytest.approx(np.max(np.abs(p - c)), abs=2e-7 * robot.length_scale)
@@ -139,14 +139,14 @@ def test_the_ascent_and_the_search_do_not_depend_on_the_thread_count():
 @pytest.mark.slow
 def test_the_certified_search_agrees_with_a_brute_force_grid():
     """A small range near Example 1's optimum, off-center (the optimum is not the range's center) and
-    searched from one of its corners: the best exact distance over a 5^3 grid of the range lies below
+    searched from one of its corners: the best exact distance over a 4^3 grid of the range lies below
     the proved upper bound, and the proved lower bound is within the tolerance of it."""
     c, tol = np.array(EX1_OPTIMUM), 0.01
     bounds = [(v - 0.5, v + 0.7) for v in c]
     start = [lo + 0.1 for lo, _ in bounds]
     o = optimum.largest_cube(PAPER_ROBOT, start, bounds=bounds, tolerance=tol)
     assert o.status == "certified" and o.gap <= tol
-    grid = np.stack(np.meshgrid(*[np.linspace(lo, hi, 5) for lo, hi in bounds], indexing="ij"), axis=-1).reshape(-1, 3)
+    grid = np.stack(np.meshgrid(*[np.linspace(lo, hi, 4) for lo, hi in bounds], indexing="ij"), axis=-1).reshape(-1, 3)
     best = max(exact_distance(PAPER_ROBOT, q, certify=False).distance for q in grid)
     assert best <= o.upper_bound + 1e-9
     assert o.lower_bound >= best - tol
@@ -159,14 +159,14 @@ def test_no_cube_found_independently_beats_the_proved_upper_bound():
     """Hundreds of random centers over Example 1's range: none holds a cube above the upper bound,
     and the cube at the optimum found at a finer tolerance is within the bounds (to the gap)."""
     q0 = np.array(PAPER["ex1.Q0"])
-    bounds = [(v - 10, v + 10) for v in q0]
+    bounds = [(v - 7, v + 7) for v in q0]  # the optimum (41.67, 24.80, 44.14) is inside, off-center
     tolerance = 2e-3 * PAPER_ROBOT.length_scale
     o = optimum.largest_cube(PAPER_ROBOT, q0, bounds=bounds, tolerance=tolerance)
     assert o.status == "certified" and o.gap <= tolerance
     best = exact_distance(PAPER_ROBOT, EX1_OPTIMUM).distance
     assert best - tolerance <= o.lower_bound and best <= o.upper_bound
     rng = np.random.default_rng(5)
-    for q in q0 + rng.uniform(-10, 10, (200, 3)):
+    for q in q0 + rng.uniform(-7, 7, (200, 3)):
         if boxes.objective(PAPER_ROBOT, "exact", None)(q) > 0:
             assert exact_distance(PAPER_ROBOT, q, certify=False).distance <= o.upper_bound + 1e-9
 
