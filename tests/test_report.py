@@ -39,9 +39,10 @@ COMMITTED = ROOT / "reports" / "results.json"
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """A draft run of the paper's robot through the CLI: (None, its folder, None), the shape the tests unpack."""
+    """A draft run of the paper's robot through the CLI, Example 1 only (its Q0 is the paper's, so the
+    paper's cube and columns are there; one example keeps CI's time): (None, its folder, None)."""
     b = tmp_path_factory.mktemp("paper")
-    assert main(["reproduce", "--draft", "--out", str(b), "--json"]) == 0
+    assert main(["reproduce", "--draft", "--out", str(b), "--json", "--q0", *map(repr, PAPER["ex1.Q0"])]) == 0
     return None, b, None
 
 

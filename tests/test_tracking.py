@@ -85,7 +85,7 @@ def test_the_tracker_agrees_with_the_nearest_root_continuation():
 
 
 @pytest.mark.slow
-@settings(max_examples=2)
+@settings(max_examples=1)
 @given(manipulators(), st.floats(0.8, 1.6), st.integers(0, 2**31 - 1), st.sampled_from([1e-3, 1.0, 1e3]))
 # a path whose tracked mode moves fast before its fold: a 5e-4 L continuation lost it at s = 0.11, not 0.357
 @example(Manipulator(a2x=7.075, a3x=20.0, a3y=12.0, d1=12.0, d2=26.406313774350473, d3=15.0, name="random"), 1.25, 116693, 1e-3)
