@@ -16,9 +16,9 @@ from rprsym.cli.main import main
 from rprsym.core.errors import InvalidCubeError, InvalidSearchError
 from rprsym.cubes import ascent, boxes, optimum
 from rprsym.distance import contacts, index
-from rprsym.distance.certificates import certify_box
+from rprsym.distance.certificates import certify_box, unreachable_cover
 from rprsym.distance.exact import exact_distance
-from rprsym.kinematics.verified import unreachable
+from rprsym.kinematics.verified import count_modes
 from rprsym.model.paper import PAPER
 
 from conftest import PAPER_ROBOT, ROOT, manipulators
@@ -192,10 +192,17 @@ def test_the_certified_search_on_random_robots(m, fraction):
             assert exact_distance(robot, q, certify=False).distance <= o.upper_bound + 1e-9 * L
 
 
-def test_the_reachability_proof():
-    assert unreachable(PAPER_ROBOT, (1.0, 1.0, 100.0))
-    assert unreachable(PAPER_ROBOT, (10.0, 40.0, 10.0))
-    assert not unreachable(PAPER_ROBOT, (35.0, 25.0, 45.0))  # it has two assembly modes
+def test_the_reachability_proof_agrees_with_the_verified_mode_count():
+    """The search's "no assembly mode" (a cover of the torus where a leg length is out of reach)
+    against the DK sextic's proved root count, an independent method, on a grid of joint vectors."""
+    assert unreachable_cover(PAPER_ROBOT, (1.0, 1.0, 100.0)) is not None
+    assert unreachable_cover(PAPER_ROBOT, (35.0, 25.0, 45.0)) is None  # it has two assembly modes
+    grid = np.stack(np.meshgrid(*[np.linspace(2, 48, 6)] * 3, indexing="ij"), axis=-1).reshape(-1, 3)
+    for q in grid:
+        modes = count_modes(PAPER_ROBOT, q)
+        covered = unreachable_cover(PAPER_ROBOT, q, max_subboxes=2000 if modes else 20_000) is not None
+        assert not (covered and modes), q  # a proof of no mode where the sextic has roots: unsound
+        assert covered or modes != 0, q  # a joint vector proved unreachable by the count, not by the cover
 
 
 @pytest.mark.slow

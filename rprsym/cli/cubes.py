@@ -55,7 +55,7 @@ def joint_range(args):
 
 # The options of `box` that only one optimizer reads: given to another, they would be silently ignored.
 OPTIMIZER_OPTIONS = {"step": "hooke-jeeves", "reduction": "hooke-jeeves", "final_step": "hooke-jeeves", "method": "hooke-jeeves",
-                     "tolerance": "global", "max_center_boxes": "global", "inside": "global"}
+                     "tolerance": "global", "max_center_boxes": "global", "inside": "global", "proof": "global"}
 
 
 def optimizer_options(args):
@@ -72,6 +72,9 @@ def cmd_box(args):
     start = [args.rho1, args.rho2, args.rho3]
     bounds = joint_range(args)
     options = optimizer_options(args)
+    if args.proof is not None:
+        proof_format.check_path(args.proof)
+        options["proof"] = True
     if args.shape == "cube":
         if args.optimizer == "global":
             options["progress"] = not args.json
@@ -92,7 +95,8 @@ def cmd_box(args):
     rows += [(f"rho{i + 1} limits", f"[{lo:.6f}, {hi:.6f}]") for i, (lo, hi) in enumerate(b.joint_limits)]
     rows += [("certificate", f"{b.certificate.status} ({b.certificate.subboxes} sub-boxes)"),
              ("assembly modes in the box", str(b.certificate.modes) if b.certificate.modes is not None else "-")]
-    emit(args, plain(b), table(["quantity", "value"], rows))
+    rows += written(args, o.proof, o.status)
+    emit(args, {**plain(b), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
     return 0
 
 

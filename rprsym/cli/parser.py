@@ -134,6 +134,7 @@ def build_parser():
     p.add_argument("--step", type=number, help="hooke-jeeves: initial step (default L / 20)")
     p.add_argument("--reduction", type=number, help="hooke-jeeves: step reduction factor (default 0.5)")
     p.add_argument("--final-step", type=number, help="hooke-jeeves: final step (default L / 20000)")
+    proof_option(p, "global: the certified largest cube over the range (its lower and upper bounds)")
     p.set_defaults(func="cubes.cmd_box")
 
     p = sub.add_parser("certify", parents=[common], help="prove a joint-space box singularity-free, or refute it")

@@ -11,7 +11,7 @@ def cmd_check(args):
             for path, v in verdicts]
     lines = [f"{v.status}: {v.claim if v.status == 'verified' else v.reason} ({path})" for path, v in verdicts]
     payload = [{"file": path, "status": v.status, "kind": v.kind, "claim": v.claim, "reason": v.reason, "pieces": v.pieces,
-                "seconds": v.seconds} for path, v in verdicts]
+                "seconds": v.seconds, "tightest": v.tightest} for path, v in verdicts]
     emit(args, payload, table(["file", "verdict", "kind", "pieces", "seconds", "claim or first failing piece"], rows)
          + "\n\n" + "\n".join(lines))
     return 0 if all(v.status == "verified" for _, v in verdicts) else 1

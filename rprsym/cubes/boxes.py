@@ -55,7 +55,8 @@ class Optimality:
     (None where local); center_boxes : the certified search's boxes of centers; stop : the local
     optimizer's stop ("kkt", "trust_region", "iterations", or "lattice" for Hooke-Jeeves); path :
     the ascent's accepted steps ((center, weights, t), ...), empty for the other optimizers;
-    bounds : the joint range of the center ((lo, hi),) * 3 (None for Hooke-Jeeves without one).
+    bounds : the joint range of the center ((lo, hi),) * 3 (None for Hooke-Jeeves without one);
+    proof : the rprsym-proof/1 object of a certified largest cube (optimize_cube(proof=True)), else None.
     """
 
     status: str
@@ -65,6 +66,7 @@ class Optimality:
     stop: str = ""
     path: tuple = ()
     bounds: object = None
+    proof: dict = dataclasses.field(default=None, repr=False, compare=False, metadata={"plain": False})
 
 
 @dataclasses.dataclass(frozen=True)
@@ -158,7 +160,7 @@ def box_status(certificate, optimality):
 
 def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=None, step=None, reduction=0.5,
                   final_step=None, resolution=None, spacing=None, bounds=None, inside=False, tolerance=None,
-                  max_center_boxes=optimum.BUDGET, progress=False):
+                  max_center_boxes=optimum.BUDGET, progress=False, proof=False):
     """Maximal singularity-free cube: optimize the center, subtract the margin, certify (Section V.A).
 
     Parameters
@@ -189,6 +191,9 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
         centers allowed.
     progress : bool
         "global": show the search's progress bars.
+    proof : bool
+        "global": keep the proof of a certified largest cube as SafeBox.optimality.proof
+        (rprsym-proof/1, kind "largest cube").
 
     Returns
     -------
@@ -207,6 +212,8 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
             raise InvalidCubeError(f"start {c0.tolist()} lies outside the joint range {b.tolist()}")
     if optimizer not in OPTIMIZERS:
         raise InvalidCubeError(f"unknown optimizer {optimizer!r}: use one of {', '.join(OPTIMIZERS)}")
+    if proof and optimizer != "global":
+        raise InvalidCubeError(f"proof applies to the global optimizer (a certified largest cube), not {optimizer!r}")
     if method not in ("exact", "sampled"):
         raise InvalidCubeError(f"unknown distance method {method!r}: use 'exact' or 'sampled'")
     step = robot.length(step, STEP, "step", high=1.0)
@@ -222,8 +229,8 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
         optimality = Optimality("local", stop=a.stop, path=a.path, bounds=tuple(map(tuple, robot.joint_range(bounds))))
         return _finish(robot, c0, a.center, w, margin, optimizer, "cube", optimality)
     o = optimum.largest_cube(robot, c0, bounds=bounds, inside=inside, tolerance=tolerance, max_center_boxes=max_center_boxes,
-                             spacing=spacing, progress=progress)
-    optimality = Optimality(o.status, o.upper_bound, o.gap, o.center_boxes, bounds=o.bounds)
+                             spacing=spacing, progress=progress, proof=proof)
+    optimality = Optimality(o.status, o.upper_bound, o.gap, o.center_boxes, bounds=o.bounds, proof=o.proof)
     b = np.array(o.bounds)
     limit = float(np.min(np.minimum(np.array(o.center) - b[:, 0], b[:, 1] - np.array(o.center)))) if inside else np.inf
     return _finish(robot, c0, o.center, w, margin, optimizer, "cube", optimality, limit, o.distance, spacing)

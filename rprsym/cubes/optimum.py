@@ -7,7 +7,7 @@ U(c) + r, for any rigorous upper bound U(c) >= d(c):
 - the distance to a verified singular point: the nearest point of the surface index
   (rprsym.distance.index, verified in ball arithmetic), or the witness of the exact distance at c
   once it is verified the same way (rprsym.distance.index.verify);
-- 0 when c provably has no assembly mode (rprsym.kinematics.verified.unreachable): every reachable center of
+- 0 when c provably has no assembly mode (rprsym.distance.certificates.unreachable_cover): every reachable center of
   B is then within r of c, and the segment between them crosses the boundary of the reachable
   joint space, which is singular, so the bound of B is r.
 
@@ -19,6 +19,8 @@ first; a box whose bound is within `tolerance` of the lower bound is set aside (
 counts in the proved upper bound).  The search ends when the proved upper bound is within
 `tolerance` of the lower bound -- status "certified", the gap proved -- or when `max_center_boxes` boxes
 have been examined: status "undecided", with both bounds, never a gap that was not proved.
+With `proof`, the tree of boxes is kept (rprsym.cubes.evidence) and the result carries the
+rprsym-proof/1 file of kind "largest cube" that `rprsym check` verifies.
 Lengths default to fractions of the robot's length scale L: the tolerance TOLERANCE x L (0.002
 for the paper's robot), the joint range rprsym.model.robot.JOINT_RANGE x L.
 """
@@ -32,14 +34,15 @@ from ..core.bounds import down, up
 from ..core.checks import count
 from ..core.errors import InvalidCubeError, InvalidSearchError
 from ..distance import index
-from ..distance.certificates import certify_box
+from ..distance.certificates import certify_box, unreachable_cover
 from ..distance.chebyshev import check_center
 from ..distance.contacts import follow, nearby_contacts
 from ..distance.exact import CERTIFY_GAP, exact_distance
 from ..kinematics.direct import direct_kinematics, direct_kinematics_batch
-from ..kinematics.verified import unreachable
 from ..model.robot import Robot
+from ..proofs import format as proof_format
 from . import ascent
+from .evidence import OFFSETS, Tree
 
 TOLERANCE = 1e-4  # the default gap to prove, a fraction of L
 BUDGET = 100_000  # boxes examined before the search ends undecided (about 1.4 ms each)
@@ -61,7 +64,8 @@ class Optimum:
     boxes of centers examined; exact_distances : exact distances computed; ascents : local ascents
     run; contacts : the
     active contacts at the center; bounds : the joint range ((lo, hi),) * 3; inside : whether the
-    cube had to lie inside it; tolerance : the gap asked for.
+    cube had to lie inside it; tolerance : the gap asked for; proof : the rprsym-proof/1 object of a
+    certified result (largest_cube(proof=True)), else None.
     """
 
     center: tuple
@@ -77,6 +81,7 @@ class Optimum:
     bounds: tuple
     inside: bool
     tolerance: float
+    proof: dict = dataclasses.field(default=None, repr=False, compare=False, metadata={"plain": False})
 
 
 class _Search:
@@ -99,18 +104,23 @@ class _Search:
         return np.all((c >= self.range[:, 0]) & (c <= self.range[:, 1]), axis=1)
 
     def center_bounds(self, c, contacts):
-        """Rigorous upper bounds of the objective at centers (n, 3), and each center's followed
-        contacts: the nearest verified index point, the followed contacts (the closest one's
-        singular point verified in ball arithmetic), 0 where the center provably has no assembly
-        mode, and the distance to the range's faces (with `inside`)."""
-        upper, _, _ = index.nearest(self.robot, c, self.spacing)
+        """Rigorous upper bounds of the objective at centers (n, 3), each center's followed contacts,
+        and the reason of each bound (see rprsym.cubes.evidence.Tree.settle): the nearest verified
+        index point, the followed contacts (the closest one's singular point verified in ball
+        arithmetic), 0 where the center provably has no assembly mode, and the distance to the
+        range's faces (with `inside`)."""
+        upper, _, nearest = index.nearest(self.robot, c, self.spacing)
+        why = [("W", z) if np.isfinite(u) else None for u, z in zip(upper, nearest)]
         kept = [[] for _ in c]
         if contacts:
             followed, configs = follow(self.robot, c, contacts)
             rows = np.arange(len(c))
             k = np.argmin(followed, axis=1)
             landed = rows[np.isfinite(followed[rows, k])]
-            upper[landed] = np.minimum(upper[landed], index.witness_upper(self.robot, configs[landed, k[landed]], c[landed]))
+            bound = index.witness_upper(self.robot, configs[landed, k[landed]], c[landed])
+            for i in landed[bound < upper[landed]]:
+                why[i] = ("W", configs[i, k[i]])
+            upper[landed] = np.minimum(upper[landed], bound)
             for i, j in zip(*np.nonzero(np.isfinite(followed))):
                 q = self.robot.joints_of(configs[i, j])
                 kept[i].append(dataclasses.replace(contacts[j], distance=float(followed[i, j]), witness=tuple(map(float, q)),
@@ -119,19 +129,25 @@ class _Search:
         if positive.any():
             modes = direct_kinematics_batch(self.robot, c[positive], threads=1).count
             for i in np.flatnonzero(positive)[modes == 0]:
-                if unreachable(self.robot, c[i]):
-                    upper[i] = 0.0
-        return np.minimum(upper, self.faces(c)), kept
+                cover = unreachable_cover(self.robot, c[i])
+                if cover is not None:
+                    upper[i], why[i] = 0.0, ("U", cover)
+        faces = self.faces(c)
+        for i in np.flatnonzero(faces < upper):
+            why[i] = ("F",)
+        return np.minimum(upper, faces), kept, why
 
     def discover(self, c, kept):
         """The exact distance at a center: its contacts join the kept ones.  Returns (the objective
-        there, a rigorous upper bound of it: the exact contact's point verified, else inf)."""
+        there, a rigorous upper bound of it: the exact contact's point verified, else inf, and the
+        bound's reason)."""
         self.exact += 1
         found = nearby_contacts(self.robot, c, spacing=self.spacing, known=kept)
         kept[:] = found
         faces = float(self.faces(c[None])[0])
         bound = index.witness_upper(self.robot, [found[0].config], [c])[0]
-        return min(found[0].distance, faces), min(bound, faces)
+        why = ("F",) if faces < bound else ("W", found[0].config) if np.isfinite(bound) else None
+        return min(found[0].distance, faces), min(bound, faces), why
 
     def improve(self, c, first=False):
         """Ascend from c; when it ends higher, its (uncertified) distance is the lower bound the
@@ -149,18 +165,22 @@ class _Search:
         if half > self.lower and np.all(np.array(a.center) - half > 0):
             self.lower, self.best = half, a
 
-    def prove(self):
-        """The proved lower bound at the best center: (lower, its Distance).  The exact distance's
-        proved lower bound there (its certified cube), capped by the faces (rounded down); failing
-        a certified distance, the cube a tolerance smaller certified on its own; failing that, 0."""
+    def prove(self, proof=False):
+        """The proved lower bound at the best center: (lower, its Distance, the free box's
+        (half-widths, proof) or None).  The exact distance's proved lower bound there (its certified
+        cube), capped by the faces (rounded down); failing a certified distance, the cube a
+        tolerance smaller certified on its own; failing that, 0."""
         a = self.best
-        d = exact_distance(self.robot, a.center, spacing=self.spacing)
+        d = exact_distance(self.robot, a.center, spacing=self.spacing, proof=proof)
         limit = float(self.faces(np.array([a.center]), rounding=down)[0])
         if d.status == "certified" and d.lower > 0:
-            return min(d.lower, limit), d
+            free = (d.proof["evidence"]["half_widths"], d.proof["evidence"]["free_box"]) if proof else None
+            return min(d.lower, limit), d, free
         half = min(d.distance, limit) - self.tolerance
-        cert = certify_box(self.robot, a.center, [half] * 3) if half > 0 and np.all(np.array(a.center) - half > 0) else None
-        return (half if cert is not None and cert.status == "certified" else 0.0), d
+        cert = certify_box(self.robot, a.center, [half] * 3, proof=proof) if half > 0 and np.all(np.array(a.center) - half > 0) else None
+        if cert is None or cert.status != "certified":
+            return 0.0, d, None
+        return half, d, (proof_format.hexes([half] * 3), cert.proof["evidence"]) if proof else None
 
 
 def reachable_start(robot, bounds, samples=9):
@@ -178,13 +198,12 @@ def reachable_start(robot, bounds, samples=9):
     return grid[int(np.argmax(counts > 0))]
 
 
-def _children(c, r):
+def _children(c, r, pad):
     """The eight boxes (centers (8, 3), half-width) covering the box c +/- r: the float centers
-    c +/- r/2 are rounded, so the half-width is r/2 plus the largest ulp of a child's coordinate,
-    rounded up (r/2 itself is exact)."""
-    offsets = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], dtype=float)
-    centers = c + offsets * (r / 2)
-    return centers, float(up(r / 2 + np.max(np.spacing(np.abs(centers)))))
+    c +/- r/2 are rounded (by at most half an ulp), so the half-width is r/2 + pad, rounded up, pad
+    the ulp of the largest coordinate any box reaches (r/2 itself is exact).  It depends on r
+    only: every box of a depth has the same half-width (the proof's `radii`)."""
+    return c + OFFSETS * (r / 2), float(up(r / 2 + pad))
 
 
 def _meets(centers, r, b):
@@ -193,7 +212,8 @@ def _meets(centers, r, b):
     return np.all(down(centers - r) <= b[:, 1], axis=1) & np.all(up(centers + r) >= b[:, 0], axis=1)
 
 
-def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None, max_center_boxes=BUDGET, spacing=None, progress=False):
+def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None, max_center_boxes=BUDGET, spacing=None, progress=False,
+                 proof=False):
     """The certified largest singularity-free cube over a joint range (see the module docstring).
 
     Parameters
@@ -215,6 +235,9 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
         cheaper to build and bounds less tightly.
     progress : bool
         Show tqdm progress bars (the surface index's build, then the boxes of centers).
+    proof : bool
+        Keep the tree of boxes and return the proof of a certified result as Optimum.proof
+        (rprsym-proof/1, kind "largest cube"), for `rprsym check`.
 
     Returns
     -------
@@ -239,12 +262,15 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
     index.build(robot, tuple(b[0]), spacing, progress=progress)  # on every core; tiles beyond are built when first needed
     root = (b[:, 0] + b[:, 1]) / 2
     half = float(np.max(np.maximum(up(b[:, 1] - root), up(root - b[:, 0]))))  # the root box holds the range
+    pad = float(np.spacing(np.max(np.abs(root)) + 2 * half))  # no box of centers reaches beyond root +- 2 half
+    tree = Tree() if proof else None
     heap, set_aside, examined, order = [], 0.0, 0, 0
     bar = tqdm(total=budget, desc="largest cube", unit="box", disable=not progress)
 
-    def push(centers, r, contacts, discovered):
+    def push(centers, r, contacts, discovered, nodes):
         """Bound boxes of half-width r around centers, improve the lower bound where a center may
-        beat it, and queue the boxes that may hold a cube larger than lower + tolerance.
+        beat it, and queue the boxes that may hold a cube larger than lower + tolerance (nodes:
+        their places in the proof's tree, or Nones).
 
         A box's contacts are followed from its parent's; the exact distance at its center (which
         finds every nearby contact) runs where the center may beat the lower bound, where the index
@@ -253,41 +279,62 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
         nonlocal set_aside, examined, order
         examined += len(centers)
         bar.update(len(centers))
-        upper, kept = search.center_bounds(centers, contacts)
+        upper, kept, why = search.center_bounds(centers, contacts)
         searchable = search.in_range(centers) & np.all(centers > 0, axis=1)
         for i, c in enumerate(centers):
             u, found_at = upper[i], discovered
-            if up(u + r) <= search.lower + tolerance:
-                set_aside = max(set_aside, up(u + r))
-                continue
-            known = min((k.distance for k in kept[i]), default=np.inf)
-            stale = r <= discovered * 0.5**REDISCOVER
-            if searchable[i] and (stale or u > search.lower + tolerance or known > u + 1e-9 * search.L):
-                value, bound = search.discover(c, kept[i])
-                u, found_at = min(u, bound), r
-                if value > search.lower + tolerance:
-                    search.improve(c)
+            if up(u + r) > search.lower + tolerance:
+                known = min((k.distance for k in kept[i]), default=np.inf)
+                stale = r <= discovered * 0.5**REDISCOVER
+                if searchable[i] and (stale or u > search.lower + tolerance or known > u + 1e-9 * search.L):
+                    value, bound, reason = search.discover(c, kept[i])
+                    if bound < u:
+                        u, why[i] = bound, reason
+                    found_at = r
+                    if value > search.lower + tolerance:
+                        search.improve(c)
+            if tree is not None:
+                tree.settle(nodes[i], why[i])
             if up(u + r) <= search.lower + tolerance:
                 set_aside = max(set_aside, up(u + r))
                 continue
             reach = min((k.distance for k in kept[i]), default=np.inf) + 2 * r
             order += 1
-            heapq.heappush(heap, (-float(up(u + r)), order, tuple(c), r, tuple(k for k in kept[i] if k.distance <= reach), found_at))
+            heapq.heappush(heap, (-float(up(u + r)), order, tuple(c), r, tuple(k for k in kept[i] if k.distance <= reach), found_at,
+                                  nodes[i]))
 
-    push(root[None], half, [], np.inf)
+    push(root[None], half, [], np.inf, tree.new(1, 0, half) if tree else [None])
     while heap and examined < budget:
-        bound, _, c, r, contacts, discovered = heap[0]
+        bound, _, c, r, contacts, discovered, node = heap[0]
         if -bound <= search.lower + tolerance:
             break
         heapq.heappop(heap)
-        centers, rc = _children(np.array(c), r)
+        centers, rc = _children(np.array(c), r, pad)
         meets = _meets(centers, rc, b)
-        push(centers[meets], rc, list(contacts), discovered)
+        nodes = [None] * int(meets.sum())
+        if tree is not None:
+            nodes = tree.new(len(nodes), tree.depth[node] + 1, rc)
+            kids = iter(nodes)
+            tree.split(node, [next(kids) if m else None for m in meets])
+        push(centers[meets], rc, list(contacts), discovered, nodes)
     bar.close()
-    lower, d = search.prove()
+    lower, d, free = search.prove(proof)
     upper = max(lower, set_aside, max((-h[0] for h in heap), default=0.0))
     gap = float(up(upper - lower))
     status = "certified" if gap <= tolerance else "undecided"
     a = search.best
+    evidence = None
+    if tree is not None and status == "certified":
+        evidence = _proof(robot, b, inside, a.center, lower, upper, tree.evidence(robot, root), free)
     return Optimum(a.center, d, float(lower), float(upper), float(gap), status, examined, search.exact, search.ascents, a.contacts,
-                   tuple(map(tuple, b)), inside, tolerance)
+                   tuple(map(tuple, b)), inside, tolerance, evidence)
+
+
+def _proof(robot, b, inside, center, lower, upper, tree, free):
+    """The rprsym-proof/1 object of a certified largest cube: the tree's evidence for the upper
+    bound and, when lower > 0, the free box (half-widths, cover) around the center for the lower."""
+    claim = {"kind": "largest cube", "geometry": proof_format.geometry(robot.manipulator), "bounds": [proof_format.hexes(r) for r in b],
+             "inside": bool(inside), "center": proof_format.hexes(center), "lower": float(lower).hex(), "upper": float(upper).hex()}
+    if free is not None:
+        tree.update(half_widths=list(free[0]), free_box=free[1])
+    return proof_format.document(claim, tree)

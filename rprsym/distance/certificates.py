@@ -38,10 +38,12 @@ from ..core.checks import REACH, count, vector, within
 from ..core.errors import InvalidBoxError
 from ..kinematics.direct import direct_kinematics
 from ..model.balls import BallKernels
-from ..model.robot import Robot
+from ..model.robot import Robot, check_joint_vectors
 from ..proofs import format as proof_format
 
 INITIAL_SPLITS = 48  # of theta1 and of alpha
+UNREACHABLE_SPLITS = 8  # of theta1 and of alpha, for a proof that a joint vector has no assembly mode
+UNREACHABLE_BUDGET = 20_000  # its sub-boxes (about 1 s); a reachable joint vector uses all of them
 MAX_SUBBOXES = 400_000
 BUDGET_LIMIT = 10**8  # sub-boxes: about a day of work
 AXES = "RTA"  # a proof's split tokens: rho1, theta1, alpha
@@ -252,6 +254,41 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     evidence = {"rho1": proof_format.hexes([lo[0], hi[0]]), "edges": proof_format.hexes(edges), "cells": cover.trees()} if proof else None
     return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h),
                        _proof(robot, "free box", c, h, evidence) if proof else None)
+
+
+def unreachable_cover(robot, rho, max_subboxes=UNREACHABLE_BUDGET):
+    """A proof that the joint vector rho has no assembly mode, or None (not proved in the budget).
+
+    The torus of (theta1, alpha) at rho1 is covered by cells (from UNREACHABLE_SPLITS^2, each halved
+    along its longer angle side while needed) on each of which the enclosure of rho2^2 or of rho3^2
+    misses the given one: no configuration has the leg lengths rho.  Returns the evidence
+    {"edges", "cells"} of the proof format (docs/proof-format.md, "unreachable" leaves: L only).
+    """
+    robot = Robot.of(robot)
+    q = check_joint_vectors(rho, robot)
+    balls = BallKernels(robot.manipulator)
+    squared = [arb(float(v)) ** 2 for v in q[1:]]
+    n = UNREACHABLE_SPLITS
+    edges = np.linspace(-np.pi, np.pi, n + 1)
+    edges[0], edges[-1] = np.nextafter(-np.pi, -np.inf), np.nextafter(np.pi, np.inf)
+    T0, A0 = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    box_lo = np.column_stack([np.full(T0.size, q[0]), edges[T0.ravel()], edges[A0.ravel()]])
+    box_hi = np.column_stack([np.full(T0.size, q[0]), edges[T0.ravel() + 1], edges[A0.ravel() + 1]])
+    cover, examined = _Cover(T0.size), 0
+    while len(box_lo):
+        examined += len(box_lo)
+        if examined > max_subboxes:
+            return None
+        legs = balls.slice_leg_lengths_squared(*[_balls(box_lo[:, j], box_hi[:, j]) for j in range(3)])
+        out = np.zeros(len(box_lo), dtype=bool)
+        for k in (0, 1):
+            out |= _certain(legs[:, k], lambda v, s=squared[k]: v < s or v > s)
+        cover.leaves(out, "L")
+        box_lo, box_hi = box_lo[~out], box_hi[~out]
+        axis = 1 + np.argmax(box_hi[:, 1:] - box_lo[:, 1:], axis=1)
+        cover.split(axis)
+        box_lo, box_hi = _split(box_lo, box_hi, axis)
+    return {"edges": proof_format.hexes(edges), "cells": cover.trees()}
 
 
 def _proof(robot, kind, c, h, evidence):

@@ -15,9 +15,7 @@ proofs, on the robot as given (its geometry in balls, rprsym.model.balls):
   proved count: then the list (in rprsym dk's order) is the list of the true modes, each one's
   aspect proved.
 
-A joint vector proved to have no assembly mode (`unreachable`: `count_modes` = 0) is what
-rprsym.cubes.optimum uses to bound a box of centers with no reachable center; `cusp_box` proves a
-cusp of a slice, a triple root of the direct-kinematics polynomial.
+`cusp_box` proves a cusp of a slice, a triple root of the direct-kinematics polynomial.
 """
 
 import dataclasses
@@ -231,7 +229,3 @@ def _cusp_krawczyk(M, r1, mid, rad):
     K = arb_mat([[arb(m)] for m in mid]) - Ym * arb_mat([[g] for g in G]) + (eye - Ym * arb_mat(JX)) * D
     return all(x.contains_interior(K[i, 0]) for i, x in enumerate(X))
 
-
-def unreachable(robot, rho):
-    """True when it is proved that the joint vector rho has no assembly mode (count_modes is 0)."""
-    return count_modes(robot, rho) == 0

@@ -1,0 +1,187 @@
+"""The pieces a proof is made of, verified: numbers read exactly, covers of boxes, singular segments.
+
+Part of the independent checker (rprsym.proofs.checker): its trusted base is python-flint and the
+generated kernels; docs/proof-format.md specifies each piece.  Every failure raises Rejected with
+the first failing piece.
+"""
+
+from fractions import Fraction
+
+import numpy as np
+from flint import arb
+
+from .. import kernels
+
+PI_ABOVE = Fraction("3.14159265358979323846264338328")  # > pi: the angle cover must reach past +- this
+
+
+class Rejected(Exception):
+    """A piece of the evidence that does not verify (the message says which and why)."""
+
+
+# --- numbers (claims about floats are compared exactly, as fractions) ---------------------------------------------------------------------------------
+
+def number(text):
+    """A float from its hexadecimal string (exactly)."""
+    if not isinstance(text, str):
+        raise ValueError(f"a number must be a hexadecimal string, got {text!r}")
+    return float.fromhex(text)
+
+
+def numbers(texts, n):
+    values = [number(t) for t in texts]
+    if len(values) != n:
+        raise ValueError(f"expected {n} numbers, got {len(values)}")
+    return values
+
+
+def hull(a, b):
+    return arb(a).union(arb(b))
+
+
+def box(claim):
+    """The claimed box: (center, half-widths) floats with every h_i > 0 and c_i - h_i > 0 (exactly)."""
+    c, h = numbers(claim["center"], 3), numbers(claim["half_widths"], 3)
+    if not all(x > 0 for x in h) or not all(Fraction(a) > Fraction(b) for a, b in zip(c, h)):
+        raise Rejected("the box must have half-widths > 0 and leg lengths > 0")
+    return c, h
+
+
+def sign(ball):
+    return 1 if ball > 0 else -1 if ball < 0 else 0
+
+
+# --- free box --------------------------------------------------------------------------------
+
+class _FreeBox:
+    """The leaves of a free box's cover, verified against the box c +- h in batches (object arrays
+    of balls through the kernels)."""
+
+    def __init__(self, g, c, h):
+        self.g = g
+        # the box's rho2, rho3 bounds squared, exactly enclosed
+        self.lo_sq = [(arb(c[i]) - arb(h[i])) ** 2 for i in (1, 2)]
+        self.hi_sq = [(arb(c[i]) + arb(h[i])) ** 2 for i in (1, 2)]
+
+    def legs_outside(self, lo, hi):
+        """(n,) True where the leaf's rho2 or rho3 enclosure certainly misses the box."""
+        r = np.asarray(kernels.slice_leg_lengths_squared(*_balls(lo, hi), **self.g), dtype=object).reshape(len(lo), 2)
+        return np.array([any(v[k] < self.lo_sq[k] or v[k] > self.hi_sq[k] for k in (0, 1)) for v in r], dtype=bool)
+
+    def excludes_zero(self, lo, hi):
+        """(n,) True where S certainly has no zero on the leaf: directly, or by the mean-value form
+        S(m) + grad S(X) . (X - m) around the float midpoint m (an exact point)."""
+        X = _balls(lo, hi)
+        s = np.asarray(kernels.slice_function(*X, **self.g), dtype=object).ravel()
+        ok = np.array([v > 0 or v < 0 for v in s], dtype=bool)
+        rest = np.flatnonzero(~ok)
+        if len(rest):
+            Xr = [x[rest] for x in X]
+            m = [0.5 * (lo[rest, j] + hi[rest, j]) for j in range(3)]
+            mb = [np.array([arb(float(v)) for v in col], dtype=object) for col in m]
+            grad = np.asarray(kernels.slice_function_gradient(*Xr, **self.g), dtype=object).reshape(len(rest), 3)
+            mv = np.asarray(kernels.slice_function(*mb, **self.g), dtype=object).ravel()
+            mv = mv + sum(grad[:, j] * (Xr[j] - mb[j]) for j in range(3))
+            ok[rest] = [v > 0 or v < 0 for v in mv]
+        return ok
+
+
+def _balls(lo, hi):
+    """Three object arrays of balls holding the boxes [lo, hi] (n, 3) exactly."""
+    return [np.array([hull(a, b) for a, b in zip(lo[:, j], hi[:, j])], dtype=object) for j in range(3)]
+
+
+def _item(value):
+    return value.ravel()[0] if hasattr(value, "ravel") else value
+
+
+def _parse(tokens, at, lo, hi, leaves):
+    """Parse one node of a cell's depth-first token string from position `at`: split tokens R/T/A
+    halve the box at the float midpoint (both halves share it: they tile the parent exactly),
+    leaves L/S are collected with their box; returns the position after the node."""
+    if at >= len(tokens):
+        raise Rejected("a cell's tree ends early (a leaf is missing)")
+    t = tokens[at]
+    if t in "LS":
+        leaves.append((t, lo, hi))
+        return at + 1
+    axis = "RTA".find(t)
+    if axis < 0:
+        raise Rejected(f"unknown token {t!r} in a cell's tree")
+    m = 0.5 * (lo[axis] + hi[axis])
+    if not lo[axis] < m < hi[axis]:
+        raise Rejected("a split of a cell too narrow to halve")
+    upper_lo, lower_hi = list(lo), list(hi)
+    upper_lo[axis] = lower_hi[axis] = m
+    at = _parse(tokens, at + 1, lo, lower_hi, leaves)
+    return _parse(tokens, at, upper_lo, hi, leaves)
+
+
+def free_box_pieces(g, c, h, evidence):
+    """Verify a free-box cover of the box c +- h; returns the number of leaves verified."""
+    r_lo, r_hi = numbers(evidence["rho1"], 2)
+    if not (Fraction(r_lo) <= Fraction(c[0]) - Fraction(h[0]) and Fraction(r_hi) >= Fraction(c[0]) + Fraction(h[0])):
+        raise Rejected("the cover's rho1 range does not hold the box's")
+    return cover_pieces(g, c, h, r_lo, r_hi, evidence, "LS")
+
+
+def unreachable_pieces(g, q, evidence):
+    """Verify a cover proving that the joint vector q (> 0) has no configuration: L leaves only,
+    against the box q +- 0; returns the number of leaves verified."""
+    if not all(Fraction(x) > 0 for x in q):
+        raise Rejected("an unreachable center must have leg lengths > 0")
+    return cover_pieces(g, q, [0.0] * 3, q[0], q[0], evidence, "L")
+
+
+def cover_pieces(g, c, h, r_lo, r_hi, evidence, reasons):
+    """Verify the cover [r_lo, r_hi] x (edges)^2 of cells whose leaves have one of `reasons`
+    against the box c +- h (h may be 0: a point); returns the number of leaves verified."""
+    edges = [number(e) for e in evidence["edges"]]
+    n = len(edges) - 1
+    if n < 1 or any(not a < b for a, b in zip(edges, edges[1:])):
+        raise Rejected("the cover's angle edges must be 2 or more increasing numbers")
+    if not (Fraction(edges[0]) <= -PI_ABOVE and Fraction(edges[-1]) >= PI_ABOVE):
+        raise Rejected("the cover's angle edges do not reach -pi and pi")
+    cells = evidence["cells"]
+    if len(cells) != n * n:
+        raise Rejected(f"the cover has {len(cells)} cells, not {n * n}")
+    leaves = []
+    for k, tokens in enumerate(cells):
+        i, j = divmod(k, n)
+        first = len(leaves)
+        end = _parse(tokens, 0, [r_lo, edges[i], edges[j]], [r_hi, edges[i + 1], edges[j + 1]], leaves)
+        if end != len(tokens):
+            raise Rejected(f"cell {k}: tokens left after its tree")
+        leaves[first:] = [(k, m + 1, *leaf) for m, leaf in enumerate(leaves[first:])]
+    if any(x[2] not in reasons for x in leaves):
+        raise Rejected(f"a leaf's reason is not one of {', '.join(reasons)}")
+    test = _FreeBox(g, c, h)
+    for reason, verify, why in (("L", test.legs_outside, "its leg lengths may lie in the box"),
+                                ("S", test.excludes_zero, "S may vanish on it")):
+        rows = [x for x in leaves if x[2] == reason]
+        if not rows:
+            continue
+        ok = verify(np.array([x[3] for x in rows], dtype=float), np.array([x[4] for x in rows], dtype=float))
+        if not ok.all():
+            k, n = rows[int(np.argmin(ok))][:2]
+            raise Rejected(f"cell {k}, leaf {n} ({reason}): {why}")
+    return len(leaves)
+
+
+def singular_segment(g, segment):
+    """Verify that S has certain opposite signs at the ends of the segment (two configurations
+    (rho1, theta1, alpha)); returns the ball enclosures (rho1, rho2, rho3) of its joint vectors."""
+    a, b = (numbers(e, 3) for e in segment)
+    signs = [sign(_item(kernels.slice_function(*[arb(x) for x in e], **g))) for e in (a, b)]
+    if signs[0] * signs[1] != -1:
+        raise Rejected("S does not take certain opposite signs at the witness segment's ends")
+    X = [hull(u, v) for u, v in zip(a, b)]
+    legs = kernels.slice_leg_lengths_squared(*X, **g)
+    legs = list(legs.ravel()) if hasattr(legs, "ravel") else list(legs)
+    if not all(v > 0 for v in legs):
+        raise Rejected("a leg length of the witness segment may be 0")
+    return [X[0], legs[0].sqrt(), legs[1].sqrt()]
+
+
+def vec(values):
+    return "(" + ", ".join(f"{v:.12g}" for v in values) + ")"
