@@ -8,6 +8,7 @@ from ..cubes import boxes, comparison, examples
 from ..distance.certificates import certify_box
 from ..distance.exact import distance, exact_distance
 from ..proofs import format as proof_format
+from .proofs import written
 from .tables import emit, robot_of, table, vector
 
 
@@ -31,15 +32,6 @@ def cmd_distance(args):
     rows += written(args, d.proof, d.status)
     emit(args, {**plain(d), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
     return 0
-
-
-def written(args, proof, status):
-    """Write the proof (--proof) if there is one: the table row saying where, or why not."""
-    if args.proof is None:
-        return []
-    if proof is None:
-        return [("proof", f"none written: the status is {status}, not proved")]
-    return [("proof", str(proof_format.write(args.proof, proof)))]
 
 
 def joint_range(args):

@@ -5,11 +5,14 @@ import sys
 
 from ..core.jsonable import plain
 from ..motion import tracking, waypoints
+from ..motion.evidence import mode_change_proof, motion_proof
 from ..motion.mode_change import mode_change
+from ..proofs import format as proof_format
 from ..plotting import files
 from ..plotting import motion as motion_plots
 from ..singular.regions import mode_regions
 from ..singular.tracer import trace_slice
+from .proofs import written
 from .tables import emit, robot_of, table, vector
 
 REGION_GRID = 120  # cells per axis of the mode regions drawn under a motion
@@ -29,7 +32,9 @@ def motion_rows(motion):
 
 
 def check_outputs(args):
-    """--plot and --animate, checked before the work."""
+    """--plot, --animate and --proof, checked before the work."""
+    if args.proof is not None:
+        proof_format.check_path(args.proof)
     if args.plot is not None:
         files.check_path(args.plot)
     if args.animate is not None:
@@ -51,7 +56,9 @@ def cmd_path(args):
     w = waypoints.read_csv(args.waypoints)
     motion = tracking.track(robot, w, start_mode=args.start_mode, start_pose=args.start_pose, progress=not args.json)
     write_outputs(args, robot, motion)
-    emit(args, plain(motion), f"tracked motion along {len(w)} waypoints\n" + table(["quantity", "value"], motion_rows(motion)))
+    rows = motion_rows(motion) + written(args, motion_proof(robot, motion), motion.status)
+    emit(args, {**plain(motion), **({"proof": rows[-1][1]} if args.proof else {})},
+         f"tracked motion along {len(w)} waypoints\n" + table(["quantity", "value"], rows))
     return 0
 
 
@@ -67,5 +74,6 @@ def cmd_mode_change(args):
         write_outputs(args, robot, plan.motion)
     elif args.plot is not None or args.animate is not None:
         print(f"rprsym: note: no figure written: the mode change is {plan.status}, there is no motion to draw", file=sys.stderr)
-    emit(args, plain(plan), f"assembly-mode change {plan.from_mode} -> {plan.to_mode} at rho = {rho}\n" + table(["quantity", "value"], rows))
+    rows += written(args, mode_change_proof(robot, plan), plan.status)
+    emit(args, {**plain(plan), **({"proof": rows[-1][1]} if args.proof else {})}, f"assembly-mode change {plan.from_mode} -> {plan.to_mode} at rho = {rho}\n" + table(["quantity", "value"], rows))
     return 0

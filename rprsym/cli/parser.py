@@ -182,6 +182,7 @@ def build_parser():
     start.add_argument("--start-mode", type=positive_int, metavar="MODE", help="the mode at the first waypoint, as rprsym dk numbers them")
     start.add_argument("--start-pose", type=number, nargs=3, metavar=("X", "Y", "ALPHA"), help="the start pose instead")
     motion_options(p)
+    proof_option(p, "a regular motion (its chained Krawczyk boxes)")
     p.set_defaults(func="motions.cmd_path")
 
     p = sub.add_parser("mode-change", parents=[common], help="a non-singular assembly-mode change: a closed joint path between two modes")
@@ -189,6 +190,7 @@ def build_parser():
     p.add_argument("--from", dest="from_mode", type=positive_int, required=True, metavar="MODE", help="the start mode (rprsym dk numbering)")
     p.add_argument("--to", dest="to_mode", type=positive_int, required=True, metavar="MODE", help="the end mode")
     motion_options(p)
+    proof_option(p, "a found (the certified loop) or impossible (opposite aspects) mode change")
     p.set_defaults(func="motions.cmd_mode_change")
 
     p = sub.add_parser("reproduce", parents=[common], help="the whole paper: report.tex/pdf, offline index.html, results.json, figures")

@@ -1,7 +1,18 @@
-"""`rprsym check`: proof files verified by the independent checker (rprsym.proofs.checker)."""
+"""`rprsym check`: proof files verified by the independent checker (rprsym.proofs.checker); the
+--proof option of the commands that write them."""
 
 from ..proofs import checker
+from ..proofs import format as proof_format
 from .tables import emit, table
+
+
+def written(args, proof, status):
+    """Write the proof (--proof) if there is one: the table row saying where, or why not."""
+    if args.proof is None:
+        return []
+    if proof is None:
+        return [("proof", f"none written: the status is {status}, not proved")]
+    return [("proof", str(proof_format.write(args.proof, proof)))]
 
 
 def cmd_check(args):

@@ -41,7 +41,9 @@ class ModeChange:
     rho: the joint vector; from_mode, to_mode: 1-based (rprsym dk order); aspects: their det signs,
     proved (rprsym.kinematics.verified.mode_box; 0 where not);
     loop: the description of the loop found; waypoints: (n, 3) or None; motion: the certified
-    tracking (rprsym.motion.tracking.Motion) of the loop, or None; searched: loops screened."""
+    tracking (rprsym.motion.tracking.Motion) of the loop, or None; searched: loops screened;
+    boxes: the two modes' ModeBoxes (rprsym.kinematics.verified), for the proof of "impossible"
+    (rprsym.motion.evidence.mode_change_proof), not part of the plain result."""
 
     status: str
     reason: str
@@ -53,6 +55,7 @@ class ModeChange:
     waypoints: np.ndarray
     motion: object
     searched: int
+    boxes: tuple = dataclasses.field(default=(), repr=False, compare=False, metadata={"plain": False})
 
 
 def _modes(robot, rho, *indices):
@@ -82,6 +85,7 @@ def circle(center_rho1, cusp, start, radius_fraction, sense, points=LOOP_POINTS)
     for w in way[1:]:  # consecutive points that differ by rounding only (a circle through q) are one
         if np.max(np.abs(w - out[-1])) > 1e-12 * np.max(np.abs(q)):
             out.append(w)
+    out[-1] = way[-1]  # the loop closes exactly at start (the ring's last point is start up to rounding)
     return np.array(out)
 
 
@@ -166,7 +170,7 @@ def mode_change(robot, rho, from_mode, to_mode, *, levels=LEVELS, radii=RADII, m
         raise InvalidPlanError(f"from and to are the same mode ({from_mode}): nothing to change")
     boxes = [mode_box(robot, rho, modes[k - 1].pose) for k in (from_mode, to_mode)]
     aspects = tuple(b.aspect if b is not None else 0 for b in boxes)
-    base = dict(rho=tuple(map(float, rho)), from_mode=from_mode, to_mode=to_mode, aspects=aspects)
+    base = dict(rho=tuple(map(float, rho)), from_mode=from_mode, to_mode=to_mode, aspects=aspects, boxes=tuple(boxes))
     if 0 in aspects or not disjoint(*boxes):
         return ModeChange("undecided", f"modes {from_mode} and {to_mode} are not proved distinct modes of certain aspects (a "
                           "Krawczyk box with det A of one sign each, disjoint): rho is singular or nearly so", loop=None,

@@ -85,7 +85,9 @@ class Motion:
     (or where it stopped).  min_closeness : the smallest sample closeness.  det_a_bound : a certified
     lower bound of |det A| over every certified step.  steps, rejected : accepted and refused steps.
     end_box : (mid, rad), the last certified step's pose box, which holds exactly one solution at
-    the last waypoint (None unless regular).
+    the last waypoint (None unless regular).  start_box, trail : the start's Krawczyk box (mid, rad)
+    and every certified step (segment k, t0, t1, mid, rad), kept for the motion's proof
+    (rprsym.motion.evidence.motion_proof); not part of the plain result.
     """
 
     status: str
@@ -102,6 +104,8 @@ class Motion:
     rejected: int
     reason: str
     end_box: tuple = None
+    start_box: tuple = dataclasses.field(default=None, repr=False, compare=False, metadata={"plain": False})
+    trail: tuple = dataclasses.field(default=(), repr=False, compare=False, metadata={"plain": False})
 
 
 def check_waypoints(waypoints, robot=None):
@@ -235,6 +239,7 @@ class _Run:
         self.tr, self.path, self.max_steps, self.bar, self.by_index = Tracker(robot), path, max_steps, bar, by_index
         self.robot, self.L = robot, robot.length_scale
         self.samples, self.steps, self.rejected, self.bound = [], 0, 0, np.inf
+        self.start_box, self.trail = None, []
 
     def go(self, p, start_index):
         tr, path = self.tr, self.path
@@ -247,6 +252,7 @@ class _Run:
         if not ok:
             return self._unproved_start(p, start_index)
         # a start given as a pose is the mode whose ModeBox (a quarter of the start's box) lies in it
+        self.start_box = (tuple(map(float, p)), tuple(map(float, START_BOX * tr.units)))
         proved = proved_mode(self.robot, path.w[0], (p, START_BOX * tr.units))
         start_index = start_index if self.by_index and proved is None else proved
         link = tr.tighten(p, link, path.w[0], d0, 0.0)
@@ -266,6 +272,7 @@ class _Run:
                     if h < MIN_STEP * self.L:
                         return self._blocked(p, k, t, dq, start_index)
                     continue
+                self.trail.append((k, t, t1, *(tuple(map(float, v)) for v in step[2])))
                 p, link, box, t = *step, t1
                 self.steps += 1
                 self.samples.append(sample(self.robot, path.s(k, t), path.q(k, t), p))
@@ -335,4 +342,4 @@ class _Run:
         box = None if box is None else tuple(tuple(map(float, v)) for v in box)
         return Motion(status, certified, start_index, end, (float(p[0]), float(p[1]), float(wrap(p[2]))),
                       min(x.closeness for x in samples), float(self.bound) if self.steps else 0.0, crossing, samples,
-                      self.path.w, self.steps, self.rejected, reason, box)
+                      self.path.w, self.steps, self.rejected, reason, box, self.start_box, tuple(self.trail))

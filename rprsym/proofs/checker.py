@@ -2,7 +2,7 @@
 
 Its trusted base is python-flint (arb balls), the generated kernels (rprsym.kernels, checked against
 a fresh SymPy derivation by the tests) and the modules of rprsym.proofs (this one, `pieces`: numbers,
-covers and segments, `cube`: the largest cube's tree, `format`: the file); it imports nothing of the search, the
+covers and segments, `cube`: the largest cube's tree, `motion`: Krawczyk boxes, `format`: the file); it imports nothing of the search, the
 optimizers, the tracker or the certifier (tests/test_layout.py enforces it) and re-derives
 everything it needs from the claim: the geometry as balls around the claim's decimal strings (B3
 by the law of cosines in arb), the claimed box from its center and half-widths, each piece of the
@@ -12,7 +12,9 @@ specification; see there for what each kind claims and what proves it.
 Kinds: "free box" (no singular configuration has its leg lengths in the box), "singular point in
 box" (one has), "distance" (lower <= d(center) <= upper, d the weighted Chebyshev distance to the
 singularity surface), "largest cube" (over a joint range of centers, the largest free cube's
-half-width lies in [lower, upper]).
+half-width lies in [lower, upper]), "motion" (a tracked configuration stays non-singular along a
+joint path; with changes_mode, a closed path that ends at another assembly mode), "aspects" (two
+configurations of opposite det A signs: no non-singular motion joins them).
 """
 
 import dataclasses
@@ -23,7 +25,7 @@ from fractions import Fraction
 from flint import arb
 
 from ..core.errors import InvalidProofError
-from . import cube, pieces
+from . import cube, motion, pieces
 from . import format as proof_format
 
 
@@ -131,4 +133,5 @@ def _distance(g, claim, evidence):
     return f"the distance from {pieces.vec(c)} to the singularity surface lies in [{lower!r}, {upper!r}]", n + 1
 
 
-CHECKS = {"free box": _free_box, "singular point in box": _singular_point, "distance": _distance, "largest cube": cube.largest_cube}
+CHECKS = {"free box": _free_box, "singular point in box": _singular_point, "distance": _distance, "largest cube": cube.largest_cube,
+          "motion": motion.motion, "aspects": motion.aspects}
