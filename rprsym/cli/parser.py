@@ -99,6 +99,7 @@ def build_parser():
     p.add_argument("rho1", type=number, metavar="RHO1")
     p.add_argument("--plot", metavar="FILE", help="write the Fig. 3 equivalent (.png, .pdf, .svg)")
     p.add_argument("--grid", type=positive_int, default=200, help="cells per axis of the mode-region grid (default 200)")
+    proof_option(p, "a complete slice (the torus cover of its completeness proof)")
     p.set_defaults(func="singular.cmd_slice")
 
     p = sub.add_parser("surface", parents=[common], help="the joint-space singularity surface for rho1 in (A, B]")

@@ -3,9 +3,12 @@
 from ..core.checks import require
 from ..core.markup import plural
 from ..plotting import files, joint_space
+from ..proofs import format as proof_format
 from ..singular import surface
+from ..singular.evidence import slice_proof
 from ..singular.regions import mode_regions
 from ..singular.tracer import trace_slice
+from .proofs import written
 from .tables import emit, robot_of, table
 
 
@@ -28,6 +31,8 @@ def cmd_slice(args):
     robot = robot_of(args)
     if args.plot is not None:
         files.check_path(args.plot)
+    if args.proof is not None:
+        proof_format.check_path(args.proof)
     s = trace_slice(robot, args.rho1)
     regions = mode_regions(s, grid=args.grid)
     payload = {
@@ -55,6 +60,10 @@ def cmd_slice(args):
         + "\n\n"
         + table(["region", "modes", "area", "rho2", "rho3"], [(i + 1, r["modes"], r["area"], *r["point"]) for i, r in enumerate(regions.regions)])
     )
+    rows = written(args, slice_proof(robot, s), s.status)
+    if rows:
+        payload["proof"] = rows[0][1]
+        text += f"\n\nproof: {rows[0][1]}"
     emit(args, payload, text)
     return 0
 

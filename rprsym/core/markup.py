@@ -1,7 +1,7 @@
 """The text markup of the report and of the command line's tables: one source, three outputs.
 
 Text is written in a small subset of LaTeX: inline math `$...$`, `\\emph{}`, `\\textbf{}`,
-`\\texttt{}`, `~`, `--`, `\\%`, `\\&`, `\\_`, and (in the derivation fragments) `equation`
+`\\texttt{}`, `\\href{relative path}{text}` (a link to a file of the report), `~`, `--`, `\\%`, `\\&`, `\\_`, and (in the derivation fragments) `equation`
 environments.  `to_latex` makes it safe for pdflatex (long formulas breakable); `to_html`
 turns it into HTML with the math as MathML (latex2mathml, of the report extra), so the HTML
 report needs no script and no font from anywhere; `to_text` gives plain text for a terminal
@@ -16,6 +16,7 @@ from .errors import MissingExtraError
 MATH = re.compile(r"(?<!\\)\$([^$]*[^$\\])\$")  # an escaped \$ is a dollar sign, not math
 EQUATION = re.compile(r"\\begin\{equation\}(?:\\label\{[^}]*\})?(?:\\tag\{([^}]*)\})?\s*(.*?)\s*\\end\{equation\}", re.S)
 COMMANDS = {"emph": "em", "textbf": "strong", "texttt": "code"}
+HREF = re.compile(r"\\href\{([^{}]*)\}\{([^{}]*)\}")
 LONG_FORMULA = 160  # characters of LaTeX beyond which a display formula is set as breakable text math
 TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_", "{": r"\{", "}": r"\}",
                "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
@@ -96,6 +97,7 @@ def to_latex(text):
 
 def _text_to_html(text):
     out = html.escape(text, quote=False)
+    out = HREF.sub(r'<a href="\1">\2</a>', out)  # the text is escaped already
     for command, tag in COMMANDS.items():
         out = re.sub(r"\\" + command + r"\{([^{}]*)\}", rf"<{tag}>\1</{tag}>", out)
     for tex, char in ((r"\quad ", "\u2003"), (r"\textbackslash{}", "\\"), (r"\textasciitilde{}", "&#126;"), (r"\textasciicircum{}", "^"), ("---", "\u2014"),
@@ -158,6 +160,7 @@ def to_text(text):
         held[tex] = chr(0xE000 + len(held))  # private-use placeholders survive the stripping of commands and braces
         text = text.replace(tex, held[tex])
     out = MATH.sub(_math_to_text, text)
+    out = HREF.sub(r"\2", out)
     out = re.sub(r"\\(?:" + "|".join(COMMANDS) + r")\{([^{}]*)\}", r"\1", out)
     for tex, char in ((r"\quad ", "  "), ("---", "-"), ("--", "-"), ("~", " "), ("``", '"'), ("''", '"')):
         out = out.replace(tex, char)

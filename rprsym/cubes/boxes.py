@@ -136,16 +136,17 @@ def objective(robot, method, resolution, weights=None, bounds=None):
     return f
 
 
-def _finish(robot, start, center, weights, margin, optimizer, shape, optimality, limit=np.inf, d=None, spacing=None):
+def _finish(robot, start, center, weights, margin, optimizer, shape, optimality, limit=np.inf, d=None, spacing=None, proof=False):
     """The certified Distance (d if given), the box after the margin (its half-width at most `limit`
     before the margin: the range's faces for a cube that must lie inside) and its certificate, the
-    active contacts (from the surface index of `spacing`, the one the optimizer used)."""
-    d = d or exact_distance(robot, center, weights=weights, spacing=spacing)
+    active contacts (from the surface index of `spacing`, the one the optimizer used); with `proof`,
+    the distance and the certificate carry their proofs."""
+    d = d or exact_distance(robot, center, weights=weights, spacing=spacing, proof=proof)
     size = min(d.distance, limit)
     if margin >= size:
         raise InvalidCubeError(f"margin s = {margin} must be smaller than the distance d = {size:.6g}")
     half_widths = (size - margin) * np.asarray(weights)
-    cert = certify_box(robot, center, half_widths)
+    cert = certify_box(robot, center, half_widths, proof=proof)
     active = tuple(k for k in nearby_contacts(robot, center, weights=weights, spacing=spacing) if k.distance <= d.distance * (1 + ascent.ACTIVE))
     return SafeBox(box_status(cert.status, optimality.status), tuple(map(float, start)), tuple(map(float, center)), d,
                    tuple(map(float, half_widths)), margin, joint_limits(center, half_widths), cert, optimizer, shape, optimality, active)
@@ -192,8 +193,9 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
     progress : bool
         "global": show the search's progress bars.
     proof : bool
-        "global": keep the proof of a certified largest cube as SafeBox.optimality.proof
-        (rprsym-proof/1, kind "largest cube").
+        Keep the proofs (rprsym-proof/1) of what is proved: the certified distance's
+        (SafeBox.distance.proof), the certificate's (SafeBox.certificate.proof) and, "global", the
+        largest cube's (SafeBox.optimality.proof).
 
     Returns
     -------
@@ -212,8 +214,6 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
             raise InvalidCubeError(f"start {c0.tolist()} lies outside the joint range {b.tolist()}")
     if optimizer not in OPTIMIZERS:
         raise InvalidCubeError(f"unknown optimizer {optimizer!r}: use one of {', '.join(OPTIMIZERS)}")
-    if proof and optimizer != "global":
-        raise InvalidCubeError(f"proof applies to the global optimizer (a certified largest cube), not {optimizer!r}")
     if method not in ("exact", "sampled"):
         raise InvalidCubeError(f"unknown distance method {method!r}: use 'exact' or 'sampled'")
     step = robot.length(step, STEP, "step", high=1.0)
@@ -223,26 +223,27 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
         hj = hooke_jeeves(objective(robot, method, resolution, w, bounds), c0, step=step, reduction=reduction,
                           final_step=final_step, min_gain=MIN_GAIN * robot.length_scale)
         limits = None if bounds is None else tuple(map(tuple, robot.joint_range(bounds)))
-        return _finish(robot, c0, hj.x, w, margin, optimizer, "cube", Optimality("local", stop="lattice", bounds=limits))
+        return _finish(robot, c0, hj.x, w, margin, optimizer, "cube", Optimality("local", stop="lattice", bounds=limits), proof=proof)
     if optimizer == "ascent":
         a = ascent.ascend(robot, c0, bounds=bounds, certify=False)
         optimality = Optimality("local", stop=a.stop, path=a.path, bounds=tuple(map(tuple, robot.joint_range(bounds))))
-        return _finish(robot, c0, a.center, w, margin, optimizer, "cube", optimality)
+        return _finish(robot, c0, a.center, w, margin, optimizer, "cube", optimality, proof=proof)
     o = optimum.largest_cube(robot, c0, bounds=bounds, inside=inside, tolerance=tolerance, max_center_boxes=max_center_boxes,
                              spacing=spacing, progress=progress, proof=proof)
     optimality = Optimality(o.status, o.upper_bound, o.gap, o.center_boxes, bounds=o.bounds, proof=o.proof)
     b = np.array(o.bounds)
     limit = float(np.min(np.minimum(np.array(o.center) - b[:, 0], b[:, 1] - np.array(o.center)))) if inside else np.inf
-    return _finish(robot, c0, o.center, w, margin, optimizer, "cube", optimality, limit, o.distance, spacing)
+    return _finish(robot, c0, o.center, w, margin, optimizer, "cube", optimality, limit, o.distance, spacing, proof)
 
 
-def optimize_box(robot, start, *, margin=None, bounds=None):
+def optimize_box(robot, start, *, margin=None, bounds=None, proof=False):
     """Maximal-volume axis-aligned box (unequal half-widths t w, prod w = 1): the ascent over its
     center and shape from `start` (rprsym.cubes.ascent with shape=True: a local optimum, said so in
-    its Optimality); then margin and certificate.  Its volume is 8 (t - s)^3."""
+    its Optimality); then margin and certificate.  Its volume is 8 (t - s)^3.  `proof`: keep the distance's and the
+    certificate's proofs."""
     robot = Robot.of(robot)
     c0 = check_center(start, robot)
     margin = check_margin(robot, margin)
     a = ascent.ascend(robot, c0, shape=True, bounds=bounds, certify=False)
     optimality = Optimality("local", stop=a.stop, path=a.path, bounds=tuple(map(tuple, robot.joint_range(bounds))))
-    return _finish(robot, c0, a.center, np.array(a.weights), margin, "ascent", "box", optimality)
+    return _finish(robot, c0, a.center, np.array(a.weights), margin, "ascent", "box", optimality, proof=proof)

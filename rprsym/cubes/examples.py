@@ -138,34 +138,36 @@ def search_range(robot, example, settings):
     return [(max(v - settings.global_radius, floor), v + settings.global_radius) for v in example.q0]
 
 
-def run_step(robot, example, step, settings):
-    """One step of an example (see the module docstring): a StepResult."""
+def run_step(robot, example, step, settings, proof=False):
+    """One step of an example (see the module docstring): a StepResult; with `proof`, every proved
+    distance, certificate and largest cube carries its proof (rprsym-proof/1)."""
     robot = Robot.of(robot)
     q0 = example.q0
     if step == "sampled_at_q0":
         return StepResult(step, q0, distance=sampled_distance(robot, q0, resolution=settings.resolution))
     if step == "exact_at_q0":
-        return StepResult(step, q0, distance=exact_distance(robot, q0))
+        return StepResult(step, q0, distance=exact_distance(robot, q0, proof=proof))
     if step == "hooke_jeeves_sampled":
         f = boxes.objective(robot, "sampled", settings.resolution)
         hj = hooke_jeeves(f, q0, step=settings.resolution, reduction=0.5, final_step=settings.resolution / 8,
                           min_gain=boxes.MIN_GAIN * robot.length_scale)
         center = tuple(map(float, hj.x))
-        return StepResult(step, center, distance=exact_distance(robot, center), search=hj)
+        return StepResult(step, center, distance=exact_distance(robot, center, proof=proof), search=hj)
     if step in CUBES:
         if step == "hooke_jeeves_exact":
             # the paper's procedure with the exact distance: the same initial step, a finer final one
             cube = boxes.optimize_cube(robot, q0, "hooke-jeeves", "exact", margin=settings.margin, step=settings.resolution,
-                                       final_step=settings.final_step)
+                                       final_step=settings.final_step, proof=proof)
         else:
             options = {"tolerance": settings.tolerance} if step == "global" else {}
-            cube = boxes.optimize_cube(robot, q0, step, margin=settings.margin, bounds=search_range(robot, example, settings), **options)
+            cube = boxes.optimize_cube(robot, q0, step, margin=settings.margin, bounds=search_range(robot, example, settings), proof=proof,
+                                       **options)
         return StepResult(step, cube.center, distance=cube.distance, cube=cube, certificate=cube.certificate)
     if step in ("published_cube", "exact_at_published_center") and example.published is not None:
         center, d_min = example.published
         if step == "published_cube":
-            return StepResult(step, center, certificate=certify_box(robot, center, [d_min - settings.margin] * 3))
-        return StepResult(step, center, distance=exact_distance(robot, center))
+            return StepResult(step, center, certificate=certify_box(robot, center, [d_min - settings.margin] * 3, proof=proof))
+        return StepResult(step, center, distance=exact_distance(robot, center, proof=proof))
     raise InvalidCubeError(f"unknown example step {step!r} (or no published cube given): use one of {', '.join(STEPS)}")
 
 

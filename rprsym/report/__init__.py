@@ -3,7 +3,8 @@
 Writes into the output directory: results.json (every number of the report, sorted keys),
 report.tex (from a jinja2 template), report.pdf (when a TeX engine is present), index.html
 (MathML, plotly embedded: no network fetch), figures/*.png and *.pdf, surface.ply (the
-singularity-surface mesh) and timings.json (wall-clock times; the only output that changes
+singularity-surface mesh), proofs/*.json.gz (the proof of every certified claim, checked by the
+independent checker: rprsym.report.proofs) and timings.json (wall-clock times; the only output that changes
 from run to run).  Data flow: compute (tasks on a process pool) -> results (JSON) ->
 document (blocks) -> render (templates).
 """
@@ -17,7 +18,7 @@ import time
 from ..core import output
 from ..core.jsonable import dumps
 from ..model.robot import Robot
-from . import compute, document, figures, render, results
+from . import compute, document, figures, proofs, render, results
 
 FILES = ("results.json", "report.tex", "report.pdf", "index.html", "timings.json", "surface.ply")
 
@@ -41,6 +42,7 @@ def check_directory(out):
     for name in FILES:
         output.file(out / name, what="report file")
     output.directory(out / "figures", "figure folder")
+    output.directory(out / proofs.FOLDER, "proof folder")
     return out
 
 
@@ -64,7 +66,8 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
     t = time.perf_counter()
     raw[("surface",)][0].save_mesh(out / "surface.ply")
     engine = render.tex_engine()
-    res = {**results.collect(p, raw, engine), "figures": sorted(drawer.names)}
+    proof_rows, check_seconds = proofs.write(p, raw, out / proofs.FOLDER)
+    res = {**results.collect(p, raw, engine), "figures": sorted(drawer.names), "proofs": proof_rows}
     title = document.title(res)
     blocks = document.blocks(res)
     output.write_text(out / "results.json", dumps(res))
@@ -85,9 +88,11 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
         "total": time.perf_counter() - start - (latex_wall or 0.0), "compute": compute_wall, "figures": drawer.seconds, "write": write_wall,
         "latex": f"{latex_wall:.1f} s" if latex_wall is not None else "not run", "cpus": os.cpu_count(),
         "tasks": sorted(((" ".join(k), v) for k, v in task_seconds.items()), key=lambda kv: -kv[1]),
+        "proof checks": check_seconds,
     }
     output.write_text(out / "index.html", render.html(title, res, blocks, interactive, timings, pdf_path is not None))
     output.write_text(out / "timings.json", json.dumps(timings, indent=1, sort_keys=True) + "\n")
     written = [name for name in FILES if name != "report.pdf" or pdf_path is not None]
     written += [f"figures/{name}.{suffix}" for name in drawer.names for suffix in ("png", "pdf")]
+    written += [row["file"] for row in proof_rows if row["file"]]
     return Outcome(out, tuple(sorted(written)), res, timings, pdf_path, message)

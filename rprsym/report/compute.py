@@ -117,7 +117,7 @@ def surface_task(robot, rho1_range, detail):
 
 
 def example_task(robot, example, step, settings):
-    return examples.run_step(robot, example, step, settings)
+    return examples.run_step(robot, example, step, settings, proof=True)
 
 
 def workspace_task(robot, center, half_widths, grid):
@@ -128,12 +128,12 @@ def workspace_task(robot, center, half_widths, grid):
 
 def box_task(robot, center, margin, bounds):
     """The maximal box (unequal half-widths) from a cube's center: Section V's boxes beyond cubes (local)."""
-    return boxes.optimize_box(robot, center, margin=margin, bounds=bounds)
+    return boxes.optimize_box(robot, center, margin=margin, bounds=bounds, proof=True)
 
 
 def optimum_task(robot, start, bounds, margin, tolerance):
     """The certified largest cube over the robot's joint range (start: where the first ascent starts)."""
-    return boxes.optimize_cube(robot, start, "global", margin=margin, bounds=bounds, tolerance=tolerance)
+    return boxes.optimize_cube(robot, start, "global", margin=margin, bounds=bounds, tolerance=tolerance, proof=True)
 
 
 def landscape_task(robot, center, direction, bounds, samples):
