@@ -95,7 +95,9 @@ def cmd_reproduce(args):
     shown = [tuple("-" if v is None else v for v in r) for r in rows]
     text = (table(["example", "Q0", "d exact at Q0", "paper's cube", "best cube center", "half-width", "certificate"], shown)
             + f"\n\nwrote {len(files_written)} files to {outcome.directory}/ (report.tex, {'report.pdf, ' if outcome.pdf else ''}index.html, "
-            "results.json, timings.json, surface.ply, figures/)"
+            "results.json, timings.json, surface.ply, figures/, proofs/)"
+            + (f"\nproofs: {sum(r['verdict'] == 'verified' for r in outcome.results['proofs'])} of {len(outcome.results['proofs'])} "
+               "verified by the independent checker (rprsym check)")
             + f"\nrun time {t['total']:.1f} s on {plural(t['cpus'], 'CPU')} without the LaTeX compile ({t['latex']})"
             + (f"\n{outcome.pdf_message}" if outcome.pdf_message else ""))
     emit(args, payload, text)

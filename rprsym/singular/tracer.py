@@ -244,9 +244,10 @@ def trace_slice(robot, rho1, prove=True):
         Length of leg 1, > 0.
     prove : bool
         Prove the slice complete (and trace again where the proof names what the sweep missed).
-        False returns the sweep's slice unproved (its status "undecided", unless a proved one is
-        kept already): for the surface index and the sampled surface, whose points are verified or
-        bounded one by one, and which trace hundreds of slices.
+        False returns the sweep's slice unproved (its status "undecided"), even where a proved one
+        is kept (its branches hold more vertices: what a caller gets must not depend on what ran
+        before in the process): for the surface index and the sampled surface, whose points are
+        verified or bounded one by one, and which trace hundreds of slices.
 
     Returns
     -------
@@ -258,7 +259,7 @@ def trace_slice(robot, rho1, prove=True):
     """
     robot = Robot.of(robot)
     rho1 = check_rho1(rho1, robot)
-    if prove or robot.is_cached("slice", rho1):
+    if prove:
         return robot.cached("slice", rho1, lambda: complete(robot, rho1))
     return robot.cached("traced slice", rho1, lambda: traced(robot, rho1))
 
