@@ -22,6 +22,7 @@ import pytest
 from conftest import need
 from headline import RECORDS, lookup
 
+import rprsym
 from rprsym import Manipulator, det_a, direct_kinematics, leg_lengths
 from rprsym.cli.main import main
 from rprsym.core import markup
@@ -104,6 +105,41 @@ def test_the_report_numbers_come_from_results_json(runs):
     for e in data["examples"].values():
         for value in (e["exact_at_q0"]["distance"], e["global"]["distance"]["distance"], e["exact_at_published_center"]["distance"]):
             assert f"{value:.6f}" in tex
+
+
+PROVED = {"certified", "refuted", "complete", "found", "impossible"}
+
+
+def proved_claims(data, path=""):
+    """Paths of every proved status in results.json (the showcase repeats one of the pairs)."""
+    if isinstance(data, dict):
+        own = [path] if data.get("status") in PROVED and "showcase" not in path else []
+        return own + [p for k, v in data.items() for p in proved_claims(v, f"{path}/{k}")]
+    if isinstance(data, list):
+        return [p for i, v in enumerate(data) for p in proved_claims(v, f"{path}/{i}")]
+    return []
+
+
+@pytest.mark.slow
+def test_every_proved_claim_has_a_proof_file_the_checker_verifies(runs):
+    _, b, _ = runs
+    data = json.loads((b / "results.json").read_text())
+    rows = data["proofs"]
+    assert len(rows) == len(proved_claims(data)) and all(r["verdict"] == "verified" for r in rows)
+    for r in rows:
+        assert (b / r["file"]).stat().st_size == r["bytes"]
+    kinds = {r["kind"] for r in rows}
+    assert kinds >= {"distance", "free box", "largest cube", "singular point in box", "slice complete", "aspects", "motion"}, kinds
+    largest = next(r for r in rows if r["kind"] == "largest cube")
+    assert rprsym.check(b / largest["file"]).status == "verified"  # again, outside reproduce
+    html = (b / "index.html").read_text()
+    assert f'<a href="{largest["file"]}">' in html
+    assert "\t" not in (b / "report.tex").read_text()  # a Python escape slipped into the markup
+
+
+def test_the_committed_results_prove_every_claim(committed):
+    rows = committed["proofs"]
+    assert len(rows) == len(proved_claims(committed)) and all(r["verdict"] == "verified" for r in rows)
 
 
 def test_the_readme_headline_numbers_are_those_of_the_committed_results(committed):

@@ -326,16 +326,16 @@ def _proofs(results):
     rows = results["proofs"]
     verified = sum(r["verdict"] == "verified" for r in rows)
     total = sum(r["bytes"] for r in rows)
-    text = (f"Every certified claim above has a proof file in \texttt{{proofs/}} (format \texttt{{rprsym-proof/1}}, "
-            "\texttt{docs/proof-format.md}): its claim and the evidence for it, numbers stored exactly. "
-            "\texttt{rprsym check FILE} verifies one with a checker whose trusted base is python-flint's ball arithmetic and the "
+    text = (f"Every certified claim above has a proof file in \\texttt{{proofs/}} (format \\texttt{{rprsym-proof/1}}, "
+            "\\texttt{docs/proof-format.md}): its claim and the evidence for it, numbers stored exactly. "
+            "\\texttt{rprsym check FILE} verifies one with a checker whose trusted base is python-flint's ball arithmetic and the "
             "generated kernels; it shares no code with the searches that wrote the files. This run wrote "
             f"{plural(len(rows), 'proof')} ({total / 1e6:.2f} MB compressed) and the checker verified {verified}.")
-    table_rows = [(escape_tex(r["what"]), f"\href{{{r['file']}}}{{{escape_tex(r['name'])}}}" if r["file"] else escape_tex(r["name"]),
+    table_rows = [(escape_tex(r["what"]), f"\\href{{{r['file']}}}{{{escape_tex(r['name'])}}}" if r["file"] else escape_tex(r["name"]),
                    escape_tex(r["kind"] or "-"), f"{r['bytes'] / 1e3:.1f}", r["pieces"], r["verdict"]) for r in rows]
     return [section("Proofs"), para(text),
-            table("The proof files of the report's claims, each checked by \texttt{rprsym check} as \texttt{reproduce} wrote it.",
-                  ["claim", "file", "kind", "kB", "pieces", "verdict"], table_rows, "p{0.36\linewidth}llrrl")]
+            table("The proof files of the report's claims, each checked by \\texttt{rprsym check} as \\texttt{reproduce} wrote it.",
+                  ["claim", "file", "kind", "kB", "pieces", "verdict"], table_rows, "p{0.36\\linewidth}llrrl")]
 
 
 def _reproducibility(results):
