@@ -27,7 +27,10 @@ def group_alive(pgid):
 @pytest.mark.parametrize("signum, code, line", [(signal.SIGTERM, 143, "rprsym: terminated\n"), (signal.SIGINT, 130, "rprsym: interrupted\n")])
 @pytest.mark.parametrize("after", [1.5, 5.0, 9.0])
 def test_a_signal_to_the_process_group_ends_everything_with_one_line(signum, code, line, after):
-    proc = subprocess.Popen(COMMAND, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    # as from a terminal: SIGINT at its default action (a shell starts a background job, `cmd &`, with SIGINT
+    # ignored, and a program rightly keeps it ignored: a test run launched that way would inherit it)
+    proc = subprocess.Popen(COMMAND, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(after)
     if proc.poll() is not None:
         pytest.fail(f"the command ended before the signal: {proc.stderr.read()}")
