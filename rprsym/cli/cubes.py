@@ -5,15 +5,21 @@ from ..core.errors import UsageError
 from ..core.jsonable import plain
 from ..core.markup import to_text
 from ..cubes import boxes, comparison, examples
+from ..distance import robust
 from ..distance.certificates import certify_box
 from ..distance.exact import distance, exact_distance
 from ..proofs import format as proof_format
 from .proofs import written
-from .tables import emit, robot_of, table, vector
+from .tables import emit, robot_of, table, tolerance_of, vector
 
 
 def cmd_distance(args):
     robot = robot_of(args)
+    tolerance = tolerance_of(args, robot)
+    if tolerance is not None:
+        if args.proof is not None or args.method != "exact":
+            raise UsageError("a geometry tolerance needs --method exact and no --proof (a proof file names one robot)")
+        return _distance_robust(args, robot, tolerance)
     if args.resolution is not None and args.method != "sampled":
         raise UsageError("--resolution (the sampled surface's spacing) applies to --method sampled, not exact")
     if args.proof is not None:
@@ -94,8 +100,13 @@ def cmd_box(args):
 
 def cmd_certify(args):
     robot = robot_of(args)
+    tolerance = tolerance_of(args, robot)
     if args.proof is not None:
+        if tolerance is not None:
+            raise UsageError("--proof writes a proof for one robot: it cannot be combined with a geometry tolerance")
         proof_format.check_path(args.proof)
+    if tolerance is not None:
+        return _certify_robust(args, robot, tolerance)
     c = certify_box(robot, [args.rho1, args.rho2, args.rho3], args.half_widths, max_subboxes=args.max_subboxes,
                     proof=args.proof is not None)
     rows = [("status", c.status), ("sub-boxes examined", c.subboxes),
@@ -104,6 +115,31 @@ def cmd_certify(args):
             ("assembly modes", str(c.modes) if c.modes is not None else "-")]
     rows += written(args, c.proof, c.status)
     emit(args, {**plain(c), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
+    return 0
+
+
+def _certify_robust(args, robot, tolerance):
+    c = robust.certify_robust(robot, [args.rho1, args.rho2, args.rho3], args.half_widths, tolerance, max_subboxes=args.max_subboxes)
+    w = c.witness_robot
+    rows = [("status", f"{c.status} for every built robot (tolerances {', '.join(f'{k} +-{v:g}' for k, v in tolerance.widths.items() if v)})"),
+            ("tolerance boxes", c.tolerance_boxes), ("sub-boxes examined", c.subboxes),
+            ("witness robot", "-" if w is None else ", ".join(f"{k}={getattr(w, k)!r}" for k in ("a2x", "a3x", "a3y", "d1", "d2", "d3"))),
+            ("witness (rho)", vector(c.witness) if c.witness else "-")] + ([("reason", c.reason)] if c.reason else [])
+    emit(args, plain(c), table(["quantity", "value"], rows))
+    return 0
+
+
+def _distance_robust(args, robot, tolerance):
+    d = robust.robust_distance(robot, [args.rho1, args.rho2, args.rho3], tolerance)
+    n = d.nominal
+    rows = [("center", vector(d.center)), ("nominal distance d", n.distance),
+            ("proved bounds of d_delta [lower, upper]", f"[{d.lower:.12g}, {d.upper:.12g}]" if d.status == "certified" else
+             f"lower {d.lower:.12g}, upper {d.upper if d.upper is not None else '-'}"),
+            ("margin d - d_delta", f"[{n.lower - d.upper:.6g}, {n.upper - d.lower:.6g}]" if d.status == "certified" and n.status == "certified" else "-"),
+            ("first-order prediction", f"{d.first_order:.6g}"),
+            ("witness robot", ", ".join(f"{k}={getattr(d.witness_robot, k)!r}" for k in ("a2x", "a3x", "a3y", "d1", "d2", "d3"))
+             if d.witness_robot is not None else "-"), ("status", d.status)]
+    emit(args, plain(d), table(["quantity", "value"], rows))
     return 0
 
 

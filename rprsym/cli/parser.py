@@ -68,6 +68,12 @@ def motion_options(p):
     p.add_argument("--animate", metavar="FILE.gif", help="an animation of the motion")
 
 
+def tolerance_option(p):
+    p.add_argument("--geometry-tolerance", type=number, metavar="DELTA",
+                   help="every length of the geometry +- DELTA (robot's unit): the result holds for every built robot "
+                        "(default: the geometry file's [tolerance] table, if any)")
+
+
 def proof_option(p, what):
     p.add_argument("--proof", metavar="FILE.json[.gz]",
                    help=f"write the proof of {what} (rprsym-proof/1; verify it with `rprsym check`)")
@@ -117,6 +123,7 @@ def build_parser():
     p.add_argument("--method", choices=["exact", "sampled"], default="exact")
     p.add_argument("--resolution", type=number, help="sampled: the surface's spacing (default L / 40, L the robot's length scale)")
     proof_option(p, "a certified distance's lower and upper bounds")
+    tolerance_option(p)
     p.set_defaults(func="cubes.cmd_distance")
 
     p = sub.add_parser("box", parents=[common], help="maximal singularity-free cube or box and its joint limits")
@@ -144,6 +151,7 @@ def build_parser():
     p.add_argument("--max-subboxes", type=positive_int, default=MAX_SUBBOXES, metavar="N",
                    help=f"sub-boxes of the cover examined before 'undecided' (default {MAX_SUBBOXES})")
     proof_option(p, "a certified (free) or refuted (singular point) box")
+    tolerance_option(p)
     p.set_defaults(func="cubes.cmd_certify")
 
     p = sub.add_parser("check", parents=[output_format], help="verify proof files (rprsym-proof/1) with the independent checker")

@@ -4,6 +4,7 @@ import json
 
 from ..model.geometry import Manipulator
 from ..model.robot import Robot
+from ..model.tolerance import Tolerance
 
 
 def table(headers, rows):
@@ -22,6 +23,18 @@ def robot_of(args):
     """The robot of --geometry (default: the paper's; an empty path is an error, not the default),
     sharing the caches of a robot of that geometry this process already holds (Robot.shared)."""
     return Robot.shared(Manipulator.from_toml(args.geometry) if args.geometry is not None else Manipulator.paper())
+
+
+def tolerance_of(args, robot):
+    """The built robots' Tolerance: --geometry-tolerance DELTA (every length +- DELTA), else the geometry
+    file's [tolerance] table, else None; checked against the robot (every built robot valid)."""
+    if getattr(args, "geometry_tolerance", None) is not None:
+        t = Tolerance.uniform(args.geometry_tolerance)
+    elif args.geometry is not None:
+        t = Tolerance.from_toml(args.geometry)
+    else:
+        t = None
+    return None if t is None or t.exact else t.check(robot.manipulator)
 
 
 def emit(args, payload, text):

@@ -110,8 +110,10 @@ def _certain(balls, op):
 
 
 class _Problem:
-    def __init__(self, robot, c, h):
-        self.k, self.float_k = BallKernels(robot.manipulator), robot.kernels
+    def __init__(self, robot, c, h, tolerance=None):
+        # the pruning tests hold for every built robot; a witness is verified for the robot as given
+        self.k, self.float_k = BallKernels(robot.manipulator, tolerance), robot.kernels
+        self.exact = self.k if tolerance is None else BallKernels(robot.manipulator)
         self.lo, self.hi = rounded(c, h, outwards=True)
         self.inner = rounded(c, h, outwards=False)
         # the bounds squared in arb (never overflowing): outer ones to prune, inner ones for a witness
@@ -134,7 +136,7 @@ class _Problem:
         (lo, hi), (lo_sq, hi_sq) = self.inner, self.inner_sq
         if not (X[0][0] >= lo[0] and X[0][0] <= hi[0]):
             return False
-        legs = self.k.slice_leg_lengths_squared(*X)[0]
+        legs = self.exact.slice_leg_lengths_squared(*X)[0]
         return all(legs[k] >= lo_sq[i] and legs[k] <= hi_sq[i] for k, i in ((0, 1), (1, 2)))
 
     def singular_free(self, X, mids, widths):
@@ -179,7 +181,7 @@ class _Problem:
         d = (q - p) / self.units
         unit = d / np.max(np.abs(d)) if np.any(d) else np.array([0.0, 1.0, 0.0])
         a_end, b_end = p - 1e-9 * unit * self.units, q + 1e-9 * unit * self.units
-        s_a, s_b = (self.k.slice_function(*_points(e)).item() for e in (a_end, b_end))
+        s_a, s_b = (self.exact.slice_function(*_points(e)).item() for e in (a_end, b_end))
         if not ((s_a > 0 and s_b < 0) or (s_a < 0 and s_b > 0)):
             return None
         if not self.legs_inside([_balls([u], [v]) for u, v in zip(a_end, b_end)]):
@@ -189,7 +191,7 @@ class _Problem:
         return z, (float(z[0]), float(legs[0]), float(legs[1])), (a_end, b_end)
 
 
-def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=False):
+def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=False, tolerance=None):
     """Certify, refute or leave undecided that the box center +/- half_widths is singularity-free.
 
     Parameters
@@ -204,6 +206,11 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         Keep the evidence and return it as Certificate.proof (rprsym-proof/1, kind "free box": the
         cover, each leaf with its reason; or "singular point": the witness's segment), for
         `rprsym check`.
+    tolerance : rprsym.model.tolerance.Tolerance, optional
+        Prune on the enclosures over every built robot of its box too (the geometry as balls of its
+        intervals): "certified" then holds for all of them; a witness is still the given robot's.
+        (rprsym.distance.robust certifies under tolerance: it checks the box and subdivides it.)
+        No proof file for such a certificate (the format's geometry is one robot).
 
     Returns
     -------
@@ -212,7 +219,9 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     robot = Robot.of(robot)
     c, h = check_box(robot, center, half_widths)
     max_boxes = count(max_subboxes, "max_subboxes", 1, BUDGET_LIMIT, InvalidBoxError)
-    problem = _Problem(robot, c, h)
+    if proof and tolerance is not None:
+        raise InvalidBoxError("a proof file names one robot: proof and tolerance cannot be combined")
+    problem = _Problem(robot, c, h, tolerance)
     lo, hi = problem.lo, problem.hi
     edges = np.linspace(-np.pi, np.pi, INITIAL_SPLITS + 1)
     edges[0], edges[-1] = np.nextafter(-np.pi, -np.inf), np.nextafter(np.pi, np.inf)  # |float pi| < pi: cover the seam

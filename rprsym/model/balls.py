@@ -24,11 +24,12 @@ class BallKernels:
     """The generated kernels bound to the exact geometry in balls: ``BallKernels(m).det_a(X, Y, A)``.
 
     Arguments may be floats, arb balls or object arrays of balls; the result encloses the exact
-    value of the kernel for the robot as given, over every point of the argument balls.
+    value of the kernel for the robot as given, over every point of the argument balls.  With a
+    `tolerance` (rprsym.model.tolerance.Tolerance), for every built robot of its box too.
     """
 
-    def __init__(self, manipulator):
-        self.geometry = geometry_balls(manipulator)
+    def __init__(self, manipulator, tolerance=None):
+        self.geometry = geometry_balls(manipulator) if tolerance is None else tolerance.balls(manipulator)
 
     def __getattr__(self, name):
         kernel = getattr(kernels, name)

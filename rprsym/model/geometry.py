@@ -168,11 +168,11 @@ class Manipulator:
             document = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise GeometryFileError(f"{path}: malformed TOML: {exc}") from None
-        extra = sorted(set(document) - {"manipulator"})
+        extra = sorted(set(document) - {"manipulator", "tolerance"})  # [tolerance]: rprsym.model.tolerance
         if "manipulator" not in document or not isinstance(document["manipulator"], dict):
             raise GeometryFileError(f"{path}: no [manipulator] table")
         if extra:
-            raise GeometryFileError(f"{path}: unknown table or key(s) {', '.join(extra)} beside [manipulator]")
+            raise GeometryFileError(f"{path}: unknown table or key(s) {', '.join(extra)} beside [manipulator] and [tolerance]")
         return cls.from_mapping(document["manipulator"], source=str(path))
 
     def to_toml(self):

@@ -1,0 +1,202 @@
+"""Certificates and distances under manufacturing tolerances: what the margin s of Eq. (9) protects.
+
+A built robot differs from its drawing within a Tolerance (rprsym.model.tolerance).  Here a joint box
+is certified free for every built robot at once, and the distance d_delta(c) from a center to the
+singularity surface of any built robot is bounded:
+
+- `certify_robust`: the box is first certified for the drawing (a refutation there is a refutation for a
+  built robot); then the cover of rprsym.distance.certificates prunes on enclosures over the whole
+  tolerance box (the six lengths as balls, B3 by the law of cosines in arb).  Where that budget runs
+  out, the tolerance box is halved along its widest parameter (each half's center rounded, its
+  half-width rounded up so that the halves cover it, checked exactly) and each half certified, down
+  to `max_splits` halvings; when a half still fails, the corner robots of the given box are searched
+  for a refutation.
+  "certified": free for every built robot; "refuted": a witness robot of the box (within it, checked
+  exactly) and its verified singular point in the joint box; else "undecided".
+- `robust_distance`: upper bound from a witness robot -- the first-order worst corner, each parameter
+  moved by its tolerance to the side that lowers the distance more (one-sided differences of the
+  nearest active contact followed to the moved robot: at a max-min optimum several contacts are active
+  and d has kinks, where central differences cancel) --
+  whose certified distance is an upper bound (that robot is built, d_delta <= its d); lower bound
+  from the largest cube c +- h certified robustly, h = the drawing's proved lower bound minus 1, 2,
+  4, ... times the predicted margin (a search schedule: what is claimed is the cube certified).  The
+  first-order prediction of the margin, the sum of the one-sided decreases, is reported beside it.
+"""
+
+import dataclasses
+from fractions import Fraction
+
+import numpy as np
+
+from ..core.bounds import down
+from ..model.geometry import LENGTH_FIELDS, Manipulator
+from ..model.robot import Robot
+from ..model.tolerance import Tolerance
+from .certificates import check_box, certify_box
+from .contacts import local_contact, nearby_contacts
+from .exact import CERTIFY_GAP, exact_distance
+
+ACTIVE = 1e-3  # contacts within this fraction of the nearest are followed to the moved robots
+
+MAX_SPLITS = 2  # halvings of the tolerance box (up to 4 boxes) before a certificate is undecided
+SPLIT_BUDGET = 100_000  # sub-boxes of the joint cover per box of the tolerance
+LOWER_STEPS = 8  # cube sizes tried for the robust lower bound
+
+
+@dataclasses.dataclass(frozen=True)
+class RobustCertificate:
+    """status : "certified" (free for every built robot), "refuted" or "undecided"; tolerance_boxes :
+    boxes of the tolerance the proof used; subboxes : joint-space sub-boxes examined in all;
+    witness_robot : a built robot (Manipulator) with a verified singular point in the box, witness : its
+    joint vector, witness_pose : its pose (None unless refuted); reason : why undecided."""
+
+    status: str
+    tolerance_boxes: int
+    subboxes: int
+    witness_robot: object = None
+    witness: tuple = None
+    witness_pose: tuple = None
+    reason: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
+class RobustDistance:
+    """d_delta(c) bounded: lower (the robustly certified cube's half-width, weights 1) <= d_delta <= upper
+    (the witness robot's certified distance); nominal : the drawing's Distance; witness_robot : the
+    Manipulator of the upper bound; drops : for a2x, a3x, a3y, d1, d2, d3, the largest decrease of d by
+    moving that parameter alone by +- its tolerance; first_order : their sum, the predicted d - d_delta;
+    status : "certified" (both bounds proved) or "undecided"; certificate : the lower bound's
+    RobustCertificate."""
+
+    center: tuple
+    lower: float
+    upper: float
+    nominal: object
+    witness_robot: object
+    drops: tuple
+    first_order: float
+    status: str
+    certificate: object
+
+
+def check_tolerance(robot, tolerance):
+    """A Tolerance (or a number: every length +- it) checked against the robot: InvalidGeometryError
+    unless every built robot is a valid manipulator."""
+    robot = Robot.of(robot)
+    t = tolerance if isinstance(tolerance, Tolerance) else Tolerance.uniform(tolerance)
+    return t.check(robot.manipulator)
+
+
+def _halves(m, t):
+    """The two halves of the tolerance box around m along its widest parameter: (manipulator, tolerance)
+    pairs whose boxes cover it (checked exactly: each center rounded, each half-width rounded up)."""
+    f = max(LENGTH_FIELDS, key=lambda k: getattr(t, k))
+    v, w = getattr(m, f), getattr(t, f)
+    out = []
+    for side in (-1.0, 1.0):
+        c = v + side * w / 2
+        h = w / 2
+        lo, hi = (Fraction(v) - Fraction(w), Fraction(v)) if side < 0 else (Fraction(v), Fraction(v) + Fraction(w))
+        while not (Fraction(c) - Fraction(h) <= lo and Fraction(c) + Fraction(h) >= hi):
+            h = float(np.nextafter(h, np.inf))
+        out.append((Manipulator(**{**{k: getattr(m, k) for k in LENGTH_FIELDS}, f: c}, name=m.name), dataclasses.replace(t, **{f: h})))
+    return out
+
+
+def _refute_at_corners(robot, c, h, m, t, budget):
+    """A corner robot of the box (m, t) with a verified singular point in the joint box, or None."""
+    for corner in t.corners(m):
+        cert = certify_box(Robot(corner), c, h, max_subboxes=budget)
+        if cert.status == "refuted":
+            return corner, cert
+    return None
+
+
+def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS, max_subboxes=SPLIT_BUDGET):
+    """Certify, refute or leave undecided that the joint box is free for every built robot (see the module)."""
+    robot = Robot.of(robot)
+    c, h = check_box(robot, center, half_widths)
+    t = check_tolerance(robot, tolerance)
+    m = robot.manipulator
+    nominal = certify_box(robot, c, h, max_subboxes=max_subboxes)
+    if nominal.status == "refuted":
+        return RobustCertificate("refuted", 0, nominal.subboxes, m, nominal.witness, nominal.witness_pose)
+    if t.exact:
+        return RobustCertificate(nominal.status, 1, nominal.subboxes, reason="" if nominal.status == "certified" else "budget")
+    stack, done, examined = [(m, t, 0)], 0, nominal.subboxes
+    while stack:
+        bm, bt, depth = stack.pop()
+        cert = certify_box(robot, c, h, max_subboxes=max_subboxes, tolerance=bt) if bm is m else \
+            certify_box(Robot(bm), c, h, max_subboxes=max_subboxes, tolerance=bt)
+        examined += cert.subboxes
+        if cert.status == "certified":
+            done += 1
+            continue
+        if cert.status == "refuted":  # the witness is verified for the box's center robot, which is built
+            return RobustCertificate("refuted", done + 1, examined, bm, cert.witness, cert.witness_pose)
+        if depth < max_splits:
+            stack += [(hm, ht, depth + 1) for hm, ht in _halves(bm, bt)]
+            continue
+        found = _refute_at_corners(robot, c, h, m, t, max_subboxes // 10)  # the given box's corners: built robots
+        if found is not None:
+            corner, cert = found
+            return RobustCertificate("refuted", done, examined + cert.subboxes, corner, cert.witness, cert.witness_pose)
+        return RobustCertificate("undecided", done, examined, reason=f"a tolerance box {max_splits} halvings deep is neither certified "
+                                 "nor refuted at its corners")
+    return RobustCertificate("certified", done, examined)
+
+
+def decreases(robot, center, tolerance):
+    """For each of a2x, a3x, a3y, d1, d2, d3: the sign (-1 or +1) of the move by its tolerance that lowers
+    the distance at the center most, and that decrease (0 where none lowers it or the parameter has no
+    tolerance).  The moved robot's distance is the nearest of the drawing's contacts (those within
+    ACTIVE of the nearest) followed to it by `local_contact` (floats, uncertified: an estimate)."""
+    robot = Robot.of(robot)
+    m, c = robot.manipulator, np.asarray(center, dtype=float)
+    contacts = nearby_contacts(robot, c)
+    d0 = contacts[0].distance
+    active = [k for k in contacts if k.distance <= d0 * (1 + ACTIVE)]
+    signs, drops = [], []
+    for f in LENGTH_FIELDS:
+        if getattr(tolerance, f) == 0:
+            signs.append(0.0)
+            drops.append(0.0)
+            continue
+        d = {}
+        for s in (-1.0, 1.0):
+            moved = Robot(tolerance.shifted(m, {f: s}))
+            d[s] = min(local_contact(moved, c, k.config).distance for k in active)
+        s = min(d, key=d.get)
+        signs.append(s)
+        drops.append(max(0.0, d0 - d[s]))
+    return tuple(signs), tuple(drops)
+
+
+def robust_distance(robot, center, tolerance, max_splits=2, max_subboxes=50_000):
+    """The distance d_delta(center) for every built robot, bounded (see the module docstring)."""
+    robot = Robot.of(robot)
+    t = check_tolerance(robot, tolerance)
+    c = np.asarray(center, dtype=float)
+    d0 = exact_distance(robot, c)
+    signs, drops = decreases(robot, c, t)
+    first = float(sum(drops))
+    worst = t.shifted(robot.manipulator, dict(zip(LENGTH_FIELDS, signs)))
+    dw = exact_distance(Robot(worst), c)
+    proved = [(d.upper, m) for d, m in ((d0, robot.manipulator), (dw, worst)) if d.status == "certified"]
+    upper, witness = min(proved, key=lambda x: x[0]) if proved else (None, None)
+    gap = CERTIFY_GAP * robot.length_scale
+    step = max(d0.distance - dw.distance, first, gap)
+    top = d0.lower if d0.status == "certified" else d0.distance
+    lower, cert = 0.0, None
+    for k in range(LOWER_STEPS):
+        h = top - step * 2**k
+        if h <= 0 or np.any(c - h <= 0):
+            break
+        cert = certify_robust(robot, c, [h] * 3, t, max_splits=max_splits, max_subboxes=max_subboxes)
+        if cert.status == "certified":
+            lower = float(down(h))
+            break
+        if cert.status == "refuted":
+            break  # a built robot is singular within h: d_delta < h; smaller cubes may hold
+    status = "certified" if upper is not None and lower > 0 else "undecided"
+    return RobustDistance(tuple(map(float, c)), lower, upper, d0, witness, drops, first, status, cert)

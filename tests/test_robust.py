@@ -1,0 +1,116 @@
+"""Certificates and distances under manufacturing tolerances (rprsym.model.tolerance, rprsym.distance.robust).
+
+Each robust result is checked by an independent path: the nominal code, robot by robot, on built robots
+drawn from the tolerance box (its corners, random ones by hypothesis, the witness robot).
+"""
+
+import json
+
+import numpy as np
+import pytest
+from conftest import PAPER_ROBOT, scaled
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rprsym import Manipulator, Robot
+from rprsym.cli.main import main
+from rprsym.core.errors import GeometryFileError, InvalidGeometryError
+from rprsym.distance.certificates import certify_box
+from rprsym.distance.exact import exact_distance
+from rprsym.distance.robust import certify_robust, robust_distance
+from rprsym.model.geometry import LENGTH_FIELDS
+from rprsym.model.tolerance import Tolerance
+
+L = PAPER_ROBOT.length_scale
+M = PAPER_ROBOT.manipulator
+FREE = ((35.0, 25.0, 45.0), (3.0, 3.0, 3.0))  # a box far from the singularities (d = 5.23 at its center)
+CENTER = (20.0, 20.0, 20.0)  # d = 1.11
+DELTA = 1e-3 * L
+
+
+@pytest.fixture(scope="module")
+def robust():
+    return robust_distance(PAPER_ROBOT, CENTER, Tolerance.uniform(DELTA))
+
+
+def test_a_free_box_is_free_for_every_built_robot_and_each_corner_agrees():
+    t = Tolerance.uniform(DELTA)
+    cert = certify_robust(PAPER_ROBOT, *FREE, t)
+    assert cert.status == "certified" and cert.tolerance_boxes >= 1
+    for corner in list(t.corners(M))[::16]:  # 4 of the 64 corners, the nominal certifier on each
+        assert t.contains(M, corner)
+        assert certify_box(Robot(corner), *FREE).status == "certified"
+
+
+def test_no_tolerance_is_the_nominal_certificate():
+    assert certify_robust(PAPER_ROBOT, *FREE, Tolerance()).status == certify_box(PAPER_ROBOT, *FREE).status == "certified"
+    big = certify_robust(PAPER_ROBOT, CENTER, [1.2] * 3, Tolerance())  # d = 1.11 < 1.2
+    assert big.status == "refuted" and big.witness_robot == M
+
+
+@pytest.mark.slow
+def test_a_box_past_the_drawing_is_refuted_with_a_built_robot_and_its_singular_point():
+    c = certify_robust(PAPER_ROBOT, CENTER, [1.2] * 3, Tolerance.uniform(DELTA))
+    assert c.status == "refuted" and Tolerance.uniform(DELTA).contains(M, c.witness_robot)
+    assert np.all(np.abs(np.array(c.witness) - CENTER) <= 1.2)
+    assert exact_distance(Robot(c.witness_robot), c.witness, certify=False).distance < 1e-6 * L  # on its surface
+
+
+@pytest.mark.slow
+def test_the_robust_distance_bounds_hold_for_the_witness_and_the_extreme_robots(robust):
+    assert robust.status == "certified" and 0 < robust.lower <= robust.upper <= robust.nominal.upper
+    t = Tolerance.uniform(DELTA)
+    assert t.contains(M, robust.witness_robot)
+    for built in (robust.witness_robot, t.shifted(M, dict.fromkeys(LENGTH_FIELDS, 1.0))):
+        d = exact_distance(Robot(built), CENTER)
+        assert d.status == "certified" and d.upper >= robust.lower  # no built robot is singular within the robust cube
+    # the first-order prediction of the margin against the proved one (the lower bound is conservative)
+    margin = robust.nominal.distance - robust.upper
+    assert 0 <= margin <= robust.first_order * 1.5 and robust.nominal.distance - robust.lower >= margin
+
+
+@pytest.mark.slow
+@settings(max_examples=2)
+@given(st.lists(st.floats(-1.0, 1.0), min_size=6, max_size=6))
+def test_random_built_robots_stay_outside_the_robust_cube(robust, signs):
+    t = Tolerance.uniform(DELTA)
+    built = t.shifted(M, dict(zip(LENGTH_FIELDS, signs)))
+    assert t.contains(M, built)
+    d = exact_distance(Robot(built), CENTER)
+    assert d.status == "certified" and d.upper >= robust.lower
+
+
+def test_a_scaled_robot_with_a_scaled_tolerance_gives_the_same_certificate():
+    metres = Robot(scaled(M, 1e-3))
+    c = certify_robust(metres, np.array(FREE[0]) * 1e-3, np.array(FREE[1]) * 1e-3, Tolerance.uniform(DELTA * 1e-3))
+    assert c.status == "certified"
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: Tolerance.uniform(-1.0), "must be >= 0"),
+    (lambda: Tolerance.uniform(float("nan")), "geometry tolerance"),
+    (lambda: Tolerance(d1=float("inf")), "tolerance on d1"),
+    (lambda: Tolerance.uniform(16.0).check(M), "a2x <= 0"),
+    (lambda: Tolerance(d3=13.0).check(M), "flat"),
+    (lambda: Tolerance(a3x=0.5, a3y=10.5).check(M), "A3 on A1"),
+])
+def test_bad_tolerances_are_refused_naming_the_value(make, message):
+    with pytest.raises(InvalidGeometryError, match=message):
+        make()
+
+
+def test_the_geometry_file_tolerance_table(tmp_path, capsys):
+    path = tmp_path / "robot.toml"
+    path.write_text(M.to_toml() + "\n[tolerance]\nd1 = 0.01\nd2 = 0.01\n")
+    assert Manipulator.from_toml(path) == M and Tolerance.from_toml(path) == Tolerance(d1=0.01, d2=0.01)
+    assert main(["certify", "35", "25", "45", "--half-widths", "3", "3", "3", "--geometry", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "certified" and out["tolerance_boxes"] >= 1
+    (tmp_path / "bad.toml").write_text(M.to_toml() + "\n[tolerance]\nd4 = 0.01\n")
+    with pytest.raises(GeometryFileError, match="unknown key"):
+        Tolerance.from_toml(tmp_path / "bad.toml")
+    assert main(["certify", "35", "25", "45", "--half-widths", "3", "3", "3", "--geometry", str(tmp_path / "bad.toml")]) == 2
+    assert main(["certify", "35", "25", "45", "--half-widths", "3", "3", "3", "--geometry-tolerance", "20"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 2 and "a2x <= 0" in err
+    assert main(["distance", "20", "20", "20", "--geometry-tolerance", "0.02", "--proof", str(tmp_path / "p.json")]) == 2
