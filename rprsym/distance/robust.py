@@ -18,8 +18,9 @@ singularity surface of any built robot is bounded:
   nearest active contact followed to the moved robot: at a max-min optimum several contacts are active
   and d has kinks, where central differences cancel) --
   whose certified distance is an upper bound (that robot is built, d_delta <= its d); lower bound
-  from the largest cube c +- h certified robustly, h = the drawing's proved lower bound minus 1, 2,
-  4, ... times the predicted margin (a search schedule: what is claimed is the cube certified).  The
+  from the largest cube c +- h certified robustly, h = that upper bound minus 0, 1, 3, 7, ... times
+  the predicted margin, then BISECT halvings between the last failure and the first success (a search
+  schedule: what is claimed is the cube certified).  The
   first-order prediction of the margin, the sum of the one-sided decreases, is reported beside it.
 """
 
@@ -28,7 +29,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from ..core.bounds import down
+from ..core.bounds import down, up
 from ..model.geometry import LENGTH_FIELDS, Manipulator
 from ..model.robot import Robot
 from ..model.tolerance import Tolerance
@@ -40,7 +41,10 @@ ACTIVE = 1e-3  # contacts within this fraction of the nearest are followed to th
 
 MAX_SPLITS = 2  # halvings of the tolerance box (up to 4 boxes) before a certificate is undecided
 SPLIT_BUDGET = 100_000  # sub-boxes of the joint cover per box of the tolerance
-LOWER_STEPS = 8  # cube sizes tried for the robust lower bound
+SEARCH_BUDGET = 30_000  # the same, and one halving, for the certificates of a search (robust_distance, covered_tolerance)
+LOWER_STEPS = 8  # cube sizes tried for the robust lower bound, then
+COVER_STEPS = 6  # bisections of the tolerance a cube is proved to tolerate
+BISECT = 3  # halvings of the interval between the largest certified and the smallest failed size
 
 
 @dataclasses.dataclass(frozen=True)
@@ -112,8 +116,10 @@ def _refute_at_corners(robot, c, h, m, t, budget):
     return None
 
 
-def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS, max_subboxes=SPLIT_BUDGET):
-    """Certify, refute or leave undecided that the joint box is free for every built robot (see the module)."""
+def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS, max_subboxes=SPLIT_BUDGET, refute=True):
+    """Certify, refute or leave undecided that the joint box is free for every built robot (see the
+    module); refute=False skips the search of the corner robots (a search that only needs "certified"
+    or not: the bounds of robust_distance, covered_tolerance)."""
     robot = Robot.of(robot)
     c, h = check_box(robot, center, half_widths)
     t = check_tolerance(robot, tolerance)
@@ -137,7 +143,7 @@ def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS,
         if depth < max_splits:
             stack += [(hm, ht, depth + 1) for hm, ht in _halves(bm, bt)]
             continue
-        found = _refute_at_corners(robot, c, h, m, t, max_subboxes // 10)  # the given box's corners: built robots
+        found = _refute_at_corners(robot, c, h, m, t, max_subboxes // 10) if refute else None  # the given box's corners
         if found is not None:
             corner, cert = found
             return RobustCertificate("refuted", done, examined + cert.subboxes, corner, cert.witness, cert.witness_pose)
@@ -172,7 +178,7 @@ def decreases(robot, center, tolerance):
     return tuple(signs), tuple(drops)
 
 
-def robust_distance(robot, center, tolerance, max_splits=2, max_subboxes=50_000):
+def robust_distance(robot, center, tolerance, max_splits=1, max_subboxes=SEARCH_BUDGET):
     """The distance d_delta(center) for every built robot, bounded (see the module docstring)."""
     robot = Robot.of(robot)
     t = check_tolerance(robot, tolerance)
@@ -186,17 +192,65 @@ def robust_distance(robot, center, tolerance, max_splits=2, max_subboxes=50_000)
     upper, witness = min(proved, key=lambda x: x[0]) if proved else (None, None)
     gap = CERTIFY_GAP * robot.length_scale
     step = max(d0.distance - dw.distance, first, gap)
-    top = d0.lower if d0.status == "certified" else d0.distance
-    lower, cert = 0.0, None
-    for k in range(LOWER_STEPS):
-        h = top - step * 2**k
+    top = (upper if upper is not None else d0.distance) - gap
+    lower, cert, failed = 0.0, None, None
+    for k in range(LOWER_STEPS):  # down from the witness's distance: steps of the predicted margin, doubling
+        h = top - step * (2**k - 1)
         if h <= 0 or np.any(c - h <= 0):
             break
-        cert = certify_robust(robot, c, [h] * 3, t, max_splits=max_splits, max_subboxes=max_subboxes)
-        if cert.status == "certified":
-            lower = float(down(h))
+        attempt = certify_robust(robot, c, [h] * 3, t, max_splits=max_splits, max_subboxes=max_subboxes, refute=False)
+        if attempt.status == "certified":
+            lower, cert = h, attempt
             break
-        if cert.status == "refuted":
-            break  # a built robot is singular within h: d_delta < h; smaller cubes may hold
+        failed = h
+    for _ in range(BISECT if lower > 0 and failed is not None else 0):  # then halve the interval between
+        h = 0.5 * (lower + failed)
+        attempt = certify_robust(robot, c, [h] * 3, t, max_splits=max_splits, max_subboxes=max_subboxes, refute=False)
+        if attempt.status == "certified":
+            lower, cert = h, attempt
+        else:
+            failed = h
+    lower = float(down(lower)) if lower > 0 else 0.0
     status = "certified" if upper is not None and lower > 0 else "undecided"
     return RobustDistance(tuple(map(float, c)), lower, upper, d0, witness, drops, first, status, cert)
+
+
+def margin_curve(robot, center, deltas):
+    """The margin a tolerance needs, s(delta) = d(c) - d_delta(c), for every length +- delta (length
+    unit, each of `deltas`): rows {delta, lower, upper, first_order, status}; lower = d's proved lower
+    bound minus d_delta's proved upper bound, upper = d's proved upper bound minus d_delta's proved lower
+    bound, each rounded outwards (None where not proved)."""
+    rows = []
+    for delta in deltas:
+        r = robust_distance(robot, center, Tolerance.uniform(delta))
+        n = r.nominal
+        low = float(down(n.lower - r.upper)) if n.status == "certified" and r.upper is not None else None
+        high = float(up(n.upper - r.lower)) if n.status == "certified" and r.status == "certified" else None
+        rows.append({"delta": float(delta), "lower": low, "upper": high, "first_order": r.first_order, "status": r.status,
+                     "d_delta": [r.lower, r.upper], "witness_robot": dataclasses.asdict(r.witness_robot) if r.witness_robot else None})
+    return rows
+
+
+def covered_tolerance(robot, center, half_width, high, steps=COVER_STEPS):
+    """The largest uniform tolerance (every length +- delta, delta in [0, high]) for which the cube
+    center +- half_width is proved free for every built robot, by bisection: (lower, upper) with the cube
+    certified at +- lower (0 if not even the drawing's) and not certified at +- upper (refuted or
+    undecided there; None when `high` itself is certified)."""
+    robot = Robot.of(robot)
+    lo, hi = 0.0, float(high)
+    def free(delta):
+        cert = certify_robust(robot, center, [half_width] * 3, check_tolerance(robot, delta), max_splits=1, max_subboxes=SEARCH_BUDGET,
+                              refute=False)
+        return cert.status == "certified"
+
+    if not free(0.0):
+        return 0.0, 0.0
+    if free(hi):
+        return hi, None
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        if free(mid):
+            lo = mid
+        else:
+            hi = mid
+    return lo, hi

@@ -184,3 +184,33 @@ def landscape_figure(landscape, center, bounds, path=()):
     ax.set_ylabel("across it (length unit)")
     ax.set_title("$d$ on a plane through the best center (red: the searched range; outside it, veiled)")
     return fig
+
+
+def margin_figure(curves, margin=None):
+    """The margin a tolerance needs, s(delta) = d - d_delta at each example's best center: the proved
+    bounds (a bar from lower to upper; an open marker where only the lower one is proved) and the
+    first-order prediction, against delta (both in length units, log-log); `margin`, the paper's s, as a
+    line.  curves: {name: rows of rprsym.distance.robust.margin_curve}."""
+    fig = Figure(figsize=(7.0, 4.2))
+    ax = fig.add_subplot()
+    for k, (name, rows) in enumerate(curves.items()):
+        color = f"C{k}"
+        delta = np.array([r["delta"] for r in rows]) * (1 + 0.06 * k)  # examples side by side
+        first = np.array([r["first_order"] for r in rows])
+        ax.plot(delta, first, "--", color=color, lw=1, label=f"{name}: first-order prediction")
+        for x, r in zip(delta, rows):
+            if r["lower"] is not None and r["upper"] is not None:
+                ax.plot([x, x], [max(r["lower"], 1e-12), r["upper"]], "-", color=color, lw=3, solid_capstyle="butt")
+            elif r["lower"] is not None:
+                ax.plot([x], [max(r["lower"], 1e-12)], "^", mfc="none", color=color)
+        ax.plot([], [], "-", color=color, lw=3, label=f"{name}: proved bounds of s")
+    if margin is not None:
+        ax.axhline(margin, color="gray", lw=1, ls=":", label=f"the paper's margin s = {margin:g}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("tolerance $\\delta$ on every length (length unit)")
+    ax.set_ylabel("margin $s = d - d_\\delta$ (length unit)")
+    ax.set_title("Margin needed by a manufacturing tolerance, at the best centers")
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    return fig

@@ -32,8 +32,9 @@ MOTION_GRID = 120  # the mode-count grid that picks the joint vector of the mode
 # The progress bar's weight of each task: its share of a run's work (seconds on one core of the
 # development machine, rounded), so the bar moves with the work done rather than the tasks counted
 # (the longest tasks are submitted first and finish late).
-WEIGHTS = {"optimum": 60, "global": 50, "motion": 40, "landscape": 20, "workspace": 8, "surface": 6, "box": 4}
+WEIGHTS = {"optimum": 60, "global": 50, "motion": 40, "tolerance": 40, "landscape": 20, "workspace": 8, "surface": 6, "box": 4}
 DEFAULT_WEIGHT = 3
+AFTER_CUBES = ("workspace", "box", "landscape", "tolerance")  # the tasks of an example that start at its best cube
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,10 +53,12 @@ class Detail:
     final_step: float  # Hooke-Jeeves's final step on the exact distance, a fraction of L
     workspace_grid: int  # voxels per axis of the cubes' DK images
     figure_dpi: int  # the PNG figures' resolution (the PDF ones are vector graphics)
+    tolerances: tuple = (1e-4, 1e-3, 1e-2)  # the geometry tolerances of the margin curve, fractions of L
+    cover_steps: int = 6  # bisections of the tolerance the examples' cubes are proved to tolerate
 
 
 FULL = Detail("full", optimum.TOLERANCE, 200, 128, 200, 33, mode_change.LEVELS, boxes.FINAL_STEP, images.GRID, 150)
-DRAFT = Detail("draft", 1e-2, 40, 48, 60, 9, (0.0,), 1e-2, 48, 60)
+DRAFT = Detail("draft", 1e-2, 40, 48, 60, 9, (0.0,), 1e-2, 48, 60, (1e-3,), 2)
 DETAILS = {d.name: d for d in (FULL, DRAFT)}
 
 
@@ -84,6 +87,7 @@ class Plan:
             "final_step": self.settings.final_step, "joint_range": [list(b) for b in self.joint_range],
             "tolerance": self.settings.tolerance, "landscape": self.detail.landscape, "motion_levels": list(self.detail.motion_levels),
             "length_scale": examples.length_ratio(self.robot), "examples": {e.name: list(e.q0) for e in self.examples},
+            "tolerances": list(self.detail.tolerances),
         }
 
 
@@ -134,6 +138,17 @@ def box_task(robot, center, margin, bounds):
 def optimum_task(robot, start, bounds, margin, tolerance):
     """The certified largest cube over the robot's joint range (start: where the first ascent starts)."""
     return boxes.optimize_cube(robot, start, "global", margin=margin, bounds=bounds, tolerance=tolerance, proof=True)
+
+
+def tolerance_task(robot, center, half_width, margin, deltas, steps):
+    """What the margin s protects at a cube's center (rprsym.distance.robust): the margin curve s(delta)
+    for every length +- delta of `deltas`, and the largest such delta (up to the largest of them) for
+    which the cube of `half_width` (d - s) is proved free for every built robot."""
+    from ..distance import robust
+
+    covered = robust.covered_tolerance(robot, center, half_width, max(deltas), steps)
+    return {"center": list(map(float, center)), "half_width": float(half_width), "margin": float(margin),
+            "curve": robust.margin_curve(robot, center, deltas), "covered": list(covered)}
 
 
 def landscape_task(robot, center, direction, bounds, samples):
@@ -196,7 +211,7 @@ def run(p, workers=None, progress=True, on_result=None):
     """Run every task of plan `p`; returns (results by task key, seconds by task key, wall seconds).
 
     Keys: ("optimum",), ("slice",), ("surface",), ("motion",), ("example", name, step), ("workspace", name),
-    ("box", name), ("landscape", name).  The workspace, box and landscape tasks start when their
+    ("box", name), ("landscape", name), ("tolerance", name).  The tasks of AFTER_CUBES start when their
     example's cubes are known.  Longest tasks are submitted first so the pool stays busy;
     `workers` processes (rprsym.core.threads.count()).
     """
@@ -212,7 +227,7 @@ def run(p, workers=None, progress=True, on_result=None):
              for e in p.examples for step in examples.steps(e) if step != "global"]
     jobs += [(("surface",), surface_task, (r, p.surface_range, p.detail)), (("motion",), motion_task, (r, p.slice_rho1, p.detail.motion_levels)),
              (("slice",), slice_task, (r, p.slice_rho1, p.detail))]
-    after = [("workspace", e.name) for e in p.examples] + [("box", e.name) for e in p.examples] + [("landscape", e.name) for e in p.examples]
+    after = [(kind, e.name) for kind in AFTER_CUBES for e in p.examples]
     total = sum(weight(key) for key, _, _ in jobs) + sum(weight(k) for k in after)
     results, seconds = {}, {}
     start = time.perf_counter()
@@ -228,7 +243,7 @@ def run(p, workers=None, progress=True, on_result=None):
                 bar.set_postfix_str(" ".join(map(str, key)))
                 bar.update(weight(key))
                 if key[0] == "example" and _after_cubes(p, key[1], results, pool, pending):
-                    bar.update(sum(weight((kind, key[1])) for kind in ("workspace", "box", "landscape")))
+                    bar.update(sum(weight((kind, key[1])) for kind in AFTER_CUBES))
                 if on_result is not None:
                     on_result(results)
     return results, seconds, time.perf_counter() - start
@@ -247,7 +262,8 @@ def _after_cubes(p, name, results, pool, pending):
         return False
     best = examples.best_cube(rows)
     if best is None:
-        results[("workspace", name)] = results[("box", name)] = results[("landscape", name)] = None
+        for kind in AFTER_CUBES:
+            results[(kind, name)] = None
         return True
     example = next(e for e in p.examples if e.name == name)
     bounds = examples.search_range(p.robot, example, p.settings)
@@ -256,4 +272,7 @@ def _after_cubes(p, name, results, pool, pending):
     pending[pool.submit(_timed, workspace_task, p.robot, best.center, best.half_widths, p.detail.workspace_grid)] = ("workspace", name)
     pending[pool.submit(_timed, box_task, p.robot, best.center, p.settings.margin, bounds)] = ("box", name)
     pending[pool.submit(_timed, landscape_task, p.robot, best.center, direction, bounds, p.detail.landscape)] = ("landscape", name)
+    deltas = [f * p.robot.length_scale for f in p.detail.tolerances]
+    pending[pool.submit(_timed, tolerance_task, p.robot, best.center, best.half_widths[0], p.settings.margin, deltas,
+                         p.detail.cover_steps)] = ("tolerance", name)
     return False

@@ -52,7 +52,8 @@ def blocks(results):
     out = _robot(results) + _derivations(results) + _slice(results) + _surface(results)
     for name in results["examples"]:
         out += _example(results, name)
-    out += _landscape(results) + _optimum(results) + _boxes(results) + _workspace(results) + _motions(results) + _proofs(results)
+    out += _landscape(results) + _optimum(results) + _boxes(results) + _tolerance(results) + _workspace(results) + _motions(results)
+    out += _proofs(results)
     out += _reproducibility(results)
     return out
 
@@ -212,6 +213,45 @@ def _boxes(results):
     return [section("Maximal boxes"), para(text),
             table("Maximal boxes (unequal half-widths) from the best cubes, compared with the cubes.",
                   ["example", "center", "half-widths", "volume", "cube volume", "gain", "certificate"], rows, "llrrrrl")]
+
+
+def _bound(x, digits=5):
+    return "-" if x is None else f(x, digits)
+
+
+def _tolerance(results):
+    data = {n: t for n, t in results["tolerance"].items() if t is not None}
+    if not data:
+        return []
+    text = ("The paper subtracts a security value $s$ from every cube without saying what it protects against. A built robot "
+            "differs from its drawing: with every length ($a_{2x}, a_{3x}, a_{3y}, d_1, d_2, d_3$) made within $\\pm\\delta$, every "
+            "robot of that box is a built robot, and $d_\\delta(c)$, the distance from $c$ to the singularity surface of any of them, "
+            "is what a cube can use. The margin the tolerance needs is $s(\\delta) = d(c) - d_\\delta(c)$. Its bounds below are "
+            "proved: $d_\\delta \\le$ the certified distance of a built witness robot (the first-order worst corner of the box), "
+            "$d_\\delta \\ge$ the largest cube certified free for every built robot at once (ball arithmetic over the whole "
+            "tolerance box, halved where needed). The first-order prediction is the sum over the six lengths of the largest "
+            "decrease of $d$ when that length alone moves by $\\pm\\delta$ (the active contacts followed to the moved robot). "
+            "A joint sensor error $\\varepsilon$ on every leg length adds to it: the measured joint vector is within $\\varepsilon$ "
+            "(Chebyshev) of the true one, so the cube needs $s \\ge \\varepsilon$ for the sensors alone, and $s \\ge s(\\delta) + "
+            "\\varepsilon$ for both.")
+    rows = []
+    for name, t in data.items():
+        for r in t["curve"]:
+            rows.append((name[2:], numeral(r["delta"]), f"[{_bound(r['d_delta'][0])}, {_bound(r['d_delta'][1])}]",
+                         f"[{_bound(r['lower'])}, {_bound(r['upper'])}]", f(r["first_order"], 5), r["status"]))
+    out = [section("Manufacturing tolerances: what the margin protects"), para(text),
+           table("The margin $s(\\delta)$ at each example's best center: $d_\\delta$ and $s$ proved (lower, upper; - where not "
+                 "proved), the first-order prediction.", ["example", "$\\delta$", "$d_\\delta$", "$s$ proved", "first order", "status"],
+                 rows, "lrlllr"),
+           figure("margin", "The margin a manufacturing tolerance needs: the proved bounds of $s(\\delta)$ (bars) against the "
+                  "first-order prediction (dashed), at each example's best center.", results)]
+    for name, t in data.items():
+        lo, hi = t["covered"]
+        beyond = f", and not proved at $\\pm{numeral(hi, True)}$" if hi is not None else ""
+        out.append(para(f"Example {name[2:]}: the cube of half-width $d - s = {f(t['half_width'])}$ (margin $s = {numeral(t['margin'], True)}$) "
+                        f"is proved free for every robot built within $\\pm{numeral(lo, True)}$ on every length{beyond} "
+                        "(bisection on $\\delta$, each step a certificate over the whole tolerance box)."))
+    return out
 
 
 def _landscape(results):

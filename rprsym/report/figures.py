@@ -36,6 +36,8 @@ def specs(p):
         "motion": ([("slice",), ("motion",)], lambda raw: _motion_figure(r, raw)),
         "motion_surface": ([("surface",), ("motion",)], lambda raw: _motion_surface(raw)),
     }
+    names = [e.name for e in p.examples]
+    out["margin"] = ([("tolerance", n) for n in names], lambda raw: _margin(raw, names, p.settings.margin))
     for i, e in enumerate(p.examples):
         n = e.name
         cubes = [("example", n, step) for step in examples.CUBES] + [("workspace", n)]
@@ -50,6 +52,11 @@ def specs(p):
             out[f"workspace_singularities_{n}"] = (cubes, lambda raw, n=n: workspace_plots.workspace_singularities_figure(
                 raw[("workspace", n)][0], _singularities(r, raw[("workspace", n)][0])))
     return out
+
+
+def _margin(raw, names, margin):
+    curves = {n: raw[("tolerance", n)]["curve"] for n in names if raw[("tolerance", n)] is not None}
+    return joint_space.margin_figure(curves, margin) if curves else None
 
 
 def _shown(raw):
