@@ -1,6 +1,7 @@
 """What every command shares: the robot of --geometry, the plain-text table, and table-or-JSON output."""
 
 import json
+import sys
 
 from ..model.geometry import Manipulator
 from ..model.robot import Robot
@@ -19,10 +20,20 @@ def table(headers, rows):
     return "\n".join([line(headers), line(["-" * w for w in widths])] + [line(r) for r in cells])
 
 
+TOLERANT = ("cubes.cmd_certify", "cubes.cmd_distance")  # the commands that read a geometry's [tolerance]
+
+
 def robot_of(args):
     """The robot of --geometry (default: the paper's; an empty path is an error, not the default),
-    sharing the caches of a robot of that geometry this process already holds (Robot.shared)."""
-    return Robot.shared(Manipulator.from_toml(args.geometry) if args.geometry is not None else Manipulator.paper())
+    sharing the caches of a robot of that geometry this process already holds (Robot.shared).  A
+    [tolerance] table that the command does not use is said so on stderr (its results are nominal)."""
+    if args.geometry is None:
+        return Robot.shared(Manipulator.paper())
+    robot = Robot.shared(Manipulator.from_toml(args.geometry))
+    if getattr(args, "func", None) not in TOLERANT and Tolerance.from_toml(args.geometry) is not None:
+        print("rprsym: note: the geometry's [tolerance] is used by certify and distance only: these results are the "
+              "drawing's", file=sys.stderr)
+    return robot
 
 
 def tolerance_of(args, robot):
