@@ -149,8 +149,13 @@ def test_the_tolerance_section_states_the_proved_margins_of_the_committed_result
             assert r["upper"] is None or r["lower"] <= r["upper"]
         lo, hi = t["covered"]
         assert 0 < lo and (hi is None or lo < hi)
-    text = " ".join(b.get("text", "") for b in document.blocks(committed) if b["kind"] == "para")
+    blocks = document.blocks(committed)
+    text = " ".join(b.get("text", "") for b in blocks if b["kind"] == "para")
     assert "is proved free for every robot built within" in text and "s \\ge \\varepsilon" in text
+    limits = next(b for b in blocks if b["kind"] == "table" and b["caption"].startswith("Robust joint limits"))
+    t = committed["tolerance"]["ex1"]
+    h = t["curve"][0]["d_delta"][0]
+    assert limits["rows"][0][3] == f"[{t['center'][0] - h:.4f}, {t['center'][0] + h:.4f}]"
 
 
 def test_the_committed_results_prove_every_claim(committed):

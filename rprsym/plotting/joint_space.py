@@ -197,7 +197,7 @@ def margin_figure(curves, margin=None):
         color = f"C{k}"
         delta = np.array([r["delta"] for r in rows]) * (1 + 0.06 * k)  # examples side by side
         first = np.array([r["first_order"] for r in rows])
-        ax.plot(delta, first, "--", color=color, lw=1, label=f"{name}: first-order prediction")
+        ax.plot(delta, first, "--x", color=color, lw=1, ms=5, label=f"{name}: first-order prediction")
         for x, r in zip(delta, rows):
             if r["lower"] is not None and r["upper"] is not None:
                 ax.plot([x, x], [max(r["lower"], 1e-12), r["upper"]], "-", color=color, lw=3, solid_capstyle="butt")

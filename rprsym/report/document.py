@@ -245,6 +245,14 @@ def _tolerance(results):
                  rows, "lrlllr"),
            figure("margin", "The margin a manufacturing tolerance needs: the proved bounds of $s(\\delta)$ (bars) against the "
                   "first-order prediction (dashed), at each example's best center.", results)]
+    limits = [(name[2:], numeral(r["delta"]), f(r["d_delta"][0], 5),
+               *(f"[{f(c - r['d_delta'][0], 4)}, {f(c + r['d_delta'][0], 4)}]" for c in t["center"]))
+              for name, t in data.items() for r in t["curve"] if r["d_delta"][0] > 0]
+    if limits:
+        out.append(table("Robust joint limits, Eq. (9) without a margin: the cube $c \\pm h_\\delta$ at each example's best center, "
+                         "$h_\\delta$ the proved lower bound of $d_\\delta$, is free of singularities for every robot built within "
+                         "$\\pm\\delta$ (a joint sensor error $\\varepsilon$ still needs $h_\\delta - \\varepsilon$).",
+                         ["example", "$\\delta$", "$h_\\delta$", "$\\rho_1$", "$\\rho_2$", "$\\rho_3$"], limits, "lrrlll"))
     for name, t in data.items():
         lo, hi = t["covered"]
         beyond = f", and not proved at $\\pm{numeral(hi, True)}$" if hi is not None else ""
