@@ -24,6 +24,9 @@
    kinematics on the same path (its default spacing, L/500), both timed in this run: joint-space
    path length per second and steps per second; and the mode-change planner (one pair, and every
    pair of the 6-mode joint vector).
+10. Tolerance: a certificate free for every robot built within +-delta (rprsym.distance.robust) against
+   the nominal certificate of the same box (Example 1's cube, h = 6.8), and the robust distance against
+   the exact one at (20, 20, 20), both timed in this run (delta = 1e-4 L and 1e-3 L).
 8. Scales: the paper's robot given in three units (every length x 1e-3, 1, 1e3): the same
    slice, distances, certificate and cube cost the same at every scale (ratios to x 1), and
    give the same results up to the factor.
@@ -381,7 +384,34 @@ def tracking_benchmark():
     }
 
 
+def tolerance_benchmark():
+    from rprsym.distance.certificates import certify_box
+    from rprsym.distance.exact import exact_distance
+    from rprsym.distance.robust import certify_robust, robust_distance
+    from rprsym.model.tolerance import Tolerance
+
+    robot = Robot(Manipulator.paper())
+    L = robot.length_scale
+    c, h, q = (41.6655, 24.8045, 44.1449), [6.8] * 3, (20.0, 20.0, 20.0)
+    certify_box(robot, c, h)  # warm: the robot's balls
+    nominal = best_of(lambda: certify_box(robot, c, h), repeat=3)
+    exact = best_of(lambda: exact_distance(robot, q), repeat=3)
+    out = {"nominal_certificate_s": nominal, "exact_distance_s": exact}
+    for fraction in (1e-4, 1e-3):
+        t = Tolerance.uniform(fraction * L)
+        robust = best_of(lambda t=t: certify_robust(robot, c, h, t), repeat=3)
+        out[f"robust_certificate_{fraction:g}L_s"] = robust
+        out[f"robust_certificate_{fraction:g}L_ratio"] = robust / nominal
+        t0 = time.perf_counter()
+        d = robust_distance(robot, q, t)
+        out[f"robust_distance_{fraction:g}L_s"] = time.perf_counter() - t0
+        out[f"robust_distance_{fraction:g}L_ratio"] = out[f"robust_distance_{fraction:g}L_s"] / exact
+        out[f"robust_distance_{fraction:g}L_bounds"] = f"[{d.lower:.6f}, {d.upper:.6f}] ({d.status})"
+    return out
+
+
 BENCHMARKS = {
+    "tolerance": tolerance_benchmark,
     "tracking": tracking_benchmark,
     "kernel_det_a": kernel_benchmark,
     "direct_kinematics": dk_benchmark,
