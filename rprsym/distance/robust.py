@@ -138,7 +138,7 @@ def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS,
         if cert.status == "certified":
             done += 1
             continue
-        if cert.status == "refuted":  # the witness is verified for the box's center robot, which is built
+        if cert.status == "refuted" and t.contains(m, bm):  # the witness is verified for the half's center robot, built
             return RobustCertificate("refuted", done + 1, examined, bm, cert.witness, cert.witness_pose)
         if depth < max_splits:
             stack += [(hm, ht, depth + 1) for hm, ht in _halves(bm, bt)]

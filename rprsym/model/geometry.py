@@ -30,6 +30,23 @@ MAX_FILE_SIZE = 1 << 20  # bytes: a geometry file is a few lines
 MAX_NAME = 200  # characters of a robot's name
 
 
+def read_document(path):
+    """The TOML document of a geometry file (its [manipulator] table, and [tolerance] if any).
+
+    GeometryFileError for a path that is not a regular, readable UTF-8 text file of at most
+    MAX_FILE_SIZE bytes (a FIFO or a device is refused before it is opened), or malformed TOML.
+    """
+    data = read_regular_file(path, "geometry file", GeometryFileError, MAX_FILE_SIZE)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise GeometryFileError(f"geometry file {path} is not UTF-8 text") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise GeometryFileError(f"{path}: malformed TOML: {exc}") from None
+
+
 @dataclasses.dataclass(frozen=True)
 class Manipulator:
     """A planar 3-RPR manipulator (length unit arbitrary but shared by all values).
@@ -154,20 +171,9 @@ class Manipulator:
 
     @classmethod
     def from_toml(cls, path):
-        """Read a geometry file: a TOML document with one [manipulator] table (DEVELOPERS.md).
-
-        GeometryFileError for a path that is not a regular, readable UTF-8 text file of at most
-        MAX_FILE_SIZE bytes (a FIFO or a device is refused before it is opened).
-        """
-        data = read_regular_file(path, "geometry file", GeometryFileError, MAX_FILE_SIZE)
-        try:
-            text = data.decode("utf-8")
-        except UnicodeDecodeError:
-            raise GeometryFileError(f"geometry file {path} is not UTF-8 text") from None
-        try:
-            document = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise GeometryFileError(f"{path}: malformed TOML: {exc}") from None
+        """Read a geometry file: a TOML document with one [manipulator] table (DEVELOPERS.md) and an
+        optional [tolerance] table (rprsym.model.tolerance); GeometryFileError as `read_document`."""
+        document = read_document(path)
         extra = sorted(set(document) - {"manipulator", "tolerance"})  # [tolerance]: rprsym.model.tolerance
         if "manipulator" not in document or not isinstance(document["manipulator"], dict):
             raise GeometryFileError(f"{path}: no [manipulator] table")

@@ -17,9 +17,9 @@ from fractions import Fraction
 
 from flint import arb
 
-from ..core.checks import number, read_regular_file
+from ..core.checks import number
 from ..core.errors import GeometryFileError, InvalidGeometryError
-from .geometry import LENGTH_FIELDS, MAX_FILE_SIZE, Manipulator, tomllib
+from .geometry import LENGTH_FIELDS, Manipulator, read_document
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,11 +61,12 @@ class Tolerance:
     @classmethod
     def from_toml(cls, path):
         """The [tolerance] table of a geometry file, or None when it has none."""
-        document = tomllib.loads(read_regular_file(path, "geometry file", GeometryFileError, MAX_FILE_SIZE).decode("utf-8"))
+        document = read_document(path)
         return cls.from_mapping(document["tolerance"], str(path)) if "tolerance" in document else None
 
     @property
     def widths(self):
+        """{field: half-width}."""
         return {f: getattr(self, f) for f in LENGTH_FIELDS}
 
     @property
@@ -123,8 +124,4 @@ class Tolerance:
     def contains(self, manipulator, built):
         """True when `built` lies in the box around `manipulator` (exactly, as rationals)."""
         return all(abs(Fraction(getattr(built, f)) - Fraction(getattr(manipulator, f))) <= Fraction(getattr(self, f)) for f in LENGTH_FIELDS)
-
-    def largest(self):
-        """The largest half-width."""
-        return max(self.widths.values())
 
