@@ -109,19 +109,16 @@ def test_a_leaf_given_another_reason_is_rejected(cube, pick, reason):
 
 
 @settings(max_examples=6)
-@given(st.integers(0, 10**6), st.integers(0, 10**6))
-def test_a_witness_swapped_for_a_far_one_is_rejected(cube, pick, other):
-    """Leaf k's witness replaced by another segment: rejected unless that one also bounds the leaf."""
+@given(st.integers(0, 10**6))
+def test_a_witness_swapped_for_a_far_one_is_rejected(cube, pick):
+    """Leaf k's witness replaced by the segment farthest from its own (in rho1): too far to bound it."""
     e = cube["evidence"]
     k = pick % len(e["witnesses"])
-    j = other % len(e["segments"])
+    own = float.fromhex(e["segments"][e["witnesses"][k]][0][0])
+    j = max(range(len(e["segments"])), key=lambda i: abs(float.fromhex(e["segments"][i][0][0]) - own))
     tampered = copy.deepcopy(cube)
     tampered["evidence"]["witnesses"][k] = j
-    v = verdict(tampered)
-    here = e["segments"][e["witnesses"][k]]
-    far = max(abs(float.fromhex(a) - float.fromhex(b)) for a, b in zip(here[0], e["segments"][j][0]))
-    if far > 1.0:  # rad or length units: far from the leaf's own witness, so too far to bound it
-        assert v.status == "rejected"
+    assert verdict(tampered).status == "rejected"
 
 
 @settings(max_examples=6)
