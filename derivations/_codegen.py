@@ -222,7 +222,7 @@ def latex(expr):
 TAGS = {"F1": "1a", "F2": "1b", "F3": "1c", "axis1": "3a", "axis2": "3b", "axis3": "3c", "eq4": "4",
         "eq4-derived": "R1", "detA": "R2", "detA-pose": "R3", "u1": "R3a", "u2": "R3b", "u3": "R3c",
         "slice": "R4", "slice-u2": "R4a", "slice-u3": "R4b", "slice-harmonics": "R4c",
-        "dk": "R5", "halfangle": "R6", "a3": "R6a", "conic": "R7"}
+        "dk": "R5", "halfangle": "R6", "a3": "R6a", "conic": "R7", "sensitivity": "R8", "b3-jacobian": "R8a"}
 # Leg vectors u_i = (u_ix, u_iy) as symbols: structured displays name them instead of expanding them.
 U_X = sp.symbols("u_{1x} u_{2x} u_{3x}")
 U_Y = sp.symbols("u_{1y} u_{2y} u_{3y}")

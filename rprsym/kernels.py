@@ -9,26 +9,29 @@ balls are accepted and give rigorous enclosures.  Poses are (x, y, alpha) in tha
 everywhere (B1 and the angle of B1->B2); configurations of a slice are (rho1, theta1, alpha)
 with B1 = rho1 (cos theta1, sin theta1).
 
-=============================  ===========================================================
-kernel                         what it computes (paper equation)
-=============================  ===========================================================
-concurrence                    Eq. (4) of the leg directions theta1, theta2, theta3
-leg_lengths                    inverse kinematics (rho1, rho2, rho3) of a pose
-constraint_residuals           Eq. (1), F_i = |B_i - A_i|^2 - rho_i^2
-jacobian_a                     A = dF/d(x, y, alpha) of Eq. (2)
-det_a, det_a_gradient          det(A) = -8 rho1 rho2 rho3 Eq. (4) and its pose gradient
-slice_function                 S(rho1, theta1, alpha) = rho2 rho3 Eq. (4) (Section IV)
-slice_function_gradient        dS/d(rho1, theta1, alpha)
-slice_leg_lengths              Eq. (6): (rho2, rho3) of a configuration
-slice_leg_lengths_squared      Eq. (6) squared (no square roots: safe on balls near 0)
-slice_leg_lengths_jacobian     d(rho2, rho3)/d(rho1, theta1, alpha)
-slice_alpha_fourier            S as a trigonometric polynomial of degree 2 in alpha
-slice_alpha_fourier_dtheta1    its theta1-derivative
-slice_fourier                  S as a trigonometric polynomial of degree 2 in theta1 and alpha (5 x 5)
-dk_fourier_matrix              direct kinematics: P(alpha) as a 7 x 10 matrix (RHO_MONOMIALS)
-platform_position              B1 = (X/D, Y/D) at a root of P
-singularity_conic              det(A) as a conic in (x, y) at fixed alpha
-=============================  ===========================================================
+====================================  ===========================================================
+kernel                                what it computes (paper equation)
+====================================  ===========================================================
+concurrence                           Eq. (4) of the leg directions theta1, theta2, theta3
+leg_lengths                           inverse kinematics (rho1, rho2, rho3) of a pose
+constraint_residuals                  Eq. (1), F_i = |B_i - A_i|^2 - rho_i^2
+jacobian_a                            A = dF/d(x, y, alpha) of Eq. (2)
+det_a, det_a_gradient                 det(A) = -8 rho1 rho2 rho3 Eq. (4) and its pose gradient
+slice_function                        S(rho1, theta1, alpha) = rho2 rho3 Eq. (4) (Section IV)
+slice_function_gradient               dS/d(rho1, theta1, alpha)
+slice_leg_lengths                     Eq. (6): (rho2, rho3) of a configuration
+slice_leg_lengths_squared             Eq. (6) squared (no square roots: safe on balls near 0)
+slice_leg_lengths_jacobian            d(rho2, rho3)/d(rho1, theta1, alpha)
+slice_alpha_fourier                   S as a trigonometric polynomial of degree 2 in alpha
+slice_alpha_fourier_dtheta1           its theta1-derivative
+slice_fourier                         S as a trigonometric polynomial of degree 2 in theta1 and alpha (5 x 5)
+dk_fourier_matrix                     direct kinematics: P(alpha) as a 7 x 10 matrix (RHO_MONOMIALS)
+platform_position                     B1 = (X/D, Y/D) at a root of P
+singularity_conic                     det(A) as a conic in (x, y) at fixed alpha
+slice_function_geometry_gradient      dS/d(a2x, a3x, a3y, d1, b3x, b3y)
+slice_leg_lengths_geometry_jacobian   d(rho2, rho3)/d(a2x, a3x, a3y, d1, b3x, b3y)
+geometry_jacobian                     d(a2x, a3x, a3y, d1, b3x, b3y)/d(a2x, a3x, a3y, d1, d2, d3)
+====================================  ===========================================================
 
 `DERIVATIONS` names the derivation scripts; `derivation_checks()` and `latex_fragments()`
 return what they recorded when they generated these kernels (the exact checks, and the
@@ -40,6 +43,7 @@ import pathlib
 
 from ._generated.concurrence import concurrence
 from ._generated.direct_kinematics import RHO_MONOMIALS, dk_fourier_matrix, platform_position
+from ._generated.sensitivity import geometry_jacobian, slice_function_geometry_gradient, slice_leg_lengths_geometry_jacobian
 from ._generated.pose import constraint_residuals, det_a, det_a_gradient, jacobian_a, leg_lengths
 from ._generated.slice import (
     slice_alpha_fourier,
@@ -54,7 +58,7 @@ from ._generated.slice import (
 from ._generated.workspace import singularity_conic
 
 # The derivation scripts (derivations/<name>.py), in the order they build on each other.
-DERIVATIONS = ("concurrence", "velocity_model", "elimination", "workspace_conic")
+DERIVATIONS = ("concurrence", "velocity_model", "elimination", "workspace_conic", "geometry_sensitivity")
 GENERATED = pathlib.Path(__file__).resolve().parent / "_generated"
 _TEX = GENERATED / "tex"
 
@@ -99,5 +103,8 @@ __all__ = [
     "slice_leg_lengths",
     "slice_leg_lengths_jacobian",
     "slice_leg_lengths_squared",
+    "geometry_jacobian",
+    "slice_function_geometry_gradient",
+    "slice_leg_lengths_geometry_jacobian",
     "sympy_version",
 ]

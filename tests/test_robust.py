@@ -16,6 +16,7 @@ from rprsym import Manipulator, Robot
 from rprsym.cli.main import main
 from rprsym.core.errors import GeometryFileError, InvalidGeometryError
 from rprsym.distance.certificates import certify_box
+from rprsym.distance.contacts import local_contact, nearby_contacts
 from rprsym.distance.exact import exact_distance
 from rprsym.distance.robust import certify_robust, robust_distance
 from rprsym.model.geometry import LENGTH_FIELDS
@@ -67,6 +68,34 @@ def test_the_robust_distance_bounds_hold_for_the_witness_and_the_extreme_robots(
     # the first-order prediction of the margin against the proved one (the lower bound is conservative)
     margin = robust.nominal.distance - robust.upper
     assert 0 <= margin <= robust.first_order * 1.5 and robust.nominal.distance - robust.lower >= margin
+
+
+@pytest.mark.parametrize("k", [1.0, 1e-3, 1e3])
+def test_a_contacts_geometry_gradient_is_its_finite_difference(k):
+    # the envelope theorem (KKT multipliers times dS/dg) against the contact itself followed to robots with
+    # one length moved by +- 1e-6 L: central differences, error O(1e-12) from the step and O(1e-10) from
+    # rounding; the gradient is dimensionless, so the same in every unit
+    robot = Robot(scaled(M, k))
+    c = np.array(CENTER) * k
+    contact = nearby_contacts(robot, c)[0]
+    assert contact.geometry_gradient is not None
+    step = 1e-6 * robot.length_scale
+    fd = []
+    for f in LENGTH_FIELDS:
+        moved = [Robot(Manipulator(**{**{g: getattr(robot.manipulator, g) for g in LENGTH_FIELDS}, f: getattr(robot.manipulator, f) + s * step}))
+                 for s in (-1.0, 1.0)]
+        d = [local_contact(r, c, contact.config).distance for r in moved]
+        fd.append((d[1] - d[0]) / (2 * step))
+    assert np.allclose(contact.geometry_gradient, fd, rtol=0, atol=1e-6)
+    assert abs(np.linalg.norm(fd)) > 0.1  # not a trivial agreement
+
+
+@pytest.mark.slow
+def test_the_first_order_prediction_is_the_witness_robots_drop_where_delta_is_small(robust):
+    # at +- 1e-3 L the second-order terms are measured at 2.5e-4 of the drop; 1% would catch a wrong sign,
+    # a missing length or a wrong contact (the old sum of one-parameter drops was 30% off)
+    drop = robust.nominal.distance - robust.upper
+    assert robust.first_order > 0 and abs(drop / robust.first_order - 1) < 0.01
 
 
 @pytest.mark.slow

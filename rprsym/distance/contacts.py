@@ -47,6 +47,7 @@ class Contact:
     multipliers: tuple
     gradient: tuple
     weight_gradient: tuple
+    geometry_gradient: tuple
 
 
 def local_contact(robot, center, config, weights=None):
@@ -119,13 +120,24 @@ def contact_at(robot, center, weights, cfg):
     solution, *_ = np.linalg.lstsq(M, rhs, rcond=None)
     lam = solution[:-1]
     residual = np.linalg.norm(M @ solution - rhs)
-    gradient = weight_gradient = None
+    gradient = weight_gradient = geometry_gradient = None
     if residual <= 1e-6 and np.all(lam >= -1e-9):
         g, gw = np.zeros(3), np.zeros(3)
         g[active], gw[active] = -lam * signs, -lam * t
         gradient, weight_gradient = tuple(map(float, g)), tuple(map(float, gw))
+        geometry_gradient = tuple(map(float, _geometry_gradient(robot, cfg, active, signs, lam, solution[-1] / scale)))
     return Contact(contact_kind(len(active)), t, tuple(map(float, q)), tuple(map(float, cfg)), tuple(int(i) for i in active), tuple(float(x) for x in signs),
-                   tuple(float(x) for x in lam), gradient, weight_gradient)
+                   tuple(float(x) for x in lam), gradient, weight_gradient, geometry_gradient)
+
+
+def _geometry_gradient(robot, cfg, active, signs, lam, mu):
+    """dt/d(a2x, a3x, a3y, d1, d2, d3) (6,) of a KKT point: sum_i lambda_i s_i dq_i/dg - mu dS/dg, with
+    mu in the physical units of S (sum_i lambda_i s_i grad q_i = mu grad S).  q_1 = rho1 is a coordinate
+    of the configuration: it does not move with the geometry."""
+    k = robot.kernels
+    dq = np.vstack([np.zeros(6), k.slice_leg_lengths_geometry_jacobian(*cfg)])  # d q / d(kernel geometry)
+    dt = (lam * signs) @ dq[active] - mu * k.slice_function_geometry_gradient(*cfg)
+    return dt @ k.geometry_jacobian()
 
 
 def follow(robot, centers, contacts, steps=12):

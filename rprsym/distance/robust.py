@@ -13,15 +13,15 @@ singularity surface of any built robot is bounded:
   for a refutation.
   "certified": free for every built robot; "refuted": a witness robot of the box (within it, checked
   exactly) and its verified singular point in the joint box; else "undecided".
-- `robust_distance`: upper bound from a witness robot -- the first-order worst corner, each parameter
-  moved by its tolerance to the side that lowers the distance more (one-sided differences of the
-  nearest active contact followed to the moved robot: at a max-min optimum several contacts are active
-  and d has kinks, where central differences cancel) --
+- `robust_distance`: upper bound from a witness robot -- the first-order worst corner: each contact's
+  distance moves with the lengths as the envelope theorem says (its KKT multipliers times dS/dg), the
+  contact that the tolerance box can bring nearest is taken and every length moved against its
+  gradient --
   whose certified distance is an upper bound (that robot is built, d_delta <= its d); lower bound
   from the largest cube c +- h certified robustly, h = that upper bound minus 0, 1, 3, 7, ... times
   the predicted margin, then BISECT halvings between the last failure and the first success (a search
-  schedule: what is claimed is the cube certified).  The
-  first-order prediction of the margin, the sum of the one-sided decreases, is reported beside it.
+  schedule: what is claimed is the cube certified).  The first-order prediction of the margin,
+  d minus that contact's predicted distance, is reported beside it.
 """
 
 import dataclasses
@@ -34,10 +34,8 @@ from ..model.geometry import LENGTH_FIELDS, Manipulator
 from ..model.robot import Robot
 from ..model.tolerance import Tolerance
 from .certificates import check_box, certify_box
-from .contacts import local_contact, nearby_contacts
+from .contacts import nearby_contacts
 from .exact import CERTIFY_GAP, exact_distance
-
-ACTIVE = 1e-3  # contacts within this fraction of the nearest are followed to the moved robots
 
 MAX_SPLITS = 2  # halvings of the tolerance box (up to 4 boxes) before a certificate is undecided
 SPLIT_BUDGET = 100_000  # sub-boxes of the joint cover per box of the tolerance
@@ -67,8 +65,9 @@ class RobustCertificate:
 class RobustDistance:
     """d_delta(c) bounded: lower (the robustly certified cube's half-width, weights 1) <= d_delta <= upper
     (the witness robot's certified distance); nominal : the drawing's Distance; witness_robot : the
-    Manipulator of the upper bound; drops : for a2x, a3x, a3y, d1, d2, d3, the largest decrease of d by
-    moving that parameter alone by +- its tolerance; first_order : their sum, the predicted d - d_delta;
+    Manipulator of the upper bound; sensitivity : dd/d(a2x, a3x, a3y, d1, d2, d3) of the contact that
+    governs the prediction (its geometry_gradient); first_order : the predicted d - d_delta (see
+    `first_order`; None when no contact has a gradient);
     status : "certified" (both bounds proved) or "undecided"; certificate : the lower bound's
     RobustCertificate."""
 
@@ -77,7 +76,7 @@ class RobustDistance:
     upper: float
     nominal: object
     witness_robot: object
-    drops: tuple
+    sensitivity: tuple
     first_order: float
     status: str
     certificate: object
@@ -152,30 +151,24 @@ def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS,
     return RobustCertificate("certified", done, examined)
 
 
-def decreases(robot, center, tolerance):
-    """For each of a2x, a3x, a3y, d1, d2, d3: the sign (-1 or +1) of the move by its tolerance that lowers
-    the distance at the center most, and that decrease (0 where none lowers it or the parameter has no
-    tolerance).  The moved robot's distance is the nearest of the drawing's contacts (those within
-    ACTIVE of the nearest) followed to it by `local_contact` (floats, uncertified: an estimate)."""
+def first_order(robot, center, tolerance):
+    """The first-order prediction of d_delta(center) from the drawing's contacts (rprsym.distance.contacts):
+    each contact k moves with the lengths as its geometry_gradient g_k says (the KKT multipliers times
+    dS/dg, derivations/geometry_sensitivity.py), so over the tolerance box its distance is lowest at the
+    corner moving every length against g_k, d_k - sum_i |g_ki| delta_i; the prediction is the lowest of
+    these.  Returns (predicted margin d - d_delta, corner signs of that contact (-1, 0 or +1 per length),
+    its g_k); (None, None, None) when no contact has a gradient (every one degenerate).  Floats,
+    uncertified: an estimate, and the choice of the witness robot."""
     robot = Robot.of(robot)
-    m, c = robot.manipulator, np.asarray(center, dtype=float)
-    contacts = nearby_contacts(robot, c)
-    d0 = contacts[0].distance
-    active = [k for k in contacts if k.distance <= d0 * (1 + ACTIVE)]
-    signs, drops = [], []
-    for f in LENGTH_FIELDS:
-        if getattr(tolerance, f) == 0:
-            signs.append(0.0)
-            drops.append(0.0)
-            continue
-        d = {}
-        for s in (-1.0, 1.0):
-            moved = Robot(tolerance.shifted(m, {f: s}))
-            d[s] = min(local_contact(moved, c, k.config).distance for k in active)
-        s = min(d, key=d.get)
-        signs.append(s)
-        drops.append(max(0.0, d0 - d[s]))
-    return tuple(signs), tuple(drops)
+    contacts = [k for k in nearby_contacts(robot, np.asarray(center, dtype=float)) if k.geometry_gradient is not None]
+    if not contacts:
+        return None, None, None
+    delta = np.array([getattr(tolerance, f) for f in LENGTH_FIELDS])
+    d0 = min(k.distance for k in contacts)
+    lowest = [k.distance - float(np.abs(k.geometry_gradient) @ delta) for k in contacts]
+    k = contacts[int(np.argmin(lowest))]
+    signs = tuple(float(-np.sign(g)) if w else 0.0 for g, w in zip(k.geometry_gradient, delta))
+    return float(d0 - min(lowest)), signs, k.geometry_gradient
 
 
 def robust_distance(robot, center, tolerance, max_splits=1, max_subboxes=SEARCH_BUDGET):
@@ -184,14 +177,15 @@ def robust_distance(robot, center, tolerance, max_splits=1, max_subboxes=SEARCH_
     t = check_tolerance(robot, tolerance)
     c = np.asarray(center, dtype=float)
     d0 = exact_distance(robot, c)
-    signs, drops = decreases(robot, c, t)
-    first = float(sum(drops))
-    worst = t.shifted(robot.manipulator, dict(zip(LENGTH_FIELDS, signs)))
-    dw = exact_distance(Robot(worst), c)
-    proved = [(d.upper, m) for d, m in ((d0, robot.manipulator), (dw, worst)) if d.status == "certified"]
+    first, signs, sensitivity = first_order(robot, c, t)
+    candidates = [(d0, robot.manipulator)]
+    if signs is not None:
+        worst = t.shifted(robot.manipulator, dict(zip(LENGTH_FIELDS, signs)))
+        candidates.append((exact_distance(Robot(worst), c), worst))
+    proved = [(d.upper, m) for d, m in candidates if d.status == "certified"]
     upper, witness = min(proved, key=lambda x: x[0]) if proved else (None, None)
     gap = CERTIFY_GAP * robot.length_scale
-    step = max(d0.distance - dw.distance, first, gap)
+    step = max(d0.distance - candidates[-1][0].distance, first or 0.0, gap)
     top = (upper if upper is not None else d0.distance) - gap
     lower, cert, failed = 0.0, None, None
     for k in range(LOWER_STEPS):  # down from the witness's distance: steps of the predicted margin, doubling
@@ -212,7 +206,7 @@ def robust_distance(robot, center, tolerance, max_splits=1, max_subboxes=SEARCH_
             failed = h
     lower = float(down(lower)) if lower > 0 else 0.0
     status = "certified" if upper is not None and lower > 0 else "undecided"
-    return RobustDistance(tuple(map(float, c)), lower, upper, d0, witness, drops, first, status, cert)
+    return RobustDistance(tuple(map(float, c)), lower, upper, d0, witness, sensitivity, first, status, cert)
 
 
 def margin_curve(robot, center, deltas):

@@ -229,8 +229,10 @@ def _tolerance(results):
             "is what a cube can use. The margin the tolerance needs is $s(\\delta) = d(c) - d_\\delta(c)$. Its bounds below are "
             "proved: $d_\\delta \\le$ the certified distance of a built witness robot (the first-order worst corner of the box), "
             "$d_\\delta \\ge$ the largest cube certified free for every built robot at once (ball arithmetic over the whole "
-            "tolerance box, halved where needed). The first-order prediction is the sum over the six lengths of the largest "
-            "decrease of $d$ when that length alone moves by $\\pm\\delta$ (the active contacts followed to the moved robot). "
+            "tolerance box, halved where needed). The first-order prediction is the envelope theorem's: each contact's distance "
+            "moves with the lengths by its KKT multipliers times $\\partial S/\\partial g$ (Eq.~(R8)), so "
+            "over the box it drops by $\\sum_i |\\partial t/\\partial g_i|\\,\\delta$; the prediction is the largest drop of the "
+            "nearest contacts, and its corner is the witness robot. "
             "A joint sensor error $\\varepsilon$ on every leg length adds to it: the measured joint vector is within $\\varepsilon$ "
             "(Chebyshev) of the true one, so the cube needs $s \\ge \\varepsilon$ for the sensors alone, and $s \\ge s(\\delta) + "
             "\\varepsilon$ for both.")
