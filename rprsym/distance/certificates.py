@@ -17,6 +17,13 @@ through the same generated kernels, which accept object arrays of balls):
   enclosures lie in B: a singular pose in B exists by the intermediate value theorem);
 - otherwise split along the coordinate that contributes most to the mean-value width.
 
+Under a tolerance (every built robot at once) the geometry is a box of balls, and both tests also use
+the mean-value form in the geometry, f(m; drawing) + df/dz (X) (X - m) + df/dg (X) (g - drawing)
+(derivations/geometry_sensitivity.py): the naive enclosure counts the geometry's width once for every
+occurrence of a length.  The two tests still hold for the worst robot of each separately (S may vanish
+for one built robot and the legs reach the box for another), which is why the robust lower bound of a
+distance stays above the first-order one; rprsym.distance.robust halves the tolerance box where needed.
+
 `certified` means every sub-box was pruned: arb's enclosures are rigorous, so no
 pose with leg lengths in B is singular.  Nothing on that path is a float comparison: the
 box's bounds are rounded outwards, the cover of theta1 and alpha reaches past +/- pi (the
@@ -41,6 +48,7 @@ from ..model.balls import BallKernels
 from ..model.robot import Robot, check_joint_vectors
 from ..proofs import format as proof_format
 
+GEOMETRY_NAMES = ("a2x", "a3x", "a3y", "d1", "b3x", "b3y")  # the kernels' geometry, in their order
 INITIAL_SPLITS = 48  # of theta1 and of alpha
 UNREACHABLE_SPLITS = 8  # of theta1 and of alpha, for a proof that a joint vector has no assembly mode
 UNREACHABLE_BUDGET = 20_000  # its sub-boxes (about 1 s); a reachable joint vector uses all of them
@@ -114,6 +122,8 @@ class _Problem:
         # the pruning tests hold for every built robot; a witness is verified for the robot as given
         self.k, self.float_k = BallKernels(robot.manipulator, tolerance), robot.kernels
         self.exact = self.k if tolerance is None else BallKernels(robot.manipulator)
+        # the kernels' geometry of every built robot minus the drawing's: the offsets of the mean-value form in g
+        self.geometry_offsets = None if tolerance is None else [self.k.geometry[n] - self.exact.geometry[n] for n in GEOMETRY_NAMES]
         self.lo, self.hi = rounded(c, h, outwards=True)
         self.inner = rounded(c, h, outwards=False)
         # the bounds squared in arb (never overflowing): outer ones to prune, inner ones for a witness
@@ -122,13 +132,24 @@ class _Problem:
         # config-space distances: rho1 in units of L, angles in rad
         self.units = np.array([robot.length_scale, 1.0, 1.0])
 
-    def legs_outside(self, X):
-        """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously)."""
+    def legs_outside(self, X, mids):
+        """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously).  Under a tolerance also the
+        mean-value form in the configuration and the geometry, rho(m; drawing) + d rho/dz (X) (X - m) +
+        d rho/dg (X) (g - drawing): the geometry's widths enter the naive enclosure with every
+        occurrence of a length, the form once (where a ball holds rho = 0 its derivative is not finite
+        and the form prunes nothing)."""
         r = self.k.slice_leg_lengths_squared(*X)  # no square roots: valid balls near rho = 0
         out = np.zeros(len(X[0]), dtype=bool)
         for k, i in ((0, 1), (1, 2)):
             b = r[:, k]
             out |= _certain(b, lambda v, lo=self.lo_sq[i]: v < lo) | _certain(b, lambda v, hi=self.hi_sq[i]: v > hi)
+        if self.geometry_offsets is not None:
+            offsets = [X[j] - _points(mids[j]) for j in range(3)]
+            dz, dg = self.k.slice_leg_lengths_jacobian(*X), self.k.slice_leg_lengths_geometry_jacobian(*X)
+            drawing = self.exact.slice_leg_lengths(*[_points(m) for m in mids])
+            for k, i in ((0, 1), (1, 2)):
+                b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3)) + sum(dg[:, k, j] * self.geometry_offsets[j] for j in range(6))
+                out |= _certain(b, lambda v, lo=arb(float(self.lo[i])): v < lo) | _certain(b, lambda v, hi=arb(float(self.hi[i])): v > hi)
         return out
 
     def legs_inside(self, X):
@@ -146,8 +167,13 @@ class _Problem:
         at_mid = self.k.slice_function(*[_points(m) for m in mids])
         offsets = [X[j] - _points(mids[j]) for j in range(3)]  # holds x - m for every x of the sub-box
         mv = at_mid + sum(grad[:, j] * offsets[j] for j in range(3))
+        forms = [naive, mv]
+        if self.geometry_offsets is not None:  # every built robot: the mean-value form in the geometry too
+            dg = self.k.slice_function_geometry_gradient(*X)
+            drawing = self.exact.slice_function(*[_points(m) for m in mids])
+            forms.append(drawing + sum(grad[:, j] * offsets[j] for j in range(3)) + sum(dg[:, j] * self.geometry_offsets[j] for j in range(6)))
         free = np.zeros(len(naive), dtype=bool)
-        for s in (naive, mv):
+        for s in forms:
             free |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
         # Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j.
         J = np.abs(self.float_k.slice_leg_lengths_jacobian(*mids)).sum(axis=1)
@@ -235,14 +261,14 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
             return Certificate("undecided", examined, None, None, None, tuple(c), tuple(h))
         examined += len(box_lo)
         X = [_balls(box_lo[:, j], box_hi[:, j]) for j in range(3)]
-        keep = ~problem.legs_outside(X)
-        box_lo, box_hi = box_lo[keep], box_hi[keep]
+        mids = 0.5 * (box_lo + box_hi)
+        keep = ~problem.legs_outside(X, mids.T)
+        box_lo, box_hi, mids = box_lo[keep], box_hi[keep], mids[keep]
         if cover:
             cover.leaves(~keep, "L")
         if not len(box_lo):
             break
         X = [x[keep] for x in X]
-        mids = 0.5 * (box_lo + box_hi)
         widths = box_hi - box_lo
         free, score = problem.singular_free(X, mids.T, widths.T)
         box_lo, box_hi, mids, score = box_lo[~free], box_hi[~free], mids[~free], score[~free]
