@@ -136,7 +136,7 @@ def test_the_geometry_file_tolerance_table(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["status"] == "certified" and out["tolerance_boxes"] >= 1
     assert main(["dk", "17", "16.2", "16.6", "--geometry", str(path)]) == 0  # a command that does not read the tolerance says so
-    assert "used by certify and distance only" in capsys.readouterr().err
+    assert "used by certify, distance, box and sweep only" in capsys.readouterr().err
     (tmp_path / "bad.toml").write_text(M.to_toml() + "\n[tolerance]\nd4 = 0.01\n")
     with pytest.raises(GeometryFileError, match="unknown key"):
         Tolerance.from_toml(tmp_path / "bad.toml")

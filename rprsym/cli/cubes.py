@@ -5,6 +5,7 @@ from ..core.errors import UsageError
 from ..core.jsonable import plain
 from ..core.markup import to_text
 from ..cubes import boxes, comparison, examples
+from ..cubes import robust as robust_cubes
 from ..distance import robust
 from ..distance.certificates import certify_box
 from ..distance.exact import distance, exact_distance
@@ -70,6 +71,9 @@ def cmd_box(args):
     start = [args.rho1, args.rho2, args.rho3]
     bounds = joint_range(args)
     options = optimizer_options(args)
+    tolerance = tolerance_of(args, robot)
+    if tolerance is not None:
+        return _box_robust(args, robot, start, bounds, options, tolerance)
     if args.proof is not None:
         proof_format.check_path(args.proof)
         options["proof"] = True
@@ -129,6 +133,31 @@ def _certify_robust(args, robot, tolerance):
     return 0
 
 
+def _box_robust(args, robot, start, bounds, options, tolerance):
+    if args.shape != "cube" or args.optimizer not in robust_cubes.OPTIMIZERS or args.proof is not None:
+        raise UsageError("a geometry tolerance takes --shape cube, --optimizer ascent or global and no --proof (a proof file names one robot)")
+    gap = options.pop("tolerance", None)
+    if args.optimizer == "global":
+        options["progress"] = not args.json
+    b = robust_cubes.robust_cube(robot, start, tolerance, args.optimizer, margin=args.margin, bounds=bounds, gap=gap, **options)
+    d = b.distance
+    rows = [("status", f"{b.status} for every built robot" + (f" ({b.reason})" if b.reason else "")),
+            ("tolerances", ", ".join(f"{k} +-{v:g}" for k, v in tolerance.widths.items() if v)),
+            ("optimized center", vector(b.center, 6)), ("nominal distance d", d.nominal.distance),
+            ("proved bounds of d_delta [lower, upper]", f"[{d.lower:.9g}, {d.upper if d.upper is not None else '-'}]"),
+            ("first-order prediction of d - d_delta", f"{d.first_order:.6g}" if d.first_order is not None else "-")]
+    if b.upper_bound is not None:
+        rows += [("largest cube for every built robot", f"in [{b.lower_bound:.6f}, {b.upper_bound:.6f}], gap {b.gap:.6f}"),
+                 *((f"  upper bound from the {name}", f"{o['upper_bound']:.6f} ({o['status']}, {o['center_boxes']} boxes of centers)")
+                   for name, o in b.optima.items())]
+    else:
+        rows += [("optimality", "local (the drawing's ascent)")]
+    rows += [("margin s (left for the joint sensors)", b.margin), ("half-width h - s", b.half_width if b.half_width is not None else "-")]
+    rows += [(f"rho{i + 1} limits", f"[{lo:.6f}, {hi:.6f}]") for i, (lo, hi) in enumerate(b.joint_limits or ())]
+    emit(args, plain(b), table(["quantity", "value"], rows))
+    return 0
+
+
 def _distance_robust(args, robot, tolerance):
     d = robust.robust_distance(robot, [args.rho1, args.rho2, args.rho3], tolerance)
     n = d.nominal
@@ -136,7 +165,7 @@ def _distance_robust(args, robot, tolerance):
             ("proved bounds of d_delta [lower, upper]", f"[{d.lower:.12g}, {d.upper:.12g}]" if d.status == "certified" else
              f"lower {d.lower:.12g}, upper {d.upper if d.upper is not None else '-'}"),
             ("margin d - d_delta", f"[{n.lower - d.upper:.6g}, {n.upper - d.lower:.6g}]" if d.status == "certified" and n.status == "certified" else "-"),
-            ("first-order prediction", f"{d.first_order:.6g}"),
+            ("first-order prediction", f"{d.first_order:.6g}" if d.first_order is not None else "-"),
             ("witness robot", ", ".join(f"{k}={getattr(d.witness_robot, k)!r}" for k in ("a2x", "a3x", "a3y", "d1", "d2", "d3"))
              if d.witness_robot is not None else "-"), ("status", d.status)]
     emit(args, plain(d), table(["quantity", "value"], rows))

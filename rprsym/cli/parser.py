@@ -143,6 +143,7 @@ def build_parser():
     p.add_argument("--reduction", type=number, help="hooke-jeeves: step reduction factor (default 0.5)")
     p.add_argument("--final-step", type=number, help="hooke-jeeves: final step (default L / 20000)")
     proof_option(p, "global: the certified largest cube over the range (its lower and upper bounds)")
+    tolerance_option(p)
     p.set_defaults(func="cubes.cmd_box")
 
     p = sub.add_parser("certify", parents=[common], help="prove a joint-space box singularity-free, or refute it")
@@ -180,6 +181,7 @@ def build_parser():
     p.add_argument("--spacing-fraction", type=number, help="the surface index's spacing, a fraction of L (default 1/32)")
     p.add_argument("--max-center-boxes", type=positive_int, metavar="N", help="boxes of centers per robot before 'undecided' (default 20000)")
     p.add_argument("--out", metavar="DIR", help="write sweep.csv, sweep.jsonl (resumable) and the map")
+    tolerance_option(p)
     p.set_defaults(func="studies.cmd_sweep")
 
     p = sub.add_parser("examples", parents=[common], help="Examples 1 and 2 of Section V.B, paper vs computed (Q0 scaled to another robot)")

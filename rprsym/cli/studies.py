@@ -13,7 +13,7 @@ from ..design.sweep import sweep
 from ..plotting import files, joint_space
 from ..plotting import workspace as workspace_plots
 from ..workspace.images import workspace_image
-from .tables import emit, parenthesized, robot_of, table
+from .tables import emit, parenthesized, robot_of, table, tolerance_of
 
 
 def cmd_workspace(args):
@@ -49,9 +49,11 @@ def cmd_sweep(args):
     params = dict(design_grid.parse_param(p) for p in args.param)
     if len(params) != len(args.param):
         raise UsageError("a parameter is given twice")
-    base = robot_of(args).manipulator
+    robot = robot_of(args)
+    base = robot.manipulator
     given = {"margin": args.margin_fraction, "tolerance": args.tolerance_fraction, "spacing": args.spacing_fraction,
-             "max_center_boxes": args.max_center_boxes, "joint_range": tuple(args.range_fraction) if args.range_fraction else None}
+             "max_center_boxes": args.max_center_boxes, "joint_range": tuple(args.range_fraction) if args.range_fraction else None,
+             "geometry_tolerance": tolerance_of(args, robot)}
     settings = Settings(**{k: v for k, v in given.items() if v is not None})
     design_grid.grid(params)  # its size is checked before the output folder and the work
     if args.out is not None:
@@ -64,9 +66,11 @@ def cmd_sweep(args):
         x, y = list(params)
         files.save(joint_space.sweep_map(rows, x, y, base), f"{args.out}/sweep_map.png")
     names = list(params)
-    table_rows = [tuple(r[n] for n in names) + (r["status"], "" if r["half_width"] is None else r["half_width"], r["seconds"], r["reason"][:60])
+    robust = settings.geometry_tolerance is not None
+    columns = ["half_width"] + (["robust_half_width"] if robust else [])
+    table_rows = [tuple(r[n] for n in names) + (r["status"], *("" if r[c] is None else r[c] for c in columns), r["seconds"], r["reason"][:60])
                   for r in rows]
-    text = table(names + ["status", "half-width", "seconds", "reason"], table_rows)
+    text = table(names + ["status", "half-width"] + (["robust half-width"] if robust else []) + ["seconds", "reason"], table_rows)
     emit(args, {"rows": rows, "parameters": params, "backend": args.backend}, text)
     return 0
 

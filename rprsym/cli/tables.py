@@ -20,7 +20,7 @@ def table(headers, rows):
     return "\n".join([line(headers), line(["-" * w for w in widths])] + [line(r) for r in cells])
 
 
-TOLERANT = ("cubes.cmd_certify", "cubes.cmd_distance")  # the commands that read a geometry's [tolerance]
+TOLERANT = ("cubes.cmd_certify", "cubes.cmd_distance", "cubes.cmd_box", "studies.cmd_sweep")  # the commands that read a geometry's [tolerance]
 
 
 def robot_of(args):
@@ -31,7 +31,7 @@ def robot_of(args):
         return Robot.shared(Manipulator.paper())
     robot = Robot.shared(Manipulator.from_toml(args.geometry))
     if getattr(args, "func", None) not in TOLERANT and Tolerance.from_toml(args.geometry) is not None:
-        print("rprsym: note: the geometry's [tolerance] is used by certify and distance only: these results are the "
+        print("rprsym: note: the geometry's [tolerance] is used by certify, distance, box and sweep only: these results are the "
               "drawing's", file=sys.stderr)
     return robot
 

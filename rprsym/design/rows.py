@@ -18,15 +18,17 @@ import time
 
 from ..core import threads
 from ..core.checks import count, positive
-from ..core.errors import InvalidSweepError, RprsymError
+from ..core.errors import InvalidGeometryError, InvalidSweepError, RprsymError
 from ..cubes.boxes import optimize_cube
+from ..distance.robust import robust_distance
 from ..model.geometry import LENGTH_FIELDS, Manipulator
 from ..model.robot import JOINT_RANGE, SEARCH_REACH
+from ..model.tolerance import Tolerance
 from ..version import __version__
 from .grid import PARAMETERS, geometry
 
 COLUMNS = PARAMETERS + ("status", "reason", "center1", "center2", "center3", "distance", "upper_bound", "gap", "optimality",
-                         "half_width", "modes", "seconds")
+                         "half_width", "modes", "robust_distance", "robust_half_width", "seconds")
 ROW_STATUSES = ("certified", "undecided", "refuted", "invalid", "error")
 
 
@@ -37,7 +39,10 @@ class Settings:
     margin, tolerance, spacing : fractions of each geometry's length scale L (for the paper's
     robot, L = 20.84: margin 0.104, tolerance 0.021, index spacing 0.65); max_center_boxes : the
     certified search's boxes of centers per geometry; joint_range : (lo, hi), every leg's stroke as
-    fractions of L (rprsym.model.robot.JOINT_RANGE by default).
+    fractions of L (rprsym.model.robot.JOINT_RANGE by default); geometry_tolerance : a Tolerance in the
+    length unit of the geometries (one manufacturing process for every design, so not a fraction of L),
+    or None: with it each row has the proved lower bound of d_delta at its center (robust_distance,
+    rprsym.distance.robust) and the half-width left after the margin (robust_half_width).
     """
 
     margin: float = 0.005  # security value s of Eq. (9)
@@ -45,6 +50,7 @@ class Settings:
     spacing: float = 1 / 32  # the surface index's spacing: coarser than a single robot's, cheaper to build
     max_center_boxes: int = 20_000
     joint_range: tuple = JOINT_RANGE
+    geometry_tolerance: Tolerance = None
 
     def __post_init__(self):
         lo, hi = (positive(v, "joint range fraction", InvalidSweepError, high=SEARCH_REACH) for v in self.joint_range)
@@ -55,6 +61,8 @@ class Settings:
         positive(self.tolerance, "tolerance fraction", InvalidSweepError, low=1e-9, high=1.0)
         positive(self.spacing, "index spacing fraction", InvalidSweepError)
         count(self.max_center_boxes, "max_center_boxes", 1, 10**8, InvalidSweepError)
+        if self.geometry_tolerance is not None and not isinstance(self.geometry_tolerance, Tolerance):
+            raise InvalidSweepError(f"geometry_tolerance must be a rprsym Tolerance or None, got {self.geometry_tolerance!r}")
 
 
 def evaluate(point, settings=Settings(), base=None):
@@ -81,12 +89,25 @@ def _evaluate(point, settings, base):
         row.update(status=b.status, reason="", center1=b.center[0], center2=b.center[1], center3=b.center[2],
                    distance=b.distance.distance, upper_bound=o.upper_bound, gap=o.gap, optimality=o.status, half_width=b.half_widths[0],
                    modes=b.certificate.modes)
+        if settings.geometry_tolerance is not None:
+            row.update(_robust(m, b, settings))
     except RprsymError as exc:
         row.update(status="invalid", reason=str(exc))
     except Exception as exc:  # a failed geometry is a row, never a crashed sweep
         row.update(status="error", reason=f"{type(exc).__name__}: {exc}")
     row["seconds"] = time.perf_counter() - start
     return {k: row.get(k) for k in COLUMNS}
+
+
+def _robust(m, b, settings):
+    """The robust columns of a row: d_delta's proved lower bound at the row's center and what the margin
+    leaves of it; a tolerance that makes some built robot invalid is the row's reason, not its status."""
+    try:
+        rd = robust_distance(m, b.center, settings.geometry_tolerance)
+    except InvalidGeometryError as exc:
+        return {"reason": f"geometry tolerance: {exc}"}
+    h = rd.lower if rd.lower > 0 else None
+    return {"robust_distance": h, "robust_half_width": h - b.margin if h is not None and h > b.margin else None}
 
 
 def row_key(point, settings, base):
