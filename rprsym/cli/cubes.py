@@ -106,8 +106,6 @@ def cmd_certify(args):
     robot = robot_of(args)
     tolerance = tolerance_of(args, robot)
     if args.proof is not None:
-        if tolerance is not None:
-            raise UsageError("--proof writes a proof for one robot: it cannot be combined with a geometry tolerance")
         proof_format.check_path(args.proof)
     if tolerance is not None:
         return _certify_robust(args, robot, tolerance)
@@ -123,13 +121,15 @@ def cmd_certify(args):
 
 
 def _certify_robust(args, robot, tolerance):
-    c = robust.certify_robust(robot, [args.rho1, args.rho2, args.rho3], args.half_widths, tolerance, max_subboxes=args.max_subboxes)
+    c = robust.certify_robust(robot, [args.rho1, args.rho2, args.rho3], args.half_widths, tolerance, max_subboxes=args.max_subboxes,
+                              proof=args.proof is not None)
     w = c.witness_robot
     rows = [("status", f"{c.status} for every built robot (tolerances {', '.join(f'{k} +-{v:g}' for k, v in tolerance.widths.items() if v)})"),
             ("tolerance boxes", c.tolerance_boxes), ("sub-boxes examined", c.subboxes),
             ("witness robot", "-" if w is None else ", ".join(f"{k}={getattr(w, k)!r}" for k in ("a2x", "a3x", "a3y", "d1", "d2", "d3"))),
             ("witness (rho)", vector(c.witness) if c.witness else "-")] + ([("reason", c.reason)] if c.reason else [])
-    emit(args, plain(c), table(["quantity", "value"], rows))
+    rows += written(args, c.proof, c.status)
+    emit(args, {**plain(c), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
     return 0
 
 

@@ -236,7 +236,8 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         Prune on the enclosures over every built robot of its box too (the geometry as balls of its
         intervals): "certified" then holds for all of them; a witness is still the given robot's.
         (rprsym.distance.robust certifies under tolerance: it checks the box and subdivides it.)
-        No proof file for such a certificate (the format's geometry is one robot).
+        With `proof`, Certificate.proof is then only the cover's evidence (rho1, edges, cells), which
+        rprsym.distance.robust assembles into a "robust free box" proof.
 
     Returns
     -------
@@ -245,8 +246,6 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     robot = Robot.of(robot)
     c, h = check_box(robot, center, half_widths)
     max_boxes = count(max_subboxes, "max_subboxes", 1, BUDGET_LIMIT, InvalidBoxError)
-    if proof and tolerance is not None:
-        raise InvalidBoxError("a proof file names one robot: proof and tolerance cannot be combined")
     problem = _Problem(robot, c, h, tolerance)
     lo, hi = problem.lo, problem.hi
     edges = np.linspace(-np.pi, np.pi, INITIAL_SPLITS + 1)
@@ -287,6 +286,8 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         box_lo, box_hi = _split(box_lo, box_hi, axis)
     modes = len(direct_kinematics(robot, c))
     evidence = {"rho1": proof_format.hexes([lo[0], hi[0]]), "edges": proof_format.hexes(edges), "cells": cover.trees()} if proof else None
+    if proof and tolerance is not None:
+        return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h), evidence)
     return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h),
                        _proof(robot, "free box", c, h, evidence) if proof else None)
 

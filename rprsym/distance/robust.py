@@ -31,6 +31,7 @@ import numpy as np
 
 from ..core.bounds import down, up
 from ..model.geometry import LENGTH_FIELDS, Manipulator
+from ..proofs import format as proof_format
 from ..model.robot import Robot
 from ..model.tolerance import Tolerance
 from .certificates import check_box, certify_box
@@ -50,7 +51,8 @@ class RobustCertificate:
     """status : "certified" (free for every built robot), "refuted" or "undecided"; tolerance_boxes :
     boxes of the tolerance the proof used; subboxes : joint-space sub-boxes examined in all;
     witness_robot : a built robot (Manipulator) with a verified singular point in the box, witness : its
-    joint vector, witness_pose : its pose (None unless refuted); reason : why undecided."""
+    joint vector, witness_pose : its pose (None unless refuted); reason : why undecided; proof : the
+    rprsym-proof/1 object (certify_robust(proof=True)), else None."""
 
     status: str
     tolerance_boxes: int
@@ -59,6 +61,7 @@ class RobustCertificate:
     witness: tuple = None
     witness_pose: tuple = None
     reason: str = ""
+    proof: dict = dataclasses.field(default=None, repr=False, compare=False, metadata={"plain": False})
 
 
 @dataclasses.dataclass(frozen=True)
@@ -106,49 +109,65 @@ def _halves(m, t):
     return out
 
 
-def _refute_at_corners(robot, c, h, m, t, budget):
+def _refute_at_corners(robot, c, h, m, t, budget, proof=False):
     """A corner robot of the box (m, t) with a verified singular point in the joint box, or None."""
     for corner in t.corners(m):
-        cert = certify_box(Robot(corner), c, h, max_subboxes=budget)
+        cert = certify_box(Robot(corner), c, h, max_subboxes=budget, proof=proof)
         if cert.status == "refuted":
             return corner, cert
     return None
 
 
-def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS, max_subboxes=SPLIT_BUDGET, refute=True):
+def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS, max_subboxes=SPLIT_BUDGET, refute=True, proof=False):
     """Certify, refute or leave undecided that the joint box is free for every built robot (see the
     module); refute=False skips the search of the corner robots (a search that only needs "certified"
-    or not: the bounds of robust_distance, covered_tolerance)."""
+    or not: the bounds of robust_distance, covered_tolerance).  With `proof`, a certified result
+    carries the rprsym-proof/1 object of kind "robust free box" (RobustCertificate.proof): the tree of
+    halved tolerance boxes in depth-first order, each leaf with its cover; a refuted one the witness
+    robot's "singular point in box" proof."""
     robot = Robot.of(robot)
     c, h = check_box(robot, center, half_widths)
     t = check_tolerance(robot, tolerance)
     m = robot.manipulator
-    nominal = certify_box(robot, c, h, max_subboxes=max_subboxes)
+    nominal = certify_box(robot, c, h, max_subboxes=max_subboxes, proof=proof)
     if nominal.status == "refuted":
-        return RobustCertificate("refuted", 0, nominal.subboxes, m, nominal.witness, nominal.witness_pose)
-    if t.exact:
+        return RobustCertificate("refuted", 0, nominal.subboxes, m, nominal.witness, nominal.witness_pose, proof=nominal.proof)
+    if t.exact and not proof:
         return RobustCertificate(nominal.status, 1, nominal.subboxes, reason="" if nominal.status == "certified" else "budget")
     stack, done, examined = [(m, t, 0)], 0, nominal.subboxes
+    tree, nodes, covers = [], [], []  # the proof's tree of tolerance boxes, depth-first
     while stack:
         bm, bt, depth = stack.pop()
-        cert = certify_box(robot, c, h, max_subboxes=max_subboxes, tolerance=bt) if bm is m else \
-            certify_box(Robot(bm), c, h, max_subboxes=max_subboxes, tolerance=bt)
+        cert = certify_box(robot if bm is m else Robot(bm), c, h, max_subboxes=max_subboxes, tolerance=bt, proof=proof)
         examined += cert.subboxes
+        nodes.append({"lengths": proof_format.hexes(getattr(bm, f) for f in LENGTH_FIELDS),
+                      "widths": proof_format.hexes(getattr(bt, f) for f in LENGTH_FIELDS)})
         if cert.status == "certified":
             done += 1
+            tree.append("C")
+            covers.append(cert.proof)
             continue
         if cert.status == "refuted" and t.contains(m, bm):  # the witness is verified for the half's center robot, built
-            return RobustCertificate("refuted", done + 1, examined, bm, cert.witness, cert.witness_pose)
+            return RobustCertificate("refuted", done + 1, examined, bm, cert.witness, cert.witness_pose, proof=cert.proof)
         if depth < max_splits:
-            stack += [(hm, ht, depth + 1) for hm, ht in _halves(bm, bt)]
+            tree.append("S")
+            stack += [(hm, ht, depth + 1) for hm, ht in reversed(_halves(bm, bt))]  # the lower half first
             continue
-        found = _refute_at_corners(robot, c, h, m, t, max_subboxes // 10) if refute else None  # the given box's corners
+        found = _refute_at_corners(robot, c, h, m, t, max_subboxes // 10, proof) if refute else None  # the given box's corners
         if found is not None:
             corner, cert = found
-            return RobustCertificate("refuted", done, examined + cert.subboxes, corner, cert.witness, cert.witness_pose)
+            return RobustCertificate("refuted", done, examined + cert.subboxes, corner, cert.witness, cert.witness_pose, proof=cert.proof)
         return RobustCertificate("undecided", done, examined, reason=f"a tolerance box {max_splits} halvings deep is neither certified "
                                  "nor refuted at its corners")
-    return RobustCertificate("certified", done, examined)
+    evidence = {"tree": "".join(tree), "nodes": nodes, "covers": covers}
+    return RobustCertificate("certified", done, examined, proof=_proof(m, t, c, h, evidence) if proof else None)
+
+
+def _proof(m, t, c, h, evidence):
+    claim = {"kind": "robust free box", "geometry": proof_format.geometry(m),
+             "tolerance": proof_format.geometry(t),  # the half-widths' exact decimals, as the geometry's
+             "center": proof_format.hexes(c), "half_widths": proof_format.hexes(h)}
+    return proof_format.document(claim, evidence)
 
 
 def first_order(robot, center, tolerance):

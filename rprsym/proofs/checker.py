@@ -2,7 +2,7 @@
 
 Its trusted base is python-flint (arb balls), the generated kernels (rprsym.kernels, checked against
 a fresh SymPy derivation by the tests) and the modules of rprsym.proofs (this one, `pieces`: numbers,
-covers and segments, `cube`: the largest cube's tree, `motion`: Krawczyk boxes, `slices`: a slice's
+covers and segments, `cube`: the largest cube's tree, `robust`: a box free for every built robot, `motion`: Krawczyk boxes, `slices`: a slice's
 cover, `format`: the file); it imports nothing of the search, the
 optimizers, the tracker or the certifier (tests/test_layout.py enforces it) and re-derives
 everything it needs from the claim: the geometry as balls around the claim's decimal strings (B3
@@ -16,7 +16,9 @@ singularity surface), "largest cube" (over a joint range of centers, the largest
 half-width lies in [lower, upper]), "motion" (a tracked configuration stays non-singular along a
 joint path; with changes_mode, a closed path that ends at another assembly mode), "aspects" (two
 configurations of opposite det A signs: no non-singular motion joins them), "slice complete" (every
-singular configuration of a slice lies on one of the arcs of a cover, each through its witness).
+singular configuration of a slice lies on one of the arcs of a cover, each through its witness),
+"robust free box" (no robot built within a tolerance of the drawing has a singular configuration in
+the box: `robust`).
 """
 
 import dataclasses
@@ -27,7 +29,7 @@ from fractions import Fraction
 from flint import arb
 
 from ..core.errors import InvalidProofError
-from . import cube, motion, pieces, slices
+from . import cube, motion, pieces, robust, slices
 from . import format as proof_format
 
 
@@ -136,4 +138,5 @@ def _distance(g, claim, evidence):
 
 
 CHECKS = {"free box": _free_box, "singular point in box": _singular_point, "distance": _distance, "largest cube": cube.largest_cube,
-          "motion": motion.motion, "aspects": motion.aspects, "slice complete": slices.slice_complete}
+          "motion": motion.motion, "aspects": motion.aspects, "slice complete": slices.slice_complete,
+          "robust free box": robust.robust_free_box}

@@ -53,37 +53,66 @@ def sign(ball):
 
 # --- free box --------------------------------------------------------------------------------
 
+GEOMETRY_ORDER = ("a2x", "a3x", "a3y", "d1", "b3x", "b3y")  # the kernels' geometry arguments, in order
+
+
 class _FreeBox:
     """The leaves of a free box's cover, verified against the box c +- h in batches (object arrays
-    of balls through the kernels)."""
+    of balls through the kernels).  With `drawing` (the geometry of one robot inside the balls of g:
+    a robust proof's leaf) also the mean-value forms in the geometry, around that robot."""
 
-    def __init__(self, g, c, h):
-        self.g = g
+    def __init__(self, g, c, h, drawing=None):
+        self.g, self.drawing = g, drawing
         # the box's rho2, rho3 bounds squared, exactly enclosed
         self.lo_sq = [(arb(c[i]) - arb(h[i])) ** 2 for i in (1, 2)]
         self.hi_sq = [(arb(c[i]) + arb(h[i])) ** 2 for i in (1, 2)]
+        self.lo = [arb(c[i]) - arb(h[i]) for i in (1, 2)]
+        self.hi = [arb(c[i]) + arb(h[i]) for i in (1, 2)]
+        self.offsets = None if drawing is None else [g[k] - drawing[k] for k in GEOMETRY_ORDER]
 
     def legs_outside(self, lo, hi):
-        """(n,) True where the leaf's rho2 or rho3 enclosure certainly misses the box."""
-        r = np.asarray(kernels.slice_leg_lengths_squared(*_balls(lo, hi), **self.g), dtype=object).reshape(len(lo), 2)
-        return np.array([any(v[k] < self.lo_sq[k] or v[k] > self.hi_sq[k] for k in (0, 1)) for v in r], dtype=bool)
+        """(n,) True where the leaf's rho2 or rho3 enclosure certainly misses the box; with a drawing
+        also rho(m; drawing) + d rho/dz (X) (X - m) + d rho/dg (X) (g - drawing)."""
+        X = _balls(lo, hi)
+        r = np.asarray(kernels.slice_leg_lengths_squared(*X, **self.g), dtype=object).reshape(len(lo), 2)
+        out = np.array([any(v[k] < self.lo_sq[k] or v[k] > self.hi_sq[k] for k in (0, 1)) for v in r], dtype=bool)
+        rest = np.flatnonzero(~out)
+        if self.drawing is not None and len(rest):
+            Xr, mb = _rest(X, lo, hi, rest)
+            dz = np.asarray(kernels.slice_leg_lengths_jacobian(*Xr, **self.g), dtype=object).reshape(len(rest), 2, 3)
+            dg = np.asarray(kernels.slice_leg_lengths_geometry_jacobian(*Xr, **self.g), dtype=object).reshape(len(rest), 2, 6)
+            at = np.asarray(kernels.slice_leg_lengths(*mb, **self.drawing), dtype=object).reshape(len(rest), 2)
+            for k in (0, 1):
+                v = at[:, k] + sum(dz[:, k, j] * (Xr[j] - mb[j]) for j in range(3)) + sum(dg[:, k, j] * self.offsets[j] for j in range(6))
+                out[rest] |= [b < self.lo[k] or b > self.hi[k] for b in v]
+        return out
 
     def excludes_zero(self, lo, hi):
         """(n,) True where S certainly has no zero on the leaf: directly, or by the mean-value form
-        S(m) + grad S(X) . (X - m) around the float midpoint m (an exact point)."""
+        S(m) + grad S(X) . (X - m) around the float midpoint m (an exact point); with a drawing also
+        S(m; drawing) + grad S(X) . (X - m) + dS/dg (X) . (g - drawing)."""
         X = _balls(lo, hi)
         s = np.asarray(kernels.slice_function(*X, **self.g), dtype=object).ravel()
         ok = np.array([v > 0 or v < 0 for v in s], dtype=bool)
         rest = np.flatnonzero(~ok)
         if len(rest):
-            Xr = [x[rest] for x in X]
-            m = [0.5 * (lo[rest, j] + hi[rest, j]) for j in range(3)]
-            mb = [np.array([arb(float(v)) for v in col], dtype=object) for col in m]
+            Xr, mb = _rest(X, lo, hi, rest)
             grad = np.asarray(kernels.slice_function_gradient(*Xr, **self.g), dtype=object).reshape(len(rest), 3)
-            mv = np.asarray(kernels.slice_function(*mb, **self.g), dtype=object).ravel()
-            mv = mv + sum(grad[:, j] * (Xr[j] - mb[j]) for j in range(3))
+            along = sum(grad[:, j] * (Xr[j] - mb[j]) for j in range(3))
+            mv = np.asarray(kernels.slice_function(*mb, **self.g), dtype=object).ravel() + along
             ok[rest] = [v > 0 or v < 0 for v in mv]
+            if self.drawing is not None:
+                dg = np.asarray(kernels.slice_function_geometry_gradient(*Xr, **self.g), dtype=object).reshape(len(rest), 6)
+                mg = np.asarray(kernels.slice_function(*mb, **self.drawing), dtype=object).ravel() + along
+                mg = mg + sum(dg[:, j] * self.offsets[j] for j in range(6))
+                ok[rest] |= [v > 0 or v < 0 for v in mg]
         return ok
+
+
+def _rest(X, lo, hi, rest):
+    """The balls of the leaves `rest` and their float midpoints as exact balls."""
+    m = [0.5 * (lo[rest, j] + hi[rest, j]) for j in range(3)]
+    return [x[rest] for x in X], [np.array([arb(float(v)) for v in col], dtype=object) for col in m]
 
 
 def _balls(lo, hi):
@@ -117,12 +146,13 @@ def _parse(tokens, at, lo, hi, leaves):
     return _parse(tokens, at, upper_lo, hi, leaves)
 
 
-def free_box_pieces(g, c, h, evidence):
-    """Verify a free-box cover of the box c +- h; returns the number of leaves verified."""
+def free_box_pieces(g, c, h, evidence, drawing=None):
+    """Verify a free-box cover of the box c +- h (with `drawing`, a robust proof's leaf: see _FreeBox);
+    returns the number of leaves verified."""
     r_lo, r_hi = numbers(evidence["rho1"], 2)
     if not (Fraction(r_lo) <= Fraction(c[0]) - Fraction(h[0]) and Fraction(r_hi) >= Fraction(c[0]) + Fraction(h[0])):
         raise Rejected("the cover's rho1 range does not hold the box's")
-    return cover_pieces(g, c, h, r_lo, r_hi, evidence, "LS")
+    return cover_pieces(g, c, h, r_lo, r_hi, evidence, "LS", drawing)
 
 
 def unreachable_pieces(g, q, evidence):
@@ -133,7 +163,7 @@ def unreachable_pieces(g, q, evidence):
     return cover_pieces(g, q, [0.0] * 3, q[0], q[0], evidence, "L")
 
 
-def cover_pieces(g, c, h, r_lo, r_hi, evidence, reasons):
+def cover_pieces(g, c, h, r_lo, r_hi, evidence, reasons, drawing=None):
     """Verify the cover [r_lo, r_hi] x (edges)^2 of cells whose leaves have one of `reasons`
     against the box c +- h (h may be 0: a point); returns the number of leaves verified."""
     edges = [number(e) for e in evidence["edges"]]
@@ -155,7 +185,7 @@ def cover_pieces(g, c, h, r_lo, r_hi, evidence, reasons):
         leaves[first:] = [(k, m + 1, *leaf) for m, leaf in enumerate(leaves[first:])]
     if any(x[2] not in reasons for x in leaves):
         raise Rejected(f"a leaf's reason is not one of {', '.join(reasons)}")
-    test = _FreeBox(g, c, h)
+    test = _FreeBox(g, c, h, drawing)
     for reason, verify, why in (("L", test.legs_outside, "its leg lengths may lie in the box"),
                                 ("S", test.excludes_zero, "S may vanish on it")):
         rows = [x for x in leaves if x[2] == reason]

@@ -1,0 +1,105 @@
+"""The "robust free box" kind of the independent checker: a box free for every built robot.
+
+The claim names a drawing and a tolerance (every length within its half-width of the drawing's); the
+evidence is a binary tree of boxes of robots whose leaves cover that tolerance box, each leaf with a
+free-box cover verified over the leaf's robots at once (the geometry as balls) -- see
+docs/proof-format.md.  Part of rprsym.proofs: it imports nothing of the search.
+"""
+
+from fractions import Fraction
+
+from flint import arb
+
+from . import pieces
+
+LENGTHS = ("a2x", "a3x", "a3y", "d1", "d2", "d3")
+
+
+def robust_free_box(g, claim, evidence):
+    """Verify that no robot of the claim's tolerance box has a singular configuration in the box."""
+    del g  # the drawing's balls: the leaves carry their own robots
+    c, h = pieces.box(claim)
+    drawing = [_decimal(claim["geometry"][f]) for f in LENGTHS]
+    widths = [_decimal(claim["tolerance"][f]) for f in LENGTHS]
+    if any(w < 0 for w in widths):
+        raise pieces.Rejected("a tolerance must be >= 0")
+    tree, nodes, covers = evidence["tree"], [_node(n) for n in evidence["nodes"]], evidence["covers"]
+    if len(nodes) != len(tree) or tree.count("C") != len(covers):
+        raise pieces.Rejected("the tree, its nodes and its covers do not match in number")
+    root = nodes[0]
+    if not all(lo <= d - w and hi >= d + w for (lo, hi), d, w in zip(root["box"], drawing, widths)):
+        raise pieces.Rejected("the root box of robots does not hold the claimed tolerance box")
+    leaves = []
+    if _walk(tree, nodes, 0, leaves) != len(tree):
+        raise pieces.Rejected("nodes left after the tree")
+    count = 0
+    for k, cover in zip(leaves, covers):
+        count += pieces.free_box_pieces(_balls(nodes[k]), c, h, cover, _exact(nodes[k]))
+    t = ", ".join(f"{f} +- {float(w)!r}" for f, w in zip(LENGTHS, widths) if w)
+    return (f"the box {pieces.vec(c)} +- {pieces.vec(h)} holds no singular configuration of any robot built within "
+            f"{t or 'no tolerance'} ({len(leaves)} boxes of robots, {count} leaves)"), count
+
+
+def _decimal(text):
+    if not isinstance(text, str):
+        raise TypeError(f"a length must be a decimal string, got {text!r}")
+    return Fraction(text)
+
+
+def _node(node):
+    """A box of robots: six centers and six half-widths >= 0 (floats), with its exact intervals."""
+    m, w = pieces.numbers(node["lengths"], 6), pieces.numbers(node["widths"], 6)
+    if any(x < 0 for x in w):
+        raise pieces.Rejected("a box of robots has a negative half-width")
+    return {"m": m, "w": w, "box": [(Fraction(a) - Fraction(b), Fraction(a) + Fraction(b)) for a, b in zip(m, w)]}
+
+
+def _walk(tree, nodes, at, leaves):
+    """Check the subtree at position `at` (depth-first: `S` a split, its two children follow; `C` a
+    leaf); collects the leaves' positions; returns the position after the subtree."""
+    if at >= len(tree):
+        raise pieces.Rejected("the tree of robots ends early")
+    if tree[at] == "C":
+        leaves.append(at)
+        return at + 1
+    if tree[at] != "S":
+        raise pieces.Rejected(f"unknown token {tree[at]!r} in the tree of robots")
+    first = at + 1
+    second = _walk(tree, nodes, first, leaves)
+    end = _walk(tree, nodes, second, leaves)
+    if not _covers(nodes[at]["box"], nodes[first]["box"], nodes[second]["box"]):
+        raise pieces.Rejected(f"the two halves of box of robots {at} do not cover it")
+    return end
+
+
+def _covers(parent, a, b):
+    """True when the boxes a and b cover `parent`: both hold it along every length but one, along which
+    their intervals overlap and reach both its ends (exactly)."""
+    apart = [i for i, (p, x, y) in enumerate(zip(parent, a, b)) if not (x[0] <= p[0] and x[1] >= p[1] and y[0] <= p[0] and y[1] >= p[1])]
+    if len(apart) > 1:
+        return False
+    if not apart:
+        return True
+    i = apart[0]
+    (p_lo, p_hi), low, high = parent[i], *sorted((a[i], b[i]))
+    return low[0] <= p_lo and high[1] >= p_hi and high[0] <= low[1]
+
+
+def _lengths_geometry(v):
+    """The kernels' geometry from six length balls (B3 by the law of cosines), checked valid."""
+    a2x, a3x, a3y, d1, d2, d3 = v
+    b3x = (d1 * d1 + d3 * d3 - d2 * d2) / (2 * d1)
+    b3y_sq = d3 * d3 - b3x * b3x
+    if not (a2x > 0 and d1 > 0 and b3y_sq > 0):
+        raise pieces.Rejected("a box of robots holds one that is not a valid manipulator")
+    return {"a2x": a2x, "a3x": a3x, "a3y": a3y, "d1": d1, "b3x": b3x, "b3y": b3y_sq.sqrt()}
+
+
+def _balls(node):
+    """The geometry over every robot of the node's box: each length the ball [m - w, m + w]."""
+    return _lengths_geometry([arb(m, w) for m, w in zip(node["m"], node["w"])])
+
+
+def _exact(node):
+    """The geometry of the node's center robot (its floats, exactly)."""
+    return _lengths_geometry([arb(m) for m in node["m"]])
