@@ -387,6 +387,8 @@ def tracking_benchmark():
 def tolerance_benchmark():
     from rprsym.distance.certificates import certify_box
     from rprsym.distance.exact import exact_distance
+    from rprsym.cubes.optimum import largest_cube
+    from rprsym.cubes.robust import robust_cube
     from rprsym.distance.robust import certify_robust, robust_distance
     from rprsym.model.tolerance import Tolerance
 
@@ -407,6 +409,19 @@ def tolerance_benchmark():
         out[f"robust_distance_{fraction:g}L_s"] = time.perf_counter() - t0
         out[f"robust_distance_{fraction:g}L_ratio"] = out[f"robust_distance_{fraction:g}L_s"] / exact
         out[f"robust_distance_{fraction:g}L_bounds"] = f"[{d.lower:.6f}, {d.upper:.6f}] ({d.status})"
+    # the largest cube over the default range: the drawing's branch and bound (its surface index warm)
+    # against the robust one (both robots' branch and bounds, the witness robot's index cold, and the
+    # robust distances at both best centers)
+    largest_cube(robot)
+    t0 = time.perf_counter()
+    o = largest_cube(robot)
+    out["largest_cube_s"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    b = robust_cube(robot, None, Tolerance.uniform(1e-4 * L), "global")
+    out["robust_largest_cube_1e-04L_s"] = time.perf_counter() - t0
+    out["robust_largest_cube_1e-04L_ratio"] = out["robust_largest_cube_1e-04L_s"] / out["largest_cube_s"]
+    out["largest_cube_bounds"] = f"[{o.lower_bound:.6f}, {o.upper_bound:.6f}] ({o.status})"
+    out["robust_largest_cube_1e-04L_bounds"] = f"[{b.lower_bound:.6f}, {b.upper_bound:.6f}] ({b.status})"
     return out
 
 

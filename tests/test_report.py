@@ -111,10 +111,15 @@ PROVED = {"certified", "refuted", "complete", "found", "impossible"}
 
 
 def proved_claims(data, path=""):
-    """Paths of every proved status in results.json (the showcase repeats one of the pairs; the
-    tolerance section's claims hold for a box of robots, which rprsym-proof/1 cannot name yet)."""
+    """Paths of every proved claim in results.json, one per proof file: each proved status (the
+    showcase repeats one of the pairs); a certified row of a margin curve proves two bounds of d_delta
+    (a robust free box and the witness robot's distance), and a covered tolerance > 0 one more box."""
     if isinstance(data, dict):
-        own = [path] if data.get("status") in PROVED and "showcase" not in path and not path.startswith("/tolerance") else []
+        own = [path] if data.get("status") in PROVED and "showcase" not in path else []
+        if "/curve/" in path and own:
+            own.append(path + " (upper)")
+        if path.startswith("/tolerance/") and path.count("/") == 2 and data.get("covered", [0])[0] > 0:
+            own.append(path + "/covered")
         return own + [p for k, v in data.items() for p in proved_claims(v, f"{path}/{k}")]
     if isinstance(data, list):
         return [p for i, v in enumerate(data) for p in proved_claims(v, f"{path}/{i}")]
@@ -130,7 +135,8 @@ def test_every_proved_claim_has_a_proof_file_the_checker_verifies(runs):
     for r in rows:
         assert (b / r["file"]).stat().st_size == r["bytes"]
     kinds = {r["kind"] for r in rows}
-    assert kinds >= {"distance", "free box", "largest cube", "singular point in box", "slice complete", "aspects", "motion"}, kinds
+    assert kinds >= {"distance", "free box", "largest cube", "singular point in box", "slice complete", "aspects", "motion",
+                     "robust free box"}, kinds
     largest = next(r for r in rows if r["kind"] == "largest cube")
     assert rprsym.check(b / largest["file"]).status == "verified"  # again, outside reproduce
     html = (b / "index.html").read_text()

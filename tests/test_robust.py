@@ -145,3 +145,15 @@ def test_the_geometry_file_tolerance_table(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 2 and "a2x <= 0" in err
     assert main(["distance", "20", "20", "20", "--geometry-tolerance", "0.02", "--proof", str(tmp_path / "p.json")]) == 2
+
+
+@pytest.mark.slow
+def test_a_robot_in_kilometres_with_its_tolerance_scaled_has_the_same_robust_distance(robust):
+    # every step is in units of L, so only rounding differs: the bounds agree to 1e-9 relative (a
+    # certificate's verdict at a tried cube size would have to flip at a float's rounding to differ more)
+    k = 1e3
+    big = robust_distance(Robot(scaled(M, k)), np.array(CENTER) * k, Tolerance.uniform(DELTA * k))
+    assert big.status == robust.status == "certified"
+    for a, b in ((big.lower, robust.lower), (big.upper, robust.upper), (big.first_order, robust.first_order)):
+        assert a / k == pytest.approx(b, rel=1e-9)
+    assert np.allclose(big.sensitivity, robust.sensitivity, rtol=0, atol=1e-9)

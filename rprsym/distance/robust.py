@@ -72,7 +72,7 @@ class RobustDistance:
     governs the prediction (its geometry_gradient); first_order : the predicted d - d_delta (see
     `first_order`; None when no contact has a gradient);
     status : "certified" (both bounds proved) or "undecided"; certificate : the lower bound's
-    RobustCertificate."""
+    RobustCertificate; lower_proof, upper_proof : with robust_distance(proof=True), the bounds' proofs."""
 
     center: tuple
     lower: float
@@ -83,6 +83,8 @@ class RobustDistance:
     first_order: float
     status: str
     certificate: object
+    lower_proof: dict = dataclasses.field(default=None, repr=False, compare=False, metadata={"plain": False})
+    upper_proof: dict = dataclasses.field(default=None, repr=False, compare=False, metadata={"plain": False})
 
 
 def check_tolerance(robot, tolerance):
@@ -190,19 +192,21 @@ def first_order(robot, center, tolerance):
     return float(d0 - min(lowest)), signs, k.geometry_gradient
 
 
-def robust_distance(robot, center, tolerance, max_splits=1, max_subboxes=SEARCH_BUDGET):
-    """The distance d_delta(center) for every built robot, bounded (see the module docstring)."""
+def robust_distance(robot, center, tolerance, max_splits=1, max_subboxes=SEARCH_BUDGET, proof=False):
+    """The distance d_delta(center) for every built robot, bounded (see the module docstring).  With
+    `proof`, RobustDistance.lower_proof is the "robust free box" proof of the cube center +- lower and
+    upper_proof the "distance" proof of the witness robot's distance (its geometry is that robot)."""
     robot = Robot.of(robot)
     t = check_tolerance(robot, tolerance)
     c = np.asarray(center, dtype=float)
-    d0 = exact_distance(robot, c)
+    d0 = exact_distance(robot, c, proof=proof)
     first, signs, sensitivity = first_order(robot, c, t)
     candidates = [(d0, robot.manipulator)]
     if signs is not None:
         worst = t.shifted(robot.manipulator, dict(zip(LENGTH_FIELDS, signs)))
-        candidates.append((exact_distance(Robot(worst), c), worst))
-    proved = [(d.upper, m) for d, m in candidates if d.status == "certified"]
-    upper, witness = min(proved, key=lambda x: x[0]) if proved else (None, None)
+        candidates.append((exact_distance(Robot(worst), c, proof=proof), worst))
+    proved = [(d.upper, m, d.proof) for d, m in candidates if d.status == "certified"]
+    upper, witness, upper_proof = min(proved, key=lambda x: x[0]) if proved else (None, None, None)
     gap = CERTIFY_GAP * robot.length_scale
     step = max(d0.distance - candidates[-1][0].distance, first or 0.0, gap)
     top = (upper if upper is not None else d0.distance) - gap
@@ -211,31 +215,35 @@ def robust_distance(robot, center, tolerance, max_splits=1, max_subboxes=SEARCH_
         h = top - step * (2**k - 1)
         if h <= 0 or np.any(c - h <= 0):
             break
-        attempt = certify_robust(robot, c, [h] * 3, t, max_splits=max_splits, max_subboxes=max_subboxes, refute=False)
+        attempt = certify_robust(robot, c, [h] * 3, t, max_splits=max_splits, max_subboxes=max_subboxes, refute=False, proof=proof)
         if attempt.status == "certified":
             lower, cert = h, attempt
             break
         failed = h
     for _ in range(BISECT if lower > 0 and failed is not None else 0):  # then halve the interval between
         h = 0.5 * (lower + failed)
-        attempt = certify_robust(robot, c, [h] * 3, t, max_splits=max_splits, max_subboxes=max_subboxes, refute=False)
+        attempt = certify_robust(robot, c, [h] * 3, t, max_splits=max_splits, max_subboxes=max_subboxes, refute=False, proof=proof)
         if attempt.status == "certified":
             lower, cert = h, attempt
         else:
             failed = h
     lower = float(down(lower)) if lower > 0 else 0.0
     status = "certified" if upper is not None and lower > 0 else "undecided"
-    return RobustDistance(tuple(map(float, c)), lower, upper, d0, witness, sensitivity, first, status, cert)
+    return RobustDistance(tuple(map(float, c)), lower, upper, d0, witness, sensitivity, first, status, cert,
+                          cert.proof if cert is not None else None, upper_proof)
 
 
-def margin_curve(robot, center, deltas):
+def margin_curve(robot, center, deltas, proofs=None):
     """The margin a tolerance needs, s(delta) = d(c) - d_delta(c), for every length +- delta (length
     unit, each of `deltas`): rows {delta, lower, upper, first_order, status}; lower = d's proved lower
     bound minus d_delta's proved upper bound, upper = d's proved upper bound minus d_delta's proved lower
-    bound, each rounded outwards (None where not proved)."""
+    bound, each rounded outwards (None where not proved).  With a list `proofs`, the proofs of each
+    row's bounds of d_delta are appended to it as (row index, "lower" or "upper", proof)."""
     rows = []
-    for delta in deltas:
-        r = robust_distance(robot, center, Tolerance.uniform(delta))
+    for k, delta in enumerate(deltas):
+        r = robust_distance(robot, center, Tolerance.uniform(delta), proof=proofs is not None)
+        if proofs is not None:
+            proofs += [(k, side, proof) for side, proof in (("lower", r.lower_proof), ("upper", r.upper_proof)) if proof is not None]
         n = r.nominal
         low = float(down(n.lower - r.upper)) if n.status == "certified" and r.upper is not None else None
         high = float(up(n.upper - r.lower)) if n.status == "certified" and r.status == "certified" else None
@@ -244,26 +252,33 @@ def margin_curve(robot, center, deltas):
     return rows
 
 
-def covered_tolerance(robot, center, half_width, high, steps=COVER_STEPS):
+def covered_tolerance(robot, center, half_width, high, steps=COVER_STEPS, proofs=None):
     """The largest uniform tolerance (every length +- delta, delta in [0, high]) for which the cube
     center +- half_width is proved free for every built robot, by bisection: (lower, upper) with the cube
     certified at +- lower (0 if not even the drawing's) and not certified at +- upper (refuted or
-    undecided there; None when `high` itself is certified)."""
+    undecided there; None when `high` itself is certified).  With a list `proofs`, the "robust free box"
+    proof at +- lower is appended to it (when lower > 0)."""
     robot = Robot.of(robot)
     lo, hi = 0.0, float(high)
+    found = {}
+
     def free(delta):
         cert = certify_robust(robot, center, [half_width] * 3, check_tolerance(robot, delta), max_splits=1, max_subboxes=SEARCH_BUDGET,
-                              refute=False)
+                              refute=False, proof=proofs is not None)
+        found[delta] = cert.proof
         return cert.status == "certified"
 
     if not free(0.0):
         return 0.0, 0.0
     if free(hi):
-        return hi, None
-    for _ in range(steps):
-        mid = 0.5 * (lo + hi)
-        if free(mid):
-            lo = mid
-        else:
-            hi = mid
+        lo, hi = hi, None
+    else:
+        for _ in range(steps):
+            mid = 0.5 * (lo + hi)
+            if free(mid):
+                lo = mid
+            else:
+                hi = mid
+    if proofs is not None and lo > 0:
+        proofs.append(found[lo])
     return lo, hi

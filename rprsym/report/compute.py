@@ -143,12 +143,15 @@ def optimum_task(robot, start, bounds, margin, tolerance):
 def tolerance_task(robot, center, half_width, margin, deltas, steps):
     """What the margin s protects at a cube's center (rprsym.distance.robust): the margin curve s(delta)
     for every length +- delta of `deltas`, and the largest such delta (up to the largest of them) for
-    which the cube of `half_width` (d - s) is proved free for every built robot."""
+    which the cube of `half_width` (d - s) is proved free for every built robot.  Returns (the summary
+    for results.json, the proofs: {"curve": [(row, "lower" or "upper", proof)], "covered": [proof]})."""
     from ..distance import robust
 
-    covered = robust.covered_tolerance(robot, center, half_width, max(deltas), steps)
-    return {"center": list(map(float, center)), "half_width": float(half_width), "margin": float(margin),
-            "curve": robust.margin_curve(robot, center, deltas), "covered": list(covered)}
+    covering, bounds = [], []
+    covered = robust.covered_tolerance(robot, center, half_width, max(deltas), steps, proofs=covering)
+    summary = {"center": list(map(float, center)), "half_width": float(half_width), "margin": float(margin),
+               "curve": robust.margin_curve(robot, center, deltas, proofs=bounds), "covered": list(covered)}
+    return summary, {"curve": bounds, "covered": covering}
 
 
 def landscape_task(robot, center, direction, bounds, samples):

@@ -55,7 +55,7 @@ def specs(p):
 
 
 def _margin(raw, names, margin):
-    curves = {n: raw[("tolerance", n)]["curve"] for n in names if raw[("tolerance", n)] is not None}
+    curves = {n: raw[("tolerance", n)][0]["curve"] for n in names if raw[("tolerance", n)] is not None}
     return joint_space.margin_figure(curves, margin) if curves else None
 
 

@@ -52,6 +52,19 @@ def _example(p, raw, e):
     return out
 
 
+def _tolerance(name, summary, proofs):
+    """The tolerance section's proofs: each margin-curve row's bounds of d_delta, the covered tolerance."""
+    out = []
+    for k, side, proof in proofs["curve"]:
+        delta = summary["curve"][k]["delta"]
+        what = (f"d_delta >= its lower bound at +-{delta:g} (free for every built robot)" if side == "lower" else
+                f"d_delta <= its upper bound at +-{delta:g} (the witness robot's distance)")
+        out.append((f"{name}-tolerance-{k + 1}-{side}", what, proof))
+    for proof in proofs["covered"]:
+        out.append((f"{name}-tolerance-covered", f"the cube d - s free for every robot built within +-{summary['covered'][0]:g}", proof))
+    return out
+
+
 def candidates(p, raw):
     """(name, what, proof or None) of every proved claim of the raw results, in report order."""
     out = _safe_box("optimum", raw[("optimum",)])
@@ -59,6 +72,8 @@ def candidates(p, raw):
         out += _example(p, raw, e)
         if raw.get(("box", e.name)) is not None:
             out += _safe_box(f"{e.name}-box", raw[("box", e.name)])
+        if raw.get(("tolerance", e.name)) is not None:
+            out += _tolerance(e.name, *raw[("tolerance", e.name)])
     s = raw[("slice",)][0]
     if s.status == "complete":
         out.append(("slice", f"the slice rho1 = {s.rho1:g} is complete", slice_proof(p.robot, s)))

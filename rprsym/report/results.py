@@ -124,7 +124,7 @@ def collect(p, raw, tex_engine):
         "workspace": {e.name: _workspace(raw[("workspace", e.name)]) for e in p.examples},
         "boxes": {e.name: _box(raw[("box", e.name)]) for e in p.examples},
         "landscape": {e.name: _landscape(raw[("landscape", e.name)]) for e in p.examples},
-        "tolerance": {e.name: raw[("tolerance", e.name)] for e in p.examples},
+        "tolerance": {e.name: raw[("tolerance", e.name)][0] if raw.get(("tolerance", e.name)) is not None else None for e in p.examples},
         "optimum": _optimum(raw[("optimum",)]),
         "motion": _motion(raw[("motion",)], p.detail.motion_levels),
         "versions": {**versions(), "tex": tex_engine},
