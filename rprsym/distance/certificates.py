@@ -143,13 +143,15 @@ class _Problem:
         for k, i in ((0, 1), (1, 2)):
             b = r[:, k]
             out |= _certain(b, lambda v, lo=self.lo_sq[i]: v < lo) | _certain(b, lambda v, hi=self.hi_sq[i]: v > hi)
-        if self.geometry_offsets is not None:
-            offsets = [X[j] - _points(mids[j]) for j in range(3)]
-            dz, dg = self.k.slice_leg_lengths_jacobian(*X), self.k.slice_leg_lengths_geometry_jacobian(*X)
-            drawing = self.exact.slice_leg_lengths(*[_points(m) for m in mids])
+        rest = np.flatnonzero(~out)  # the form only where the naive enclosure did not prune: the same union, cheaper
+        if self.geometry_offsets is not None and len(rest):
+            Xr, mr = [x[rest] for x in X], [m[rest] for m in mids]
+            offsets = [Xr[j] - _points(mr[j]) for j in range(3)]
+            dz, dg = self.k.slice_leg_lengths_jacobian(*Xr), self.k.slice_leg_lengths_geometry_jacobian(*Xr)
+            drawing = self.exact.slice_leg_lengths(*[_points(m) for m in mr])
             for k, i in ((0, 1), (1, 2)):
                 b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3)) + sum(dg[:, k, j] * self.geometry_offsets[j] for j in range(6))
-                out |= _certain(b, lambda v, lo=arb(float(self.lo[i])): v < lo) | _certain(b, lambda v, hi=arb(float(self.hi[i])): v > hi)
+                out[rest] |= _certain(b, lambda v, lo=arb(float(self.lo[i])): v < lo) | _certain(b, lambda v, hi=arb(float(self.hi[i])): v > hi)
         return out
 
     def legs_inside(self, X):
@@ -167,14 +169,15 @@ class _Problem:
         at_mid = self.k.slice_function(*[_points(m) for m in mids])
         offsets = [X[j] - _points(mids[j]) for j in range(3)]  # holds x - m for every x of the sub-box
         mv = at_mid + sum(grad[:, j] * offsets[j] for j in range(3))
-        forms = [naive, mv]
-        if self.geometry_offsets is not None:  # every built robot: the mean-value form in the geometry too
-            dg = self.k.slice_function_geometry_gradient(*X)
-            drawing = self.exact.slice_function(*[_points(m) for m in mids])
-            forms.append(drawing + sum(grad[:, j] * offsets[j] for j in range(3)) + sum(dg[:, j] * self.geometry_offsets[j] for j in range(6)))
         free = np.zeros(len(naive), dtype=bool)
-        for s in forms:
+        for s in (naive, mv):
             free |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
+        rest = np.flatnonzero(~free)
+        if self.geometry_offsets is not None and len(rest):  # every built robot: the mean-value form in the geometry too
+            dg = self.k.slice_function_geometry_gradient(*[x[rest] for x in X])
+            drawing = self.exact.slice_function(*[_points(m[rest]) for m in mids])
+            s = drawing + sum(grad[rest, j] * offsets[j][rest] for j in range(3)) + sum(dg[:, j] * self.geometry_offsets[j] for j in range(6))
+            free[rest] |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
         # Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j.
         J = np.abs(self.float_k.slice_leg_lengths_jacobian(*mids)).sum(axis=1)
         J[:, 0] += 1.0

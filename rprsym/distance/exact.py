@@ -83,6 +83,20 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
     return record(robot, c, w, *best, "exact", status, bounds, evidence)
 
 
+def upper_bound(robot, center, config, proof=False):
+    """A proved upper bound of the distance d(center) (unit weights) from one candidate singular
+    configuration (rho1, theta1, alpha), without the surface index: its joint vector's distance when
+    rprsym.distance.index.witness_upper verifies a singular point there, else inf.  With `proof`, also
+    the rprsym-proof/1 "distance" proof of 0 <= d <= upper (the witness's segment only), else None.
+    Returns (upper, proof)."""
+    robot = Robot.of(robot)
+    c, w = check_center(center, robot), np.ones(3)
+    upper = float(index.witness_upper(robot, [config], [c], w)[0])
+    if not np.isfinite(upper):
+        return upper, None
+    return upper, _proof(robot, c, w, (0.0, upper), None, np.asarray(config, dtype=float)) if proof else None
+
+
 def _proof(robot, c, w, bounds, free, config):
     """The rprsym-proof/1 object of a certified distance: lower from the free box (none when lower
     is 0), upper from the segment across the witness where S changes sign."""

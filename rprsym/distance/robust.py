@@ -17,7 +17,8 @@ singularity surface of any built robot is bounded:
   distance moves with the lengths as the envelope theorem says (its KKT multipliers times dS/dg), the
   contact that the tolerance box can bring nearest is taken and every length moved against its
   gradient --
-  whose certified distance is an upper bound (that robot is built, d_delta <= its d); lower bound
+  whose distance is an upper bound (that robot is built, d_delta <= its d), proved by a verified singular
+  point: the drawing's contacts followed to it, the nearest (no surface index for that robot); lower bound
   from the largest cube c +- h certified robustly, h = that upper bound minus 0, 1, 3, 7, ... times
   the predicted margin, then BISECT halvings between the last failure and the first success (a search
   schedule: what is claimed is the cube certified).  The first-order prediction of the margin,
@@ -35,12 +36,15 @@ from ..proofs import format as proof_format
 from ..model.robot import Robot
 from ..model.tolerance import Tolerance
 from .certificates import check_box, certify_box
-from .contacts import nearby_contacts
-from .exact import CERTIFY_GAP, exact_distance
+from .contacts import local_contact, nearby_contacts
+from .exact import CERTIFY_GAP, exact_distance, upper_bound
 
 MAX_SPLITS = 2  # halvings of the tolerance box (up to 4 boxes) before a certificate is undecided
 SPLIT_BUDGET = 100_000  # sub-boxes of the joint cover per box of the tolerance
-SEARCH_BUDGET = 30_000  # the same, and one halving, for the certificates of a search (robust_distance, covered_tolerance)
+SEARCH_BUDGET = 30_000  # the same for the certificates of a search (robust_distance, covered_tolerance)
+# ... which do not halve the tolerance box: near the limit of the enclosures the halves fail where the whole
+# box does (the report's margin curves and covered tolerances: the same bounds with one halving, in 1.3x the time)
+SEARCH_SPLITS = 0
 LOWER_STEPS = 8  # cube sizes tried for the robust lower bound, then
 COVER_STEPS = 6  # bisections of the tolerance a cube is proved to tolerate
 BISECT = 3  # halvings of the interval between the largest certified and the smallest failed size
@@ -122,8 +126,8 @@ def _refute_at_corners(robot, c, h, m, t, budget, proof=False):
 
 def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS, max_subboxes=SPLIT_BUDGET, refute=True, proof=False):
     """Certify, refute or leave undecided that the joint box is free for every built robot (see the
-    module); refute=False skips the search of the corner robots (a search that only needs "certified"
-    or not: the bounds of robust_distance, covered_tolerance).  With `proof`, a certified result
+    module); refute=False skips the drawing's certificate and the search of the corner robots (a search
+    that only needs "certified" or not: the bounds of robust_distance, covered_tolerance).  With `proof`, a certified result
     carries the rprsym-proof/1 object of kind "robust free box" (RobustCertificate.proof): the tree of
     halved tolerance boxes in depth-first order, each leaf with its cover; a refuted one the witness
     robot's "singular point in box" proof."""
@@ -131,12 +135,15 @@ def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS,
     c, h = check_box(robot, center, half_widths)
     t = check_tolerance(robot, tolerance)
     m = robot.manipulator
-    nominal = certify_box(robot, c, h, max_subboxes=max_subboxes, proof=proof)
-    if nominal.status == "refuted":
-        return RobustCertificate("refuted", 0, nominal.subboxes, m, nominal.witness, nominal.witness_pose, proof=nominal.proof)
-    if t.exact and not proof:
-        return RobustCertificate(nominal.status, 1, nominal.subboxes, reason="" if nominal.status == "certified" else "budget")
-    stack, done, examined = [(m, t, 0)], 0, nominal.subboxes
+    examined = 0
+    if refute or (t.exact and not proof):  # the drawing first: its refutation is a built robot's (a search skips it)
+        nominal = certify_box(robot, c, h, max_subboxes=max_subboxes, proof=proof)
+        if nominal.status == "refuted":
+            return RobustCertificate("refuted", 0, nominal.subboxes, m, nominal.witness, nominal.witness_pose, proof=nominal.proof)
+        if t.exact and not proof:
+            return RobustCertificate(nominal.status, 1, nominal.subboxes, reason="" if nominal.status == "certified" else "budget")
+        examined = nominal.subboxes
+    stack, done = [(m, t, 0)], 0
     tree, nodes, covers = [], [], []  # the proof's tree of tolerance boxes, depth-first
     while stack:
         bm, bt, depth = stack.pop()
@@ -192,7 +199,7 @@ def first_order(robot, center, tolerance):
     return float(d0 - min(lowest)), signs, k.geometry_gradient
 
 
-def robust_distance(robot, center, tolerance, max_splits=1, max_subboxes=SEARCH_BUDGET, proof=False):
+def robust_distance(robot, center, tolerance, max_splits=SEARCH_SPLITS, max_subboxes=SEARCH_BUDGET, proof=False):
     """The distance d_delta(center) for every built robot, bounded (see the module docstring).  With
     `proof`, RobustDistance.lower_proof is the "robust free box" proof of the cube center +- lower and
     upper_proof the "distance" proof of the witness robot's distance (its geometry is that robot)."""
@@ -201,14 +208,16 @@ def robust_distance(robot, center, tolerance, max_splits=1, max_subboxes=SEARCH_
     c = np.asarray(center, dtype=float)
     d0 = exact_distance(robot, c, proof=proof)
     first, signs, sensitivity = first_order(robot, c, t)
-    candidates = [(d0, robot.manipulator)]
+    proved = [(d0.upper, robot.manipulator, d0.proof)] if d0.status == "certified" else []
+    moved = d0.distance
     if signs is not None:
         worst = t.shifted(robot.manipulator, dict(zip(LENGTH_FIELDS, signs)))
-        candidates.append((exact_distance(Robot(worst), c, proof=proof), worst))
-    proved = [(d.upper, m, d.proof) for d, m in candidates if d.status == "certified"]
+        w_upper, w_proof, moved = _witness_upper(Robot(worst), c, nearby_contacts(robot, c), proof)
+        if np.isfinite(w_upper):
+            proved.append((w_upper, worst, w_proof))
     upper, witness, upper_proof = min(proved, key=lambda x: x[0]) if proved else (None, None, None)
     gap = CERTIFY_GAP * robot.length_scale
-    step = max(d0.distance - candidates[-1][0].distance, first or 0.0, gap)
+    step = max(d0.distance - moved, first or 0.0, gap)
     top = (upper if upper is not None else d0.distance) - gap
     lower, cert, failed = 0.0, None, None
     for k in range(LOWER_STEPS):  # down from the witness's distance: steps of the predicted margin, doubling
@@ -231,6 +240,15 @@ def robust_distance(robot, center, tolerance, max_splits=1, max_subboxes=SEARCH_
     status = "certified" if upper is not None and lower > 0 else "undecided"
     return RobustDistance(tuple(map(float, c)), lower, upper, d0, witness, sensitivity, first, status, cert,
                           cert.proof if cert is not None else None, upper_proof)
+
+
+def _witness_upper(witness, c, contacts, proof):
+    """The witness robot's proved upper bound at c without its surface index: the drawing's contacts
+    followed to it (`local_contact`), the nearest one's singular point verified.  Returns (upper or inf,
+    its proof or None, that contact's float distance)."""
+    followed = min((local_contact(witness, c, k.config) for k in contacts), key=lambda k: k.distance)
+    upper, proof = upper_bound(witness, c, followed.config, proof=proof)
+    return upper, proof, followed.distance
 
 
 def margin_curve(robot, center, deltas, proofs=None):
@@ -263,7 +281,7 @@ def covered_tolerance(robot, center, half_width, high, steps=COVER_STEPS, proofs
     found = {}
 
     def free(delta):
-        cert = certify_robust(robot, center, [half_width] * 3, check_tolerance(robot, delta), max_splits=1, max_subboxes=SEARCH_BUDGET,
+        cert = certify_robust(robot, center, [half_width] * 3, check_tolerance(robot, delta), max_splits=SEARCH_SPLITS, max_subboxes=SEARCH_BUDGET,
                               refute=False, proof=proofs is not None)
         found[delta] = cert.proof
         return cert.status == "certified"

@@ -229,7 +229,7 @@ def _tolerance(results):
             "is what a cube can use. The margin the tolerance needs is $s(\\delta) = d(c) - d_\\delta(c)$. Its bounds below are "
             "proved: $d_\\delta \\le$ the certified distance of a built witness robot (the first-order worst corner of the box), "
             "$d_\\delta \\ge$ the largest cube certified free for every built robot at once (ball arithmetic over the whole "
-            "tolerance box, halved where needed). The first-order prediction is the envelope theorem's: each contact's distance "
+            "tolerance box). The first-order prediction is the envelope theorem's: each contact's distance "
             "moves with the lengths by its KKT multipliers times $\\partial S/\\partial g$ (Eq.~(R8)), so "
             "over the box it drops by $\\sum_i |\\partial t/\\partial g_i|\\,\\delta$; the prediction is the largest drop of the "
             "nearest contacts, and its corner is the witness robot. "
