@@ -66,7 +66,7 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
     t = time.perf_counter()
     raw[("surface",)][0].save_mesh(out / "surface.ply")
     engine = render.tex_engine()
-    proof_rows, check_seconds = proofs.write(p, raw, out / proofs.FOLDER)
+    proof_rows, check_seconds = proofs.write(p, raw, out / proofs.FOLDER, workers)
     res = {**results.collect(p, raw, engine), "figures": sorted(drawer.names), "proofs": proof_rows}
     title = document.title(res)
     blocks = document.blocks(res)

@@ -2,14 +2,14 @@
 
 `reproduce` computes with proof=True; here each proved result (a distance, a free or refuted box, a
 largest cube, a complete slice, a mode change found or impossible) becomes proofs/<name>.json.gz (rprsym-proof/1), and
-the independent checker (rprsym.proofs.checker) verifies each file as written.  results.json lists
+the independent checker (rprsym.proofs.checker) verifies each file once all are written, on a pool.  results.json lists
 them (file, kind, claim, bytes, verdict, pieces: the same bytes every run); the check times go to
 timings.json.
 """
 
 import time
 
-from ..core import output
+from ..core import output, threads
 from ..cubes import examples
 from ..motion.evidence import mode_change_proof
 from ..proofs import checker
@@ -85,20 +85,29 @@ def candidates(p, raw):
     return out
 
 
-def write(p, raw, folder):
-    """Write and check every proof: (rows for results.json, {file: check seconds}).  A proved claim
-    without its proof file is listed with verdict "missing" (it would be a bug)."""
+def write(p, raw, folder, workers=None):
+    """Write every proof, then check each file on a pool of `workers` processes (default the CPU
+    count; the checks are independent): (rows for results.json, {file: check seconds}).  A proved
+    claim without its proof file is listed with verdict "missing" (it would be a bug)."""
     folder = output.directory(folder, "proof folder")
     folder.mkdir(parents=True, exist_ok=True)
+    written = [(name, what, proof and proof_format.write(folder / f"{name}.json.gz", proof)) for name, what, proof in candidates(p, raw)]
+    paths = [path for _, _, path in written if path]
+    with threads.pool(min(threads.count(workers), max(len(paths), 1))) as pool:
+        checked = dict(zip(paths, pool.map(_check, paths)))
     rows, seconds = [], {}
-    for name, what, proof in candidates(p, raw):
-        if proof is None:
+    for name, what, path in written:
+        if not path:
             rows.append({"file": None, "name": name, "what": what, "kind": None, "bytes": 0, "verdict": "missing", "claim": "", "pieces": 0})
             continue
-        path = proof_format.write(folder / f"{name}.json.gz", proof)
-        start = time.perf_counter()
-        v = checker.check(path)
-        seconds[f"{FOLDER}/{path.name}"] = time.perf_counter() - start
+        v, seconds[f"{FOLDER}/{path.name}"] = checked[path]
         rows.append({"file": f"{FOLDER}/{path.name}", "name": name, "what": what, "kind": v.kind, "bytes": path.stat().st_size,
                      "verdict": v.status, "claim": v.claim if v.status == "verified" else v.reason, "pieces": v.pieces})
     return rows, seconds
+
+
+def _check(path):
+    """(the checker's Verdict on the file, its wall-clock seconds) -- run in a worker."""
+    start = time.perf_counter()
+    v = checker.check(path)
+    return v, time.perf_counter() - start
