@@ -129,6 +129,9 @@ def dk_benchmark(n=100_000, n_baseline=2_000):
             t[np.abs(t.imag) < 1e-9 * (1 + abs(t))].real
 
     t_base = best_of(baseline, repeat=3) * n / n_baseline
+    # how the cost grows with the batch: joint vectors per second at each size, one thread and all
+    growth = {f"per_s_batch_{k}": k / best_of(lambda k=k: direct_kinematics_batch(m, rho[:k], threads=1), repeat=3)
+              for k in (10, 100, 1_000, 10_000, n)}
     return {
         "joint_vectors": n,
         "batch_s": t_batch,
@@ -136,6 +139,7 @@ def dk_benchmark(n=100_000, n_baseline=2_000):
         "joint_vectors_per_s_one_thread": n / t_serial,
         "numpy_roots_loop_per_s": n / t_base,
         "speedup_over_numpy_roots": t_base / t_batch,
+        **growth,
     }
 
 
