@@ -227,7 +227,7 @@ def _tolerance(results):
             "differs from its drawing: with every length ($a_{2x}, a_{3x}, a_{3y}, d_1, d_2, d_3$) made within $\\pm\\delta$, every "
             "robot of that box is a built robot, and $d_\\delta(c)$, the distance from $c$ to the singularity surface of any of them, "
             "is what a cube can use. The margin the tolerance needs is $s(\\delta) = d(c) - d_\\delta(c)$. Its bounds below are "
-            "proved: $d_\\delta \\le$ the certified distance of a built witness robot (the first-order worst corner of the box), "
+            "proved: $d_\\delta \\le$ the distance to a verified singular point of a built witness robot (the first-order worst corner of the box), "
             "$d_\\delta \\ge$ the largest cube certified free for every built robot at once (ball arithmetic over the whole "
             "tolerance box). The first-order prediction is the envelope theorem's: each contact's distance "
             "moves with the lengths by its KKT multipliers times $\\partial S/\\partial g$ (Eq.~(R8)), so "
