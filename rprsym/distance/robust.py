@@ -32,9 +32,9 @@ import numpy as np
 
 from ..core.bounds import down, up
 from ..model.geometry import LENGTH_FIELDS, Manipulator
-from ..proofs import format as proof_format
 from ..model.robot import Robot
 from ..model.tolerance import Tolerance
+from ..proofs import format as proof_format
 from .certificates import check_box, certify_box
 from .contacts import local_contact, nearby_contacts
 from .exact import CERTIFY_GAP, exact_distance, upper_bound
@@ -71,7 +71,8 @@ class RobustCertificate:
 @dataclasses.dataclass(frozen=True)
 class RobustDistance:
     """d_delta(c) bounded: lower (the robustly certified cube's half-width, weights 1) <= d_delta <= upper
-    (the witness robot's certified distance); nominal : the drawing's Distance; witness_robot : the
+    (the distance to a verified singular point of a built robot: the drawing's certified distance or the
+    witness robot's followed contact, whichever is smaller); nominal : the drawing's Distance; witness_robot : the
     Manipulator of the upper bound; sensitivity : dd/d(a2x, a3x, a3y, d1, d2, d3) of the contact that
     governs the prediction (its geometry_gradient); first_order : the predicted d - d_delta (see
     `first_order`; None when no contact has a gradient);
