@@ -144,7 +144,7 @@ def _box_robust(args, robot, start, bounds, options, tolerance):
     rows = [("status", f"{b.status} for every built robot" + (f" ({b.reason})" if b.reason else "")),
             ("tolerances", ", ".join(f"{k} +-{v:g}" for k, v in tolerance.widths.items() if v)),
             ("optimized center", vector(b.center, 6)), ("nominal distance d", d.nominal.distance),
-            ("proved bounds of d_delta [lower, upper]", f"[{d.lower:.9g}, {d.upper if d.upper is not None else '-'}]"),
+            ("proved bounds of d_delta [lower, upper]", f"[{d.lower:.9g}, {'-' if d.upper is None else format(d.upper, '.9g')}]"),
             ("first-order prediction of d - d_delta", f"{d.first_order:.6g}" if d.first_order is not None else "-")]
     if b.upper_bound is not None:
         rows += [("largest cube for every built robot", f"in [{b.lower_bound:.6f}, {b.upper_bound:.6f}], gap {b.gap:.6f}"),
