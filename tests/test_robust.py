@@ -157,3 +157,16 @@ def test_a_robot_in_kilometres_with_its_tolerance_scaled_has_the_same_robust_dis
     for a, b in ((big.lower, robust.lower), (big.upper, robust.upper), (big.first_order, robust.first_order)):
         assert a / k == pytest.approx(b, rel=1e-9)
     assert np.allclose(big.sensitivity, robust.sensitivity, rtol=0, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_the_robust_distance_does_not_depend_on_the_thread_count(robust):
+    # SLSQP's and lstsq's BLAS calls round differently on 1 and 2 threads (measured: 1e-13 relative);
+    # every bound is still proved, and they agree far within the bisection's resolution
+    from rprsym.core import threads
+
+    with threads.single():
+        one = robust_distance(Robot(M), CENTER, Tolerance.uniform(DELTA))
+    assert one.status == robust.status == "certified" and one.witness_robot == robust.witness_robot
+    for a, b in ((one.lower, robust.lower), (one.upper, robust.upper), (one.first_order, robust.first_order)):
+        assert a == pytest.approx(b, rel=1e-9)

@@ -11,7 +11,7 @@ from ..distance.certificates import certify_box
 from ..distance.exact import distance, exact_distance
 from ..proofs import format as proof_format
 from .proofs import written
-from .tables import emit, robot_of, table, tolerance_of, vector
+from .tables import emit, lengths_text, robot_of, table, tolerance_of, tolerance_text, vector
 
 
 def cmd_distance(args):
@@ -124,9 +124,9 @@ def _certify_robust(args, robot, tolerance):
     c = robust.certify_robust(robot, [args.rho1, args.rho2, args.rho3], args.half_widths, tolerance, max_subboxes=args.max_subboxes,
                               proof=args.proof is not None)
     w = c.witness_robot
-    rows = [("status", f"{c.status} for every built robot (tolerances {', '.join(f'{k} +-{v:g}' for k, v in tolerance.widths.items() if v)})"),
+    rows = [("status", f"{c.status} for every built robot (tolerances {tolerance_text(tolerance)})"),
             ("tolerance boxes", c.tolerance_boxes), ("sub-boxes examined", c.subboxes),
-            ("witness robot", "-" if w is None else ", ".join(f"{k}={getattr(w, k)!r}" for k in ("a2x", "a3x", "a3y", "d1", "d2", "d3"))),
+            ("witness robot", "-" if w is None else lengths_text(w)),
             ("witness (rho)", vector(c.witness) if c.witness else "-")] + ([("reason", c.reason)] if c.reason else [])
     rows += written(args, c.proof, c.status)
     emit(args, {**plain(c), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
@@ -142,7 +142,7 @@ def _box_robust(args, robot, start, bounds, options, tolerance):
     b = robust_cubes.robust_cube(robot, start, tolerance, args.optimizer, margin=args.margin, bounds=bounds, gap=gap, **options)
     d = b.distance
     rows = [("status", f"{b.status} for every built robot" + (f" ({b.reason})" if b.reason else "")),
-            ("tolerances", ", ".join(f"{k} +-{v:g}" for k, v in tolerance.widths.items() if v)),
+            ("tolerances", tolerance_text(tolerance)),
             ("optimized center", vector(b.center, 6)), ("nominal distance d", d.nominal.distance),
             ("proved bounds of d_delta [lower, upper]", f"[{d.lower:.9g}, {'-' if d.upper is None else format(d.upper, '.9g')}]"),
             ("first-order prediction of d - d_delta", f"{d.first_order:.6g}" if d.first_order is not None else "-")]
@@ -166,8 +166,7 @@ def _distance_robust(args, robot, tolerance):
              f"lower {d.lower:.12g}, upper {d.upper if d.upper is not None else '-'}"),
             ("margin d - d_delta", f"[{n.lower - d.upper:.6g}, {n.upper - d.lower:.6g}]" if d.status == "certified" and n.status == "certified" else "-"),
             ("first-order prediction", f"{d.first_order:.6g}" if d.first_order is not None else "-"),
-            ("witness robot", ", ".join(f"{k}={getattr(d.witness_robot, k)!r}" for k in ("a2x", "a3x", "a3y", "d1", "d2", "d3"))
-             if d.witness_robot is not None else "-"), ("status", d.status)]
+            ("witness robot", lengths_text(d.witness_robot) if d.witness_robot is not None else "-"), ("status", d.status)]
     emit(args, plain(d), table(["quantity", "value"], rows))
     return 0
 

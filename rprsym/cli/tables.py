@@ -3,7 +3,7 @@
 import json
 import sys
 
-from ..model.geometry import Manipulator
+from ..model.geometry import LENGTH_FIELDS, Manipulator
 from ..model.robot import Robot
 from ..model.tolerance import Tolerance
 
@@ -46,6 +46,16 @@ def tolerance_of(args, robot):
     else:
         t = None
     return None if t is None or t.exact else t.check(robot.manipulator)
+
+
+def lengths_text(manipulator):
+    """A robot's six lengths as text: "a2x=15.91, a3x=0.0, ..." (each the float's repr)."""
+    return ", ".join(f"{k}={getattr(manipulator, k)!r}" for k in LENGTH_FIELDS)
+
+
+def tolerance_text(tolerance):
+    """The lengths a Tolerance moves, as text: "a2x +-0.02, d1 +-0.01"."""
+    return ", ".join(f"{k} +-{v:g}" for k, v in tolerance.widths.items() if v)
 
 
 def emit(args, payload, text):

@@ -180,16 +180,19 @@ def _proof(m, t, c, h, evidence):
     return proof_format.document(claim, evidence)
 
 
-def first_order(robot, center, tolerance):
+def first_order(robot, center, tolerance, contacts=None):
     """The first-order prediction of d_delta(center) from the drawing's contacts (rprsym.distance.contacts):
     each contact k moves with the lengths as its geometry_gradient g_k says (the KKT multipliers times
     dS/dg, derivations/geometry_sensitivity.py), so over the tolerance box its distance is lowest at the
     corner moving every length against g_k, d_k - sum_i |g_ki| delta_i; the prediction is the lowest of
     these.  Returns (predicted margin d - d_delta, corner signs of that contact (-1, 0 or +1 per length),
     its g_k); (None, None, None) when no contact has a gradient (every one degenerate).  Floats,
-    uncertified: an estimate, and the choice of the witness robot."""
+    uncertified: an estimate, and the choice of the witness robot.  `contacts`: the drawing's contacts
+    at the center if known (default: rprsym.distance.contacts.nearby_contacts)."""
     robot = Robot.of(robot)
-    contacts = [k for k in nearby_contacts(robot, np.asarray(center, dtype=float)) if k.geometry_gradient is not None]
+    if contacts is None:
+        contacts = nearby_contacts(robot, np.asarray(center, dtype=float))
+    contacts = [k for k in contacts if k.geometry_gradient is not None]
     if not contacts:
         return None, None, None
     delta = np.array([getattr(tolerance, f) for f in LENGTH_FIELDS])
@@ -200,20 +203,22 @@ def first_order(robot, center, tolerance):
     return float(d0 - min(lowest)), signs, k.geometry_gradient
 
 
-def robust_distance(robot, center, tolerance, max_splits=SEARCH_SPLITS, max_subboxes=SEARCH_BUDGET, proof=False):
+def robust_distance(robot, center, tolerance, max_splits=SEARCH_SPLITS, max_subboxes=SEARCH_BUDGET, proof=False, nominal=None):
     """The distance d_delta(center) for every built robot, bounded (see the module docstring).  With
     `proof`, RobustDistance.lower_proof is the "robust free box" proof of the cube center +- lower and
-    upper_proof the "distance" proof of the witness robot's distance (its geometry is that robot)."""
+    upper_proof the "distance" proof of the witness robot's distance (its geometry is that robot).
+    `nominal`: the drawing's exact Distance at the center if known (with its proof when `proof`)."""
     robot = Robot.of(robot)
     t = check_tolerance(robot, tolerance)
     c = np.asarray(center, dtype=float)
-    d0 = exact_distance(robot, c, proof=proof)
-    first, signs, sensitivity = first_order(robot, c, t)
+    d0 = nominal or exact_distance(robot, c, proof=proof)
+    contacts = nearby_contacts(robot, c)
+    first, signs, sensitivity = first_order(robot, c, t, contacts)
     proved = [(d0.upper, robot.manipulator, d0.proof)] if d0.status == "certified" else []
     moved = d0.distance
     if signs is not None:
         worst = t.shifted(robot.manipulator, dict(zip(LENGTH_FIELDS, signs)))
-        w_upper, w_proof, moved = _witness_upper(Robot(worst), c, nearby_contacts(robot, c), proof)
+        w_upper, w_proof, moved = _witness_upper(Robot(worst), c, contacts, proof)
         if np.isfinite(w_upper):
             proved.append((w_upper, worst, w_proof))
     upper, witness, upper_proof = min(proved, key=lambda x: x[0]) if proved else (None, None, None)
@@ -258,9 +263,9 @@ def margin_curve(robot, center, deltas, proofs=None):
     bound minus d_delta's proved upper bound, upper = d's proved upper bound minus d_delta's proved lower
     bound, each rounded outwards (None where not proved).  With a list `proofs`, the proofs of each
     row's bounds of d_delta are appended to it as (row index, "lower" or "upper", proof)."""
-    rows = []
+    rows, nominal = [], exact_distance(robot, center, proof=proofs is not None)  # the drawing's, once for every delta
     for k, delta in enumerate(deltas):
-        r = robust_distance(robot, center, Tolerance.uniform(delta), proof=proofs is not None)
+        r = robust_distance(robot, center, Tolerance.uniform(delta), proof=proofs is not None, nominal=nominal)
         if proofs is not None:
             proofs += [(k, side, proof) for side, proof in (("lower", r.lower_proof), ("upper", r.upper_proof)) if proof is not None]
         n = r.nominal

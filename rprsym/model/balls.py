@@ -11,13 +11,13 @@ from flint import arb
 from .. import kernels
 
 
-def geometry_balls(manipulator):
-    """The kernels' geometry (a2x, a3x, a3y, d1, b3x, b3y) in arb: B3 from d1, d2, d3 by the law of
-    cosines, b3x = (d1^2 + d3^2 - d2^2) / (2 d1), b3y = +sqrt(d3^2 - b3x^2) (B3 left of B1->B2)."""
-    m = manipulator
-    d1, d2, d3 = arb(m.d1), arb(m.d2), arb(m.d3)
-    b3x = (d1 * d1 + d3 * d3 - d2 * d2) / (2 * d1)
-    return {"a2x": arb(m.a2x), "a3x": arb(m.a3x), "a3y": arb(m.a3y), "d1": d1, "b3x": b3x, "b3y": (d3 * d3 - b3x * b3x).sqrt()}
+def geometry_balls(manipulator, widths=None):
+    """The kernels' geometry (a2x, a3x, a3y, d1, b3x, b3y) in arb: each length the exact float, or with
+    `widths` ({length: half-width}) the ball of its interval; B3 from d1, d2, d3 by the law of cosines,
+    b3x = (d1^2 + d3^2 - d2^2) / (2 d1), b3y = +sqrt(d3^2 - b3x^2) (B3 left of B1->B2)."""
+    v = {f: arb(getattr(manipulator, f), (widths or {}).get(f, 0)) for f in ("a2x", "a3x", "a3y", "d1", "d2", "d3")}
+    b3x = (v["d1"] * v["d1"] + v["d3"] * v["d3"] - v["d2"] * v["d2"]) / (2 * v["d1"])
+    return {"a2x": v["a2x"], "a3x": v["a3x"], "a3y": v["a3y"], "d1": v["d1"], "b3x": b3x, "b3y": (v["d3"] * v["d3"] - b3x * b3x).sqrt()}
 
 
 class BallKernels:
@@ -29,7 +29,7 @@ class BallKernels:
     """
 
     def __init__(self, manipulator, tolerance=None):
-        self.geometry = geometry_balls(manipulator) if tolerance is None else tolerance.balls(manipulator)
+        self.geometry = geometry_balls(manipulator, None if tolerance is None else tolerance.widths)
 
     def __getattr__(self, name):
         kernel = getattr(kernels, name)

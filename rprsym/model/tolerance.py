@@ -15,8 +15,6 @@ import math
 from collections.abc import Mapping
 from fractions import Fraction
 
-from flint import arb
-
 from ..core.checks import number
 from ..core.errors import GeometryFileError, InvalidGeometryError
 from .geometry import LENGTH_FIELDS, Manipulator, read_document
@@ -95,13 +93,6 @@ class Tolerance:
             raise InvalidGeometryError(f"tolerances on a2x, a3x, a3y = {t.a2x!r}, {t.a3x!r}, {t.a3y!r}: a built robot has A3 on "
                                        f"{'A1' if near_a1 else 'A2'}")
         return self
-
-    def balls(self, manipulator):
-        """The kernels' geometry (a2x, a3x, a3y, d1, b3x, b3y) in arb over every built robot: each length
-        the ball of its interval, B3 by the law of cosines in arb (b3y > 0 by `check`)."""
-        v = {f: arb(getattr(manipulator, f), getattr(self, f)) for f in LENGTH_FIELDS}
-        b3x = (v["d1"] * v["d1"] + v["d3"] * v["d3"] - v["d2"] * v["d2"]) / (2 * v["d1"])
-        return {"a2x": v["a2x"], "a3x": v["a3x"], "a3y": v["a3y"], "d1": v["d1"], "b3x": b3x, "b3y": (v["d3"] * v["d3"] - b3x * b3x).sqrt()}
 
     def corners(self, manipulator):
         """The built robots at the box's corners (over the parameters with a tolerance), as Manipulators."""

@@ -92,11 +92,7 @@ def _geometry(fields):
         v = {k: _length(fields[k]) for k in proof_format.GEOMETRY_FIELDS}
     except (ValueError, TypeError, decimal.InvalidOperation) as e:
         raise InvalidProofError(f"the claim's geometry is not decimal numbers: {e}") from None
-    b3x = (v["d1"] * v["d1"] + v["d3"] * v["d3"] - v["d2"] * v["d2"]) / (2 * v["d1"])
-    b3y_sq = v["d3"] * v["d3"] - b3x * b3x
-    if not (v["a2x"] > 0 and v["d1"] > 0 and b3y_sq > 0):
-        raise pieces.Rejected("the geometry is not a valid manipulator (a2x > 0, d1 > 0 and a platform triangle needed)")
-    return {"a2x": v["a2x"], "a3x": v["a3x"], "a3y": v["a3y"], "d1": v["d1"], "b3x": b3x, "b3y": b3y_sq.sqrt()}
+    return pieces.kernel_geometry(*(v[k] for k in proof_format.GEOMETRY_FIELDS))
 
 
 def _free_box(g, claim, evidence):

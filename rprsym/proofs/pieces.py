@@ -56,6 +56,17 @@ def sign(ball):
 GEOMETRY_ORDER = ("a2x", "a3x", "a3y", "d1", "b3x", "b3y")  # the kernels' geometry arguments, in order
 
 
+def kernel_geometry(a2x, a3x, a3y, d1, d2, d3):
+    """The kernels' geometry from six length balls: b3x = (d1^2 + d3^2 - d2^2) / (2 d1), b3y =
+    sqrt(d3^2 - b3x^2) (B3 left of B1->B2); Rejected unless a2x > 0, d1 > 0 and b3y^2 > 0 certainly
+    (every robot of the balls a valid manipulator)."""
+    b3x = (d1 * d1 + d3 * d3 - d2 * d2) / (2 * d1)
+    b3y_sq = d3 * d3 - b3x * b3x
+    if not (a2x > 0 and d1 > 0 and b3y_sq > 0):
+        raise Rejected("the geometry is not a valid manipulator (a2x > 0, d1 > 0 and a platform triangle needed)")
+    return {"a2x": a2x, "a3x": a3x, "a3y": a3y, "d1": d1, "b3x": b3x, "b3y": b3y_sq.sqrt()}
+
+
 class _FreeBox:
     """The leaves of a free box's cover, verified against the box c +- h in batches (object arrays
     of balls through the kernels).  With `drawing` (the geometry of one robot inside the balls of g:

@@ -10,9 +10,10 @@ from fractions import Fraction
 
 from flint import arb
 
+from . import format as proof_format
 from . import pieces
 
-LENGTHS = ("a2x", "a3x", "a3y", "d1", "d2", "d3")
+LENGTHS = proof_format.GEOMETRY_FIELDS
 
 
 def robust_free_box(g, claim, evidence):
@@ -85,21 +86,11 @@ def _covers(parent, a, b):
     return low[0] <= p_lo and high[1] >= p_hi and high[0] <= low[1]
 
 
-def _lengths_geometry(v):
-    """The kernels' geometry from six length balls (B3 by the law of cosines), checked valid."""
-    a2x, a3x, a3y, d1, d2, d3 = v
-    b3x = (d1 * d1 + d3 * d3 - d2 * d2) / (2 * d1)
-    b3y_sq = d3 * d3 - b3x * b3x
-    if not (a2x > 0 and d1 > 0 and b3y_sq > 0):
-        raise pieces.Rejected("a box of robots holds one that is not a valid manipulator")
-    return {"a2x": a2x, "a3x": a3x, "a3y": a3y, "d1": d1, "b3x": b3x, "b3y": b3y_sq.sqrt()}
-
-
 def _balls(node):
     """The geometry over every robot of the node's box: each length the ball [m - w, m + w]."""
-    return _lengths_geometry([arb(m, w) for m, w in zip(node["m"], node["w"])])
+    return pieces.kernel_geometry(*(arb(m, w) for m, w in zip(node["m"], node["w"])))
 
 
 def _exact(node):
     """The geometry of the node's center robot (its floats, exactly)."""
-    return _lengths_geometry([arb(m) for m in node["m"]])
+    return pieces.kernel_geometry(*(arb(m) for m in node["m"]))
