@@ -126,7 +126,7 @@ def kernel_source(kernel):
     outs = ", ".join(printer.doprint(e) for e in reduced)
     stacked = f"_stack({outs})"
     if kernel.shape == ():
-        body.append(f"return {stacked}[..., 0]")
+        body.append(f"return _value({outs})")
     elif len(kernel.shape) == 1:
         body.append(f"return {stacked}")
     else:
@@ -161,11 +161,25 @@ def module_source(script, summary, items):
         f"DO NOT EDIT: regenerate with `python derivations/{script}`.\n"
         '"""\n\n'
         "import numpy\n\n\n"
-        "def _stack(*outputs):\n"
+        "def _dtype(dtype):\n"
         "    # object arrays (python-flint balls, for the proofs) and complex arrays keep their type;\n"
         "    # integer and boolean inputs give floats\n"
-        "    out = numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1)\n"
-        "    return out if out.dtype.kind in \"Oc\" else out.astype(float)\n"
+        "    return dtype if dtype.kind in \"Oc\" else numpy.dtype(float)\n"
+        "\n\n"
+        "def _value(output):\n"
+        "    out = numpy.asarray(output)\n"
+        "    return out.astype(_dtype(out.dtype))\n"
+        "\n\n"
+        "def _stack(*outputs):\n"
+        "    # the outputs broadcast and stacked on a last axis; filled in place, which costs a third of\n"
+        "    # numpy.stack(numpy.broadcast_arrays(...)) on the scalars the optimizers pass\n"
+        "    arrays = [numpy.asarray(o) for o in outputs]\n"
+        "    shapes = {a.shape for a in arrays}\n"
+        "    shape = shapes.pop() if len(shapes) == 1 else numpy.broadcast_shapes(*shapes)\n"
+        "    out = numpy.empty(shape + (len(arrays),), _dtype(numpy.result_type(*arrays)))\n"
+        "    for i, a in enumerate(arrays):\n"
+        "        out[..., i] = a\n"
+        "    return out\n"
     )
     return header + "\n\n" + "\n\n".join(parts)
 

@@ -7,11 +7,27 @@ DO NOT EDIT: regenerate with `python derivations/concurrence.py`.
 import numpy
 
 
-def _stack(*outputs):
+def _dtype(dtype):
     # object arrays (python-flint balls, for the proofs) and complex arrays keep their type;
     # integer and boolean inputs give floats
-    out = numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1)
-    return out if out.dtype.kind in "Oc" else out.astype(float)
+    return dtype if dtype.kind in "Oc" else numpy.dtype(float)
+
+
+def _value(output):
+    out = numpy.asarray(output)
+    return out.astype(_dtype(out.dtype))
+
+
+def _stack(*outputs):
+    # the outputs broadcast and stacked on a last axis; filled in place, which costs a third of
+    # numpy.stack(numpy.broadcast_arrays(...)) on the scalars the optimizers pass
+    arrays = [numpy.asarray(o) for o in outputs]
+    shapes = {a.shape for a in arrays}
+    shape = shapes.pop() if len(shapes) == 1 else numpy.broadcast_shapes(*shapes)
+    out = numpy.empty(shape + (len(arrays),), _dtype(numpy.result_type(*arrays)))
+    for i, a in enumerate(arrays):
+        out[..., i] = a
+    return out
 
 
 def concurrence(theta1, theta2, theta3, a2x, a3x, a3y, d1, b3x, b3y):
@@ -40,4 +56,4 @@ def concurrence(theta1, theta2, theta3, a2x, a3x, a3y, d1, b3x, b3y):
 
     Generated: 14 operations after common-subexpression elimination.
     """
-    return _stack(-a2x*numpy.sin(theta2)*numpy.sin(theta1 - theta3) + (a3x*numpy.sin(theta3) - a3y*numpy.cos(theta3))*numpy.sin(theta1 - theta2))[..., 0]
+    return _value(-a2x*numpy.sin(theta2)*numpy.sin(theta1 - theta3) + (a3x*numpy.sin(theta3) - a3y*numpy.cos(theta3))*numpy.sin(theta1 - theta2))

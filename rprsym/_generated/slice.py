@@ -7,11 +7,27 @@ DO NOT EDIT: regenerate with `python derivations/elimination.py`.
 import numpy
 
 
-def _stack(*outputs):
+def _dtype(dtype):
     # object arrays (python-flint balls, for the proofs) and complex arrays keep their type;
     # integer and boolean inputs give floats
-    out = numpy.stack(numpy.broadcast_arrays(*outputs), axis=-1)
-    return out if out.dtype.kind in "Oc" else out.astype(float)
+    return dtype if dtype.kind in "Oc" else numpy.dtype(float)
+
+
+def _value(output):
+    out = numpy.asarray(output)
+    return out.astype(_dtype(out.dtype))
+
+
+def _stack(*outputs):
+    # the outputs broadcast and stacked on a last axis; filled in place, which costs a third of
+    # numpy.stack(numpy.broadcast_arrays(...)) on the scalars the optimizers pass
+    arrays = [numpy.asarray(o) for o in outputs]
+    shapes = {a.shape for a in arrays}
+    shape = shapes.pop() if len(shapes) == 1 else numpy.broadcast_shapes(*shapes)
+    out = numpy.empty(shape + (len(arrays),), _dtype(numpy.result_type(*arrays)))
+    for i, a in enumerate(arrays):
+        out[..., i] = a
+    return out
 
 
 def slice_function(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
@@ -54,7 +70,7 @@ def slice_function(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     _c5 = numpy.cos(theta1)
     _c6 = -_c0*b3y + _c4*b3x + _c5*rho1 - a3x
     _c7 = _c0*b3x + _c2 + _c4*b3y - a3y
-    return _stack(_c3*a2x*(-_c1*_c6 + _c5*_c7) + (_c1*(_c4*d1 + _c5*rho1 - a2x) - _c3*_c5)*(-_c6*a3y + _c7*a3x))[..., 0]
+    return _value(_c3*a2x*(-_c1*_c6 + _c5*_c7) + (_c1*(_c4*d1 + _c5*rho1 - a2x) - _c3*_c5)*(-_c6*a3y + _c7*a3x))
 
 
 def slice_function_gradient(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
