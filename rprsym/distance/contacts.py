@@ -62,7 +62,7 @@ def local_contact(robot, center, config, weights=None):
     config = vector(config, "seed configuration (rho1, theta1, alpha)", InvalidCubeError)
     k, L = robot.kernels, robot.length_scale
     units = np.array([L, 1.0, 1.0])
-    c0 = center / L
+    c0, w = center / L, weights[:, None]
 
     def q_of(z):
         legs = k.slice_leg_lengths(z[0] * L, z[1], z[2])
@@ -77,20 +77,23 @@ def local_contact(robot, center, config, weights=None):
     def s_of(z):
         return k.slice_function(z[0] * L, z[1], z[2])
 
+    def bounds(z):  # r w_i -+ (q_i - c_i) >= 0
+        gap = q_of(z) - c0
+        return np.concatenate([z[3] * weights - gap, z[3] * weights + gap])
+
+    def bounds_jacobian(z):
+        J = q_jac(z)
+        return np.block([[-J, w], [J, w]])
+
     scale = float(np.linalg.norm(k.slice_function_gradient(*config) * units)) or 1.0
     z0 = np.array([config[0] / L, config[1], config[2], float(np.max(np.abs(robot.joints_of(config) / L - c0) / weights))])
-    w = weights[:, None]
     cons = [
         {
             "type": "eq",
             "fun": lambda z: np.array([s_of(z) / scale]),
             "jac": lambda z: np.append(k.slice_function_gradient(z[0] * L, z[1], z[2]) * units / scale, 0.0)[None, :],
         },
-        {
-            "type": "ineq",
-            "fun": lambda z: np.concatenate([z[3] * weights - (q_of(z) - c0), z[3] * weights + (q_of(z) - c0)]),
-            "jac": lambda z: np.block([[-q_jac(z), w], [q_jac(z), w]]),
-        },
+        {"type": "ineq", "fun": bounds, "jac": bounds_jacobian},
     ]
     res = minimize(lambda z: z[3], z0, jac=lambda z: np.array([0.0, 0.0, 0.0, 1.0]), constraints=cons, method="SLSQP",
                    options={"ftol": 1e-14, "maxiter": 200})
