@@ -35,7 +35,7 @@ from ..singular.tracer import trace_slice
 
 SPACING = 1 / 64  # slice spacing and point spacing along the curves, a fraction of L
 SPACING_RANGE = (1 / 256, 1 / 4)  # the spacings supported: a tile's cost grows as the inverse square
-TILE = 16  # slices per tile
+TILE = 4  # slices per tile: a cold query traces the band it needs to within 4 slices (16 cost 1.4-3x more)
 CROSSING = 1e-8  # half-length (rad) of the segment across a point whose end signs prove a zero
 SLACK_CACHE = 2_000_000  # verified slacks kept per robot (a float each)
 FALLBACK = 16  # nearest points of its tile tried where a center's nearest point fails verification
