@@ -15,7 +15,7 @@
 4. Surface: 500 traced slices over (0, 50], and the 500-level marching-cubes mesh.
 5. Distance: exact (certified) vs the paper's sampled Eq. (7) on the same centers,
    and the certification time of a ~7-unit cube with a margin of 0.1%.
-6. Sweep: 4 geometries serially and on 2 local processes.
+6. Sweep: how its cost grows: 1, 2 and 4 geometries on Dask with 1 and 2 local workers (and 4 on 2 processes).
 7. Optimum: the surface index's build, the exact distance seeded from it (median, cold and
    warm, certified or not), the max-min ascent, and the certified largest cube over the
    default joint range at three tolerances (how the cost grows as the tolerance shrinks).
@@ -235,19 +235,27 @@ def distance_benchmark():
 
 
 def sweep_benchmark():
-    """A 4-geometry sweep (d1 in 15..19) serial vs 2 local processes, and the time per geometry."""
+    """How a design sweep's cost grows: 1, 2 and 4 geometries (d1 in 15..19) on Dask with 1 and 2
+    local workers, and the 4 on 2 local processes; every row the same on every back-end."""
     from rprsym.design.sweep import sweep
 
-    grid = {"d1": list(np.linspace(15.0, 19.0, 4))}
+    d1 = list(np.linspace(15.0, 19.0, 4))
+    out, tables = {}, {}
+    for workers in (1, 2):
+        for n in (1, 2, 4):
+            t0 = time.perf_counter()
+            rows = sweep({"d1": d1[:n]}, backend="dask", workers=workers, progress=False)
+            out[f"dask_{workers}_workers_{n}_geometries_s"] = time.perf_counter() - t0
+            tables[(workers, n)] = [{k: v for k, v in r.items() if k != "seconds"} for r in rows]
     t0 = time.perf_counter()
-    serial = sweep(grid, backend="serial", progress=False)
-    t_serial = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    sweep(grid, backend="processes", workers=2, progress=False)
-    t_proc = time.perf_counter() - t0
-    per = [float(r["seconds"]) for r in serial]
-    return {"geometries": len(serial), "serial_s": t_serial, "processes_2_s": t_proc, "speedup_2_workers": t_serial / t_proc,
-            "per_geometry_s_min": min(per), "per_geometry_s_max": max(per)}
+    rows = sweep({"d1": d1}, backend="processes", workers=2, progress=False)
+    out["processes_2_workers_4_geometries_s"] = time.perf_counter() - t0
+    tables["processes"] = [{k: v for k, v in r.items() if k != "seconds"} for r in rows]
+    per = [float(r["seconds"]) for r in rows]
+    out.update(per_geometry_s_min=min(per), per_geometry_s_max=max(per),
+               speedup_2_workers_4_geometries=out["dask_1_workers_4_geometries_s"] / out["dask_2_workers_4_geometries_s"],
+               same_rows_every_backend=all(t == tables[(1, 4)][: len(t)] for t in tables.values()))
+    return out
 
 
 def optimum_benchmark():

@@ -290,8 +290,9 @@ def _query(t, centers, w):
 
 
 def neighbours(robot, center, radius, spacing=None):
-    """Indices into the concatenated tiles: configs (m, 3) and points (m, 3) of every index point
-    within `radius` (Chebyshev) of `center`, sorted by distance."""
+    """The points (m, 3) and configs (m, 3) of every index point within `radius` (Chebyshev) of
+    `center`, sorted by distance, ties by configuration: points of one slice often tie (their rho1
+    offset is the largest), and the order must not depend on how the slices are grouped in tiles."""
     robot = Robot.of(robot)
     spacing = check_spacing(robot, spacing)
     c = np.asarray(center, dtype=float)
@@ -306,5 +307,5 @@ def neighbours(robot, center, radius, spacing=None):
     if not pts:
         return np.zeros((0, 3)), np.zeros((0, 3))
     p, q = np.concatenate(pts), np.concatenate(cfg)
-    order = np.argsort(np.max(np.abs(p - c), axis=1), kind="stable")
+    order = np.lexsort((q[:, 2], q[:, 1], q[:, 0], np.max(np.abs(p - c), axis=1)))
     return p[order], q[order]
