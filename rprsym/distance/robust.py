@@ -257,13 +257,16 @@ def _witness_upper(witness, c, contacts, proof):
     return upper, proof, followed.distance
 
 
-def margin_curve(robot, center, deltas, proofs=None):
+def margin_curve(robot, center, deltas, proofs=None, nominal=None):
     """The margin a tolerance needs, s(delta) = d(c) - d_delta(c), for every length +- delta (length
     unit, each of `deltas`): rows {delta, lower, upper, first_order, status}; lower = d's proved lower
     bound minus d_delta's proved upper bound, upper = d's proved upper bound minus d_delta's proved lower
     bound, each rounded outwards (None where not proved).  With a list `proofs`, the proofs of each
-    row's bounds of d_delta are appended to it as (row index, "lower" or "upper", proof)."""
-    rows, nominal = [], exact_distance(robot, center, proof=proofs is not None)  # the drawing's, once for every delta
+    row's bounds of d_delta are appended to it as (row index, "lower" or "upper", proof).  `nominal`: the
+    drawing's exact Distance at the center if known (with its proof when `proofs`), else computed."""
+    if nominal is None or (proofs is not None and nominal.proof is None):
+        nominal = exact_distance(robot, center, proof=proofs is not None)  # the drawing's, once for every delta
+    rows = []
     for k, delta in enumerate(deltas):
         r = robust_distance(robot, center, Tolerance.uniform(delta), proof=proofs is not None, nominal=nominal)
         if proofs is not None:

@@ -17,7 +17,7 @@ import time
 from ..core import threads
 from ..cubes import boxes, examples, optimum
 from ..distance import index
-from ..kinematics.direct import direct_kinematics
+from ..kinematics.direct import direct_kinematics, direct_kinematics_batch
 from ..model.paper import PAPER
 from ..model.robot import Robot
 from ..motion import mode_change
@@ -140,17 +140,19 @@ def optimum_task(robot, start, bounds, margin, tolerance):
     return boxes.optimize_cube(robot, start, "global", margin=margin, bounds=bounds, tolerance=tolerance, proof=True)
 
 
-def tolerance_task(robot, center, half_width, margin, deltas, steps):
+def tolerance_task(robot, center, half_width, margin, deltas, steps, nominal=None):
     """What the margin s protects at a cube's center (rprsym.distance.robust): the margin curve s(delta)
     for every length +- delta of `deltas`, and the largest such delta (up to the largest of them) for
-    which the cube of `half_width` (d - s) is proved free for every built robot.  Returns (the summary
-    for results.json, the proofs: {"curve": [(row, "lower" or "upper", proof)], "covered": [proof]})."""
+    which the cube of `half_width` (d - s) is proved free for every built robot.  `nominal`: the exact
+    Distance at the center, with its proof, that the example's cube search certified (not again here).
+    Returns (the summary for results.json, the proofs: {"curve": [(row, "lower" or "upper", proof)],
+    "covered": [proof]})."""
     from ..distance import robust
 
     covering, bounds = [], []
     covered = robust.covered_tolerance(robot, center, half_width, max(deltas), steps, proofs=covering)
     summary = {"center": list(map(float, center)), "half_width": float(half_width), "margin": float(margin),
-               "curve": robust.margin_curve(robot, center, deltas, proofs=bounds), "covered": list(covered)}
+               "curve": robust.margin_curve(robot, center, deltas, proofs=bounds, nominal=nominal), "covered": list(covered)}
     return summary, {"curve": bounds, "covered": covering}
 
 
@@ -170,11 +172,11 @@ def landscape_task(robot, center, direction, bounds, samples):
     t = np.linspace(-span / 2, span / 2, (samples + 1) // 2)
     S, T = np.meshgrid(s, t, indexing="ij")
     points = np.asarray(center) + S[..., None] * u + T[..., None] * v
-    d = np.zeros(S.shape)
-    for i, j in np.ndindex(S.shape):
-        q = points[i, j]
-        if np.all(q > 0) and direct_kinematics(robot, q):
-            d[i, j] = exact_distance(robot, q, certify=False).distance
+    d, modes = np.zeros(S.shape), np.zeros(S.shape, dtype=int)
+    positive = np.all(points > 0, axis=-1)
+    modes[positive] = direct_kinematics_batch(robot, points[positive], threads=1).count  # one batch: ~2 ms a call saved per point
+    for i, j in zip(*np.nonzero(modes)):
+        d[i, j] = exact_distance(robot, points[i, j], certify=False).distance
     return S, T, d, u, v
 
 
@@ -277,5 +279,5 @@ def _after_cubes(p, name, results, pool, pending):
     pending[pool.submit(_timed, landscape_task, p.robot, best.center, direction, bounds, p.detail.landscape)] = ("landscape", name)
     deltas = [f * p.robot.length_scale for f in p.detail.tolerances]
     pending[pool.submit(_timed, tolerance_task, p.robot, best.center, best.half_widths[0], p.settings.margin, deltas,
-                         p.detail.cover_steps)] = ("tolerance", name)
+                         p.detail.cover_steps, best.distance)] = ("tolerance", name)
     return False
