@@ -20,7 +20,7 @@ from rprsym.singular.regions import mode_regions
 from rprsym.singular.sampling import grid_sample
 from rprsym.singular.tracer import slice_residuals, trace_slice
 
-from conftest import any_proportions
+from conftest import PAPER_ROBOT, any_proportions
 
 
 @pytest.fixture(scope="module")
@@ -256,3 +256,13 @@ def test_slice_and_surface_cli_errors(capsys, argv, message):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err
+
+
+@settings(max_examples=30, deadline=None)
+@given(rho1=st.floats(2.0, 60.0), seed=st.integers(0, 2**16))
+def test_root_counts_are_the_number_of_roots(rho1, seed):
+    from rprsym.singular.function import SliceFunction
+
+    f = SliceFunction(PAPER_ROBOT, rho1)
+    theta = np.random.default_rng(seed).uniform(-np.pi, np.pi, 64)
+    assert f.root_counts(theta).tolist() == [len(r) for r in f.roots(theta)]

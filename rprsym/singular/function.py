@@ -41,6 +41,11 @@ class SliceFunction:
         """alpha-roots at each theta1: list of sorted arrays, duplicates merged."""
         return grouped(len(theta1), *trigpoly.real_roots_batch(self.alpha_coefficients(theta1)))
 
+    def root_counts(self, theta1):
+        """The number of alpha-roots at each theta1 (n,), duplicates merged: len of each of `roots`."""
+        row, _ = merged(len(theta1), *trigpoly.real_roots_batch(self.alpha_coefficients(theta1)))
+        return np.bincount(row, minlength=len(theta1))
+
     def alpha_critical(self, theta1):
         """alpha-critical points (S_alpha = 0) at each theta1: list of sorted arrays."""
         d = trigpoly.derivative(self.alpha_coefficients(theta1))
@@ -55,6 +60,12 @@ class SliceFunction:
 
 def grouped(n, row, x):
     """Per-row sorted roots with near-duplicates (circularly) merged: a list of n arrays."""
+    row, x = merged(n, row, x)
+    return np.split(x, np.searchsorted(row, np.arange(1, n)))
+
+
+def merged(n, row, x):
+    """(row, x) sorted by row then x, near-duplicates of a row (circularly) merged."""
     order = np.lexsort((x, row))
     row, x = row[order], x[order]
     same_row = np.concatenate([[False], row[1:] == row[:-1]])
@@ -67,7 +78,7 @@ def grouped(n, row, x):
     wrap[has_two] = x[first[has_two]] + 2 * np.pi - x[last[has_two]] <= ROOT_MERGE
     keep = np.ones(len(x), dtype=bool)
     keep[first[wrap]] = False
-    return np.split(x[keep], np.searchsorted(row[keep], np.arange(1, n)))
+    return row[keep], x[keep]
 
 
 def padded(groups, width=4):

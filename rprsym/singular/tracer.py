@@ -299,7 +299,7 @@ def traced(robot, rho1, extra=()):
     theta = np.linspace(-np.pi, np.pi, SAMPLES, endpoint=False)
     extra = np.concatenate([critical_thetas(f, theta), wrap(np.asarray(extra, dtype=float))])
     theta = np.unique(np.concatenate([theta, extra])) if extra.size else theta
-    counts = np.array([len(r) for r in f.roots(theta)])
+    counts = f.root_counts(theta)
     turning = turning_points(f, theta, counts)
     if len(turning):
         order = np.argsort(turning[:, 0])
@@ -307,7 +307,7 @@ def traced(robot, rho1, extra=()):
         edges = np.concatenate([turning[:, 0], turning[:1, 0] + 2 * np.pi])
         intervals = list(zip(edges[:-1], edges[1:]))
         mids = np.array([0.5 * (a + b) for a, b in intervals])
-        interval_counts = [len(r) for r in f.roots(wrap(mids))]
+        interval_counts = f.root_counts(wrap(mids))
         tracks = [interval_tracks(f, a, b, c) for (a, b), c in zip(intervals, interval_counts)]
         folds = turning
     else:

@@ -70,7 +70,7 @@ def bisect_counts(f, a, b, ca, cb, width):
     half in which the count still changes (a bracket may hold several turning points)."""
     while a.size and np.max(b - a) > width:
         mid = 0.5 * (a + b)
-        cm = np.array([len(r) for r in f.roots(wrap(mid))])
+        cm = f.root_counts(wrap(mid))
         lo, hi = cm != ca, cm != cb  # change in the left half, in the right half
         a, b, ca, cb = (
             np.concatenate([a[lo], mid[hi]]),
