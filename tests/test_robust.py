@@ -170,3 +170,25 @@ def test_the_robust_distance_does_not_depend_on_the_thread_count(robust):
     assert one.status == robust.status == "certified" and one.witness_robot == robust.witness_robot
     for a, b in ((one.lower, robust.lower), (one.upper, robust.upper), (one.first_order, robust.first_order)):
         assert a == pytest.approx(b, rel=1e-9)
+
+
+
+@pytest.mark.slow
+def test_the_margin_curve_reuses_a_given_nominal_distance_and_gives_the_same_rows(monkeypatch):
+    # the report passes the example's certified distance (with its proof): no second exact distance
+    import dataclasses
+
+    from rprsym.distance import robust as robust_module
+
+    nominal = exact_distance(PAPER_ROBOT, CENTER, proof=True)
+    computed = robust_module.margin_curve(PAPER_ROBOT, CENTER, [DELTA], proofs=[])
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the nominal distance was computed again")
+
+    monkeypatch.setattr(robust_module, "exact_distance", refuse)
+    proofs = []
+    assert robust_module.margin_curve(PAPER_ROBOT, CENTER, [DELTA], proofs=proofs, nominal=nominal) == computed
+    assert {side for _, side, _ in proofs} == {"lower", "upper"}
+    with pytest.raises(AssertionError, match="computed again"):  # a nominal without its proof cannot serve the proofs
+        robust_module.margin_curve(PAPER_ROBOT, CENTER, [DELTA], proofs=[], nominal=dataclasses.replace(nominal, proof=None))
