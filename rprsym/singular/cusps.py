@@ -57,6 +57,8 @@ def find_cusps(f, curve):
     ends_a, ends_b = f.image(*curve[flips].T), f.image(*curve[nxt[flips]].T)
     reach = np.hypot(*(ends_b - ends_a).T) + AXIS_GAP * f.robot.length_scale
     flips = flips[np.minimum(ends_a, ends_b).min(axis=1) > reach]
+    if not len(flips):
+        return np.zeros((0, 2))
     p, w0 = curve[flips], w[flips]
     delta = wrap(curve[nxt[flips]] - p)
 
@@ -82,7 +84,7 @@ def find_cusps(f, curve):
         side = np.where(left, 1, -1)
         if np.all((hi - lo <= 1e-10) | (g_s == 0) | (np.abs(s - previous) <= 1e-10)):
             break
-    return np.column_stack(point(s)) if len(p) else np.zeros((0, 2))
+    return np.column_stack(point(s))
 
 
 def cusp_record(f, theta1, alpha):

@@ -112,13 +112,17 @@ def check_rho1(rho1, robot=None):
     return value
 
 
-def interval_tracks(f, a, b, count, per_radian=60):
-    """Tracks (list of (m, 2) arrays of (theta1, alpha), alpha unwrapped) on the open interval (a, b)."""
+def interval_samples(a, b, per_radian=60):
+    """theta1 samples (m,) of the open interval (a, b), clustered towards both ends (turning points)."""
     m = max(8, int(per_radian * (b - a)))
     u = np.linspace(0, 1, m + 2)[1:-1]
     u = np.concatenate([[2e-3], u, [1 - 2e-3]])
-    theta = a + (b - a) * (1 - np.cos(np.pi * u)) / 2  # clustered towards both turning points
-    roots = f.roots(wrap(theta))
+    return a + (b - a) * (1 - np.cos(np.pi * u)) / 2
+
+
+def interval_tracks(theta, roots, count):
+    """Tracks (list of (m, 2) arrays of (theta1, alpha), alpha unwrapped) of one interval between
+    turning points, from its samples theta (interval_samples) and their alpha-roots (SliceFunction.roots)."""
     keep = [i for i, r in enumerate(roots) if len(r) == count]
     if count == 0 or not keep:
         return []
@@ -308,12 +312,14 @@ def traced(robot, rho1, extra=()):
         intervals = list(zip(edges[:-1], edges[1:]))
         mids = np.array([0.5 * (a + b) for a, b in intervals])
         interval_counts = f.root_counts(wrap(mids))
-        tracks = [interval_tracks(f, a, b, c) for (a, b), c in zip(intervals, interval_counts)]
         folds = turning
     else:
-        intervals = [(-np.pi, np.pi)]
-        tracks = [interval_tracks(f, -np.pi, np.pi, int(counts[0]))]
-        folds = None
+        intervals, interval_counts, folds = [(-np.pi, np.pi)], counts[:1], None
+    # every interval's samples in one batch of roots (a batch costs ~1.5 ms however small)
+    samples = [interval_samples(a, b) for a, b in intervals]
+    roots = f.roots(wrap(np.concatenate(samples)))
+    starts = np.cumsum([0] + [len(t) for t in samples])
+    tracks = [interval_tracks(t, roots[i:i + len(t)], int(c)) for t, i, c in zip(samples, starts, interval_counts)]
     tracks, link, fold_vertex = join_tracks(tracks, folds, intervals)
     curves = [refine(f, c) for c in walk(tracks, link, fold_vertex)]
     branches, cusps = [], []
