@@ -55,16 +55,21 @@ KERNEL_NAMES = tuple(name for name in kernels.__all__ if callable(getattr(kernel
                      ("derivation_checks", "latex_fragments", "sympy_version"))
 
 
+_PLAIN = (float, int, str, bool, type(None))  # nothing in them to freeze: not visited (a slice's proof holds ~1e4)
+
+
 def freeze(value):
     """Make every ndarray reachable from `value` (tuples, lists, dicts, dataclasses) read-only; returns value."""
     if isinstance(value, np.ndarray):
         value.setflags(write=False)
     elif isinstance(value, (tuple, list)):
         for item in value:
-            freeze(item)
+            if not isinstance(item, _PLAIN):
+                freeze(item)
     elif isinstance(value, dict):
         for item in value.values():
-            freeze(item)
+            if not isinstance(item, _PLAIN):
+                freeze(item)
     elif dataclasses.is_dataclass(value) and not isinstance(value, type):
         for field in dataclasses.fields(value):
             freeze(getattr(value, field.name))
