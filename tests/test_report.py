@@ -96,6 +96,14 @@ def test_results_json_is_canonical_and_complete(runs):
     assert data["paper_robot"] is True
 
 
+def test_timings_name_the_time_of_every_figure_drawn(runs):
+    # where the main process's time goes (the report's critical path is stated from timings.json)
+    _, b, _ = runs
+    timings, results = json.loads((b / "timings.json").read_text()), json.loads((b / "results.json").read_text())
+    assert sorted(timings["figure times"]) == results["figures"]
+    assert sum(timings["figure times"].values()) == pytest.approx(timings["figures"])
+
+
 @pytest.mark.slow
 def test_the_report_numbers_come_from_results_json(runs):
     """The example tables print the exact distances of results.json, to 6 decimals."""

@@ -85,6 +85,7 @@ class Drawer:
         self.dpi = p.detail.figure_dpi
         self.names = []
         self.seconds = 0.0
+        self.times = {}  # name -> seconds to draw and save it
 
     def __call__(self, raw):
         for name, (needs, make) in list(self.pending.items()):
@@ -98,7 +99,8 @@ class Drawer:
             if fig is None:  # nothing to draw (no mode change found)
                 continue
             files.save(fig, self.directory / f"{name}.png", self.directory / f"{name}.pdf", dpi=self.dpi)
-            self.seconds += time.perf_counter() - start
+            self.times[name] = time.perf_counter() - start
+            self.seconds += self.times[name]
             self.names.append(name)
 
 
