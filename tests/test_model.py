@@ -134,6 +134,31 @@ def test_thread_count(monkeypatch):
         threads.count(0)
 
 
+def test_ordered_is_map_and_a_stop_leaves_the_pending_tasks_alone():
+    # Executor.map's iterator cancels the pending futures when it is left early; on CPython 3.11 that
+    # races with the pool's manager thread once a signal has killed the workers (threads.pool)
+    import concurrent.futures
+    import threading
+
+    items, gate = list(range(23)), threading.Event()
+
+    def slow(i):  # the chunks after the first wait, so they are still pending when the caller stops
+        if i >= 5:
+            gate.wait(10)
+        return i
+
+    with concurrent.futures.ThreadPoolExecutor(1) as executor:
+        for chunksize in (1, 4, 50):
+            assert list(threads.ordered(executor, abs, [-i for i in items], chunksize)) == items
+        submitted, submit = [], executor.submit
+        executor.submit = lambda *args: submitted.append(submit(*args)) or submitted[-1]
+        stream = threads.ordered(executor, slow, items, 5)
+        assert next(stream) == 0
+        stream.close()
+        assert len(submitted) == 5 and not any(f.cancelled() for f in submitted)
+        gate.set()
+
+
 def test_importing_rprsym_selects_no_matplotlib_backend():
     code = ("import matplotlib, rprsym, rprsym.plotting.joint_space, rprsym.plotting.motion, rprsym.cli.main, rprsym.design.sweep, rprsym.report.figures\n"
             "import sys\n"

@@ -76,15 +76,35 @@ def _worker_signals():
 @contextlib.contextmanager
 def pool(workers):
     """A ProcessPoolExecutor of `workers` processes; on an interrupt of the block (KeyboardInterrupt,
-    or SystemExit from a termination signal) its pending tasks are cancelled and its workers stopped."""
+    or SystemExit from a termination signal) its workers are stopped and its pending tasks fail.
+
+    The workers are stopped first and no future is cancelled: the pool's manager thread then finds
+    them gone and fails every pending future itself.  Cancelling them too races with it (a termination
+    signal has often killed the workers already): on CPython 3.11 the manager thread then dies on a
+    cancelled future (InvalidStateError) and the process can hang at exit waiting for it.  Hence `ordered`
+    instead of Executor.map, whose iterator cancels the pending futures when it is left early."""
     before = {child.pid for child in multiprocessing.active_children()}
     executor = concurrent.futures.ProcessPoolExecutor(workers, initializer=_worker_signals)
     try:
         yield executor
     except (KeyboardInterrupt, SystemExit):
-        executor.shutdown(wait=False, cancel_futures=True)
         for child in multiprocessing.active_children():
             if child.pid not in before:
                 child.terminate()
+        executor.shutdown(wait=False)
         raise
     executor.shutdown()
+
+
+def ordered(executor, fn, items, chunksize=1):
+    """fn over items on `executor` (a `pool`), results in order, as Executor.map(fn, items, chunksize=)
+    but leaving the pending tasks alone when the caller stops early (see `pool`)."""
+    items = list(items)
+    chunks = [items[i:i + chunksize] for i in range(0, len(items), chunksize)]
+    futures = [executor.submit(_apply, fn, chunk) for chunk in chunks]
+    for future in futures:
+        yield from future.result()
+
+
+def _apply(fn, chunk):
+    return [fn(item) for item in chunk]

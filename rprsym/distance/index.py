@@ -193,7 +193,7 @@ def build(robot, rho1_range, spacing=None, workers=None, progress=False):
     bar = dict(total=len(numbers), desc="surface index", unit="tile", disable=not progress)
     if workers > 1 and len(numbers) > 1:
         with threads.pool(min(workers, len(numbers))) as pool:
-            built = list(tqdm(pool.map(functools.partial(threads.call_single, _tile, robot, spacing=spacing), numbers), **bar))
+            built = list(tqdm(threads.ordered(pool, functools.partial(threads.call_single, _tile, robot, spacing=spacing), numbers), **bar))
         for k, t in zip(numbers, built):
             robot.cached("surface index", (k, spacing), lambda t=t: t, limit=4096)
     else:

@@ -94,7 +94,7 @@ def write(p, raw, folder, workers=None):
     written = [(name, what, proof and proof_format.write(folder / f"{name}.json.gz", proof)) for name, what, proof in candidates(p, raw)]
     paths = [path for _, _, path in written if path]
     with threads.pool(min(threads.count(workers), max(len(paths), 1))) as pool:
-        checked = dict(zip(paths, pool.map(_check, paths)))
+        checked = dict(zip(paths, threads.ordered(pool, _check, paths)))
     rows, seconds = [], {}
     for name, what, path in written:
         if not path:

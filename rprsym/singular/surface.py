@@ -151,7 +151,7 @@ def trace_levels(robot, levels, workers=None, progress=False):
         return [trace_slice(robot, r) for r in tqdm(levels, **bar)]
     with threads.pool(workers) as pool:
         task = functools.partial(threads.call_single, trace_slice, robot)
-        traced = list(tqdm(pool.map(task, levels, chunksize=max(1, len(levels) // (8 * workers))), **bar))
+        traced = list(tqdm(threads.ordered(pool, task, levels, chunksize=max(1, len(levels) // (8 * workers))), **bar))
     return traced
 
 
