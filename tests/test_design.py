@@ -88,8 +88,11 @@ def test_a_rerun_with_other_settings_or_base_recomputes(tmp_path):
 
 
 def _sweep_cli(out, **popen):
+    # SIGINT at its default action, as from a terminal: a test run started in the background (`cmd &`)
+    # has it ignored, and the sweep would rightly keep ignoring it
     argv = [sys.executable, "-m", "rprsym", "sweep", "--param", "scale=0.9:1.1:2", *FAST_CLI, "--json", "--out", str(out)]
-    return subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen)
+    return subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL), **popen)
 
 
 @pytest.mark.full  # three sweeps in subprocesses (about a minute); a resumed journal: test_sweep_is_resumable...

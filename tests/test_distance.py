@@ -206,3 +206,18 @@ def test_a_manipulator_is_accepted_where_a_robot_is():
     a = sampled_distance(Manipulator.paper(), q0, resolution=1.0)
     b = sampled_distance(PAPER_ROBOT, q0, resolution=1.0)
     assert a == b
+
+
+def test_a_weighted_nearest_point_is_found_where_the_rounded_radius_misses_it(monkeypatch):
+    # the weighted nearest point is searched within (its unweighted nearest's weighted distance) x max w;
+    # here that product rounds an ulp below the point's own distance (found by a random search)
+    robot = Robot(Manipulator.paper())
+    config = np.array([20.0, -3.1022342510326784, -3.1330581801219886])  # a singular configuration of the slice rho1 = 20
+    point = robot.joints_of(config)
+    center, weights = np.array([21.0967934471621, 54.86255613293678, 42.27124376362725]), np.array([1.26, 1.38, 0.6])
+    from scipy.spatial import cKDTree
+
+    alone = index.Tile((0.0, 100.0), point[None], config[None], cKDTree(point[None]))
+    monkeypatch.setattr(index, "tile", lambda robot, k, spacing=None: alone)
+    upper, points, _ = index.nearest(robot, center, weights=weights)
+    assert np.array_equal(points[0], point) and np.max(np.abs(point - center) / weights) <= upper[0] < np.inf

@@ -283,6 +283,8 @@ def _query(t, centers, w):
     for i, center in enumerate(centers):
         first = np.max(np.abs(t.points[j0[i]] - center) / w)
         candidates = t.tree.query_ball_point(center, first * w.max(), p=np.inf)
+        if j0[i] not in candidates:  # the radius, rounded, can fall an ulp short of the point that set it
+            candidates.append(j0[i])
         dist = np.max(np.abs(t.points[candidates] - center) / w, axis=1)
         k = int(np.argmin(dist))
         d[i], j[i] = dist[k], candidates[k]
