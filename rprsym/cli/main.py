@@ -74,8 +74,8 @@ def run():
     """The console script and ``python -m rprsym``: main's exit code.  An interrupted run (130, 143)
     exits at once, its output flushed: at a normal exit the interpreter joins every process pool's
     manager thread, and one whose worker a signal killed while it was sending a result can be left
-    waiting for the rest of that message forever (CPython 3.11; seen once in ~60 SIGTERMs during the
-    surface index's build under load)."""
+    waiting for the rest of that message forever (CPython 3.11; 2 of 89 SIGTERMs during the surface
+    index's build under load hung so, before this exit)."""
     code = main()
     if code in (130, 143):
         sys.stdout.flush()
