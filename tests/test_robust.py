@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from rprsym import Manipulator, Robot
 from rprsym.cli.main import main
-from rprsym.core.errors import GeometryFileError, InvalidGeometryError
+from rprsym.core.errors import GeometryFileError, InvalidCubeError, InvalidGeometryError
 from rprsym.distance.certificates import certify_box
 from rprsym.distance.contacts import local_contact, nearby_contacts
 from rprsym.distance.exact import exact_distance
@@ -192,3 +192,10 @@ def test_the_margin_curve_reuses_a_given_nominal_distance_and_gives_the_same_row
     assert {side for _, side, _ in proofs} == {"lower", "upper"}
     with pytest.raises(AssertionError, match="computed again"):  # a nominal without its proof cannot serve the proofs
         robust_module.margin_curve(PAPER_ROBOT, CENTER, [DELTA], proofs=[], nominal=dataclasses.replace(nominal, proof=None))
+    with pytest.raises(AssertionError, match="computed again"):  # nor the robust distance's upper proof
+        robust_distance(PAPER_ROBOT, CENTER, Tolerance.uniform(DELTA), proof=True, nominal=dataclasses.replace(nominal, proof=None))
+    moved = dataclasses.replace(nominal, center=(20.0, 20.0, 20.5))
+    for call in (lambda: robust_module.margin_curve(PAPER_ROBOT, CENTER, [DELTA], nominal=moved),
+                 lambda: robust_distance(PAPER_ROBOT, CENTER, Tolerance.uniform(DELTA), nominal=moved)):
+        with pytest.raises(InvalidCubeError, match=r"at \[20.0, 20.0, 20.5\]"):  # another center's distance is refused
+            call()

@@ -31,11 +31,13 @@ from fractions import Fraction
 import numpy as np
 
 from ..core.bounds import down, up
+from ..core.errors import InvalidCubeError
 from ..model.geometry import LENGTH_FIELDS, Manipulator
 from ..model.robot import Robot
 from ..model.tolerance import Tolerance
 from ..proofs import format as proof_format
 from .certificates import check_box, certify_box
+from .chebyshev import check_center
 from .contacts import local_contact, nearby_contacts
 from .exact import CERTIFY_GAP, exact_distance, upper_bound
 
@@ -210,8 +212,8 @@ def robust_distance(robot, center, tolerance, max_splits=SEARCH_SPLITS, max_subb
     `nominal`: the drawing's exact Distance at the center if known (with its proof when `proof`)."""
     robot = Robot.of(robot)
     t = check_tolerance(robot, tolerance)
-    c = np.asarray(center, dtype=float)
-    d0 = nominal or exact_distance(robot, c, proof=proof)
+    c = check_center(center, robot)
+    d0 = drawing_distance(robot, c, nominal, proof)
     contacts = nearby_contacts(robot, c)
     first, signs, sensitivity = first_order(robot, c, t, contacts)
     proved = [(d0.upper, robot.manipulator, d0.proof)] if d0.status == "certified" else []
@@ -257,6 +259,18 @@ def _witness_upper(witness, c, contacts, proof):
     return upper, proof, followed.distance
 
 
+def drawing_distance(robot, c, nominal=None, proof=False):
+    """The drawing's exact Distance at the center c: `nominal` if given (it must be the exact, unit-weight
+    distance at c: InvalidCubeError otherwise), computed when it is not or when `proof` asks for the proof
+    it lacks."""
+    if nominal is None or (proof and nominal.proof is None):
+        return exact_distance(robot, c, proof=proof)
+    if nominal.method != "exact" or tuple(nominal.weights) != (1.0, 1.0, 1.0) or not np.array_equal(nominal.center, c):
+        raise InvalidCubeError(f"the nominal distance given is the {nominal.method} distance at {list(nominal.center)} with weights "
+                               f"{list(nominal.weights)}: it must be the exact distance at {c.tolist()}, unit weights")
+    return nominal
+
+
 def margin_curve(robot, center, deltas, proofs=None, nominal=None):
     """The margin a tolerance needs, s(delta) = d(c) - d_delta(c), for every length +- delta (length
     unit, each of `deltas`): rows {delta, lower, upper, first_order, status}; lower = d's proved lower
@@ -264,8 +278,8 @@ def margin_curve(robot, center, deltas, proofs=None, nominal=None):
     bound, each rounded outwards (None where not proved).  With a list `proofs`, the proofs of each
     row's bounds of d_delta are appended to it as (row index, "lower" or "upper", proof).  `nominal`: the
     drawing's exact Distance at the center if known (with its proof when `proofs`), else computed."""
-    if nominal is None or (proofs is not None and nominal.proof is None):
-        nominal = exact_distance(robot, center, proof=proofs is not None)  # the drawing's, once for every delta
+    robot = Robot.of(robot)
+    nominal = drawing_distance(robot, check_center(center, robot), nominal, proofs is not None)  # once for every delta
     rows = []
     for k, delta in enumerate(deltas):
         r = robust_distance(robot, center, Tolerance.uniform(delta), proof=proofs is not None, nominal=nominal)

@@ -55,7 +55,7 @@ KERNEL_NAMES = tuple(name for name in kernels.__all__ if callable(getattr(kernel
                      ("derivation_checks", "latex_fragments", "sympy_version"))
 
 
-_PLAIN = (float, int, str, bool, type(None))  # nothing in them to freeze: not visited (a slice's proof holds ~1e4)
+_PLAIN = (float, int, str, type(None))  # nothing in them to freeze: not visited (a slice's proof holds ~1e4)
 
 
 def freeze(value):

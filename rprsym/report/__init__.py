@@ -85,7 +85,7 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
             (out / "report.pdf").unlink()
             message += "; removed the report.pdf of an earlier run"
     timings = {
-        "total": time.perf_counter() - start - (latex_wall or 0.0), "compute": compute_wall, "figures": drawer.seconds, "write": write_wall,
+        "total": time.perf_counter() - start - (latex_wall or 0.0), "compute": compute_wall, "figures": sum(drawer.times.values()), "write": write_wall,
         "latex": f"{latex_wall:.1f} s" if latex_wall is not None else "not run", "cpus": os.cpu_count(),
         "tasks": sorted(((" ".join(k), v) for k, v in task_seconds.items()), key=lambda kv: -kv[1]),
         "proof checks": check_seconds, "figure times": drawer.times,

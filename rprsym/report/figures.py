@@ -84,7 +84,6 @@ class Drawer:
         self.directory = directory
         self.dpi = p.detail.figure_dpi
         self.names = []
-        self.seconds = 0.0
         self.times = {}  # name -> seconds to draw and save it
 
     def __call__(self, raw):
@@ -100,7 +99,6 @@ class Drawer:
                 continue
             files.save(fig, self.directory / f"{name}.png", self.directory / f"{name}.pdf", dpi=self.dpi)
             self.times[name] = time.perf_counter() - start
-            self.seconds += self.times[name]
             self.names.append(name)
 
 
