@@ -178,3 +178,83 @@ def test_the_cli_writes_the_proof_and_refuses_it_for_a_local_optimizer(tmp_path,
     assert main(["check", str(path)]) == 0
     assert "verified: the largest singularity-free cube inside the range" in capsys.readouterr().out
     assert main(["box", "8", "10", "8", "--proof", str(path)]) == 2
+
+
+# --- first-order leaves (K): contacts followed over a box of centers ----------------------------
+
+RIDGE_RANGE = [(41.0, 43.0), (24.0, 26.0), (43.0, 45.0)]  # around Example 1's largest cube: its ridges need K leaves
+
+
+@pytest.fixture(scope="module")
+def ridge():
+    return largest_cube(PAPER_ROBOT, bounds=RIDGE_RANGE, tolerance=0.01, proof=True).proof
+
+
+def k_leaf(proof, pick, rows=None):
+    """A K leaf's entry (an index into first_order), among those with `rows` contact rows if given."""
+    entries = proof["evidence"]["first_order"]
+    spots = [k for k, e in enumerate(entries) if rows is None or len(e) == rows]
+    return spots[pick % len(spots)]
+
+
+def test_the_ridge_proof_verifies_with_first_order_leaves(ridge):
+    v = verdict(ridge)
+    assert v.status == "verified", v
+    tree, entries = ridge["evidence"]["tree"], ridge["evidence"]["first_order"]
+    assert tree.count("K") == len(entries) > 0
+    assert any(len(e) > 1 for e in entries)  # contacts weighed together
+
+
+def tamper_row(proof, leaf, row, field, value):
+    tampered = copy.deepcopy(proof)
+    tampered["evidence"]["first_order"][leaf][row][field] = value
+    return tampered
+
+
+@settings(max_examples=4)
+@given(st.integers(0, 10**6), st.sampled_from(["rad", "mid", "inverse", "signs", "offsets", "weight"]))
+def test_a_contact_row_tampered_is_rejected(ridge, pick, field):
+    """A row's box U shrunk 1000x (K leaves it), moved by 3 radii in t (off the zeros it held), its
+    matrix Y doubled (I - Y J is no contraction), its signs flipped (the follow line turns away from
+    the contact), an offset set on a signed axis, or its weight 0."""
+    leaf = k_leaf(ridge, pick)
+    row = ridge["evidence"]["first_order"][leaf][0]
+    numbers = {k: [float.fromhex(x) for x in row[k]] for k in ("rad", "mid", "inverse")}
+    value = {"rad": [(x * 1e-3).hex() for x in numbers["rad"]],
+             "mid": [x.hex() for x in numbers["mid"][:3]] + [(numbers["mid"][3] + 3 * numbers["rad"][3]).hex()],
+             "inverse": [(2 * x).hex() for x in numbers["inverse"]],
+             "signs": [-s for s in row["signs"]],
+             "offsets": [(1.0).hex() if s else x for s, x in zip(row["signs"], row["offsets"])],
+             "weight": (0.0).hex()}[field]
+    assert verdict(tamper_row(ridge, leaf, 0, field, value)).status == "rejected"
+
+
+@settings(max_examples=4)
+@given(st.integers(0, 10**6))
+def test_a_contact_left_out_of_a_combination_is_rejected(ridge, pick):
+    """A two-contact leaf's rows are weighed together because neither alone bounds the box by upper."""
+    leaf = k_leaf(ridge, pick, rows=2)
+    for drop in (0, 1):
+        tampered = copy.deepcopy(ridge)
+        del tampered["evidence"]["first_order"][leaf][drop]
+        assert verdict(tampered).status == "rejected"
+
+
+@settings(max_examples=4)
+@given(st.integers(0, 10**6))
+def test_contact_rows_moved_to_another_leaf_are_rejected(ridge, pick):
+    """Leaf k's rows given to the K leaf whose box lies farthest from its own: G(m; c) is not small there."""
+    entries = ridge["evidence"]["first_order"]
+    k = pick % len(entries)
+    own = float.fromhex(entries[k][0]["mid"][0])
+    j = max(range(len(entries)), key=lambda i: abs(float.fromhex(entries[i][0]["mid"][0]) - own))
+    tampered = copy.deepcopy(ridge)
+    tampered["evidence"]["first_order"][k] = copy.deepcopy(entries[j])
+    assert verdict(tampered).status == "rejected"
+
+
+def test_a_missing_or_extra_first_order_entry_is_rejected(ridge):
+    for entries in (ridge["evidence"]["first_order"][:-1], ridge["evidence"]["first_order"] + ridge["evidence"]["first_order"][:1]):
+        tampered = copy.deepcopy(ridge)
+        tampered["evidence"]["first_order"] = copy.deepcopy(entries)
+        assert verdict(tampered).status == "rejected"

@@ -7,12 +7,14 @@ and `Tree.evidence` writes it in the proof format rprsym-proof/1, kind "largest 
 children follow, in the order of OFFSETS), "O" a child outside the range, "W" a leaf bounded by a
 verified singular point (the next entry of `witnesses`, an index into `segments`), "U" a leaf whose
 center has no assembly mode (the next entry of `unreachable`, a cover proving it), "F" a leaf
-bounded by its distance to the range's faces -- and each depth's half-width in `radii`.
+bounded by its distance to the range's faces, "K" a leaf bounded by contacts followed over the box
+(the next entry of `first_order`, rprsym.distance.first_order.evidence) -- and each depth's
+half-width in `radii`.
 """
 
 import numpy as np
 
-from ..distance import index
+from ..distance import first_order, index
 from ..proofs import format as proof_format
 
 # the eight children of a box, as signs of their offsets from its center (the proof's order)
@@ -24,8 +26,8 @@ class Tree:
 
     `settle(node, why)` records a leaf's reason: ("W", configuration) its bound is a verified
     singular point's distance, ("U", cover) its center has no assembly mode, ("F",) its distance to
-    the range's faces.  `split(node, kids)` makes it internal (kids: 8 nodes, None where the child
-    is outside the range)."""
+    the range's faces, ("K", followed) the first-order bound of its contacts.  `split(node, kids)`
+    makes it internal (kids: 8 nodes, None where the child is outside the range)."""
 
     def __init__(self):
         self.count, self.why, self.kids, self.depth, self.radii = 0, {}, {}, {}, []
@@ -47,8 +49,8 @@ class Tree:
 
     def evidence(self, robot, root):
         """The "largest cube" evidence but for the lower bound's free box: root, radii, tree,
-        segments, witnesses, unreachable."""
-        tokens, witnesses, configs, covers = [], [], {}, []
+        segments, witnesses, unreachable, first_order."""
+        tokens, witnesses, configs, covers, followed = [], [], {}, [], []
         stack = [0]
         while stack:
             node = stack.pop()
@@ -64,7 +66,9 @@ class Tree:
                     witnesses.append(configs.setdefault(tuple(map(float, why[1])), len(configs)))
                 elif why[0] == "U":
                     covers.append(why[1])
+                elif why[0] == "K":
+                    followed.append(first_order.evidence(why[1]))
         lo, hi = index.segments(robot, np.array(list(configs), dtype=float).reshape(-1, 3))
         return {"root": proof_format.hexes(root), "radii": proof_format.hexes(self.radii), "tree": "".join(tokens),
                 "segments": [[proof_format.hexes(a), proof_format.hexes(b)] for a, b in zip(lo, hi)],
-                "witnesses": witnesses, "unreachable": covers}
+                "witnesses": witnesses, "unreachable": covers, "first_order": followed}

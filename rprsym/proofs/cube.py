@@ -9,7 +9,7 @@ from fractions import Fraction
 
 from flint import arb
 
-from . import pieces
+from . import first_order, pieces
 
 
 # --- the largest cube over a range ------------------------------------------------------------
@@ -24,6 +24,7 @@ class _Leaves:
         self.g, self.bounds, self.inside = g, bounds, claim["inside"]
         self.upper = pieces.number(claim["upper"])
         self.segments, self.witnesses, self.covers = evidence["segments"], iter(evidence["witnesses"]), iter(evidence["unreachable"])
+        self.followed = iter(evidence.get("first_order", []))
         self.enclosures, self.pieces, self.tightest = {}, 0, 0.0
 
     def leaf(self, token, c, r, at):
@@ -47,6 +48,11 @@ class _Leaves:
             if not Fraction(r) <= Fraction(self.upper):
                 raise pieces.Rejected(f"node {at} (U): the box's half-width exceeds upper")
             self.tightest = max(self.tightest, r)
+        elif token == "K":
+            value, offset = first_order.leaf_bound(self.g, c, r, _next(self.followed, f"node {at} (K): no contact rows left"), at)
+            if not (value <= arb(self.upper) and offset <= Fraction(self.upper)):
+                raise pieces.Rejected(f"node {at} (K): the first-order bound of the box is not certainly <= upper")
+            self.tightest = max(self.tightest, float(value.upper()), float(offset))
         elif token == "F":
             faces = min(min(Fraction(ci) - Fraction(lo), Fraction(hi) - Fraction(ci)) for ci, (lo, hi) in zip(c, self.bounds))
             if not (self.inside is True and faces + Fraction(r) <= Fraction(self.upper)):
@@ -93,8 +99,8 @@ def _tree_pieces(g, claim, evidence, bounds):
         else:
             leaves.leaf(tree[at], c, radii[depth], at)
         at += 1
-    if at != len(tree) or next(leaves.witnesses, None) is not None or next(leaves.covers, None) is not None:
-        raise pieces.Rejected("tokens, witnesses or covers left after the tree")
+    if at != len(tree) or any(next(rest, None) is not None for rest in (leaves.witnesses, leaves.covers, leaves.followed)):
+        raise pieces.Rejected("tokens, witnesses, covers or contact rows left after the tree")
     return leaves
 
 

@@ -1,0 +1,70 @@
+"""The checker of a largest-cube proof's first-order leaf (`K`): contacts followed over a box of centers.
+
+Part of the independent checker (rprsym.proofs.checker); it shares no code with the search
+(rprsym.distance.first_order) and redoes every Krawczyk test from the numbers in the file
+(docs/proof-format.md).  For a contact row (signs d, offsets o, box U = arb(mid_i, rad_i), matrix Y,
+weight lambda) and the box of centers c +- r, the follow system in u = (rho1, theta1, alpha, t) is
+G(u; x) = (q(z) - x - o - t d, S(z)), q(z) = (rho1, rho2, rho3) (kernels.slice_leg_lengths), and
+
+    K = mid - Y G(mid; c) + Y E [-r, r]^3 + (I - Y J(U)) (U - mid),   E = [I3; 0],
+
+J(U) the kernels' enclosure of dG/du over U.  K in the interior of U proves that for every center x of
+the box one zero of G(.; x) lies in U: a singular configuration whose joint vector is x + o + t(x) d,
+with t(x) in A + g . (x - c), A = mid_t - (Y G(mid; c))_t + ((I - Y J(U)) (U - mid))_t and g the t-row of
+Y's first three columns.  With t > 0 on K, d(x) <= max(t(x), max |o|); over the rows,
+min_k t_k(x) <= (sum lambda A + r |sum lambda g|_1) / sum lambda.
+"""
+
+from fractions import Fraction
+
+from flint import arb, arb_mat
+
+from .. import kernels
+from . import pieces
+
+
+def _entries(value):
+    return list(value.ravel()) if hasattr(value, "ravel") else [value]
+
+
+def _row(g, c, r, row, at):
+    """Verify one contact row over the box c +- r: (A, g as 3 balls, lambda, max |o| as a Fraction)."""
+    d = row["signs"]
+    if not (isinstance(d, list) and len(d) == 3 and all(s in (-1, 0, 1) and not isinstance(s, bool) for s in d) and any(d)):
+        raise pieces.Rejected(f"node {at} (K): signs must be 3 of -1, 0, 1, not all 0")
+    o, mid, rad = pieces.numbers(row["offsets"], 3), pieces.numbers(row["mid"], 4), pieces.numbers(row["rad"], 4)
+    Y, lam = arb_mat(4, 4, pieces.numbers(row["inverse"], 16)), pieces.number(row["weight"])
+    if any(o[i] != 0 for i in range(3) if d[i]) or not all(w > 0 for w in rad) or not lam > 0:
+        raise pieces.Rejected(f"node {at} (K): offsets must be 0 on the signed axes, radii and weight > 0")
+    U = [arb(m, w) for m, w in zip(mid, rad)]
+    if not all(v > 0 for v in _entries(kernels.slice_leg_lengths_squared(*U[:3], **g))):
+        raise pieces.Rejected(f"node {at} (K): a leg length may be 0 on the box U")
+    z = [arb(v) for v in mid[:3]]
+    legs = _entries(kernels.slice_leg_lengths(*z, **g))
+    q = [z[0], legs[0], legs[1]]
+    G = arb_mat([[q[i] - arb(c[i]) - arb(o[i]) - arb(mid[3]) * d[i]] for i in range(3)] + [[_entries(kernels.slice_function(*z, **g))[0]]])
+    jl = _entries(kernels.slice_leg_lengths_jacobian(*U[:3], **g))
+    grad = _entries(kernels.slice_function_gradient(*U[:3], **g))
+    J = arb_mat([[1, 0, 0, -d[0]], [*jl[0:3], -d[1]], [*jl[3:6], -d[2]], [*grad, 0]])
+    YG = Y * G
+    box = arb(0, r)
+    YEB = [sum((Y[i, j] * box for j in range(3)), arb(0)) for i in range(4)]
+    rest = (arb_mat([[int(i == j) for j in range(4)] for i in range(4)]) - Y * J) * arb_mat([[x - m] for x, m in zip(U, mid)])
+    K = [mid[i] - YG[i, 0] + YEB[i] + rest[i, 0] for i in range(4)]
+    if not all(x.contains_interior(k) for x, k in zip(U, K)):
+        raise pieces.Rejected(f"node {at} (K): the Krawczyk operator does not lie inside the box U")
+    if not K[3] > 0:
+        raise pieces.Rejected(f"node {at} (K): t may be <= 0 on the box")
+    return mid[3] - YG[3, 0] + rest[3, 0], [Y[3, j] for j in range(3)], lam, max((abs(Fraction(o[i])) for i in range(3) if not d[i]), default=Fraction(0))
+
+
+def leaf_bound(g, c, r, rows, at):
+    """Verify a K leaf's rows (a non-empty list) over the box c +- r: the bound of every center's
+    objective, as (a ball, the largest offset |o| of a row, a Fraction): both must be <= upper."""
+    if not isinstance(rows, list) or not rows:
+        raise pieces.Rejected(f"node {at} (K): no contact rows")
+    checked = [_row(g, c, r, row, at) for row in rows]
+    lam = [arb(x[2]) for x in checked]
+    slope = sum((abs(sum((w * x[1][j] for w, x in zip(lam, checked)), arb(0))) for j in range(3)), arb(0))
+    value = (sum((w * x[0] for w, x in zip(lam, checked)), arb(0)) + r * slope) / sum(lam, arb(0))
+    return value, max(x[3] for x in checked)

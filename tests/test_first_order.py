@@ -1,0 +1,113 @@
+"""The first-order bound of the distance over a box of centers (rprsym.distance.first_order).
+
+What would break: a Krawczyk test or a bound that is not an upper bound (the exact distance at a
+center of the box, an independent SLSQP computation, would exceed it), weights that do not minimize
+the bound (scipy's linear program finds a lower one), a bound no tighter than U(c) + r (the search
+would gain nothing), an edge or face contact's offset left out.
+"""
+
+import itertools
+
+import numpy as np
+import pytest
+from conftest import PAPER_ROBOT, manipulators
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.optimize import linprog
+
+from rprsym import Robot
+from rprsym.cubes import optimum
+from rprsym.distance import first_order
+from rprsym.distance.contacts import nearby_contacts
+from rprsym.distance.exact import exact_distance
+from rprsym.model.balls import BallKernels
+
+EX1_RIDGE = (42.481, 25.583, 44.821)  # on the ridge around Example 1's largest cube, d = 7.04 (a box the search meets)
+EX1_TARGET = 7.059  # the search's lower bound + tolerance there (the default range's: 7.05694 + 0.00208)
+EDGE = (42.31, 33.6, 33.74)  # its nearest contact is an edge contact
+CUSP_EDGE = (14.35, 33.47, 32.65)  # its nearest contact is an edge contact on a cuspidal edge of the surface
+
+
+def corners_and_center(c, r):
+    c = np.asarray(c, dtype=float)
+    return [c] + [c + r * np.array(s) for s in itertools.product((-1, 1), repeat=3)]
+
+
+def bound(robot, c, r, target=np.inf):
+    return first_order.box_bound(robot, BallKernels(robot.manipulator), np.asarray(c, dtype=float), r, nearby_contacts(robot, c), target)
+
+
+@settings(max_examples=40)
+@given(st.integers(1, 7), st.floats(1e-3, 0.5), st.integers(0, 2**32 - 1))
+def test_the_weights_reach_the_linear_programs_minimum(n, r, seed):
+    """min over the simplex of sum lambda a + r |sum lambda g|_1, by vertex enumeration, against HiGHS."""
+    rng = np.random.default_rng(seed)
+    a = 7 + rng.uniform(0, 0.1, n)
+    g = rng.normal(size=(n, 3))
+    lam = first_order.weights(a, g, r, -np.inf)
+    assert lam.min() >= 0 and lam.sum() == pytest.approx(1)
+    f = lam @ a + r * np.abs(lam @ g).sum()
+    A_ub = np.block([[g.T, -np.eye(3)], [-g.T, -np.eye(3)]])
+    lp = linprog(np.concatenate([a, np.full(3, r)]), A_ub=A_ub, b_ub=np.zeros(6), A_eq=np.concatenate([np.ones(n), np.zeros(3)])[None],
+                 b_eq=[1.0], bounds=[(0, None)] * (n + 3), method="highs")
+    assert f <= lp.fun + 1e-12
+
+
+def test_a_single_contact_is_kept_when_it_reaches_the_target():
+    a, g = np.array([7.0, 7.01]), np.array([[1.0, 0, 0], [-1.0, 0, 0]])
+    assert first_order.weights(a, g, 0.1, 7.2).tolist() == [1.0, 0.0]
+    assert first_order.weights(a, g, 0.1, 7.0).tolist() == pytest.approx([0.5, 0.5])  # the slopes cancel
+
+
+@pytest.mark.parametrize("r", [0.0234, 0.04])
+def test_the_bound_holds_over_a_ridge_box_and_sets_it_aside_where_the_lipschitz_bound_cannot(r):
+    """Example 1's ridge (a box of the search, r = 0.0234, and a larger one): vertex contacts balance,
+    their slopes cancel, and the bound reaches the search's target where d(c) + r misses it."""
+    value, kept = bound(PAPER_ROBOT, EX1_RIDGE, r, EX1_TARGET)
+    d = [exact_distance(PAPER_ROBOT, x, certify=False).distance for x in corners_and_center(EX1_RIDGE, r)]
+    assert max(d) <= value <= EX1_TARGET < d[0] + r
+    assert len(kept) >= 2 and all(row.offset == 0 for row, _ in kept)  # vertex contacts, weighed together
+
+
+def test_an_edge_contact_counts_its_offset():
+    value, kept = bound(PAPER_ROBOT, EDGE, 0.02)
+    rows = [row for row, _ in kept]
+    assert any(0 in row.signs for row in rows)
+    offset = max(row.offset for row in rows)
+    assert 0 < offset <= value
+    d = [exact_distance(PAPER_ROBOT, x, certify=False).distance for x in corners_and_center(EDGE, 0.02)]
+    assert max(d) <= value
+
+
+def test_no_bound_where_it_cannot_reach_the_target_or_the_box_is_too_large():
+    assert bound(PAPER_ROBOT, EX1_RIDGE, 0.01, target=6.0) == (np.inf, None)  # below d(c): hopeless
+    contact = nearby_contacts(PAPER_ROBOT, EX1_RIDGE)[0]
+    system = first_order.follow_system(PAPER_ROBOT, np.array(EX1_RIDGE), contact)
+    assert first_order.follow_over(BallKernels(PAPER_ROBOT.manipulator), np.array(EX1_RIDGE), 20.0, system) is None
+
+
+def test_a_contact_on_a_cuspidal_edge_is_not_followed():
+    """There dq/dz is singular along the fold and the follow system with it (condition ~1e16): the
+    Krawczyk test fails at every radius, and no bound is claimed."""
+    c = np.array(CUSP_EDGE)
+    contact = nearby_contacts(PAPER_ROBOT, c)[0]
+    assert contact.kind == "edge"
+    system = first_order.follow_system(PAPER_ROBOT, c, contact)
+    assert all(first_order.follow_over(BallKernels(PAPER_ROBOT.manipulator), c, r, system) is None for r in (1e-3, 1e-2))
+
+
+@pytest.mark.slow
+@settings(max_examples=3)
+@given(manipulators(), st.floats(0.6, 1.1))
+def test_the_bound_holds_on_random_robots(m, fraction):
+    """Random robots and scales: wherever a bound is proved, the exact distance at the box's corners
+    and center stays below it."""
+    robot = Robot(m)
+    L = robot.length_scale
+    c = optimum.reachable_start(robot, robot.joint_range([(fraction * L, (fraction + 0.3) * L)] * 3))
+    for r in (0.002 * L, 0.01 * L):
+        value, kept = bound(robot, c, r)
+        if kept is None:
+            continue
+        d = [exact_distance(robot, x, certify=False).distance for x in corners_and_center(c, r) if np.all(x > 0)]
+        assert max(d) <= value * (1 + 1e-12)
