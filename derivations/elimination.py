@@ -100,6 +100,15 @@ def slice_part():
             (3,),
         ),
         _codegen.Kernel(
+            "slice_function_hessian",
+            args,
+            [sp.diff(S, v, w) for v in (m.rho1, m.theta1, m.alpha) for w in (m.rho1, m.theta1, m.alpha)],
+            "Hessian of slice_function with respect to the configuration (rho1, theta1, alpha).",
+            "d^2 S/dz_i dz_j (3 x 3, symmetric), z = (rho1, theta1, alpha): for the mean-value form of the\n"
+            "gradient over a box (the first-order bound of rprsym.distance.first_order).",
+            (3, 3),
+        ),
+        _codegen.Kernel(
             "slice_leg_lengths",
             args,
             [sp.sqrt(u2.dot(u2)), sp.sqrt(u3.dot(u3))],
@@ -122,6 +131,14 @@ def slice_part():
             "Jacobian of slice_leg_lengths: d(rho2, rho3)/d(rho1, theta1, alpha).",
             "Rows rho2, rho3; columns rho1 (dimensionless), theta1, alpha (length unit per rad).",
             (2, 3),
+        ),
+        _codegen.Kernel(
+            "slice_leg_lengths_hessian",
+            args,
+            [sp.diff(sp.sqrt(u.dot(u)), v, w) for u in (u2, u3) for v in (m.rho1, m.theta1, m.alpha) for w in (m.rho1, m.theta1, m.alpha)],
+            "Hessians of slice_leg_lengths: d^2(rho2, rho3)/dz_i dz_j, z = (rho1, theta1, alpha).",
+            "(2, 3, 3): leg, then the two configuration coordinates (symmetric in them).",
+            (2, 3, 3),
         ),
         _codegen.Kernel(
             "slice_alpha_fourier",

@@ -19,9 +19,11 @@ jacobian_a                            A = dF/d(x, y, alpha) of Eq. (2)
 det_a, det_a_gradient                 det(A) = -8 rho1 rho2 rho3 Eq. (4) and its pose gradient
 slice_function                        S(rho1, theta1, alpha) = rho2 rho3 Eq. (4) (Section IV)
 slice_function_gradient               dS/d(rho1, theta1, alpha)
+slice_function_hessian                its second derivatives (3 x 3)
 slice_leg_lengths                     Eq. (6): (rho2, rho3) of a configuration
 slice_leg_lengths_squared             Eq. (6) squared (no square roots: safe on balls near 0)
 slice_leg_lengths_jacobian            d(rho2, rho3)/d(rho1, theta1, alpha)
+slice_leg_lengths_hessian             their second derivatives (2 x 3 x 3)
 slice_alpha_fourier                   S as a trigonometric polynomial of degree 2 in alpha
 slice_alpha_fourier_dtheta1           its theta1-derivative
 slice_fourier                         S as a trigonometric polynomial of degree 2 in theta1 and alpha (5 x 5)
@@ -51,7 +53,9 @@ from ._generated.slice import (
     slice_fourier,
     slice_function,
     slice_function_gradient,
+    slice_function_hessian,
     slice_leg_lengths,
+    slice_leg_lengths_hessian,
     slice_leg_lengths_jacobian,
     slice_leg_lengths_squared,
 )
@@ -100,7 +104,9 @@ __all__ = [
     "slice_fourier",
     "slice_function",
     "slice_function_gradient",
+    "slice_function_hessian",
     "slice_leg_lengths",
+    "slice_leg_lengths_hessian",
     "slice_leg_lengths_jacobian",
     "slice_leg_lengths_squared",
     "geometry_jacobian",

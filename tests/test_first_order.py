@@ -13,6 +13,7 @@ import pytest
 from conftest import PAPER_ROBOT, manipulators
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from flint import arb
 from scipy.optimize import linprog
 
 from rprsym import Robot
@@ -57,6 +58,24 @@ def test_a_single_contact_is_kept_when_it_reaches_the_target():
     a, g = np.array([7.0, 7.01]), np.array([[1.0, 0, 0], [-1.0, 0, 0]])
     assert first_order.weights(a, g, 0.1, 7.2).tolist() == [1.0, 0.0]
     assert first_order.weights(a, g, 0.1, 7.0).tolist() == pytest.approx([0.5, 0.5])  # the slopes cancel
+
+
+def test_the_jacobians_enclosure_holds_the_jacobian_at_every_sampled_point_of_the_box():
+    """J(U) by the mean-value form (Hessians over U) against the float Jacobian at 2000 points of U."""
+    c = np.array(EX1_RIDGE)
+    system = first_order.follow_system(PAPER_ROBOT, c, nearby_contacts(PAPER_ROBOT, c)[0])
+    d, _, u, _ = system
+    rad = first_order.follow_over(BallKernels(PAPER_ROBOT.manipulator), c, 0.04, system).rad
+    J = first_order.jacobian(BallKernels(PAPER_ROBOT.manipulator), [arb(m, w) for m, w in zip(u, rad)], u, d)
+    lo = np.array([[float(J[i, j].lower()) for j in range(4)] for i in range(4)])
+    hi = np.array([[float(J[i, j].upper()) for j in range(4)] for i in range(4)])
+    k = PAPER_ROBOT.kernels
+    z = u[:3] + np.random.default_rng(0).uniform(-1, 1, (2000, 3)) * np.array(rad[:3])
+    legs, grad = k.slice_leg_lengths_jacobian(*z.T), k.slice_function_gradient(*z.T)
+    sampled = np.concatenate([legs, grad[:, None, :]], axis=1)  # rows 2-4, z-columns
+    slack = 1e-12 * np.abs(sampled).max(axis=0)  # the floats' own rounding
+    assert np.all(sampled >= lo[1:, :3] - slack) and np.all(sampled <= hi[1:, :3] + slack)
+    assert np.all(hi[1:, :3] - lo[1:, :3] < 0.2 * np.abs(sampled).max(axis=0) + 1)  # and it is narrow (the direct enclosure is not)
 
 
 @pytest.mark.parametrize("r", [0.0234, 0.04])

@@ -16,9 +16,10 @@ G is linear in x: G(u; x) = G(u; c) - E (x - c), E = [I3; 0].  For a float point
 configuration and distance), any float matrix Y (an approximate inverse of dG/du at u~) and a box U
 around u~, the Krawczyk operator
 
-    K(U, x) = u~ - Y G(u~; c) + Y E (x - c) + (I - Y J(U)) (U - u~),     J(U) encloses dG/du over U,
+    K(U, x) = u~ - Y G(u~; c) + Y E (x - c) + (I - Y J(U)) (U - u~),     J(U) encloses dG/du over U
 
-holds every zero of G(.; x) in U; and when K(U, B) (x - c in [-r, r]^3) lies in the interior of U, for
+(by the mean-value form of the kernels' derivatives with their Hessians over U: the kernels' direct
+enclosure of the derivatives over U is tens of times wider) holds every zero of G(.; x) in U; and when K(U, B) (x - c in [-r, r]^3) lies in the interior of U, for
 every x of B exactly one zero lies in U (Neumaier, Interval Methods for Systems of Equations, Thm.
 5.1.8).  Its t-component is then t(x) in A + g . (x - c), with the ball A = t~ - (Y G(u~; c))_t +
 ((I - Y J(U)) (U - u~))_t, independent of x, and g the float t-row of Y E.  With t > 0 on K(U, B)
@@ -44,8 +45,6 @@ from ..proofs import format as proof_format
 
 ATTEMPTS = 4  # Krawczyk tests per contact, each on a box grown to the last operator's reach
 GROWTH = 1.25  # a box's radii over the reach it must hold
-TIGHTEN = 1  # Krawczyk tests on a box shrunk to the proved operator's reach (one saves 4% of the search's boxes)
-SHRINK = 1.01  # that box's radii over the reach
 
 
 @dataclasses.dataclass(frozen=True)
@@ -76,10 +75,16 @@ def _residual(balls, u, c, o, d):
     return [q[i] - arb(float(c[i])) - arb(float(o[i])) - arb(float(u[3])) * int(d[i]) for i in range(3)] + [S]
 
 
-def _jacobian(balls, U, d):
-    """J(U): the 4 x 4 enclosure of dG/du over the box U (4 balls)."""
-    legs = balls.slice_leg_lengths_jacobian(*U[:3])
-    grad = balls.slice_function_gradient(*U[:3])
+def jacobian(balls, U, u, d):
+    """J(U): the 4 x 4 enclosure of dG/du over the box U (4 balls around the float point u~): the
+    mean-value form of the z-rows, dG/du(u~) + d^2G/du dz_j (U) (U_j - u~_j), whose width shrinks with
+    U's (the kernels' direct enclosure over U counts the cancellations of S's terms as width)."""
+    z = [arb(float(v)) for v in u[:3]]
+    step = [x - float(m) for x, m in zip(U[:3], u[:3])]
+    legs, legs_h = balls.slice_leg_lengths_jacobian(*z), balls.slice_leg_lengths_hessian(*U[:3])
+    grad, grad_h = balls.slice_function_gradient(*z), balls.slice_function_hessian(*U[:3])
+    legs = [[legs[k, i] + sum((legs_h[k, i, j] * step[j] for j in range(3)), arb(0)) for i in range(3)] for k in range(2)]
+    grad = [grad[i] + sum((grad_h[i, j] * step[j] for j in range(3)), arb(0)) for i in range(3)]
     return arb_mat([[1, 0, 0, -int(d[0])], [*legs[0], -int(d[1])], [*legs[1], -int(d[2])], [*grad, 0]])
 
 
@@ -96,7 +101,7 @@ def _krawczyk(balls, u, rad, d, Y, YG, YEB):
     """(K(U, B) as 4 balls, the t-row's x-independent ball A) for U = arb(u~_i, rad_i); YG = Y G(u~; c)
     and YEB = Y E [-r, r]^3 (balls)."""
     U = _box(u, rad)
-    rest = (arb_mat([[int(i == j) for j in range(4)] for i in range(4)]) - Y * _jacobian(balls, U, d)) * arb_mat([[x - float(m)] for x, m in zip(U, u)])
+    rest = (arb_mat([[int(i == j) for j in range(4)] for i in range(4)]) - Y * jacobian(balls, U, u, d)) * arb_mat([[x - float(m)] for x, m in zip(U, u)])
     K = [float(u[i]) - YG[i, 0] + YEB[i] + rest[i, 0] for i in range(4)]
     return K, float(u[3]) - YG[3, 0] + rest[3, 0]
 
@@ -129,25 +134,15 @@ def follow_over(balls, c, r, system):
     box = arb(0, r)
     YEB = [sum((Y[i, j] * box for j in range(3)), arb(0)) for i in range(4)]
     rad = GROWTH * (np.abs(Yf[:, :3]).sum(axis=1) * r + np.array([upper(abs(YG[i, 0])) for i in range(4)])) + 1e-15 * (np.abs(u) + 1)
-    proved = None
     for _ in range(ATTEMPTS):
         K, A = _krawczyk(balls, u, rad, d, Y, YG, YEB)
         if _inside(u, rad, K):
-            proved = (rad, A)
-            break
+            return Followed(tuple(int(s) for s in d), tuple(map(float, o)), tuple(map(float, u)), tuple(map(float, rad)), Yf, A, Yf[3, :3].copy(),
+                            float(np.max(np.abs(o))))
         rad = np.maximum(2 * rad, GROWTH * _reach(K, u))
         if not np.all(np.isfinite(rad)):
             return None
-    if proved is None:
-        return None
-    for _ in range(TIGHTEN):
-        rad = SHRINK * _reach(K, u)
-        K, A = _krawczyk(balls, u, rad, d, Y, YG, YEB)
-        if not (np.all(np.isfinite(rad)) and _inside(u, rad, K)):
-            break
-        proved = (rad, A)
-    return Followed(tuple(int(s) for s in d), tuple(map(float, o)), tuple(map(float, u)), tuple(map(float, proved[0])), Yf, proved[1],
-                    Yf[3, :3].copy(), float(np.max(np.abs(o))))
+    return None
 
 
 def _box(u, rad):

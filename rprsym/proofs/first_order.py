@@ -11,7 +11,8 @@ G(u; x) = (q(z) - x - o - t d, S(z)), q(z) = (rho1, rho2, rho3) (kernels.slice_l
 J(U) the kernels' enclosure of dG/du over U.  K in the interior of U proves that for every center x of
 the box one zero of G(.; x) lies in U: a singular configuration whose joint vector is x + o + t(x) d,
 with t(x) in A + g . (x - c), A = mid_t - (Y G(mid; c))_t + ((I - Y J(U)) (U - mid))_t and g the t-row of
-Y's first three columns.  With t > 0 on K, d(x) <= max(t(x), max |o|); over the rows,
+Y's first three columns.  J(U) is the mean-value form of the kernels' derivatives around mid
+(their Hessians over U), not their direct enclosure over U, which is many times wider.  With t > 0 on K, d(x) <= max(t(x), max |o|); over the rows,
 min_k t_k(x) <= (sum lambda A + r |sum lambda g|_1) / sum lambda.
 """
 
@@ -25,6 +26,19 @@ from . import pieces
 
 def _entries(value):
     return list(value.ravel()) if hasattr(value, "ravel") else [value]
+
+
+def _jacobian(g, U, z, d):
+    """J(U), the enclosure of dG/du over U: rows 1-3 by the mean-value form around the exact point z
+    (U's midpoint), dq/dz(z) + d^2q/dz dz_j (U) (U_j - z_j) and grad S(z) + d grad S/dz_j (U) (U_j - z_j)."""
+    step = [x - m for x, m in zip(U[:3], z)]
+    jl = _entries(kernels.slice_leg_lengths_jacobian(*z, **g))
+    hl = _entries(kernels.slice_leg_lengths_hessian(*U[:3], **g))
+    grad = _entries(kernels.slice_function_gradient(*z, **g))
+    hs = _entries(kernels.slice_function_hessian(*U[:3], **g))
+    legs = [[jl[3 * k + i] + sum((hl[9 * k + 3 * i + j] * step[j] for j in range(3)), arb(0)) for i in range(3)] for k in range(2)]
+    grad = [grad[i] + sum((hs[3 * i + j] * step[j] for j in range(3)), arb(0)) for i in range(3)]
+    return arb_mat([[1, 0, 0, -d[0]], [*legs[0], -d[1]], [*legs[1], -d[2]], [*grad, 0]])
 
 
 def _row(g, c, r, row, at):
@@ -43,9 +57,7 @@ def _row(g, c, r, row, at):
     legs = _entries(kernels.slice_leg_lengths(*z, **g))
     q = [z[0], legs[0], legs[1]]
     G = arb_mat([[q[i] - arb(c[i]) - arb(o[i]) - arb(mid[3]) * d[i]] for i in range(3)] + [[_entries(kernels.slice_function(*z, **g))[0]]])
-    jl = _entries(kernels.slice_leg_lengths_jacobian(*U[:3], **g))
-    grad = _entries(kernels.slice_function_gradient(*U[:3], **g))
-    J = arb_mat([[1, 0, 0, -d[0]], [*jl[0:3], -d[1]], [*jl[3:6], -d[2]], [*grad, 0]])
+    J = _jacobian(g, U, z, d)
     YG = Y * G
     box = arb(0, r)
     YEB = [sum((Y[i, j] * box for j in range(3)), arb(0)) for i in range(4)]
