@@ -47,10 +47,10 @@ TEXT = {
     "ex2.ascent.distance": ("5.748504", EXACT, ("examples", "ex2", "ascent", "distance", "distance")),
     # the certified largest cube centered in Q0 +- 10: its proved upper bound and gap (the search's
     # boxes depend on pruning decisions, so the bound's last digits may move by rounding: 1e-6)
-    "ex1.global.upper_bound": ("7.059027", 1e-6 + SIX, ("examples", "ex1", "global", "optimality", "upper_bound")),
-    "ex2.global.upper_bound": ("5.750587", 1e-6 + SIX, ("examples", "ex2", "global", "optimality", "upper_bound")),
-    "ex1.global.gap": ("0.002083", 1e-6 + SIX, ("examples", "ex1", "global", "optimality", "gap")),
-    "ex2.global.gap": ("0.002084", 1e-6 + SIX, ("examples", "ex2", "global", "optimality", "gap")),
+    "ex1.global.upper_bound": ("7.058981", 1e-6 + SIX, ("examples", "ex1", "global", "optimality", "upper_bound")),
+    "ex2.global.upper_bound": ("5.750574", 1e-6 + SIX, ("examples", "ex2", "global", "optimality", "upper_bound")),
+    "ex1.global.gap": ("0.002037", 1e-6 + SIX, ("examples", "ex1", "global", "optimality", "gap")),
+    "ex2.global.gap": ("0.002071", 1e-6 + SIX, ("examples", "ex2", "global", "optimality", "gap")),
     "ex1.largest.half_width": ("6.956945", EXACT, ("examples", "ex1", "global", "half_width")),
     "ex2.largest.half_width": ("5.648504", EXACT, ("examples", "ex2", "global", "half_width")),
     # the maximal boxes from the best cubes (half-widths after the margin)
@@ -59,7 +59,7 @@ TEXT = {
     # the largest cube over the default joint range
     "optimum.center": ("(41.6655, 24.8045, 44.1449)", FOUR, ("optimum", "center")),
     "optimum.distance": ("7.056945", EXACT, ("optimum", "distance", "distance")),
-    "optimum.upper_bound": ("7.059025", 1e-6 + SIX, ("optimum", "optimality", "upper_bound")),
+    "optimum.upper_bound": ("7.058847", 1e-6 + SIX, ("optimum", "optimality", "upper_bound")),
 }
 
 

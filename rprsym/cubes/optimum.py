@@ -15,7 +15,7 @@ Where U(c) + r misses the lower bound + `tolerance` but U(c) alone does not, the
 of rprsym.distance.first_order follows the box's contacts over all of B (a parametric Krawczyk
 test each) and weighs their slopes so that they cancel: along the flat ridges around the optimum,
 where d stays within a few hundredths of d*, it sets aside boxes several times larger than r ~
-d* - d(c), and the search examines 2.3x fewer boxes (7913 against 18553 at the default range).
+d* - d(c), and the search examines 5.5x fewer boxes (3401 against 18553 at the default range).
 
 With `inside` the cube must also lie in the range: the objective is min(d(c), the distance from
 c to the range's faces), 1-Lipschitz too.  The lower bound is a certified cube (rprsym.distance.certificates) at

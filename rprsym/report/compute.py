@@ -32,8 +32,9 @@ MOTION_GRID = 120  # the mode-count grid that picks the joint vector of the mode
 # The progress bar's weight of each task: its share of a run's work (seconds on one core of the
 # development machine, rounded), so the bar moves with the work done rather than the tasks counted
 # (the longest tasks are submitted first and finish late).
-WEIGHTS = {"optimum": 60, "global": 50, "motion": 40, "tolerance": 40, "landscape": 20, "workspace": 8, "surface": 6, "box": 4}
-DEFAULT_WEIGHT = 3
+WEIGHTS = {"tolerance": 30, "motion": 24, "landscape": 10, "optimum": 10, "global": 8, "box": 7, "workspace": 4, "hooke_jeeves_exact": 4,
+           "surface": 3}
+DEFAULT_WEIGHT = 1
 AFTER_CUBES = ("workspace", "box", "landscape", "tolerance")  # the tasks of an example that start at its best cube
 
 
