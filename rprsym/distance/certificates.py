@@ -8,8 +8,8 @@ Each sub-box X of that cover is evaluated in ball arithmetic (python-flint's arb
 through the same generated kernels, which accept object arrays of balls):
 
 - pruned if the enclosure of rho2 or rho3 over X misses [lo_i, hi_i] (no pose of X
-  has its leg lengths in B), or if the enclosure of S over X excludes 0 (no pose of X
-  is singular).  S is enclosed both directly and by the mean-value form
+  has its leg lengths in B; directly, or by the mean-value form rho(m) + d rho/dz (X)
+  (X - m)), or if the enclosure of S over X excludes 0 (no pose of X is singular).  S is enclosed both directly and by the mean-value form
   S(m) + grad S(X) . (X - m), whose width shrinks quadratically with X;
 - refuted if S changes sign between two points of X whose leg lengths are in B: the
   zero on the segment between them is located by bisection and verified in ball
@@ -133,24 +133,29 @@ class _Problem:
         self.units = np.array([robot.length_scale, 1.0, 1.0])
 
     def legs_outside(self, X, mids):
-        """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously).  Under a tolerance also the
-        mean-value form in the configuration and the geometry, rho(m; drawing) + d rho/dz (X) (X - m) +
-        d rho/dg (X) (g - drawing): the geometry's widths enter the naive enclosure with every
-        occurrence of a length, the form once (where a ball holds rho = 0 its derivative is not finite
-        and the form prunes nothing)."""
+        """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously): the enclosure of rho^2, and
+        where that does not prune, the mean-value form rho(m) + d rho/dz (X) (X - m), whose width
+        shrinks quadratically with X's (with it a certificate at a vertex contact needs 3-8x fewer
+        sub-boxes).  Under a tolerance the form is also in the geometry, rho(m; drawing) + d rho/dz (X)
+        (X - m) + d rho/dg (X) (g - drawing): the geometry's widths enter the naive enclosure with every
+        occurrence of a length, the form once.  Where a ball holds rho = 0 its derivative is not finite
+        and the form prunes nothing."""
         r = self.k.slice_leg_lengths_squared(*X)  # no square roots: valid balls near rho = 0
         out = np.zeros(len(X[0]), dtype=bool)
         for k, i in ((0, 1), (1, 2)):
             b = r[:, k]
             out |= _certain(b, lambda v, lo=self.lo_sq[i]: v < lo) | _certain(b, lambda v, hi=self.hi_sq[i]: v > hi)
         rest = np.flatnonzero(~out)  # the form only where the naive enclosure did not prune: the same union, cheaper
-        if self.geometry_offsets is not None and len(rest):
+        if len(rest):
             Xr, mr = [x[rest] for x in X], [m[rest] for m in mids]
             offsets = [Xr[j] - _points(mr[j]) for j in range(3)]
-            dz, dg = self.k.slice_leg_lengths_jacobian(*Xr), self.k.slice_leg_lengths_geometry_jacobian(*Xr)
+            dz = self.k.slice_leg_lengths_jacobian(*Xr)
+            dg = self.k.slice_leg_lengths_geometry_jacobian(*Xr) if self.geometry_offsets is not None else None
             drawing = self.exact.slice_leg_lengths(*[_points(m) for m in mr])
             for k, i in ((0, 1), (1, 2)):
-                b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3)) + sum(dg[:, k, j] * self.geometry_offsets[j] for j in range(6))
+                b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3))
+                if dg is not None:
+                    b = b + sum(dg[:, k, j] * self.geometry_offsets[j] for j in range(6))
                 out[rest] |= _certain(b, lambda v, lo=arb(float(self.lo[i])): v < lo) | _certain(b, lambda v, hi=arb(float(self.hi[i])): v > hi)
         return out
 

@@ -82,19 +82,23 @@ class _FreeBox:
         self.offsets = None if drawing is None else [g[k] - drawing[k] for k in GEOMETRY_ORDER]
 
     def legs_outside(self, lo, hi):
-        """(n,) True where the leaf's rho2 or rho3 enclosure certainly misses the box; with a drawing
-        also rho(m; drawing) + d rho/dz (X) (X - m) + d rho/dg (X) (g - drawing)."""
+        """(n,) True where the leaf's rho2 or rho3 enclosure certainly misses the box: the enclosure of
+        rho^2, or the mean-value form rho(m) + d rho/dz (X) (X - m) around the float midpoint m; with a
+        drawing rho(m; drawing) + d rho/dz (X) (X - m) + d rho/dg (X) (g - drawing) instead."""
         X = _balls(lo, hi)
         r = np.asarray(kernels.slice_leg_lengths_squared(*X, **self.g), dtype=object).reshape(len(lo), 2)
         out = np.array([any(v[k] < self.lo_sq[k] or v[k] > self.hi_sq[k] for k in (0, 1)) for v in r], dtype=bool)
         rest = np.flatnonzero(~out)
-        if self.drawing is not None and len(rest):
+        if len(rest):
             Xr, mb = _rest(X, lo, hi, rest)
             dz = np.asarray(kernels.slice_leg_lengths_jacobian(*Xr, **self.g), dtype=object).reshape(len(rest), 2, 3)
-            dg = np.asarray(kernels.slice_leg_lengths_geometry_jacobian(*Xr, **self.g), dtype=object).reshape(len(rest), 2, 6)
-            at = np.asarray(kernels.slice_leg_lengths(*mb, **self.drawing), dtype=object).reshape(len(rest), 2)
+            at = np.asarray(kernels.slice_leg_lengths(*mb, **(self.drawing or self.g)), dtype=object).reshape(len(rest), 2)
+            dg = None if self.drawing is None else \
+                np.asarray(kernels.slice_leg_lengths_geometry_jacobian(*Xr, **self.g), dtype=object).reshape(len(rest), 2, 6)
             for k in (0, 1):
-                v = at[:, k] + sum(dz[:, k, j] * (Xr[j] - mb[j]) for j in range(3)) + sum(dg[:, k, j] * self.offsets[j] for j in range(6))
+                v = at[:, k] + sum(dz[:, k, j] * (Xr[j] - mb[j]) for j in range(3))
+                if dg is not None:
+                    v = v + sum(dg[:, k, j] * self.offsets[j] for j in range(6))
                 out[rest] |= [b < self.lo[k] or b > self.hi[k] for b in v]
         return out
 
