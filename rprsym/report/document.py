@@ -287,8 +287,10 @@ def _optimum(results):
             "length scale; a designer's actuator strokes) the search for the largest cube is a branch and bound on the cube's "
             "center: the distance $d(c)$ to the singularity surface is 1-Lipschitz in the Chebyshev norm, so no center of a box "
             "of centers $c \\pm r$ holds a cube larger than $U(c) + r$, $U$ any proved upper bound of $d(c)$ (the distance to a "
-            "singular point verified in ball arithmetic, or 0 where $c$ provably has no assembly mode); the lower bound is a "
-            "certified cube at the best center found by the max-min ascent. ")
+            "singular point verified in ball arithmetic, or 0 where $c$ provably has no assembly mode). Where that falls short, "
+            "the contacts of the box are followed over all of it (a parametric Krawczyk test each) and weighed so that their "
+            "slopes cancel: a first-order bound, which sets aside the boxes along the flat ridges around the optimum. The lower "
+            "bound is a certified cube at the best center found by the max-min ascent. ")
     if opt["status"] == "certified":
         text += (f"The largest cube is centered at {vec(o['center'])} with $d = {f(o['distance']['distance'])}$, and none is larger "
                  f"than {f(opt['upper_bound'])}: proved to within {f(opt['gap'])} ({opt['center_boxes']} boxes of centers).")
