@@ -15,7 +15,7 @@ Where U(c) + r misses the lower bound + `tolerance` but U(c) alone does not, the
 of rprsym.distance.first_order follows the box's contacts over all of B (a parametric Krawczyk
 test each) and weighs their slopes so that they cancel: along the flat ridges around the optimum,
 where d stays within a few hundredths of d*, it sets aside boxes several times larger than r ~
-d* - d(c), and the search examines 5.5x fewer boxes (3401 against 18553 at the default range).
+d* - d(c), and the search examines 5.5x fewer boxes (3393 against 18553 at the default range).
 
 With `inside` the cube must also lie in the range: the objective is min(d(c), the distance from
 c to the range's faces), 1-Lipschitz too.  The lower bound is a certified cube (rprsym.distance.certificates) at
@@ -275,15 +275,26 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
     heap, set_aside, examined, order = [], 0.0, 0, 0
     bar = tqdm(total=budget, desc="largest cube", unit="box", disable=not progress)
 
+    def bounded(c, r, u, contacts, why):
+        """The box c +- r's bound and its reason: U(c) + r (u = U(c), reason `why`), or where that misses
+        the lower bound + tolerance and u does not, the first-order bound of `contacts` if lower."""
+        box, target = float(up(u + r)), search.lower + tolerance
+        if box > target and u <= target and contacts:
+            bound, followed = first_order.box_bound(robot, search.balls, c, r, contacts, target)
+            if bound < box:
+                return bound, ("K", followed)
+        return box, why
+
     def push(centers, r, contacts, discovered, nodes):
         """Bound boxes of half-width r around centers, improve the lower bound where a center may
         beat it, and queue the boxes that may hold a cube larger than lower + tolerance (nodes:
         their places in the proof's tree, or Nones).
 
-        A box's contacts are followed from its parent's; the exact distance at its center (which
-        finds every nearby contact) runs where the center may beat the lower bound, where the index
-        sees a point nearer than every known contact, and at least every REDISCOVER halvings of a
-        kept box (a contact nobody knew of may have become the closest)."""
+        A box's contacts are followed from its parent's; where their bounds (`bounded`) do not set the
+        box aside, the exact distance at its center (which finds every nearby contact) runs where the
+        center may beat the lower bound, where the index sees a point nearer than every known contact,
+        and at least every REDISCOVER halvings of a kept box (a contact nobody knew of may have become
+        the closest), and the box is bounded again with the contacts found."""
         nonlocal set_aside, examined, order
         examined += len(centers)
         bar.update(len(centers))
@@ -291,7 +302,8 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
         searchable = search.in_range(centers) & np.all(centers > 0, axis=1)
         for i, c in enumerate(centers):
             u, found_at = upper[i], discovered
-            if up(u + r) > search.lower + tolerance:
+            box, why[i] = bounded(c, r, u, kept[i], why[i])
+            if box > search.lower + tolerance:
                 known = min((k.distance for k in kept[i]), default=np.inf)
                 stale = r <= discovered * 0.5**REDISCOVER
                 if searchable[i] and (stale or u > search.lower + tolerance or known > u + 1e-9 * search.L):
@@ -301,11 +313,7 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
                     found_at = r
                     if value > search.lower + tolerance:
                         search.improve(c)
-            box = float(up(u + r))
-            if box > search.lower + tolerance and u <= search.lower + tolerance and kept[i]:
-                bound, followed = first_order.box_bound(robot, search.balls, c, r, kept[i], search.lower + tolerance)
-                if bound < box:
-                    box, why[i] = bound, ("K", followed)
+                    box, why[i] = bounded(c, r, u, kept[i], why[i])
             if tree is not None:
                 tree.settle(nodes[i], why[i])
             if box <= search.lower + tolerance:
