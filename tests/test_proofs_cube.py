@@ -258,3 +258,13 @@ def test_a_missing_or_extra_first_order_entry_is_rejected(ridge):
         tampered = copy.deepcopy(ridge)
         tampered["evidence"]["first_order"] = copy.deepcopy(entries)
         assert verdict(tampered).status == "rejected"
+
+
+def test_the_ridge_claim_a_hair_past_its_tightest_bound_is_rejected(ridge):
+    """The tightest bound the evidence proves, K leaves included: 1e-9 below it is rejected, above verified."""
+    tightest = verdict(ridge).tightest
+    assert tightest <= float.fromhex(ridge["claim"]["upper"])
+    for factor, status in ((1 - 1e-9, "rejected"), (1 + 1e-9, "verified")):
+        tampered = copy.deepcopy(ridge)
+        tampered["claim"]["upper"] = (tightest * factor).hex()
+        assert verdict(tampered).status == status, factor
