@@ -11,7 +11,7 @@ import itertools
 import numpy as np
 import pytest
 from conftest import PAPER_ROBOT, manipulators
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from flint import arb
 from scipy.optimize import linprog
@@ -19,6 +19,7 @@ from scipy.optimize import linprog
 from rprsym import Robot
 from rprsym.cubes import optimum
 from rprsym.distance import first_order
+from rprsym.distance.certificates import certify_box
 from rprsym.distance.contacts import nearby_contacts
 from rprsym.distance.exact import exact_distance
 from rprsym.model.balls import BallKernels
@@ -29,9 +30,27 @@ EDGE = (42.31, 33.6, 33.74)  # its nearest contact is an edge contact
 CUSP_EDGE = (14.35, 33.47, 32.65)  # its nearest contact is an edge contact on a cuspidal edge of the surface
 
 
-def corners_and_center(c, r):
+def points(c, r):
     c = np.asarray(c, dtype=float)
     return [c] + [c + r * np.array(s) for s in itertools.product((-1, 1), repeat=3)]
+
+
+def refuted_beyond(robot, c, r, value):
+    """Each cube x +- 1.01 value, x the center or a corner of c +- r, holds a verified singular point (if the
+    bound were too low by more than 1%, some would be certified free instead)."""
+    return all(certify_box(robot, x, [1.01 * value] * 3).status == "refuted" for x in points(c, r))
+
+
+def proved_lower(robot, c, r):
+    """The certified exact distances' proved lower bounds at the center and the 8 corners of c +- r (an
+    uncertified exact distance can miss the nearest contact when d is below the index's spacing: it is
+    not a lower bound)."""
+    lows = []
+    for x in points(c, r):
+        d = exact_distance(robot, x)
+        assert d.status == "certified", (x, d.status)
+        lows.append(d.lower)
+    return lows
 
 
 def bound(robot, c, r, target=np.inf):
@@ -83,7 +102,7 @@ def test_the_bound_holds_over_a_ridge_box_and_sets_it_aside_where_the_lipschitz_
     """Example 1's ridge (a box of the search, r = 0.0234, and a larger one): vertex contacts balance,
     their slopes cancel, and the bound reaches the search's target where d(c) + r misses it."""
     value, kept = bound(PAPER_ROBOT, EX1_RIDGE, r, EX1_TARGET)
-    d = [exact_distance(PAPER_ROBOT, x, certify=False).distance for x in corners_and_center(EX1_RIDGE, r)]
+    d = proved_lower(PAPER_ROBOT, EX1_RIDGE, r)
     assert max(d) <= value <= EX1_TARGET < d[0] + r
     assert len(kept) >= 2 and all(row.offset == 0 for row, _ in kept)  # vertex contacts, weighed together
 
@@ -94,8 +113,7 @@ def test_an_edge_contact_counts_its_offset():
     assert any(0 in row.signs for row in rows)
     offset = max(row.offset for row in rows)
     assert 0 < offset <= value
-    d = [exact_distance(PAPER_ROBOT, x, certify=False).distance for x in corners_and_center(EDGE, 0.02)]
-    assert max(d) <= value
+    assert refuted_beyond(PAPER_ROBOT, EDGE, 0.02, value)  # its certified distance ends undecided (an edge contact)
 
 
 def test_no_bound_where_it_cannot_reach_the_target_or_the_box_is_too_large():
@@ -119,14 +137,14 @@ def test_a_contact_on_a_cuspidal_edge_is_not_followed():
 @settings(max_examples=3)
 @given(manipulators(), st.floats(0.6, 1.1))
 def test_the_bound_holds_on_random_robots(m, fraction):
-    """Random robots and scales: wherever a bound is proved, the exact distance at the box's corners
-    and center stays below it."""
+    """Random robots and scales, boxes of centers of radius 0.1 and 0.5 d(c) (beyond d(c) the box meets the
+    surface and t would reach 0): wherever a bound is proved, every cube around the box's center and
+    corners 1% larger than it holds a verified singular point.  (A nearest contact on a cuspidal edge
+    is not followed: such robots are skipped.)"""
     robot = Robot(m)
     L = robot.length_scale
     c = optimum.reachable_start(robot, robot.joint_range([(fraction * L, (fraction + 0.3) * L)] * 3))
-    for r in (0.002 * L, 0.01 * L):
-        value, kept = bound(robot, c, r)
-        if kept is None:
-            continue
-        d = [exact_distance(robot, x, certify=False).distance for x in corners_and_center(c, r) if np.all(x > 0)]
-        assert max(d) <= value * (1 + 1e-12)
+    d = exact_distance(robot, c, certify=False).distance
+    proved = [(r, value) for r in (0.1 * d, 0.5 * d) for value, kept in [bound(robot, c, r)] if kept is not None]
+    assume(proved)
+    assert all(refuted_beyond(robot, c, r, value) for r, value in proved)

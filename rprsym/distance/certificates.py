@@ -9,8 +9,9 @@ through the same generated kernels, which accept object arrays of balls):
 
 - pruned if the enclosure of rho2 or rho3 over X misses [lo_i, hi_i] (no pose of X
   has its leg lengths in B; directly, or by the mean-value form rho(m) + d rho/dz (X)
-  (X - m)), or if the enclosure of S over X excludes 0 (no pose of X is singular).  S is enclosed both directly and by the mean-value form
-  S(m) + grad S(X) . (X - m), whose width shrinks quadratically with X;
+  (X - m)), or if the enclosure of S over X excludes 0 (no pose of X is singular).
+  S is enclosed both directly and by the mean-value form S(m) + grad S(X) . (X - m),
+  whose width shrinks quadratically with X;
 - refuted if S changes sign between two points of X whose leg lengths are in B: the
   zero on the segment between them is located by bisection and verified in ball
   arithmetic (S of opposite certain signs at the ends of a tiny segment whose rho

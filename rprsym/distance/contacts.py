@@ -181,6 +181,18 @@ def follow(robot, centers, contacts, steps=12):
     return bound.reshape(m, K), configs.reshape(m, K, 3)
 
 
+def follow_jacobian(robot, u, d):
+    """d/du of the follow system G(u; c) = (q(z) - c - o - t d, S(z)), u = (rho1, theta1, alpha, t): (n, 4, 4)
+    for points u (n, 4) and directions d (n, 3) (length units; rprsym.distance.first_order proves it over a box)."""
+    k = robot.kernels
+    J = np.zeros((len(u), 4, 4))
+    J[:, 0, 0] = 1.0
+    J[:, 1:3, :3] = k.slice_leg_lengths_jacobian(*u[:, :3].T)
+    J[:, :3, 3] = -d
+    J[:, 3, :3] = k.slice_function_gradient(*u[:, :3].T)
+    return J
+
+
 def _newton_follow(robot, c, d, o, z, t, steps):
     """Newton on q(rho1, theta1, alpha) = c + o + t d and S = 0, vectorized; (bounds, configs)."""
     k, L = robot.kernels, robot.length_scale
@@ -196,12 +208,9 @@ def _newton_follow(robot, c, d, o, z, t, steps):
         legs = k.slice_leg_lengths(*ua[:, :3].T)
         q = np.column_stack([ua[:, 0], legs])
         F = np.column_stack([(q - ca - oa - ua[:, 3:] * da) / L, k.slice_function(*ua[:, :3].T) / scale[active]])
-        J = np.zeros((len(ua), 4, 4))
-        J[:, 0, 0] = 1.0
-        J[:, 1:3, :3] = k.slice_leg_lengths_jacobian(*ua[:, :3].T)
-        J[:, :3, 3] = -da
+        J = follow_jacobian(robot, ua, da)
         J[:, :3] /= L
-        J[:, 3, :3] = k.slice_function_gradient(*ua[:, :3].T) / scale[active, None]
+        J[:, 3, :3] /= scale[active, None]
         J = J * units  # unknowns in units (rho1 / L, theta1, alpha, t / L)
         ok = np.abs(np.linalg.det(J)) > 1e-14
         J[~ok] = np.eye(4)

@@ -41,6 +41,7 @@ import numpy as np
 from flint import arb, arb_mat
 
 from ..core.bounds import upper
+from .contacts import follow_jacobian
 from ..proofs import format as proof_format
 
 ATTEMPTS = 4  # Krawczyk tests per contact, each on a box grown to the last operator's reach
@@ -88,15 +89,6 @@ def jacobian(balls, U, u, d):
     return arb_mat([[1, 0, 0, -int(d[0])], [*legs[0], -int(d[1])], [*legs[1], -int(d[2])], [*grad, 0]])
 
 
-def _float_jacobian(robot, u, d):
-    J = np.zeros((4, 4))
-    J[0, 0] = 1.0
-    J[1:3, :3] = robot.kernels.slice_leg_lengths_jacobian(*u[:3])
-    J[:3, 3] = -d
-    J[3, :3] = robot.kernels.slice_function_gradient(*u[:3])
-    return J
-
-
 def _krawczyk(balls, u, rad, d, Y, YG, YEB):
     """(K(U, B) as 4 balls, the t-row's x-independent ball A) for U = arb(u~_i, rad_i); YG = Y G(u~; c)
     and YEB = Y E [-r, r]^3 (balls)."""
@@ -118,7 +110,7 @@ def follow_system(robot, c, contact):
     o = np.where(d == 0, q - c, 0.0)
     u = np.array([*contact.config, abs(q[active[0]] - c[active[0]])])
     try:
-        Y = np.linalg.inv(_float_jacobian(robot, u, d))
+        Y = np.linalg.inv(follow_jacobian(robot, u[None], d[None])[0])
     except np.linalg.LinAlgError:
         return None
     return (d, o, u, Y) if np.all(np.isfinite(Y)) else None

@@ -24,18 +24,14 @@ from .. import kernels
 from . import pieces
 
 
-def _entries(value):
-    return list(value.ravel()) if hasattr(value, "ravel") else [value]
-
-
 def _jacobian(g, U, z, d):
     """J(U), the enclosure of dG/du over U: rows 1-3 by the mean-value form around the exact point z
     (U's midpoint), dq/dz(z) + d^2q/dz dz_j (U) (U_j - z_j) and grad S(z) + d grad S/dz_j (U) (U_j - z_j)."""
     step = [x - m for x, m in zip(U[:3], z)]
-    jl = _entries(kernels.slice_leg_lengths_jacobian(*z, **g))
-    hl = _entries(kernels.slice_leg_lengths_hessian(*U[:3], **g))
-    grad = _entries(kernels.slice_function_gradient(*z, **g))
-    hs = _entries(kernels.slice_function_hessian(*U[:3], **g))
+    jl = pieces.entries(kernels.slice_leg_lengths_jacobian(*z, **g))
+    hl = pieces.entries(kernels.slice_leg_lengths_hessian(*U[:3], **g))
+    grad = pieces.entries(kernels.slice_function_gradient(*z, **g))
+    hs = pieces.entries(kernels.slice_function_hessian(*U[:3], **g))
     legs = [[jl[3 * k + i] + sum((hl[9 * k + 3 * i + j] * step[j] for j in range(3)), arb(0)) for i in range(3)] for k in range(2)]
     grad = [grad[i] + sum((hs[3 * i + j] * step[j] for j in range(3)), arb(0)) for i in range(3)]
     return arb_mat([[1, 0, 0, -d[0]], [*legs[0], -d[1]], [*legs[1], -d[2]], [*grad, 0]])
@@ -51,12 +47,12 @@ def _row(g, c, r, row, at):
     if any(o[i] != 0 for i in range(3) if d[i]) or not all(w > 0 for w in rad) or not lam > 0:
         raise pieces.Rejected(f"node {at} (K): offsets must be 0 on the signed axes, radii and weight > 0")
     U = [arb(m, w) for m, w in zip(mid, rad)]
-    if not all(v > 0 for v in _entries(kernels.slice_leg_lengths_squared(*U[:3], **g))):
+    if not all(v > 0 for v in pieces.entries(kernels.slice_leg_lengths_squared(*U[:3], **g))):
         raise pieces.Rejected(f"node {at} (K): a leg length may be 0 on the box U")
     z = [arb(v) for v in mid[:3]]
-    legs = _entries(kernels.slice_leg_lengths(*z, **g))
+    legs = pieces.entries(kernels.slice_leg_lengths(*z, **g))
     q = [z[0], legs[0], legs[1]]
-    G = arb_mat([[q[i] - arb(c[i]) - arb(o[i]) - arb(mid[3]) * d[i]] for i in range(3)] + [[_entries(kernels.slice_function(*z, **g))[0]]])
+    G = arb_mat([[q[i] - arb(c[i]) - arb(o[i]) - arb(mid[3]) * d[i]] for i in range(3)] + [[pieces.entries(kernels.slice_function(*z, **g))[0]]])
     J = _jacobian(g, U, z, d)
     YG = Y * G
     box = arb(0, r)

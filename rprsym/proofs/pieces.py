@@ -135,8 +135,9 @@ def _balls(lo, hi):
     return [np.array([hull(a, b) for a, b in zip(lo[:, j], hi[:, j])], dtype=object) for j in range(3)]
 
 
-def _item(value):
-    return value.ravel()[0] if hasattr(value, "ravel") else value
+def entries(value):
+    """A kernel's output on balls as a flat list (an object array, or one ball)."""
+    return list(value.ravel()) if hasattr(value, "ravel") else [value]
 
 
 def _parse(tokens, at, lo, hi, leaves):
@@ -217,12 +218,11 @@ def singular_segment(g, segment):
     """Verify that S has certain opposite signs at the ends of the segment (two configurations
     (rho1, theta1, alpha)); returns the ball enclosures (rho1, rho2, rho3) of its joint vectors."""
     a, b = (numbers(e, 3) for e in segment)
-    signs = [sign(_item(kernels.slice_function(*[arb(x) for x in e], **g))) for e in (a, b)]
+    signs = [sign(entries(kernels.slice_function(*[arb(x) for x in e], **g))[0]) for e in (a, b)]
     if signs[0] * signs[1] != -1:
         raise Rejected("S does not take certain opposite signs at the witness segment's ends")
     X = [hull(u, v) for u, v in zip(a, b)]
-    legs = kernels.slice_leg_lengths_squared(*X, **g)
-    legs = list(legs.ravel()) if hasattr(legs, "ravel") else list(legs)
+    legs = entries(kernels.slice_leg_lengths_squared(*X, **g))
     if not all(v > 0 for v in legs):
         raise Rejected("a leg length of the witness segment may be 0")
     return [X[0], legs[0].sqrt(), legs[1].sqrt()]
