@@ -5,7 +5,8 @@
    a compiled loop (numba) of the same CSE'd expression.
 2. Direct kinematics: joint vectors per second over 1e5 random reachable joint
    vectors (IK of random poses), against numpy.roots on the classical tan(alpha/2)
-   sextic, one joint vector at a time (the textbook approach).
+   sextic, one joint vector at a time (the textbook approach); with numba installed, the
+   compiled back-end (backend="numba") on the same batch, as a ratio to the NumPy one.
 
 3. Slice tracer (rho1 = 17, paper robot) against brute-force sampling of S on a
    (theta1, alpha) grid with linear interpolation of sign changes.  Accuracy is the
@@ -54,6 +55,7 @@ import velocity_model  # noqa: E402
 
 from rprsym import Manipulator, Robot, direct_kinematics_batch, kernels, leg_lengths  # noqa: E402
 from rprsym.core.evaluate import evaluate  # noqa: E402
+from rprsym.kinematics import compiled as kinematics_compiled  # noqa: E402
 from rprsym.kinematics import trigpoly  # noqa: E402
 
 
@@ -129,6 +131,19 @@ def dk_benchmark(n=100_000, n_baseline=2_000):
             t[np.abs(t.imag) < 1e-9 * (1 + abs(t))].real
 
     t_base = best_of(baseline, repeat=3) * n / n_baseline
+    compiled = {}
+    if kinematics_compiled.available():  # the extra rprsym[fast]: the same modes, one compiled loop
+        t0 = time.perf_counter()
+        direct_kinematics_batch(m, rho[:10], backend="numba")  # compiles, or loads numba's cache
+        compiled["numba_first_call_s"] = time.perf_counter() - t0
+        t_numba = best_of(lambda: direct_kinematics_batch(m, rho, backend="numba"), repeat=3)
+        t_numba_serial = best_of(lambda: direct_kinematics_batch(m, rho, threads=1, backend="numba"), repeat=3)
+        compiled.update({
+            "numba_joint_vectors_per_s": n / t_numba,
+            "numba_joint_vectors_per_s_one_thread": n / t_numba_serial,
+            "numba_over_numpy": t_batch / t_numba,
+            "numba_over_numpy_one_thread": t_serial / t_numba_serial,
+        })
     # how the cost grows with the batch: joint vectors per second at each size, one thread and all
     growth = {f"per_s_batch_{k}": k / best_of(lambda k=k: direct_kinematics_batch(m, rho[:k], threads=1), repeat=3)
               for k in (10, 100, 1_000, 10_000, n)}
@@ -140,6 +155,7 @@ def dk_benchmark(n=100_000, n_baseline=2_000):
         "numpy_roots_loop_per_s": n / t_base,
         "speedup_over_numpy_roots": t_base / t_batch,
         **growth,
+        **compiled,
     }
 
 

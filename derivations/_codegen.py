@@ -8,6 +8,7 @@ compared byte for byte with the checked-in module (tests/test_generated_fresh.py
 
 import argparse
 import json
+import math
 import dataclasses
 import pathlib
 import sys
@@ -28,7 +29,8 @@ class Kernel:
     in row-major order; summary: the docstring's first line; returns: what the
     result is (shape, unit, meaning); shape: trailing shape of the result, () for a
     single scalar output, (k,) for k outputs, (3, 3) for a matrix; notes: an
-    optional paragraph (the equation it implements, how it was proved).
+    optional paragraph (the equation it implements, how it was proved); scalar: emit the
+    scalar twin (see scalar_form) instead of the array kernel.
     """
 
     name: str
@@ -38,6 +40,17 @@ class Kernel:
     returns: str
     shape: tuple
     notes: str = ""
+    scalar: bool = False
+
+
+def scalar_form(kernel):
+    """The kernel's scalar twin, `<name>_scalar`: the same outputs returned as a flat tuple.
+
+    Its body is plain float arithmetic and numpy's elementary functions, with no array call, so a
+    compiled loop (numba's njit, rprsym.kinematics.compiled) can call it one point at a time.
+    """
+    summary = kernel.summary.rstrip(".") + " (scalar form, for compiled loops)."
+    return dataclasses.replace(kernel, name=f"{kernel.name}_scalar", summary=summary, scalar=True)
 
 
 # The docstrings' Parameters sections: consecutive arguments of a group are documented together.
@@ -58,9 +71,14 @@ BROADCAST_NOTE = (
     "a valid ball)."
 )
 
+SCALAR_NOTE = (
+    "Takes floats and returns floats: no array call, so numba's njit compiles it.  The same\n"
+    "expressions as the array kernel, in the same order (one common-subexpression elimination)."
+)
 
-def parameters_section(args):
-    """numpydoc Parameters section of a kernel taking `args` (symbols)."""
+
+def parameters_section(args, scalar=False):
+    """numpydoc Parameters section of a kernel taking `args` (symbols); floats for a scalar twin."""
     names = [str(a) for a in args]
     lines = ["Parameters", "----------"]
     i = 0
@@ -69,7 +87,7 @@ def parameters_section(args):
         j = i
         while j < len(names) and names[j] in group[0]:
             j += 1
-        lines.append(f"{', '.join(names[i:j])} : {group[1]}")
+        lines.append(f"{', '.join(names[i:j])} : {'float' if scalar else group[1]}")
         lines += ["    " + line for line in group[2].splitlines()]
         i = j
     return lines
@@ -80,11 +98,16 @@ def docstring(kernel, ops):
     lines = [kernel.summary, ""]
     if kernel.notes:
         lines += kernel.notes.strip().splitlines() + [""]
-    lines += parameters_section(kernel.args) + [""]
+    lines += parameters_section(kernel.args, kernel.scalar) + [""]
     shape = "(...)" if kernel.shape == () else "(..., " + ", ".join(str(n) for n in kernel.shape) + ")"
-    lines += ["Returns", "-------", f"ndarray, shape {shape}"]
+    if kernel.scalar:
+        count = 1 if kernel.shape == () else math.prod(kernel.shape)
+        kind = "float" if count == 1 else f"tuple of {count} floats (row-major)"
+        lines += ["Returns", "-------", kind]
+    else:
+        lines += ["Returns", "-------", f"ndarray, shape {shape}"]
     lines += ["    " + line for line in kernel.returns.strip().splitlines()]
-    lines += ["", "Notes", "-----"] + BROADCAST_NOTE.splitlines()
+    lines += ["", "Notes", "-----"] + (SCALAR_NOTE if kernel.scalar else BROADCAST_NOTE).splitlines()
     lines += ["", f"Generated: {ops} operations after common-subexpression elimination."]
     return lines
 
@@ -125,7 +148,9 @@ def kernel_source(kernel):
     body = [f"{sym} = {printer.doprint(expr)}" for sym, expr in replacements]
     outs = ", ".join(printer.doprint(e) for e in reduced)
     stacked = f"_stack({outs})"
-    if kernel.shape == ():
+    if kernel.scalar:
+        body.append(f"return {outs}")
+    elif kernel.shape == ():
         body.append(f"return _value({outs})")
     elif len(kernel.shape) == 1:
         body.append(f"return {stacked}")

@@ -308,6 +308,7 @@ def dk_part():
             (3,),
         ),
     ]
+    items.append(_codegen.scalar_form(items[-1]))  # platform_position, for rprsym.kinematics.compiled
     names = [sp.Symbol(n) for n in FOURIER_NAMES]
     big_x, big_y, big_d = sp.symbols("X Y D")
     tex = (

@@ -130,6 +130,8 @@ def derive():
         + _codegen.latex_display("detA-pose", f"{_codegen.latex(DET_A)} = -8 \\left[{_codegen.latex(m.eq4(list(_codegen.U_X), list(_codegen.U_Y)))}\\right]")
         + "".join(_codegen.latex_display(f"u{i + 1}", _codegen.latex_vector(f"u_{i + 1}", ui)) for i, ui in enumerate(u))
     )
+    # the direct kinematics' compiled loop (rprsym.kinematics.compiled) polishes and classifies with these
+    kernels += [_codegen.scalar_form(k) for k in kernels if k.name in ("leg_lengths", "constraint_residuals", "jacobian_a", "det_a")]
     modules = {"pose.py": ("Pose-space kernels: inverse kinematics, Eq. (1), A of Eq. (2), det(A).", kernels)}
     return _codegen.Derivation(SCRIPT, checks, modules, tex)
 

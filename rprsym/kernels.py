@@ -35,6 +35,10 @@ slice_leg_lengths_geometry_jacobian   d(rho2, rho3)/d(a2x, a3x, a3y, d1, b3x, b3
 geometry_jacobian                     d(a2x, a3x, a3y, d1, b3x, b3y)/d(a2x, a3x, a3y, d1, d2, d3)
 ====================================  ===========================================================
 
+Five kernels have a scalar twin, ``<name>_scalar`` (leg_lengths, constraint_residuals, jacobian_a,
+det_a, platform_position): the same expressions on floats, returning a tuple, for the compiled
+direct kinematics (rprsym.kinematics.compiled; numba compiles them).
+
 `DERIVATIONS` names the derivation scripts; `derivation_checks()` and `latex_fragments()`
 return what they recorded when they generated these kernels (the exact checks, and the
 equations as LaTeX for the report).
@@ -44,9 +48,19 @@ import json
 import pathlib
 
 from ._generated.concurrence import concurrence
-from ._generated.direct_kinematics import RHO_MONOMIALS, dk_fourier_matrix, platform_position
+from ._generated.direct_kinematics import RHO_MONOMIALS, dk_fourier_matrix, platform_position, platform_position_scalar
 from ._generated.sensitivity import geometry_jacobian, slice_function_geometry_gradient, slice_leg_lengths_geometry_jacobian
-from ._generated.pose import constraint_residuals, det_a, det_a_gradient, jacobian_a, leg_lengths
+from ._generated.pose import (
+    constraint_residuals,
+    constraint_residuals_scalar,
+    det_a,
+    det_a_gradient,
+    det_a_scalar,
+    jacobian_a,
+    jacobian_a_scalar,
+    leg_lengths,
+    leg_lengths_scalar,
+)
 from ._generated.slice import (
     slice_alpha_fourier,
     slice_alpha_fourier_dtheta1,
@@ -90,14 +104,19 @@ __all__ = [
     "RHO_MONOMIALS",
     "concurrence",
     "constraint_residuals",
+    "constraint_residuals_scalar",
     "derivation_checks",
     "det_a",
     "det_a_gradient",
+    "det_a_scalar",
     "dk_fourier_matrix",
     "jacobian_a",
+    "jacobian_a_scalar",
     "latex_fragments",
     "leg_lengths",
+    "leg_lengths_scalar",
     "platform_position",
+    "platform_position_scalar",
     "singularity_conic",
     "slice_alpha_fourier",
     "slice_alpha_fourier_dtheta1",

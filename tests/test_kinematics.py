@@ -164,6 +164,10 @@ def test_pose_where_the_linear_elimination_degenerates():
         modes = direct_kinematics(m, rho)
         assert pose_distance(m, [s.pose for s in modes], pose).min() <= 1e-6 * m.scale
         assert np.max(np.abs(leg_lengths(m, [s.pose for s in modes]) - rho)) <= 1e-9 * rho.max()
+        # each mode once: alpha is a double root of P here, and gives both circle intersections
+        # twice, interleaved in alpha (a duplicate is not always its twin's neighbour)
+        for j, mode in enumerate(modes[:-1]):
+            assert np.all(pose_distance(m, [s.pose for s in modes[j + 1 :]], mode.pose) > direct.DUPLICATE_RTOL * m.scale)
 
 
 def test_unreachable_joint_vector_has_no_mode():

@@ -25,8 +25,9 @@ import numpy as np
 
 from ..core import threads as _threads
 from ..core.angles import wrap
-from ..core.errors import InvalidJointVectorError
+from ..core.errors import InvalidJointVectorError, InvalidValueError
 from ..model.robot import Robot, check_joint_vectors
+from . import compiled
 from .trigpoly import real_roots_batch
 
 MAX_MODES = 6
@@ -92,17 +93,21 @@ def direct_kinematics(robot, rho):
     return direct_kinematics_batch(robot, rho[None, :], threads=1).modes(0)
 
 
-def direct_kinematics_batch(robot, rho, threads=None):
+def direct_kinematics_batch(robot, rho, threads=None, backend="numpy"):
     """All real assembly modes of joint vectors rho (N, 3); see the module docstring.
 
     Chunks of CHUNK joint vectors run on `threads` threads (rprsym.core.threads.count());
     NumPy's batched eigenvalue and array kernels release the GIL.  Chunks are
     independent: the result does not depend on the thread count.
+
+    backend : "numpy" (the default, the reference) or "numba": the same algorithm as one
+        compiled loop (rprsym.kinematics.compiled, the extra ``rprsym[fast]``), about 10x faster
+        on large batches; the two give the same modes to DK_TOLERANCE.
     """
     robot = Robot.of(robot)
     rho = check_joint_vectors(rho, robot).reshape(-1, 3)
     chunks = [rho[i : i + CHUNK] for i in range(0, len(rho), CHUNK)] or [rho]
-    solve = functools.partial(_solve_chunk, robot)
+    solve = functools.partial(_chunk_solver(backend), robot)
     workers = _threads.count(threads)
     if len(chunks) == 1 or workers == 1:
         parts = [solve(c) for c in chunks]
@@ -111,6 +116,19 @@ def direct_kinematics_batch(robot, rho, threads=None):
             parts = list(pool.map(solve, chunks))
     poses, signs, counts = (np.concatenate(p) for p in zip(*parts))
     return DirectKinematicsBatch(rho, poses, signs, counts)
+
+
+def _chunk_solver(backend):
+    if backend == "numpy":
+        return _solve_chunk
+    if backend == "numba":
+        compiled.require()
+        return _solve_compiled
+    raise InvalidValueError(f"backend must be 'numpy' or 'numba', got {backend!r}")
+
+
+def _solve_compiled(robot, rho):
+    return compiled.solve_chunk(robot, rho, DK_TOLERANCE, DOUBLE_ROOT_CANDIDATE, DUPLICATE_RTOL, MAX_MODES)
 
 
 def _tolerance(robot, rho):
@@ -206,8 +224,9 @@ def _collect(robot, n, row, poses):
     width = max(int(slot.max()) + 1 if len(row) else 1, 1)
     grid = np.full((n, width, 3), np.nan)
     grid[row, slot] = poses
-    # Sorted by alpha, a duplicate sits right after its twin, or is the last solution
-    # twinned with the first across alpha = +-pi.
+    # A solution is a duplicate when it is the same mode as any earlier one of its row: twins are
+    # not always neighbours in alpha (at D = 0 one root alpha gives two poses, and a double root
+    # gives each twice, interleaved), and the last may twin the first across alpha = +-pi.
     L = robot.length_scale
 
     def same(a, b):
@@ -217,10 +236,8 @@ def _collect(robot, n, row, poses):
             return np.max(gap, axis=-1) <= DUPLICATE_RTOL * L  # NaN (empty slot): never
 
     duplicate = np.zeros(grid.shape[:2], dtype=bool)
-    duplicate[:, 1:] = same(grid[:, 1:], grid[:, :-1])
-    last = np.sum(~np.isnan(grid[..., 0]), axis=1) - 1
-    rows = np.flatnonzero(last > 0)
-    duplicate[rows, last[rows]] |= same(grid[rows, last[rows]], grid[rows, 0])
+    for offset in range(1, width):
+        duplicate[:, offset:] |= same(grid[:, offset:], grid[:, :-offset])
     keep = ~np.isnan(grid[..., 0]) & ~duplicate
     count = np.minimum(keep.sum(axis=1), MAX_MODES)
     rank = np.cumsum(keep, axis=1) - 1
