@@ -59,7 +59,11 @@ def test_kernels_agree_with_sympy_at_30_digits(derivations):
     checked = 0
     for kernel in derived_kernels(derivations):
         args = random_arguments(rng, kernel.args, n)
-        numeric = getattr(kernels, kernel.name)(**args).reshape(n, -1)
+        f = getattr(kernels, kernel.name)
+        if kernel.scalar:  # a scalar twin: floats in, a float or a tuple out, point by point
+            numeric = np.array([np.ravel(f(**{k: float(v[i]) for k, v in args.items()})) for i in range(n)])
+        else:
+            numeric = f(**args).reshape(n, -1)
         exact = np.array(
             [
                 [float(e.evalf(30, subs={s: sp.Float(float(args[str(s)][i]), 30) for s in kernel.args})) for e in kernel.outputs]

@@ -19,7 +19,11 @@ KERNELS = [n for n in kernels.__all__ if inspect.isfunction(getattr(kernels, n))
 @pytest.mark.parametrize("name", KERNELS)
 def test_kernels_have_numpydoc_docstrings_naming_every_argument(name):
     doc = inspect.getdoc(getattr(kernels, name))
-    assert "Parameters\n----------" in doc and "Returns\n-------" in doc and "arb" in doc and "broadcast" in doc
+    assert "Parameters\n----------" in doc and "Returns\n-------" in doc
+    if name.endswith("_scalar"):
+        assert "float" in doc and "numba" in doc
+    else:
+        assert "arb" in doc and "broadcast" in doc
     for parameter in inspect.signature(getattr(kernels, name)).parameters:
         assert parameter in doc.split("Returns")[0], f"{name}: {parameter} undocumented"
 
@@ -152,3 +156,15 @@ def test_robot_kernels_are_the_kernels_with_the_geometry_bound():
     g = robot.manipulator.kernel_geometry
     np.testing.assert_array_equal(robot.kernels.det_a(*p.T), kernels.det_a(*p.T, **g))
     np.testing.assert_array_equal(robot.kernels.dk_fourier_matrix(), kernels.dk_fourier_matrix(**g))
+
+
+@pytest.mark.parametrize("name", [n for n in KERNELS if n.endswith("_scalar")])
+def test_a_scalar_twin_equals_its_array_kernel(name):
+    """Point by point on floats, the twin gives the array kernel's values (same expressions)."""
+    twin, array = getattr(kernels, name), getattr(kernels, name.removesuffix("_scalar"))
+    rng = np.random.default_rng(8)
+    names = [p for p in inspect.signature(twin).parameters if p not in G]
+    for _ in range(20):
+        point = {p: float(rng.uniform(1.0, 20.0) if p.startswith("rho") else rng.uniform(-3, 3)) for p in names}
+        expected = np.ravel(array(**point, **G))
+        np.testing.assert_allclose(np.ravel(twin(**point, **G)), expected, rtol=1e-13, atol=1e-13 * np.abs(expected).max())
