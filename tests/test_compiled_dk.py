@@ -1,6 +1,11 @@
 """The compiled direct kinematics (backend="numba") against the NumPy reference: the same modes on
 random robots at any scale and at the hard places (alpha = pi, double roots, D = 0, no mode)."""
 
+import os
+import pathlib
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -14,6 +19,7 @@ from rprsym.kinematics import compiled, direct
 from conftest import manipulators, random_poses, scaled
 from test_kinematics import pose_distance, singular_pose
 
+ROOT = pathlib.Path(__file__).resolve().parent.parent
 pytestmark = pytest.mark.skipif(not compiled.available(), reason="numba is not installed (the extra rprsym[fast])")
 
 
@@ -82,7 +88,15 @@ def test_hard_places(k):
         sols = fast.poses[i, : fast.count[i]]
         assert pose_distance(m, sols, pose).min() <= 1e-5 * m.scale
         assert np.max(np.abs(leg_lengths(m, sols) - rho[i])) <= direct.DK_TOLERANCE * max(m.scale, rho[i].max())
-    np.testing.assert_array_equal(fast.count, direct_kinematics_batch(m, rho).count)
+    reference = direct_kinematics_batch(m, rho)
+    for i in range(len(poses)):
+        a, b = fast.poses[i, : fast.count[i]], reference.poses[i, : reference.count[i]]
+        # each mode of one is a mode of the other, up to coalescing: on the surface (rows 2-4) a
+        # double root, rounded, may be one mode or two within ~sqrt(rounding) L of each other
+        for x, y in ((a, b), (b, a)):
+            assert all(pose_distance(m, y, mode).min() <= 1e-5 * m.scale for mode in x)
+        if not 2 <= i <= 4:
+            assert fast.count[i] == reference.count[i]
 
 
 def test_unreachable_joint_vectors_have_no_mode():
@@ -115,3 +129,42 @@ def test_a_missing_numba_names_the_extra(monkeypatch):
     monkeypatch.setattr(compiled, "numba", None)
     with pytest.raises(MissingExtraError, match=r"rprsym\[fast\]"):
         direct_kinematics_batch(Manipulator.paper(), [(20.0, 20.0, 20.0)], backend="numba")
+
+
+def test_the_cache_is_keyed_by_every_compiled_source(monkeypatch, tmp_path):
+    """numba checks only each function's own file: a cached loop would keep a changed callee's old
+    code.  Every compiled function's file is in SOURCES, and any byte of them moves the cache."""
+    from rprsym.kinematics import compiled_roots
+
+    files = {pathlib.Path(f.py_func.__code__.co_filename).resolve()
+             for module in (compiled, compiled_roots) for f in vars(module).values() if hasattr(f, "py_func")}
+    assert files and files <= set(compiled_roots.SOURCES)
+    copies = []
+    for i, path in enumerate(compiled_roots.SOURCES):
+        copy = tmp_path / f"{i}.py"
+        copy.write_bytes(path.read_bytes())
+        copies.append(copy)
+    monkeypatch.setattr(compiled_roots, "SOURCES", tuple(copies))
+    before = compiled_roots.cache_dir()
+    copies[-1].write_bytes(copies[-1].read_bytes() + b"\n")
+    assert compiled_roots.cache_dir() != before
+
+
+@pytest.mark.slow
+def test_no_access_out_of_bounds(tmp_path):
+    """numba does not check indices: compiled afresh with NUMBA_BOUNDSCHECK=1 (in a new cache), the
+    loop runs over random and hard joint vectors without an IndexError."""
+    script = (
+        "import numpy as np, sys\n"
+        "sys.path.insert(0, 'tests')\n"
+        "from conftest import random_poses\n"
+        "from rprsym import Manipulator, direct_kinematics_batch, leg_lengths\n"
+        "m = Manipulator.paper()\n"
+        "rho = leg_lengths(m, random_poses(np.random.default_rng(5), 3000, m))\n"
+        "rho = np.vstack([rho, [(1.0, 1.0, 100.0), (20.0, 20.0, 20.0)], leg_lengths(m, [[8.0, 21.0, np.pi]])])\n"
+        "print(direct_kinematics_batch(m, rho, backend='numba').count.sum())\n"
+    )
+    env = {**os.environ, "NUMBA_BOUNDSCHECK": "1", "XDG_CACHE_HOME": str(tmp_path)}
+    done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert int(done.stdout.split()[-1]) > 3000

@@ -9,9 +9,9 @@ kernels' scalar twins, or the intersection of circles 1 and 2 near D = 0; Newton
 A, a step kept only where it lowers the leg-length residual, a pose kept only where that residual
 meets DK_TOLERANCE; duplicates merged; sorted by alpha; aspects from det(A).
 
-Both back-ends return the same modes to DK_TOLERANCE (tests/test_compiled_dk.py): the same counts
-and aspects, poses equal to rounding but near double roots, where a pose is determined to
-~sqrt(rounding) only.  Each chunk runs without the GIL (nogil), on the caller's threads.
+Both back-ends return the same modes (tests/test_compiled_dk.py): the same counts and aspects,
+poses equal to rounding, but within rounding of the singularity surface, where a double root may
+come out as one mode or as two ~sqrt(rounding) L apart, and a pose is determined to that only.  Each chunk runs without the GIL (nogil), on the caller's threads.
 """
 
 import math
@@ -27,7 +27,7 @@ from ..kernels import (
     leg_lengths_scalar,
     platform_position_scalar,
 )
-from .compiled_roots import DEGREE, compiled, compiled_nogil, numba, partition, roots_of_p, wrap
+from .compiled_roots import DEGREE, compiled, compiled_nogil, numba, real_roots, wrap
 from .trigpoly import half_angle_matrix
 
 
@@ -207,11 +207,8 @@ def _solve(rho, g, M, exponents, T, L, dk_tolerance, touch, duplicate_rtol, max_
     signs = np.zeros((n, max_modes), dtype=np.int64)
     counts = np.zeros(n, dtype=np.int64)
     c = np.empty(7)
-    sf = np.empty(7)
     p = np.empty((DEGREE + 1, DEGREE + 1))
-    scratch = np.empty((2, DEGREE))
-    crit = np.empty(2 * DEGREE)
-    f_crit = np.empty(2 * DEGREE)
+    scratch = np.empty((5, 2 * DEGREE + 2))
     alphas = np.empty(4 * DEGREE)
     found = np.empty((8 * DEGREE, 3))
     J = np.empty((3, 3))
@@ -219,8 +216,7 @@ def _solve(rho, g, M, exponents, T, L, dk_tolerance, touch, duplicate_rtol, max_
     for row in range(n):
         r = rho[row]
         _coefficients(r, M, exponents, c)
-        m, phi = partition(c, p, sf, T, scratch[0], scratch[1], crit)
-        roots = roots_of_p(c, sf, crit, f_crit, m, phi, touch, alphas)
+        roots = real_roots(c, p, T, scratch, touch, alphas)
         tol = dk_tolerance * max(L, r.max())
         counts[row] = _modes(g, r, alphas, roots, L, tol, duplicate_rtol, found, J, F, poses[row], signs[row])
     return poses, signs, counts
