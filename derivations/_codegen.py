@@ -43,20 +43,34 @@ class Kernel:
     scalar: bool = False
 
 
+COS_ALPHA, SIN_ALPHA = sp.symbols("cos_alpha sin_alpha", real=True)
+
+
 def scalar_form(kernel):
-    """The kernel's scalar twin, `<name>_scalar`: the same outputs returned as a flat tuple.
+    """The kernel's scalar twin, `<name>_scalar`: the same outputs, returned as a flat tuple.
 
     Its body is plain float arithmetic and numpy's elementary functions, with no array call, so a
-    compiled loop (numba's njit, rprsym.kinematics.compiled) can call it one point at a time.
+    compiled loop (numba's njit, rprsym.kinematics.compiled) can call it one point at a time.  An
+    angle alpha becomes two arguments, cos_alpha and sin_alpha: the loop computes them once per
+    pose for all the kernels it calls there (the outputs must depend on alpha only through them).
     """
+    args, outputs = kernel.args, list(kernel.outputs)
+    alpha = next((a for a in args if str(a) == "alpha"), None)
+    if alpha is not None:
+        outputs = [sp.sympify(e).subs({sp.cos(alpha): COS_ALPHA, sp.sin(alpha): SIN_ALPHA}) for e in outputs]
+        if any(e.has(alpha) for e in outputs):
+            raise ValueError(f"{kernel.name}: alpha left after substituting cos and sin")
+        i = args.index(alpha)
+        args = args[:i] + (COS_ALPHA, SIN_ALPHA) + args[i + 1 :]
     summary = kernel.summary.rstrip(".") + " (scalar form, for compiled loops)."
-    return dataclasses.replace(kernel, name=f"{kernel.name}_scalar", summary=summary, scalar=True)
+    return dataclasses.replace(kernel, name=f"{kernel.name}_scalar", args=args, outputs=outputs, summary=summary, scalar=True)
 
 
 # The docstrings' Parameters sections: consecutive arguments of a group are documented together.
 ARGUMENT_GROUPS = (
     (("x", "y"), "array_like", "Position of B1 in the base frame (length unit)."),
     (("alpha",), "array_like", "Platform angle: the angle of B1->B2 from the x-axis (rad)."),
+    (("cos_alpha", "sin_alpha"), "float", "cos and sin of the platform angle alpha (the angle of B1->B2 from the x-axis)."),
     (("rho1", "rho2", "rho3"), "array_like", "Leg length(s) |A_i B_i| (length unit), > 0."),
     (("theta1", "theta2", "theta3"), "array_like",
      "Direction(s) of the leg(s) A_i -> B_i from the x-axis (rad); B1 = rho1 (cos theta1, sin theta1)."),
@@ -72,8 +86,9 @@ BROADCAST_NOTE = (
 )
 
 SCALAR_NOTE = (
-    "Takes floats and returns floats: no array call, so numba's njit compiles it.  The same\n"
-    "expressions as the array kernel, in the same order (one common-subexpression elimination)."
+    "Takes floats and returns floats: no array call, so numba's njit compiles it.  The array\n"
+    "kernel's expressions with cos(alpha) and sin(alpha) as arguments, one common-subexpression\n"
+    "elimination."
 )
 
 

@@ -36,8 +36,9 @@ geometry_jacobian                     d(a2x, a3x, a3y, d1, b3x, b3y)/d(a2x, a3x,
 ====================================  ===========================================================
 
 Five kernels have a scalar twin, ``<name>_scalar`` (leg_lengths, constraint_residuals, jacobian_a,
-det_a, platform_position): the same expressions on floats, returning a tuple, for the compiled
-direct kinematics (rprsym.kinematics.compiled; numba compiles them).
+det_a, platform_position): the same expressions on floats, with (cos_alpha, sin_alpha) in place of
+alpha, returning a tuple, for the compiled direct kinematics (rprsym.kinematics.compiled; numba
+compiles them, and one sine and cosine serve every kernel of a pose).
 
 `DERIVATIONS` names the derivation scripts; `derivation_checks()` and `latex_fragments()`
 return what they recorded when they generated these kernels (the exact checks, and the

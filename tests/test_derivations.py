@@ -5,6 +5,7 @@ the checks (all of it in one test file, so that one worker runs the derivations 
 import json
 import subprocess
 import sys
+import zlib
 
 import numpy as np
 import pytest
@@ -54,11 +55,11 @@ def test_kernels_agree_with_sympy_at_30_digits(derivations):
     where the value itself cancels to near zero (then only absolute accuracy is meaningful)."""
     import sympy as sp
 
-    rng = np.random.default_rng(7)
     n = 12
     checked = 0
     for kernel in derived_kernels(derivations):
-        args = random_arguments(rng, kernel.args, n)
+        # each kernel its own points, whatever the kernels listed before it
+        args = random_arguments(np.random.default_rng([7, zlib.crc32(kernel.name.encode())]), kernel.args, n)
         f = getattr(kernels, kernel.name)
         if kernel.scalar:  # a scalar twin: floats in, a float or a tuple out, point by point
             numeric = np.array([np.ravel(f(**{k: float(v[i]) for k, v in args.items()})) for i in range(n)])

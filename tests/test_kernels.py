@@ -160,11 +160,15 @@ def test_robot_kernels_are_the_kernels_with_the_geometry_bound():
 
 @pytest.mark.parametrize("name", [n for n in KERNELS if n.endswith("_scalar")])
 def test_a_scalar_twin_equals_its_array_kernel(name):
-    """Point by point on floats, the twin gives the array kernel's values (same expressions)."""
+    """Point by point on floats, with (cos alpha, sin alpha) for alpha, the twin gives the array kernel's values."""
     twin, array = getattr(kernels, name), getattr(kernels, name.removesuffix("_scalar"))
     rng = np.random.default_rng(8)
-    names = [p for p in inspect.signature(twin).parameters if p not in G]
+    names = [p for p in inspect.signature(array).parameters if p not in G]
     for _ in range(20):
         point = {p: float(rng.uniform(1.0, 20.0) if p.startswith("rho") else rng.uniform(-3, 3)) for p in names}
         expected = np.ravel(array(**point, **G))
-        np.testing.assert_allclose(np.ravel(twin(**point, **G)), expected, rtol=1e-13, atol=1e-13 * np.abs(expected).max())
+        floats = dict(point)
+        if "alpha" in floats:
+            alpha = floats.pop("alpha")
+            floats.update(cos_alpha=np.cos(alpha), sin_alpha=np.sin(alpha))
+        np.testing.assert_allclose(np.ravel(twin(**floats, **G)), expected, rtol=1e-13, atol=1e-13 * np.abs(expected).max())

@@ -65,9 +65,9 @@ _det_a = compiled(det_a_scalar)
 
 
 @compiled
-def _circle_fallback(g, alpha, r, tol, out, at):
-    """trigpoly-free poses at alpha from circles 1 and 2 (direct._circle_fallback); how many."""
-    cx, cy = g[0] - g[3] * math.cos(alpha), -g[3] * math.sin(alpha)
+def _circle_fallback(g, alpha, ca, sa, r, tol, out, at):
+    """Poses at alpha (ca, sa its cos and sin) from circles 1 and 2 (direct._circle_fallback); how many."""
+    cx, cy = g[0] - g[3] * ca, -g[3] * sa
     dist = math.hypot(cx, cy)
     if dist == 0:
         return 0
@@ -80,14 +80,14 @@ def _circle_fallback(g, alpha, r, tol, out, at):
     for k, s in enumerate((1.0, -1.0)):
         out[at + k, 0] = along * ux + s * h * (-uy)
         out[at + k, 1] = along * uy + s * h * ux
-        out[at + k, 2] = alpha
+        out[at + k, 2], out[at + k, 3], out[at + k, 4] = alpha, ca, sa
     return 2
 
 
 @compiled
-def _residual(g, x, y, alpha, r):
-    """max_i |rho_i(pose) - r_i|: the leg-length test of direct._newton_polish."""
-    l1, l2, l3 = _legs(x, y, alpha, g[0], g[1], g[2], g[3], g[4], g[5])
+def _residual(g, x, y, ca, sa, r):
+    """max_i |rho_i(pose) - r_i|, (ca, sa) = (cos, sin) alpha: the leg-length test of direct._newton_polish."""
+    l1, l2, l3 = _legs(x, y, ca, sa, g[0], g[1], g[2], g[3], g[4], g[5])
     return max(abs(l1 - r[0]), abs(l2 - r[1]), abs(l3 - r[2]))
 
 
@@ -117,34 +117,36 @@ def _newton_step(J, F):
 
 @compiled
 def _polish(g, q, r, tol, J, F):
-    """direct._newton_polish for one pose q (3,), in place; returns its residual.
+    """direct._newton_polish for one pose q = (x, y, alpha, cos alpha, sin alpha), in place.
 
-    J (3, 3) and F (3,) are scratch.  A step is kept only where it lowers the residual.
+    Returns its residual.  J (3, 3) and F (3,) are scratch.  A step is kept only where it lowers
+    the residual.
     """
     goal = 1e-5 * tol
-    res = _residual(g, q[0], q[1], q[2], r)
+    res = _residual(g, q[0], q[1], q[3], q[4], r)
     for _ in range(8):
         if res <= goal:
             break
-        F[0], F[1], F[2] = _residuals(q[0], q[1], q[2], r[0], r[1], r[2], g[0], g[1], g[2], g[3], g[4], g[5])
+        F[0], F[1], F[2] = _residuals(q[0], q[1], q[3], q[4], r[0], r[1], r[2], g[0], g[1], g[2], g[3], g[4], g[5])
         (J[0, 0], J[0, 1], J[0, 2], J[1, 0], J[1, 1], J[1, 2],
-         J[2, 0], J[2, 1], J[2, 2]) = _jacobian(q[0], q[1], q[2], g[0], g[1], g[2], g[3], g[4], g[5])
+         J[2, 0], J[2, 1], J[2, 2]) = _jacobian(q[0], q[1], q[3], q[4], g[0], g[1], g[2], g[3], g[4], g[5])
         det = (J[0, 0] * (J[1, 1] * J[2, 2] - J[1, 2] * J[2, 1]) - J[0, 1] * (J[1, 0] * J[2, 2] - J[1, 2] * J[2, 0])
                + J[0, 2] * (J[1, 0] * J[2, 1] - J[1, 1] * J[2, 0]))
         if not abs(det) > 1e-300:
             break
         _newton_step(J, F)
         x, y, alpha = q[0] + F[0], q[1] + F[1], q[2] + F[2]
-        trial = _residual(g, x, y, alpha, r)
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        trial = _residual(g, x, y, ca, sa, r)
         if not trial < res:
             break
-        q[0], q[1], q[2], res = x, y, alpha, trial
+        q[0], q[1], q[2], q[3], q[4], res = x, y, alpha, ca, sa, trial
     return res
 
 
 @compiled
 def _same(a, b, L, duplicate_rtol):
-    """Two poses (3,) that are one assembly mode (direct._collect's test)."""
+    """Two poses (x, y, alpha, ...) that are one assembly mode (direct._collect's test)."""
     gap = max(abs(a[0] - b[0]), abs(a[1] - b[1]), L * abs(wrap(abs(a[2] - b[2]))))
     return gap <= duplicate_rtol * L
 
@@ -165,25 +167,30 @@ def _coefficients(r, M, exponents, c):
 
 @compiled
 def _modes(g, r, alphas, roots, L, tol, duplicate_rtol, found, J, F, poses, signs):
-    """Poses of the roots alphas (roots,), polished, sorted by alpha, merged: direct._collect."""
+    """Poses of the roots alphas (roots,), polished, sorted by alpha, merged: direct._collect.
+
+    found (>= 2 roots, 5) is scratch: rows (x, y, alpha, cos alpha, sin alpha), one sine and cosine
+    per alpha for every kernel of its pose.
+    """
     kept = 0
     for j in range(roots):
         a = alphas[j]
-        X, Y, D = _position(a, r[0], r[1], r[2], g[0], g[1], g[2], g[3], g[4], g[5])
+        ca, sa = math.cos(a), math.sin(a)
+        X, Y, D = _position(ca, sa, r[0], r[1], r[2], g[0], g[1], g[2], g[3], g[4], g[5])
         if abs(D) <= 1e-6 * L * L:  # X/D loses digits: intersect circles 1 and 2
-            kept += _circle_fallback(g, a, r, tol, found, kept)
+            kept += _circle_fallback(g, a, ca, sa, r, tol, found, kept)
         else:
-            found[kept, 0], found[kept, 1], found[kept, 2] = X / D, Y / D, a
+            found[kept, 0], found[kept, 1], found[kept, 2], found[kept, 3], found[kept, 4] = X / D, Y / D, a, ca, sa
             kept += 1
     good = 0
     for j in range(kept):
         if _polish(g, found[j], r, tol, J, F) <= tol:
-            x, y, a = found[j, 0], found[j, 1], wrap(found[j, 2])
+            x, y, a, ca, sa = found[j, 0], found[j, 1], wrap(found[j, 2]), found[j, 3], found[j, 4]
             at = good  # insertion sort by alpha, stable
             while at > 0 and found[at - 1, 2] > a:
                 found[at] = found[at - 1]
                 at -= 1
-            found[at, 0], found[at, 1], found[at, 2] = x, y, a
+            found[at, 0], found[at, 1], found[at, 2], found[at, 3], found[at, 4] = x, y, a, ca, sa
             good += 1
     count = 0
     max_modes = poses.shape[0]
@@ -192,9 +199,9 @@ def _modes(g, r, alphas, roots, L, tol, duplicate_rtol, found, J, F, poses, sign
         for i in range(j):
             duplicate = duplicate or _same(found[j], found[i], L, duplicate_rtol)
         if not duplicate and count < max_modes:
-            x, y, a = found[j, 0], found[j, 1], found[j, 2]
+            x, y, a, ca, sa = found[j, 0], found[j, 1], found[j, 2], found[j, 3], found[j, 4]
             poses[count, 0], poses[count, 1], poses[count, 2] = x, y, a
-            signs[count] = int(np.sign(_det_a(x, y, a, g[0], g[1], g[2], g[3], g[4], g[5])))
+            signs[count] = int(np.sign(_det_a(x, y, ca, sa, g[0], g[1], g[2], g[3], g[4], g[5])))
             count += 1
     return count
 
@@ -208,9 +215,9 @@ def _solve(rho, g, M, exponents, T, L, dk_tolerance, touch, duplicate_rtol, max_
     counts = np.zeros(n, dtype=np.int64)
     c = np.empty(7)
     p = np.empty((DEGREE + 1, DEGREE + 1))
-    scratch = np.empty((5, 2 * DEGREE + 2))
+    scratch = np.empty((12, 2 * DEGREE + 2))
     alphas = np.empty(4 * DEGREE)
-    found = np.empty((8 * DEGREE, 3))
+    found = np.empty((8 * DEGREE, 5))
     J = np.empty((3, 3))
     F = np.empty(3)
     for row in range(n):
