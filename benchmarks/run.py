@@ -144,6 +144,8 @@ def dk_benchmark(n=100_000, n_baseline=2_000):
             "numba_over_numpy": t_batch / t_numba,
             "numba_over_numpy_one_thread": t_serial / t_numba_serial,
         })
+        compiled.update({f"numba_per_s_batch_{k}": k / best_of(lambda k=k: direct_kinematics_batch(m, rho[:k], threads=1, backend="numba"), repeat=3)
+                         for k in (10, 100, 1_000)})
     # how the cost grows with the batch: joint vectors per second at each size, one thread and all
     growth = {f"per_s_batch_{k}": k / best_of(lambda k=k: direct_kinematics_batch(m, rho[:k], threads=1), repeat=3)
               for k in (10, 100, 1_000, 10_000, n)}
