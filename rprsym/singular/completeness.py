@@ -49,6 +49,7 @@ NEAR, NEAR_CELLS = 0.01, 4
 JOIN_DEPTH = 6  # halvings of a chord whose ends lie in cells that do not touch
 MAX_CELLS = 100_000  # nodes of the cover's tree before the rest is left undecided
 WITNESS = 1e-7  # rad: a vertex is proved within this of its arc (its residual moves it ~1e-10 rad)
+ZERO_MARGIN = 1e-9  # |S| at a cell's end, relative to its coefficients, that floats cannot flip
 STATUSES = ("complete", "undecided")
 UNTRACED = object()  # a strand's arc that holds a zero no traced chord comes near
 REASONS = ("excluded", "strand", "undecided")
@@ -262,14 +263,23 @@ class _Branches:
 def float_zero(f, bounds, axis, samples=9):
     """A float zero (u, v) of S in the cell, on one of `samples` lines across the monotone axis: the
     roots of S on each line (a trigonometric polynomial of degree 2 in the other angle, with the
-    floats of M) that fall in the cell, or None."""
+    floats of M) that fall in the cell, or None.
+
+    S is monotone along the axis in a strand cell, so a line holds a zero in the cell only where S
+    changes sign between the cell's ends: where it keeps one sign, far above rounding (ZERO_MARGIN
+    of its coefficients), on every line, there is none, and the roots are not computed (most calls:
+    the arc is empty, and the cell is split).
+    """
     u0, u1, v0, v1 = bounds
     lines = np.linspace(u0, u1, samples) if axis == "alpha" else np.linspace(v0, v1, samples)
     h = np.stack([np.ones(samples), *[g(k * (lines + OFFSET)) for k in (1, 2) for g in (np.cos, np.sin)]], axis=1)
     coefficients = h @ f.float_M if axis == "alpha" else h @ f.float_M.T  # (samples, 5): the other angle's harmonics
+    lo, hi = (v0, v1) if axis == "alpha" else (u0, u1)
+    ends = trigpoly.evaluate(coefficients[:, None, :], np.array([lo, hi]) + OFFSET)
+    if np.all(ends[:, 0] * ends[:, 1] > 0) and np.all(np.abs(ends) > ZERO_MARGIN * trigpoly.coefficient_scale(coefficients)[:, None]):
+        return None
     row, x = trigpoly.real_roots_batch(coefficients)
     x = wrap(x - OFFSET)
-    lo, hi = (v0, v1) if axis == "alpha" else (u0, u1)
     keep = np.flatnonzero((x >= lo) & (x <= hi))
     if not keep.size:
         return None
