@@ -43,8 +43,11 @@ def combine(c, h, order):
     Lets a caller evaluate several polynomials (or orders) at the same x for one cos/sin.
     """
     out = c[..., 0] * (order == 0)
+    turn = order % 4
     for k, (ck, sk) in enumerate(h, start=1):
-        cos_j, sin_j = ((ck, sk), (-sk, ck), (-ck, -sk), (sk, -ck))[order % 4]
+        # cos(kx + j pi/2), sin(kx + j pi/2): only the pair used is formed (each is an array op)
+        cos_j = ck if turn == 0 else -sk if turn == 1 else -ck if turn == 2 else sk
+        sin_j = sk if turn == 0 else ck if turn == 1 else -sk if turn == 2 else -ck
         out = out + k**order * (c[..., 2 * k - 1] * cos_j + c[..., 2 * k] * sin_j)
     return out
 
