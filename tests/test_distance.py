@@ -221,3 +221,27 @@ def test_a_weighted_nearest_point_is_found_where_the_rounded_radius_misses_it(mo
     monkeypatch.setattr(index, "tile", lambda robot, k, spacing=None: alone)
     upper, points, _ = index.nearest(robot, center, weights=weights)
     assert np.array_equal(points[0], point) and np.max(np.abs(point - center) / weights) <= upper[0] < np.inf
+
+
+@pytest.mark.slow
+def test_a_cold_query_builds_its_band_on_processes_and_finds_the_same(monkeypatch):
+    """The tiles a cold query needs are built on every core (index.build_tiles): the same tiles, the
+    same nearest points and bounds as one process building them one by one."""
+    c = np.array([[35.0, 25.0, 45.0], [30.0, 50.0, 35.0]])
+    calls = []
+    build = index.build_tiles
+    monkeypatch.setattr(index, "build_tiles", lambda *a, **k: calls.append(len(a[1])) or build(*a, **k))
+    monkeypatch.setenv("RPRSYM_THREADS", "2")
+    pooled = Robot(Manipulator.paper())
+    a = index.nearest(pooled, c)
+    monkeypatch.setenv("RPRSYM_THREADS", "1")
+    serial = Robot(Manipulator.paper())
+    b = index.nearest(serial, c)
+    assert max(calls) > 1  # a band of several tiles was asked for at once
+    for x, y in zip(a, b):
+        np.testing.assert_array_equal(x, y)
+    spacing = index.check_spacing(pooled, None)
+    built = [k for k in range(256) if pooled.is_cached("surface index", (k, spacing))]
+    assert len(built) > 4 and built == [k for k in range(256) if serial.is_cached("surface index", (k, spacing))]
+    for k in built:
+        np.testing.assert_array_equal(index.tile(pooled, k).configs, index.tile(serial, k).configs)

@@ -17,8 +17,9 @@ operation rounded up, is a rigorous upper bound of the distance d(c) from c to S
 index misses; and the nearest points are the seeds of the exact distance (rprsym.distance).
 
 The points of a band of rho1 (TILE slices) form a tile: a scipy cKDTree with p = inf.  Tiles are
-built when first needed and kept by the robot (Robot.cached); `build` makes those of a range on
-processes.  All lengths scale with the robot: `spacing` defaults to SPACING x L.
+built when first needed and kept by the robot (Robot.cached); `build` makes those of a range, and a
+query those of the band it needs, on processes (`build_tiles`; one inside a pool's task).  All
+lengths scale with the robot: `spacing` defaults to SPACING x L.
 """
 
 import dataclasses
@@ -184,11 +185,18 @@ def tile_numbers(rho1_lo, rho1_hi, spacing):
 def build(robot, rho1_range, spacing=None, workers=None, progress=False):
     """Build the tiles covering rho1_range on `workers` processes (one thread each) and keep them
     in the robot; returns the number of verified points."""
-    from tqdm import tqdm
-
     robot = Robot.of(robot)
     spacing = check_spacing(robot, spacing)
-    numbers = [k for k in tile_numbers(*rho1_range, spacing) if not robot.is_cached("surface index", (k, spacing))]
+    build_tiles(robot, tile_numbers(*rho1_range, spacing), spacing, workers, progress)
+    return sum(len(tile(robot, k, spacing).points) for k in tile_numbers(*rho1_range, spacing))
+
+
+def build_tiles(robot, numbers, spacing, workers=None, progress=False):
+    """Build the tiles `numbers` that the robot does not keep yet, on `workers` processes (one thread
+    each; the default every CPU, one inside a pool's task: rprsym.core.threads), and keep them."""
+    from tqdm import tqdm
+
+    numbers = [k for k in numbers if not robot.is_cached("surface index", (k, spacing))]
     workers = threads.count(workers)
     bar = dict(total=len(numbers), desc="surface index", unit="tile", disable=not progress)
     if workers > 1 and len(numbers) > 1:
@@ -199,7 +207,6 @@ def build(robot, rho1_range, spacing=None, workers=None, progress=False):
     else:
         for k in tqdm(numbers, **bar):
             tile(robot, k, spacing)
-    return sum(len(tile(robot, k, spacing).points) for k in tile_numbers(*rho1_range, spacing))
 
 
 def nearest(robot, centers, spacing=None, weights=None):
@@ -236,6 +243,7 @@ def nearest(robot, centers, spacing=None, weights=None):
                 break
             reach[missing] *= 2
             continue
+        build_tiles(robot, sorted(wanted), spacing)  # a cold query's band, on every core
         for k in sorted(wanted):
             searched.add(k)
             t = tile(robot, k, spacing)
