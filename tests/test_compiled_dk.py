@@ -168,3 +168,25 @@ def test_no_access_out_of_bounds(tmp_path):
     done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, cwd=ROOT, timeout=600)
     assert done.returncode == 0, done.stderr[-2000:]
     assert int(done.stdout.split()[-1]) > 3000
+
+
+@pytest.mark.slow
+def test_an_unwritable_cache_compiles_without_one(tmp_path):
+    """Where the cache directory cannot be made (here XDG_CACHE_HOME is a file), the loop compiles
+    uncached and gives the same modes; nothing is written, not even numba's cache beside the sources
+    (which checks only each function's own file)."""
+    blocker = tmp_path / "not-a-directory"
+    blocker.write_text("")
+    script = ("from rprsym import Manipulator, direct_kinematics_batch\n"
+              "print(direct_kinematics_batch(Manipulator.paper(), [(20.0, 20.0, 20.0)], backend='numba').count[0])\n")
+    env = {**os.environ, "XDG_CACHE_HOME": str(blocker)}
+
+    def in_tree():  # numba's fallback cache beside the sources: it must not be used
+        return {p: p.stat().st_mtime_ns for p in (ROOT / "rprsym").rglob("*.nb[ic]")}
+
+    before = in_tree()
+    done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert int(done.stdout.split()[-1]) == direct_kinematics_batch(Manipulator.paper(), [(20.0, 20.0, 20.0)]).count[0]
+    assert blocker.is_file() and blocker.read_text() == ""
+    assert in_tree() == before

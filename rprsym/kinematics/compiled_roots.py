@@ -20,6 +20,7 @@ import hashlib
 import math
 import os
 import pathlib
+import tempfile
 
 import numpy as np
 
@@ -59,13 +60,28 @@ def cache_dir():
     return home / "rprsym" / f"numba-{digest}"
 
 
+def _writable_cache_dir():
+    """cache_dir() if it can be made and written, else None (no home, a read-only one)."""
+    try:
+        directory = cache_dir()
+        directory.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=directory).close()
+        return str(directory)
+    except (OSError, RuntimeError):
+        return None
+
+
 def _jit(**options):
-    """numba.njit(cache=True), cached in cache_dir() (numba reads its CACHE_DIR as it decorates)."""
+    """numba.njit, cached in cache_dir() (numba reads its CACHE_DIR as it decorates).  Where that
+    directory cannot be written, not cached: each process compiles again (~15 s), rather than let
+    numba fall back to a cache that checks only each function's own file."""
     if numba is None:  # plain Python functions, never called: compiled.require stops first
         return lambda function: function
-    directory = str(cache_dir())
+    directory = _writable_cache_dir()
 
     def decorate(function):
+        if directory is None:
+            return numba.njit(cache=False, error_model="numpy", **options)(function)
         saved, numba.config.CACHE_DIR = numba.config.CACHE_DIR, directory
         try:
             return numba.njit(cache=True, error_model="numpy", **options)(function)
