@@ -145,9 +145,11 @@ def test_the_cache_is_keyed_by_every_compiled_source(monkeypatch, tmp_path):
         copy.write_bytes(path.read_bytes())
         copies.append(copy)
     monkeypatch.setattr(compiled_roots, "SOURCES", tuple(copies))
-    before = compiled_roots.cache_dir()
-    copies[-1].write_bytes(copies[-1].read_bytes() + b"\n")
-    assert compiled_roots.cache_dir() != before
+    seen = {compiled_roots.cache_dir()}
+    for copy in copies:  # a byte more in any of them: a new directory
+        copy.write_bytes(copy.read_bytes() + b"\n")
+        seen.add(compiled_roots.cache_dir())
+    assert len(seen) == len(copies) + 1
 
 
 @pytest.mark.slow
@@ -190,3 +192,12 @@ def test_an_unwritable_cache_compiles_without_one(tmp_path):
     assert int(done.stdout.split()[-1]) == direct_kinematics_batch(Manipulator.paper(), [(20.0, 20.0, 20.0)]).count[0]
     assert blocker.is_file() and blocker.read_text() == ""
     assert in_tree() == before
+
+
+def test_numpy_users_do_not_import_numba():
+    """numba costs ~0.3 s to import: the NumPy back-end, the default, never loads it."""
+    script = ("import sys\nfrom rprsym import Manipulator, direct_kinematics_batch\n"
+              "direct_kinematics_batch(Manipulator.paper(), [(20.0, 20.0, 20.0)])\nprint('numba' in sys.modules)\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split()[-1] == "False"

@@ -197,6 +197,8 @@ def build_tiles(robot, numbers, spacing, workers=None, progress=False):
     from tqdm import tqdm
 
     numbers = [k for k in numbers if not robot.is_cached("surface index", (k, spacing))]
+    if not numbers:  # a warm query: nothing to build
+        return
     workers = threads.count(workers)
     bar = dict(total=len(numbers), desc="surface index", unit="tile", disable=not progress)
     if workers > 1 and len(numbers) > 1:

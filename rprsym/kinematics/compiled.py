@@ -11,7 +11,8 @@ meets DK_TOLERANCE; duplicates merged; sorted by alpha; aspects from det(A).
 
 Both back-ends return the same modes (tests/test_compiled_dk.py): the same counts and aspects,
 poses equal to rounding, but within rounding of the singularity surface, where a double root may
-come out as one mode or as two ~sqrt(rounding) L apart, and a pose is determined to that only.  Each chunk runs without the GIL (nogil), on the caller's threads.
+come out as one mode or as two ~sqrt(rounding) L apart, and a pose is determined to that only.
+Each chunk runs without the GIL (nogil), on the caller's threads.
 """
 
 import math

@@ -114,16 +114,6 @@ def _horner(p, n, t):
 
 
 @inlined
-def _horner_slope(p, n, t):
-    """p(t) and p'(t), p ascending of degree n."""
-    v, dv = p[n], 0.0
-    for i in range(n - 1, -1, -1):
-        dv = dv * t + v
-        v = v * t + p[i]
-    return v, dv
-
-
-@inlined
 def _polynomial_root(p, n, lo, hi, v_lo, x, exact):
     """The root of p (degree n) in [lo, hi], where p changes sign (p(lo) = v_lo), from x inside.
 
@@ -137,12 +127,9 @@ def _polynomial_root(p, n, lo, hi, v_lo, x, exact):
     previous = 0.0  # the last Newton step; 0 before one (no estimate yet)
     dv = 0.0
     for _ in range(100):
-        if exact:
-            v, dv, size = _horner(p, n, x)
-            if abs(v) <= 8 * EPS * size:
-                return x, dv
-        else:
-            v, dv = _horner_slope(p, n, x)
+        v, dv, size = _horner(p, n, x)
+        if exact and abs(v) <= 8 * EPS * size:
+            return x, dv
         if (v < 0.0) == (v_lo < 0.0):
             lo, v_lo = x, v
         else:
@@ -215,7 +202,7 @@ def _real_roots(p, k, bound, splits, count, out, values):
     values[0] = v_lo
     for j in range(count + 1):
         hi = splits[0, j] if j < count else bound
-        v_hi = _horner_slope(q, n, hi)[0] if j < count else q[n]
+        v_hi = _horner(q, n, hi)[0] if j < count else q[n]
         values[j + 1] = v_hi
         if v_lo == 0.0:
             out[0, found], out[1, found] = lo, splits[1, j - 1]
@@ -305,7 +292,7 @@ def real_roots(c, p, T, scratch, touch, alphas):
             n_inflections = count
             for j in range(count):  # s'' = 0 there: the model's slope is s'
                 t = level[0, j]
-                inflections[0, j], inflections[1, j], inflections[2, j] = t, _horner_slope(p[1], DEGREE - 1, t)[0], 0.0
+                inflections[0, j], inflections[1, j], inflections[2, j] = t, _horner(p[1], DEGREE - 1, t)[0], 0.0
     m = _merge(splits, count, inflections, n_inflections, merged)  # critical and inflection points
     found = _real_roots(p, 0, bound, merged, m, level, values)
     for j in range(found):

@@ -27,7 +27,6 @@ from ..core import threads as _threads
 from ..core.angles import wrap
 from ..core.errors import InvalidJointVectorError, InvalidValueError
 from ..model.robot import Robot, check_joint_vectors
-from . import compiled
 from .trigpoly import real_roots_batch
 
 MAX_MODES = 6
@@ -100,9 +99,10 @@ def direct_kinematics_batch(robot, rho, threads=None, backend="numpy"):
     NumPy's batched eigenvalue and array kernels release the GIL.  Chunks are
     independent: the result does not depend on the thread count.
 
-    backend : "numpy" (the default, the reference) or "numba": the same algorithm as one
-        compiled loop (rprsym.kinematics.compiled, the extra ``rprsym[fast]``), about 10x faster
-        on large batches; the two give the same modes to DK_TOLERANCE.
+    backend : "numpy" (the default, the reference) or "numba": the same steps as one compiled
+        loop (rprsym.kinematics.compiled, the extra ``rprsym[fast]``), ~8x faster on large batches;
+        the same counts, aspects and poses to rounding, but within rounding of the singularity
+        surface, where a double root may come out as one mode or as two ~sqrt(rounding) L apart.
     """
     robot = Robot.of(robot)
     rho = check_joint_vectors(rho, robot).reshape(-1, 3)
@@ -122,13 +122,12 @@ def _chunk_solver(backend):
     if backend == "numpy":
         return _solve_chunk
     if backend == "numba":
+        from . import compiled  # only here: importing numba costs ~0.3 s, which NumPy users need not pay
+
         compiled.require()
-        return _solve_compiled
+        return functools.partial(compiled.solve_chunk, dk_tolerance=DK_TOLERANCE, touch=DOUBLE_ROOT_CANDIDATE,
+                                 duplicate_rtol=DUPLICATE_RTOL, max_modes=MAX_MODES)
     raise InvalidValueError(f"backend must be 'numpy' or 'numba', got {backend!r}")
-
-
-def _solve_compiled(robot, rho):
-    return compiled.solve_chunk(robot, rho, DK_TOLERANCE, DOUBLE_ROOT_CANDIDATE, DUPLICATE_RTOL, MAX_MODES)
 
 
 def _tolerance(robot, rho):
