@@ -25,13 +25,23 @@ def save(fig, *paths, dpi=150):
     """Save `fig` to each path (.png, .pdf or .svg; `dpi` for the PNG) atomically, without time stamps;
     returns the first path."""
     paths = [check_path(p) for p in paths]
+    bbox = tight_bbox(fig)
     for path in paths:
         suffix = path.suffix.lower()
         metadata = {"CreationDate": None} if suffix == ".pdf" else {"Date": None} if suffix == ".svg" else {}
         # TrueType (42), not Type 3, fonts in PDF figures: their text stays searchable in report.pdf
         with output.atomic(path) as tmp, matplotlib.rc_context({"pdf.fonttype": 42}):
-            fig.savefig(tmp, dpi=dpi, metadata=metadata, bbox_inches="tight", format=suffix[1:])
+            fig.savefig(tmp, dpi=dpi, metadata=metadata, bbox_inches=bbox, format=suffix[1:])
     return paths[0]
+
+
+def tight_bbox(fig):
+    """The figure's tight bounding box (inches), padded as savefig pads "tight": found once for every
+    format, because savefig's "tight" lays a 3-D figure out again for each file (the projection of a
+    mesh's 2.6e5 triangles: 1.3 s of the 3.6 s that the surface's PNG took)."""
+    fig.draw_without_rendering()
+    pad = matplotlib.rcParams["savefig.pad_inches"]
+    return fig.get_tightbbox().padded(pad)
 
 
 def cube_edges(center, half):
