@@ -103,6 +103,21 @@ def test_timings_name_the_time_of_every_figure_drawn(runs):
     assert sorted(timings["figure times"]) == results["figures"] and all(t > 0 for t in timings["figure times"].values())
 
 
+def test_the_critical_path_is_a_chain_of_tasks_that_wait_for_one_another(runs):
+    """The index, then a task needing nothing else or an example's slowest cube search and its slowest
+    follow-up; its seconds are its tasks' sum, no task is longer, and the run cannot be shorter."""
+    _, b, _ = runs
+    timings = json.loads((b / "timings.json").read_text())
+    tasks, path = dict(timings["tasks"]), timings["critical path"]
+    assert path["tasks"][0] == "index" and all(name in tasks for name in path["tasks"])
+    assert path["seconds"] == pytest.approx(sum(tasks[name] for name in path["tasks"]))
+    assert path["seconds"] >= tasks["index"] + max(v for name, v in tasks.items() if name != "index")
+    assert path["seconds"] <= timings["compute"] and timings["task seconds"] == pytest.approx(sum(tasks.values()))
+    if len(path["tasks"]) == 3:  # a cube search, then a task started at its cube, of the same example
+        cube, after = (name.split() for name in path["tasks"][1:])
+        assert cube[0] == "example" and cube[2] in ("hooke_jeeves_exact", "ascent", "global") and after[1] == cube[1]
+
+
 @pytest.mark.slow
 def test_the_report_numbers_come_from_results_json(runs):
     """The example tables print the exact distances of results.json, to 6 decimals."""
@@ -354,3 +369,17 @@ def test_the_pdf_compiles_in_a_relative_folder(tmp_path, monkeypatch):
     (tmp_path / "reports" / "report.tex").write_text("\\documentclass{article}\\begin{document}certified\\end{document}\n")
     pdf = render.compile_pdf("reports")
     assert pdf.read_bytes().startswith(b"%PDF") and sorted(p.name for p in (tmp_path / "reports").iterdir()) == ["report.pdf", "report.tex"]
+
+
+def test_the_critical_path_follows_the_tasks_dependencies():
+    """An example's follow-up waits for its slowest cube search, not for another example's, and a
+    task that waits for nothing can be the whole path after the index."""
+    from rprsym.report import compute
+
+    p = compute.plan(Manipulator.paper())
+    seconds = {("index",): 1.0, ("optimum",): 10.0, ("example", "ex1", "global"): 5.0, ("example", "ex1", "ascent"): 2.0,
+               ("tolerance", "ex1"): 7.0, ("workspace", "ex1"): 1.0, ("example", "ex2", "global"): 6.0, ("box", "ex2"): 0.5,
+               ("example", "ex1", "exact_at_q0"): 3.0}
+    assert compute.critical_path(p, seconds) == ([("index",), ("example", "ex1", "global"), ("tolerance", "ex1")], 13.0)
+    seconds[("optimum",)] = 12.5
+    assert compute.critical_path(p, seconds) == ([("index",), ("optimum",)], 13.5)

@@ -217,15 +217,18 @@ def run(p, workers=None, progress=True, on_result=None):
     """Run every task of plan `p`; returns (results by task key, seconds by task key, wall seconds).
 
     Keys: ("optimum",), ("slice",), ("surface",), ("motion",), ("example", name, step), ("workspace", name),
-    ("box", name), ("landscape", name), ("tolerance", name).  The tasks of AFTER_CUBES start when their
-    example's cubes are known.  Longest tasks are submitted first so the pool stays busy;
+    ("box", name), ("landscape", name), ("tolerance", name); the seconds also hold ("index",), the surface
+    index built first, on every core, which the wall seconds include.  The tasks of AFTER_CUBES start
+    when their example's cubes are known.  Longest tasks are submitted first so the pool stays busy;
     `workers` processes (rprsym.core.threads.count()).
     """
     from tqdm import tqdm
 
     r, s = p.robot.share(), p.settings
     # the surface index first, in this process (on the pool's cores): the workers fork from it
+    start = time.perf_counter()
     index.build(r, index_range(p), workers=workers, progress=progress)
+    seconds = {("index",): time.perf_counter() - start}
     start_all = p.examples[0].q0 if all(lo <= v <= hi for v, (lo, hi) in zip(p.examples[0].q0, p.joint_range)) else None
     jobs = [(("optimum",), optimum_task, (r, start_all, p.joint_range, s.margin, s.tolerance))]
     jobs += [(("example", e.name, "global"), example_task, (r, e, "global", s)) for e in p.examples]
@@ -235,8 +238,7 @@ def run(p, workers=None, progress=True, on_result=None):
              (("slice",), slice_task, (r, p.slice_rho1, p.detail))]
     after = [(kind, e.name) for kind in AFTER_CUBES for e in p.examples]
     total = sum(weight(key) for key, _, _ in jobs) + sum(weight(k) for k in after)
-    results, seconds = {}, {}
-    start = time.perf_counter()
+    results = {}
     with threads.pool(threads.count(workers)) as pool, \
             tqdm(total=total, desc="reproduce", unit="work", disable=not progress,
                  bar_format="{l_bar}{bar}| {percentage:3.0f}% [{elapsed}<{remaining}{postfix}]") as bar:
@@ -253,6 +255,22 @@ def run(p, workers=None, progress=True, on_result=None):
                 if on_result is not None:
                     on_result(results)
     return results, seconds, time.perf_counter() - start
+
+
+def critical_path(p, seconds):
+    """The longest chain of tasks that wait for one another, from the task seconds of `run`: the index,
+    then one task that needs nothing else, or an example's slowest cube search followed by its slowest
+    task of AFTER_CUBES.  Returns (its task keys, its seconds): no number of cores runs `run` faster."""
+    chains = [[key] for key in seconds if key[0] in ("optimum", "slice", "surface", "motion")
+              or (key[0] == "example" and key[2] not in examples.CUBES)]
+    for e in p.examples:
+        cubes = [key for key in seconds if key[:2] == ("example", e.name) and key[2] in examples.CUBES]
+        after = [(kind, e.name) for kind in AFTER_CUBES if (kind, e.name) in seconds]
+        if cubes:
+            chains.append([max(cubes, key=seconds.get)] + ([max(after, key=seconds.get)] if after else []))
+    longest = max(chains, key=lambda chain: sum(seconds[k] for k in chain), default=[])
+    path = [("index",)] + longest
+    return path, sum(seconds[k] for k in path)
 
 
 def weight(key):
