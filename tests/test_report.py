@@ -109,10 +109,12 @@ def test_the_critical_path_is_a_chain_of_tasks_that_wait_for_one_another(runs):
     _, b, _ = runs
     timings = json.loads((b / "timings.json").read_text())
     tasks, path = dict(timings["tasks"]), timings["critical path"]
-    assert path["tasks"][0] == "index" and all(name in tasks for name in path["tasks"])
-    assert path["seconds"] == pytest.approx(sum(tasks[name] for name in path["tasks"]))
-    assert path["seconds"] >= tasks["index"] + max(v for name, v in tasks.items() if name != "index")
-    assert path["seconds"] <= timings["compute"] and timings["task seconds"] == pytest.approx(sum(tasks.values()))
+    cpu = {**timings["task cpu"], "index": tasks["index"]}  # the index: its wall seconds (it runs on every core)
+    assert path["tasks"][0] == "index" and sorted(cpu) == sorted(tasks)
+    assert path["seconds"] == pytest.approx(sum(cpu[name] for name in path["tasks"]))
+    assert path["seconds"] >= cpu["index"] + max(v for name, v in cpu.items() if name != "index")
+    assert path["seconds"] <= timings["compute"] and timings["task cpu seconds"] == pytest.approx(sum(timings["task cpu"].values()))
+    assert all(0 < cpu[name] <= 1.01 * tasks[name] + 0.01 for name in tasks)  # one thread: CPU seconds never exceed wall ones
     if len(path["tasks"]) == 3:  # a cube search, then a task started at its cube, of the same example
         cube, after = (name.split() for name in path["tasks"][1:])
         assert cube[0] == "example" and cube[2] in ("hooke_jeeves_exact", "ascent", "global") and after[1] == cube[1]

@@ -103,7 +103,7 @@ def cmd_reproduce(args):
             + (f"\nproofs: {sum(r['verdict'] == 'verified' for r in outcome.results['proofs'])} of {len(outcome.results['proofs'])} "
                "verified by the independent checker (rprsym check)")
             + f"\nrun time {t['total']:.1f} s on {plural(t['cpus'], 'CPU')} without the LaTeX compile ({t['latex']}); tasks "
-            f"{t['task seconds']:.1f} s in all, critical path {t['critical path']['seconds']:.1f} s ({' -> '.join(t['critical path']['tasks'])})"
+            f"{t['task cpu seconds']:.1f} CPU s in all, critical path {t['critical path']['seconds']:.1f} s ({' -> '.join(t['critical path']['tasks'])})"
             + (f"\n{outcome.pdf_message}" if outcome.pdf_message else ""))
     emit(args, payload, text)
     return 0

@@ -62,8 +62,8 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
     out = check_directory(out)
     out.mkdir(parents=True, exist_ok=True)
     drawer = figures.Drawer(p, out / "figures")
-    raw, task_seconds, compute_wall = compute.run(p, workers, progress, on_result=drawer)
-    path, path_seconds = compute.critical_path(p, task_seconds)
+    raw, task_seconds, task_cpu, compute_wall = compute.run(p, workers, progress, on_result=drawer)
+    path, path_seconds = compute.critical_path(p, {**task_cpu, ("index",): task_seconds[("index",)]})
     t = time.perf_counter()
     raw[("surface",)][0].save_mesh(out / "surface.ply")
     engine = render.tex_engine()
@@ -89,7 +89,8 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
         "total": time.perf_counter() - start - (latex_wall or 0.0), "compute": compute_wall, "figures": sum(drawer.times.values()), "write": write_wall,
         "latex": f"{latex_wall:.1f} s" if latex_wall is not None else "not run", "cpus": os.cpu_count(),
         "tasks": sorted(((" ".join(k), v) for k, v in task_seconds.items()), key=lambda kv: -kv[1]),
-        "critical path": {"tasks": [" ".join(k) for k in path], "seconds": path_seconds}, "task seconds": sum(task_seconds.values()),
+        "task cpu": {" ".join(k): v for k, v in task_cpu.items()}, "task cpu seconds": sum(task_cpu.values()),
+        "critical path": {"tasks": [" ".join(k) for k in path], "seconds": path_seconds},
         "proof checks": check_seconds, "figure times": drawer.times,
     }
     output.write_text(out / "index.html", render.html(title, res, blocks, interactive, timings, pdf_path is not None))

@@ -198,9 +198,10 @@ def showcase(pairs):
 
 
 def _timed(fn, *args):
-    start = time.perf_counter()
+    """fn(*args) on one thread: (its result, wall seconds, CPU seconds of this process)."""
+    start, cpu = time.perf_counter(), time.process_time()
     out = threads.call_single(fn, *args)
-    return out, time.perf_counter() - start
+    return out, time.perf_counter() - start, time.process_time() - cpu
 
 
 def example_results(raw, name):
@@ -214,11 +215,13 @@ def best_cube(raw, name):
 
 
 def run(p, workers=None, progress=True, on_result=None):
-    """Run every task of plan `p`; returns (results by task key, seconds by task key, wall seconds).
+    """Run every task of plan `p`; returns (results by task key, wall seconds by task key, CPU seconds by
+    task key, wall seconds of the whole).
 
     Keys: ("optimum",), ("slice",), ("surface",), ("motion",), ("example", name, step), ("workspace", name),
-    ("box", name), ("landscape", name), ("tolerance", name); the seconds also hold ("index",), the surface
-    index built first, on every core, which the wall seconds include.  The tasks of AFTER_CUBES start
+    ("box", name), ("landscape", name), ("tolerance", name); the wall seconds also hold ("index",), the
+    surface index built first, on every core, which the whole's include.  A task's wall seconds count the
+    time it waited for a core (this process draws the figures meanwhile); its CPU seconds do not.  The tasks of AFTER_CUBES start
     when their example's cubes are known.  Longest tasks are submitted first so the pool stays busy;
     `workers` processes (rprsym.core.threads.count()).
     """
@@ -228,7 +231,7 @@ def run(p, workers=None, progress=True, on_result=None):
     # the surface index first, in this process (on the pool's cores): the workers fork from it
     start = time.perf_counter()
     index.build(r, index_range(p), workers=workers, progress=progress)
-    seconds = {("index",): time.perf_counter() - start}
+    seconds, cpu = {("index",): time.perf_counter() - start}, {}
     start_all = p.examples[0].q0 if all(lo <= v <= hi for v, (lo, hi) in zip(p.examples[0].q0, p.joint_range)) else None
     jobs = [(("optimum",), optimum_task, (r, start_all, p.joint_range, s.margin, s.tolerance))]
     jobs += [(("example", e.name, "global"), example_task, (r, e, "global", s)) for e in p.examples]
@@ -247,20 +250,21 @@ def run(p, workers=None, progress=True, on_result=None):
             done, _ = concurrent.futures.wait(pending, return_when=concurrent.futures.FIRST_COMPLETED)
             for future in done:
                 key = pending.pop(future)
-                results[key], seconds[key] = future.result()
+                results[key], seconds[key], cpu[key] = future.result()
                 bar.set_postfix_str(" ".join(map(str, key)))
                 bar.update(weight(key))
                 if key[0] == "example" and _after_cubes(p, key[1], results, pool, pending):
                     bar.update(sum(weight((kind, key[1])) for kind in AFTER_CUBES))
                 if on_result is not None:
                     on_result(results)
-    return results, seconds, time.perf_counter() - start
+    return results, seconds, cpu, time.perf_counter() - start
 
 
 def critical_path(p, seconds):
-    """The longest chain of tasks that wait for one another, from the task seconds of `run`: the index,
-    then one task that needs nothing else, or an example's slowest cube search followed by its slowest
-    task of AFTER_CUBES.  Returns (its task keys, its seconds): no number of cores runs `run` faster."""
+    """The longest chain of tasks that wait for one another: the index, then one task that needs nothing
+    else, or an example's slowest cube search followed by its slowest task of AFTER_CUBES.  `seconds`:
+    each task's (the index's wall seconds and the tasks' CPU seconds of `run`: what each takes on a core
+    of its own).  Returns (its task keys, its seconds): with a core for every task, `run` takes that long."""
     chains = [[key] for key in seconds if key[0] in ("optimum", "slice", "surface", "motion")
               or (key[0] == "example" and key[2] not in examples.CUBES)]
     for e in p.examples:
