@@ -16,6 +16,7 @@ from rprsym.distance.exact import CERTIFY_GAP, distance, exact_distance
 from rprsym.distance.sampled import sampled_distance
 from rprsym.kinematics import trigpoly
 from rprsym.model.paper import PAPER
+from rprsym.model.tolerance import Tolerance
 from rprsym.singular.tracer import trace_slice
 
 from conftest import PAPER_ROBOT, manipulators
@@ -146,6 +147,31 @@ def test_certifier_budget_gives_undecided():
     assert c.status == "undecided" and c.witness is None
 
 
+EDGE_CENTER = (20.26966861807677, 40.8953676704966, 31.24383660747275)  # an edge contact (rho2, rho3), d = 2.96986
+
+
+def test_an_edge_contacts_kkt_aggregate_prunes_what_the_leg_tests_need_tiny_boxes_for():
+    """The box d - CERTIFY_GAP L at an edge contact: without hints the L and S tests resolve the curve
+    where the two legs trade places down to the gap (1.8e5 sub-boxes); the contact's aggregate prunes
+    around it, and the certificate is the same."""
+    d = exact_distance(PAPER_ROBOT, EDGE_CENTER, certify=False)
+    assert d.contact == "edge"
+    h = [d.distance - CERTIFY_GAP * PAPER_ROBOT.length_scale] * 3
+    without = certify_box(PAPER_ROBOT, EDGE_CENTER, h, max_subboxes=60_000)
+    hinted = certify_box(PAPER_ROBOT, EDGE_CENTER, h, contacts=[d.config])
+    assert without.status == "undecided" and hinted.status == "certified" and hinted.subboxes < 20_000
+
+
+@settings(max_examples=6, deadline=None)
+@given(st.floats(0.0, 1.0), st.floats(-np.pi, np.pi), st.floats(-np.pi, np.pi))
+def test_contact_hints_anywhere_never_certify_a_singular_box(f, theta1, alpha):
+    """A hint is any configuration: a box around a singular point stays refuted, a free one certified."""
+    d = exact_distance(PAPER_ROBOT, EDGE_CENTER, certify=False)
+    hints = [d.config, (10.0 + 30.0 * f, theta1, alpha)]
+    assert certify_box(PAPER_ROBOT, EDGE_CENTER, [d.distance * (1 + 1e-3)] * 3, contacts=hints).status == "refuted"
+    assert certify_box(PAPER_ROBOT, EDGE_CENTER, [d.distance * (1 - 1e-3)] * 3, contacts=hints[1:]).status == "certified"
+
+
 @pytest.mark.slow
 def test_seven_unit_cube_with_a_tiny_margin_certifies():
     b = exact_distance(PAPER_ROBOT, (41.8457, 25.0, 44.3438))
@@ -161,6 +187,10 @@ def test_seven_unit_cube_with_a_tiny_margin_certifies():
         (lambda: certify_box(PAPER_ROBOT, [35, -25, 45], [1, 1, 1]), "leg length <= 0"),
         (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 0, 1]), "must be > 0"),
         (lambda: certify_box(PAPER_ROBOT, [3, 25, 45], [4, 1, 1]), "reaches a leg length <= 0"),
+        (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 1, 1], contacts=[[35, 0.1]]), "contact configurations"),
+        (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 1, 1], contacts=[[35, 0.1, float("nan")]]), "not finite"),
+        (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 1, 1], contacts=[[35, 0.1, 0.2]], tolerance=Tolerance.uniform(1e-3)),
+         "not with a tolerance"),
         (lambda: distance(PAPER_ROBOT, [35, 25, 45], method="guess"), "unknown distance method"),
         (lambda: exact_distance(PAPER_ROBOT, [0, 25, 45]), "leg length <= 0"),
         (lambda: sampled_distance(PAPER_ROBOT, [35, 25, 45], resolution=-1.0), "resolution = -1.0"),

@@ -208,3 +208,72 @@ def test_checking_is_faster_than_searching(free):
     v = verdict(free)
     nodes = sum(len(t) for t in free["evidence"]["cells"])
     assert v.pieces < nodes and np.isfinite(v.seconds)
+
+
+# --- KKT aggregates: an edge contact's distance ---------------------------------------------------
+
+EDGE_CENTER = (20.26966861807677, 40.8953676704966, 31.24383660747275)  # d = 2.96986, an edge contact (rho2, rho3)
+
+
+@pytest.fixture(scope="module")
+def edge():
+    d = exact_distance(PAPER_ROBOT, EDGE_CENTER, proof=True)
+    assert d.status == "certified" and d.contact == "edge"
+    return d.proof
+
+
+def test_an_edge_contacts_distance_is_proved_with_kkt_leaves(edge):
+    v = verdict(edge)
+    assert (v.status, v.reason) == ("verified", None)
+    aggregates = edge["evidence"]["free_box"]["aggregates"]
+    assert len(aggregates) >= 1 and sum(t.count("K") for t in edge["evidence"]["free_box"]["cells"]) > 100
+
+
+def tampered_aggregate(proof, change):
+    out = copy.deepcopy(proof)
+    change(out["evidence"]["free_box"])
+    return verdict(out)
+
+
+@pytest.mark.parametrize("how", ["no aggregates", "a side flipped", "a weight negative", "weights zero", "mu 1% off", "ints as floats"])
+def test_a_tampered_aggregate_is_rejected(edge, how):
+    def change(evidence):
+        a = evidence["aggregates"][0]
+        if how == "no aggregates":
+            del evidence["aggregates"]
+        elif how == "a side flipped":
+            k = next(i for i, w in enumerate(a["weights"]) if float.fromhex(w) > 0)
+            a["sides"][k] *= -1
+        elif how == "a weight negative":
+            k = next(i for i, w in enumerate(a["weights"]) if float.fromhex(w) > 0)
+            a["weights"][k] = (-float.fromhex(a["weights"][k])).hex()
+        elif how == "weights zero":
+            a["weights"] = [(0.0).hex()] * 3
+        elif how == "mu 1% off":
+            a["mu"] = raised(a["mu"], 1.01)
+        else:
+            a["sides"] = [float(s) for s in a["sides"]]
+    v = tampered_aggregate(edge, change)
+    assert v.status == "rejected", how
+    assert "(K)" in v.reason or "aggregate" in v.reason
+
+
+def test_a_kkt_claim_a_hair_past_the_proof_is_rejected(edge):
+    """The free box grown by 1e-9 L past the contact on the legs the aggregate holds outside: the
+    contact is then inside it, and a K leaf (or another) must fail."""
+    tampered = copy.deepcopy(edge)
+    past = (float.fromhex(edge["claim"]["upper"]) + 1e-9 * PAPER_ROBOT.length_scale).hex()
+    tampered["evidence"]["half_widths"] = edge["evidence"]["half_widths"][:1] + [past] * 2
+    assert verdict(tampered).status == "rejected"
+
+
+@settings(max_examples=8)
+@given(st.integers(0, 10**6))
+def test_a_split_collapsed_into_a_kkt_leaf_is_rejected(edge, pick):
+    cells = [(k, p) for k, t in enumerate(edge["evidence"]["free_box"]["cells"]) for p in split_nodes(t) if "K" in t]
+    k, at = cells[pick % len(cells)]
+    tampered = copy.deepcopy(edge)
+    t = tampered["evidence"]["free_box"]["cells"][k]
+    tampered["evidence"]["free_box"]["cells"][k] = t[:at] + "K" + t[at + 3:]
+    v = verdict(tampered)
+    assert v.status == "rejected" and f"cell {k}" in v.reason

@@ -16,6 +16,8 @@ through the same generated kernels, which accept object arrays of balls):
   zero on the segment between them is located by bisection and verified in ball
   arithmetic (S of opposite certain signs at the ends of a tiny segment whose rho
   enclosures lie in B: a singular pose in B exists by the intermediate value theorem);
+- pruned if a KKT aggregate of a contact (`contacts`: float hints) is certainly > 0 on X
+  (rprsym.distance.aggregates: an edge contact's sub-boxes then shrink to ~ sqrt(gap), not ~ gap);
 - otherwise split along the coordinate that contributes most to the mean-value width.
 
 Under a tolerance (every built robot at once) the geometry is a box of balls, and both tests also use
@@ -48,6 +50,7 @@ from ..kinematics.direct import direct_kinematics
 from ..model.balls import BallKernels
 from ..model.robot import Robot, check_joint_vectors
 from ..proofs import format as proof_format
+from . import aggregates, cover_tree
 
 GEOMETRY_NAMES = ("a2x", "a3x", "a3y", "d1", "b3x", "b3y")  # the kernels' geometry, in their order
 INITIAL_SPLITS = 48  # of theta1 and of alpha
@@ -55,7 +58,6 @@ UNREACHABLE_SPLITS = 8  # of theta1 and of alpha, for a proof that a joint vecto
 UNREACHABLE_BUDGET = 20_000  # its sub-boxes (about 1 s); a reachable joint vector uses all of them
 MAX_SUBBOXES = 400_000
 BUDGET_LIMIT = 10**8  # sub-boxes: about a day of work
-AXES = "RTA"  # a proof's split tokens: rho1, theta1, alpha
 
 
 @dataclasses.dataclass(frozen=True)
@@ -119,7 +121,7 @@ def _certain(balls, op):
 
 
 class _Problem:
-    def __init__(self, robot, c, h, tolerance=None):
+    def __init__(self, robot, c, h, tolerance=None, contacts=()):
         # the pruning tests hold for every built robot; a witness is verified for the robot as given
         self.k, self.float_k = BallKernels(robot.manipulator, tolerance), robot.kernels
         self.exact = self.k if tolerance is None else BallKernels(robot.manipulator)
@@ -132,6 +134,9 @@ class _Problem:
         self.inner_sq = [[arb(float(v)) ** 2 for v in b] for b in self.inner]
         # config-space distances: rho1 in units of L, angles in rad
         self.units = np.array([robot.length_scale, 1.0, 1.0])
+        self.aggregates = aggregates.Aggregates(self.float_k, self.exact, self.lo, self.hi, self.units)
+        for config in contacts:
+            self.aggregates.add(config, c, h)
 
     def legs_outside(self, X, mids):
         """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously): the enclosure of rho^2, and
@@ -226,7 +231,7 @@ class _Problem:
         return z, (float(z[0]), float(legs[0]), float(legs[1])), (a_end, b_end)
 
 
-def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=False, tolerance=None):
+def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=False, tolerance=None, contacts=None):
     """Certify, refute or leave undecided that the box center +/- half_widths is singularity-free.
 
     Parameters
@@ -247,6 +252,9 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         (rprsym.distance.robust certifies under tolerance: it checks the box and subdivides it.)
         With `proof`, Certificate.proof is then only the cover's evidence (rho1, edges, cells), which
         rprsym.distance.robust assembles into a "robust free box" proof.
+    contacts : configurations (rho1, theta1, alpha) where the surface is nearest the box, optional
+        Hints (any keeps the certificate sound): their KKT aggregates prune around them, and the
+        proof lists them (rprsym.distance.aggregates).  Not with a tolerance.
 
     Returns
     -------
@@ -255,14 +263,17 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     robot = Robot.of(robot)
     c, h = check_box(robot, center, half_widths)
     max_boxes = count(max_subboxes, "max_subboxes", 1, BUDGET_LIMIT, InvalidBoxError)
-    problem = _Problem(robot, c, h, tolerance)
+    if contacts is not None and tolerance is not None:
+        raise InvalidBoxError("contact hints are for the robot as given, not with a tolerance")
+    hints = () if contacts is None else vector(contacts, "contact configurations", InvalidBoxError).reshape(-1, 3)
+    problem = _Problem(robot, c, h, tolerance, hints)
     lo, hi = problem.lo, problem.hi
     edges = np.linspace(-np.pi, np.pi, INITIAL_SPLITS + 1)
     edges[0], edges[-1] = np.nextafter(-np.pi, -np.inf), np.nextafter(np.pi, np.inf)  # |float pi| < pi: cover the seam
     T0, A0 = np.meshgrid(np.arange(INITIAL_SPLITS), np.arange(INITIAL_SPLITS), indexing="ij")
     box_lo = np.column_stack([np.full(T0.size, lo[0]), edges[T0.ravel()], edges[A0.ravel()]])
     box_hi = np.column_stack([np.full(T0.size, hi[0]), edges[T0.ravel() + 1], edges[A0.ravel() + 1]])
-    cover = _Cover(T0.size) if proof else None
+    cover = cover_tree.Cover(T0.size) if proof else None
     examined = 0
     while len(box_lo):
         if examined + len(box_lo) > max_boxes:
@@ -282,6 +293,10 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         box_lo, box_hi, mids, score = box_lo[~free], box_hi[~free], mids[~free], score[~free]
         if cover:
             cover.leaves(free, "S")
+        kkt = problem.aggregates.positive([x[~free] for x in X], mids.T)
+        box_lo, box_hi, mids, score = box_lo[~kkt], box_hi[~kkt], mids[~kkt], score[~kkt]
+        if cover:
+            cover.leaves(kkt, "K")
         found = _refute(problem, box_lo, box_hi, mids)
         if found is not None:
             z, rho, segment = found
@@ -294,11 +309,10 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
             cover.split(axis)
         box_lo, box_hi = _split(box_lo, box_hi, axis)
     modes = len(direct_kinematics(robot, c))
-    evidence = {"rho1": proof_format.hexes([lo[0], hi[0]]), "edges": proof_format.hexes(edges), "cells": cover.trees()} if proof else None
-    if proof and tolerance is not None:
-        return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h), evidence)
-    return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h),
-                       _proof(robot, "free box", c, h, evidence) if proof else None)
+    evidence = {"rho1": proof_format.hexes([lo[0], hi[0]]), "edges": proof_format.hexes(edges), "cells": cover.trees(),
+                **problem.aggregates.evidence()} if proof else None
+    document = evidence if tolerance is not None or not proof else _proof(robot, "free box", c, h, evidence)
+    return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h), document)
 
 
 def unreachable_cover(robot, rho, max_subboxes=UNREACHABLE_BUDGET):
@@ -319,7 +333,7 @@ def unreachable_cover(robot, rho, max_subboxes=UNREACHABLE_BUDGET):
     T0, A0 = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
     box_lo = np.column_stack([np.full(T0.size, q[0]), edges[T0.ravel()], edges[A0.ravel()]])
     box_hi = np.column_stack([np.full(T0.size, q[0]), edges[T0.ravel() + 1], edges[A0.ravel() + 1]])
-    cover, examined = _Cover(T0.size), 0
+    cover, examined = cover_tree.Cover(T0.size), 0
     while len(box_lo):
         examined += len(box_lo)
         if examined > max_subboxes:
@@ -340,42 +354,6 @@ def _proof(robot, kind, c, h, evidence):
     claim = {"kind": kind, "geometry": proof_format.geometry(robot.manipulator), "center": proof_format.hexes(c),
              "half_widths": proof_format.hexes(h)}
     return proof_format.document(claim, evidence)
-
-
-class _Cover:
-    """The sub-boxes' places in the cover, for a proof: each live sub-box's initial cell and path
-    of splits (axis letter and side, e.g. "T0A1"); leaves are kept with their reason, and
-    `trees` writes each initial cell's tree in depth-first order, one token per node: R/T/A a
-    split at the midpoint of rho1/theta1/alpha (its lower half first), L a leaf whose rho2 or rho3
-    enclosure misses the box, S a leaf where S excludes 0."""
-
-    def __init__(self, n):
-        self.n, self.cell, self.path, self.done = n, np.arange(n), [""] * n, []
-
-    def leaves(self, mask, reason):
-        rows = np.flatnonzero(mask)
-        self.done += [(int(self.cell[i]), self.path[i], reason) for i in rows]
-        keep = np.flatnonzero(~np.asarray(mask))
-        self.cell, self.path = self.cell[keep], [self.path[i] for i in keep]
-
-    def split(self, axis):
-        letters = [AXES[a] for a in axis]
-        self.path = [p + a + "0" for p, a in zip(self.path, letters)] + [p + a + "1" for p, a in zip(self.path, letters)]
-        self.cell = np.concatenate([self.cell, self.cell])
-
-    def trees(self):
-        by_cell = [[] for _ in range(self.n)]
-        for cell, path, reason in self.done:
-            by_cell[cell].append((path, reason))
-        return ["".join(_tokens(path, reason) for path, reason in sorted(leaves)) for leaves in by_cell]
-
-
-def _tokens(path, reason):
-    """A leaf's tokens in its cell's depth-first order (leaves sorted by path, "0" before "1"): the
-    splits entered just before it -- the nodes below the last upper side ("1") of its path -- and its reason."""
-    pairs = [path[i:i + 2] for i in range(0, len(path), 2)]
-    last = max((i for i, p in enumerate(pairs) if p[1] == "1"), default=-1)
-    return "".join(p[0] for p in pairs[last + 1:]) + reason
 
 
 def _refute(problem, box_lo, box_hi, mids):

@@ -4,7 +4,8 @@
 seeds of the surface index (rprsym.distance.contacts); that no contact anywhere is closer is then
 *proved*: rprsym.distance.certificates.certify_box certifies the box of half-widths
 (d - CERTIFY_GAP L) w; if it finds a singular witness instead, the witness seeds a new refinement
-and the loop repeats.  With status "certified" the distance is exact to CERTIFY_GAP L (1.04e-6 for
+and the loop repeats.  The contacts give the certificate their KKT aggregates, which prune around
+them (an edge contact's certificate: 1.8e5 sub-boxes without, 1e4 with).  With status "certified" the distance is exact to CERTIFY_GAP L (1.04e-6 for
 the paper's robot) and its witness is a singular configuration at distance d.
 """
 
@@ -21,6 +22,7 @@ from .chebyshev import check_center, check_weights, record
 from .contacts import local_contact, nearby_contacts
 from .sampled import sampled_distance
 
+HINT_RANGE = 1e-2  # contacts within this fraction of the nearest one's distance give the certificate KKT aggregates
 CERTIFY_GAP = 5e-8  # the box certified to prove a distance d is (d - CERTIFY_GAP x L) w
 MAX_ROUNDS = 100  # refinement rounds from witnesses (each one certificate)
 
@@ -53,8 +55,10 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
     robot = Robot.of(robot)
     c, w = check_center(center, robot), check_weights(weights)
     max_rounds = count(max_rounds, "max_rounds", 1, MAX_ROUNDS, InvalidCubeError)
-    best = nearby_contacts(robot, c, weights=w, spacing=spacing)[0]
-    best = (best.distance, np.array(best.witness), np.array(best.config))
+    contacts = nearby_contacts(robot, c, weights=w, spacing=spacing)
+    best = (contacts[0].distance, np.array(contacts[0].witness), np.array(contacts[0].config))
+    # the contacts about as near as the best: the certificate's KKT aggregates (hints: sound whatever they are)
+    hints = [k.config for k in contacts if k.distance <= contacts[0].distance * (1 + HINT_RANGE)]
     status, lower, free = "uncertified", None, None
     for _ in range(max_rounds if certify else 0):
         half = (best[0] - CERTIFY_GAP * robot.length_scale) * w
@@ -65,7 +69,7 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
             break
         if np.any(c - half <= 0):
             break
-        cert = certify_box(robot, c, half, proof=proof)
+        cert = certify_box(robot, c, half, proof=proof, contacts=hints)
         status = cert.status
         if status == "certified":  # the float box c +/- half is free: d >= min half_i / w_i
             lower, free = float(np.min(down(half / w))), (half, cert.proof)
@@ -75,6 +79,7 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
         contact = local_contact(robot, c, robot.config_of(cert.witness_pose), w)
         witness = (float(np.max(np.abs(np.array(cert.witness) - c) / w)), np.array(cert.witness), robot.config_of(cert.witness_pose))
         best = min(witness, (contact.distance, np.array(contact.witness), np.array(contact.config)), key=lambda b: b[0])
+        hints = [best[2]] + hints
     upper = index.witness_upper(robot, [best[2]], [c], w)[0] if status == "certified" else np.inf
     if status == "certified" and not np.isfinite(upper):
         status, lower = "undecided", None  # the witness is not proved singular: one side only

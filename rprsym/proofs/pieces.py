@@ -70,10 +70,12 @@ def kernel_geometry(a2x, a3x, a3y, d1, d2, d3):
 class _FreeBox:
     """The leaves of a free box's cover, verified against the box c +- h in batches (object arrays
     of balls through the kernels).  With `drawing` (the geometry of one robot inside the balls of g:
-    a robust proof's leaf) also the mean-value forms in the geometry, around that robot."""
+    a robust proof's leaf) also the mean-value forms in the geometry, around that robot.
+    `aggregates`: the evidence's KKT aggregates, [(a, s, mu)] (see `aggregates`)."""
 
-    def __init__(self, g, c, h, drawing=None):
-        self.g, self.drawing = g, drawing
+    def __init__(self, g, c, h, drawing=None, aggregates=()):
+        self.g, self.drawing, self.aggregates = g, drawing, aggregates
+        self.bounds = [(arb(c[i]) - arb(h[i]), arb(c[i]) + arb(h[i])) for i in range(3)]  # (lo, hi) of rho1, rho2, rho3
         # the box's rho2, rho3 bounds squared, exactly enclosed
         self.lo_sq = [(arb(c[i]) - arb(h[i])) ** 2 for i in (1, 2)]
         self.hi_sq = [(arb(c[i]) + arb(h[i])) ** 2 for i in (1, 2)]
@@ -124,6 +126,48 @@ class _FreeBox:
         return ok
 
 
+    def aggregate_positive(self, lo, hi):
+        """(n,) True where some aggregate F = sum_i a_i s_i (rho_i - b_i) + mu S is certainly > 0 on the
+        leaf, by its mean-value form F(m) + grad F (X) . (X - m) around the float midpoint m; b_i is
+        the box's upper bound of rho_i where s_i = +1, its lower one where s_i = -1.  Where S = 0 and
+        F > 0, some s_i (rho_i - b_i) > 0 (every a_i >= 0): a leg length is outside the box."""
+        n = len(lo)
+        out = np.zeros(n, dtype=bool)
+        if not self.aggregates:
+            return out
+        X, mb = _rest(_balls(lo, hi), lo, hi, np.arange(n))
+        legs = np.asarray(kernels.slice_leg_lengths(*mb, **self.g), dtype=object).reshape(n, 2)
+        at = np.asarray(kernels.slice_function(*mb, **self.g), dtype=object).ravel()
+        dz = np.asarray(kernels.slice_leg_lengths_jacobian(*X, **self.g), dtype=object).reshape(n, 2, 3)
+        ds = np.asarray(kernels.slice_function_gradient(*X, **self.g), dtype=object).reshape(n, 3)
+        rho = [mb[0], legs[:, 0], legs[:, 1]]
+        d_rho = [[arb(1), arb(0), arb(0)]] + [[dz[:, k, j] for j in range(3)] for k in (0, 1)]
+        for a, s, mu in self.aggregates:
+            f, grad = arb(mu) * at, [arb(mu) * ds[:, j] for j in range(3)]
+            for i in range(3):
+                if a[i] > 0:
+                    w = arb(a[i]) * s[i]
+                    f = f + w * (rho[i] - self.bounds[i][0 if s[i] < 0 else 1])
+                    grad = [grad[j] + w * d_rho[i][j] for j in range(3)]
+            f = f + sum(grad[j] * (X[j] - mb[j]) for j in range(3))
+            out |= np.array([v > 0 for v in f], dtype=bool)
+        return out
+
+
+def aggregates(evidence):
+    """The evidence's KKT aggregates as [(a, s, mu)]: weights a (3 numbers, each >= 0, one > 0), sides
+    s (3 of -1 or +1), mu (a number); none when the evidence lists none."""
+    out = []
+    for item in evidence.get("aggregates", []):
+        a, s, mu = numbers(item["weights"], 3), item["sides"], number(item["mu"])
+        if not (all(x >= 0 for x in a) and any(x > 0 for x in a)):
+            raise Rejected("an aggregate's weights must be >= 0, one of them > 0")
+        if len(s) != 3 or any(type(v) is not int or v not in (-1, 1) for v in s):
+            raise Rejected("an aggregate's sides must be 3 of -1 and +1")
+        out.append((a, s, mu))
+    return out
+
+
 def _rest(X, lo, hi, rest):
     """The balls of the leaves `rest` and their float midpoints as exact balls."""
     m = [0.5 * (lo[rest, j] + hi[rest, j]) for j in range(3)]
@@ -143,11 +187,11 @@ def entries(value):
 def _parse(tokens, at, lo, hi, leaves):
     """Parse one node of a cell's depth-first token string from position `at`: split tokens R/T/A
     halve the box at the float midpoint (both halves share it: they tile the parent exactly),
-    leaves L/S are collected with their box; returns the position after the node."""
+    leaves L/S/K are collected with their box; returns the position after the node."""
     if at >= len(tokens):
         raise Rejected("a cell's tree ends early (a leaf is missing)")
     t = tokens[at]
-    if t in "LS":
+    if t in "LSK":
         leaves.append((t, lo, hi))
         return at + 1
     axis = "RTA".find(t)
@@ -168,7 +212,7 @@ def free_box_pieces(g, c, h, evidence, drawing=None):
     r_lo, r_hi = numbers(evidence["rho1"], 2)
     if not (Fraction(r_lo) <= Fraction(c[0]) - Fraction(h[0]) and Fraction(r_hi) >= Fraction(c[0]) + Fraction(h[0])):
         raise Rejected("the cover's rho1 range does not hold the box's")
-    return cover_pieces(g, c, h, r_lo, r_hi, evidence, "LS", drawing)
+    return cover_pieces(g, c, h, r_lo, r_hi, evidence, "LSK", drawing)
 
 
 def unreachable_pieces(g, q, evidence):
@@ -201,9 +245,10 @@ def cover_pieces(g, c, h, r_lo, r_hi, evidence, reasons, drawing=None):
         leaves[first:] = [(k, m + 1, *leaf) for m, leaf in enumerate(leaves[first:])]
     if any(x[2] not in reasons for x in leaves):
         raise Rejected(f"a leaf's reason is not one of {', '.join(reasons)}")
-    test = _FreeBox(g, c, h, drawing)
+    test = _FreeBox(g, c, h, drawing, aggregates(evidence))
     for reason, verify, why in (("L", test.legs_outside, "its leg lengths may lie in the box"),
-                                ("S", test.excludes_zero, "S may vanish on it")):
+                                ("S", test.excludes_zero, "S may vanish on it"),
+                                ("K", test.aggregate_positive, "no aggregate is certainly > 0 on it")):
         rows = [x for x in leaves if x[2] == reason]
         if not rows:
             continue

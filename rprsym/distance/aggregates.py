@@ -1,0 +1,91 @@
+"""KKT aggregates: a pruning test of the free-box certificate around the surface's contacts with a box.
+
+The certificate (rprsym.distance.certificates) prunes a sub-box X of slice coordinates z = (rho1,
+theta1, alpha) where S excludes 0 (test S) or where a leg's enclosure misses the box (test L).  At
+an edge contact both fail along the curve of the surface where the two legs trade places: there
+every singular pose is outside the box through one leg or the other, never the same one over a
+whole sub-box, so the sub-boxes shrink to the certified gap, and their number grows as gap^-1/2
+(1.8e5 at CERTIFY_GAP for an edge contact of the paper's robot, against 4.5e3 at a vertex contact).
+
+An aggregate combines the tests: for weights a_i >= 0, sides s_i = +-1 and any mu,
+
+    F(z) = sum_i a_i s_i (rho_i(z) - b_i) + mu S(z),
+
+b_i the box's upper bound of rho_i where s_i = +1, its lower one where s_i = -1.  If F > 0 on X,
+then at every singular pose of X (S = 0) some s_i (rho_i - b_i) > 0: a leg length is outside the
+box, so X is pruned (test K).  That holds for any a_i >= 0 and mu: a contact's configuration is a
+hint, never an assumption.  At a contact z*, the a_i and mu that solve its stationarity
+sum_i a_i s_i grad rho_i + mu grad S = 0 (the active legs, sum a_i = 1) make grad F vanish there, so
+the mean-value form F(m) + grad F(X) . (X - m) is tight to second order, and F(z*) is the gap times
+sum a_i: sub-boxes of ~ sqrt(gap) suffice around z*.  (At a vertex contact mu is 0: the legs'
+gradients are dependent on the surface, where the joint map is singular.)
+"""
+
+import numpy as np
+from flint import arb
+
+from ..proofs import format as proof_format
+from .chebyshev import ACTIVE_TOL
+
+RESIDUAL = 1e-6  # a contact's stationarity must be solved to this (relative): else it gives no aggregate
+
+
+class Aggregates:
+    """The KKT aggregates of one certificate's box: `add` one per contact hint, `positive` tests sub-boxes.
+
+    float_kernels, ball_kernels : the robot's generated kernels on floats and on balls; lo, hi : the
+    box's float bounds (3,), already rounded outwards; units : (L, 1, 1), to weigh the stationarity's
+    rows alike."""
+
+    def __init__(self, float_kernels, ball_kernels, lo, hi, units):
+        self.float_k, self.balls, self.lo, self.hi, self.units = float_kernels, ball_kernels, lo, hi, units
+        self.items = []  # (a (3,), s (3,), mu)
+
+    def add(self, config, c, h):
+        """The aggregate of a contact at the float configuration `config` with the box c +- h: (a, s,
+        mu), also kept in self.items; None (nothing kept) where the stationarity has no solution with
+        every a_i >= 0 (a degenerate contact, or a configuration that is none)."""
+        z = np.asarray(config, dtype=float)
+        legs = self.float_k.slice_leg_lengths(*z)
+        q = np.array([z[0], legs[0], legs[1]])
+        s = np.where(q >= c, 1.0, -1.0)
+        ratio = np.abs(q - c) / h
+        active = np.flatnonzero(ratio >= ratio.max() * (1 - ACTIVE_TOL))
+        grad = np.vstack([[1.0, 0.0, 0.0], self.float_k.slice_leg_lengths_jacobian(*z)]) * self.units
+        ds = self.float_k.slice_function_gradient(*z) * self.units
+        scale = np.linalg.norm(ds) or 1.0
+        M = np.vstack([np.column_stack([grad[active].T * s[active], ds / scale]), np.append(np.ones(len(active)), 0.0)])
+        rhs = np.array([0.0, 0.0, 0.0, 1.0])
+        solution, *_ = np.linalg.lstsq(M, rhs, rcond=None)
+        if np.linalg.norm(M @ solution - rhs) > RESIDUAL or np.any(solution[:-1] < 0):
+            return None
+        a = np.zeros(3)
+        a[active] = solution[:-1]
+        self.items.append((a, s, float(solution[-1] / scale)))
+        return self.items[-1]
+
+    def positive(self, X, mids):
+        """(n,) True where some aggregate is certainly > 0 on the sub-box (balls X, three object arrays;
+        float midpoints mids, three arrays), by its mean-value form around the midpoint."""
+        out = np.zeros(len(X[0]), dtype=bool)
+        if not self.items or not len(out):
+            return out
+        m = [np.array([arb(float(v)) for v in col], dtype=object) for col in mids]
+        offsets = [X[j] - m[j] for j in range(3)]
+        legs, at = self.balls.slice_leg_lengths(*m), self.balls.slice_function(*m)
+        dz, ds = self.balls.slice_leg_lengths_jacobian(*X), self.balls.slice_function_gradient(*X)
+        rho = [m[0], legs[:, 0], legs[:, 1]]
+        d_rho = [[arb(1), arb(0), arb(0)]] + [[dz[:, k, j] for j in range(3)] for k in (0, 1)]
+        for a, s, mu in self.items:
+            terms = [(i, arb(a[i] * s[i]), arb(float(self.hi[i] if s[i] > 0 else self.lo[i]))) for i in range(3) if a[i] > 0]
+            f = arb(mu) * at + sum(w * (rho[i] - b) for i, w, b in terms)
+            for j in range(3):
+                f = f + (arb(mu) * ds[:, j] + sum(w * d_rho[i][j] for i, w, _ in terms)) * offsets[j]
+            out |= np.array([v > 0 for v in f], dtype=bool)
+        return out
+
+    def evidence(self):
+        """{"aggregates": [...]} for a proof (docs/proof-format.md; weights and mu as hexadecimal floats,
+        sides as ints), or {} when there are none."""
+        items = [{"weights": proof_format.hexes(a), "sides": [int(v) for v in s], "mu": float(mu).hex()} for a, s, mu in self.items]
+        return {"aggregates": items} if items else {}
