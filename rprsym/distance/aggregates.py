@@ -17,8 +17,13 @@ box, so X is pruned (test K).  That holds for any a_i >= 0 and mu: a contact's c
 hint, never an assumption.  At a contact z*, the a_i and mu that solve its stationarity
 sum_i a_i s_i grad rho_i + mu grad S = 0 (the active legs, sum a_i = 1) make grad F vanish there, so
 the mean-value form F(m) + grad F(X) . (X - m) is tight to second order, and F(z*) is the gap times
-sum a_i: sub-boxes of ~ sqrt(gap) suffice around z*.  (At a vertex contact mu is 0: the legs'
-gradients are dependent on the surface, where the joint map is singular.)
+sum a_i: sub-boxes of ~ sqrt(gap) suffice around z*.
+
+Only edge contacts give aggregates.  At a face contact the one leg's test holds over thin sub-boxes
+along the surface, and at a vertex contact the three legs' tests meet at a point: their sub-box
+counts hardly grow as the gap shrinks (4.0e3 at 1e-3 L, 4.5e3 at 5e-8 L, Example 1's vertex
+contact), and an aggregate there only costs its evaluations (the largest cube's search 10-11 s ->
+12-14 s with them).
 """
 
 import numpy as np
@@ -42,15 +47,18 @@ class Aggregates:
         self.items = []  # (a (3,), s (3,), mu)
 
     def add(self, config, c, h):
-        """The aggregate of a contact at the float configuration `config` with the box c +- h: (a, s,
-        mu), also kept in self.items; None (nothing kept) where the stationarity has no solution with
-        every a_i >= 0 (a degenerate contact, or a configuration that is none)."""
+        """The aggregate of an edge contact at the float configuration `config` with the box c +- h:
+        (a, s, mu), also kept in self.items; None (nothing kept) where two bounds are not active (not an
+        edge contact) or the stationarity has no solution with every a_i >= 0 (a degenerate contact, or
+        a configuration that is none)."""
         z = np.asarray(config, dtype=float)
         legs = self.float_k.slice_leg_lengths(*z)
         q = np.array([z[0], legs[0], legs[1]])
         s = np.where(q >= c, 1.0, -1.0)
         ratio = np.abs(q - c) / h
         active = np.flatnonzero(ratio >= ratio.max() * (1 - ACTIVE_TOL))
+        if len(active) != 2:  # face and vertex contacts need no aggregate (see the module docstring)
+            return None
         grad = np.vstack([[1.0, 0.0, 0.0], self.float_k.slice_leg_lengths_jacobian(*z)]) * self.units
         ds = self.float_k.slice_function_gradient(*z) * self.units
         scale = np.linalg.norm(ds) or 1.0

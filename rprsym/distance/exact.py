@@ -4,9 +4,10 @@
 seeds of the surface index (rprsym.distance.contacts); that no contact anywhere is closer is then
 *proved*: rprsym.distance.certificates.certify_box certifies the box of half-widths
 (d - CERTIFY_GAP L) w; if it finds a singular witness instead, the witness seeds a new refinement
-and the loop repeats.  The contacts give the certificate their KKT aggregates, which prune around
-them (an edge contact's certificate: 1.8e5 sub-boxes without, 1e4 with).  With status "certified" the distance is exact to CERTIFY_GAP L (1.04e-6 for
-the paper's robot) and its witness is a singular configuration at distance d.
+and the loop repeats.  The edge contacts give the certificate their KKT aggregates, which prune
+around them (rprsym.distance.aggregates; an edge contact's certificate at the paper's robot: 1.8e5
+sub-boxes without, 1.0e4 with).  With status "certified" the distance is exact to CERTIFY_GAP L
+(1.04e-6 for the paper's robot) and its witness is a singular configuration at distance d.
 """
 
 import numpy as np
