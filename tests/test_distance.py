@@ -162,6 +162,22 @@ def test_an_edge_contacts_kkt_aggregate_prunes_what_the_leg_tests_need_tiny_boxe
     assert without.status == "undecided" and hinted.status == "certified" and hinted.subboxes < 20_000
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("k", [1e-3, 1e3])
+def test_the_edge_contacts_aggregate_works_in_any_unit(k):
+    """The paper's robot in millimetres or kilometres: the same edge contact, its aggregate the same
+    help (the stationarity's rows are weighed in units of L), the proof verified."""
+    from conftest import scaled
+    from rprsym.proofs import checker
+
+    robot = Robot(scaled(PAPER_ROBOT.manipulator, k))
+    d = exact_distance(robot, np.array(EDGE_CENTER) * k, proof=True)
+    assert d.status == "certified" and d.contact == "edge"
+    assert np.isclose(d.distance / k, 2.969857304551219, rtol=1e-9)
+    assert "aggregates" in d.proof["evidence"]["free_box"] and checker.check_proof(d.proof).status == "verified"
+    assert d.proof["evidence"]["free_box"]["cells"] and sum(map(len, d.proof["evidence"]["free_box"]["cells"])) < 40_000
+
+
 @settings(max_examples=6, deadline=None)
 @given(st.floats(0.0, 1.0), st.floats(-np.pi, np.pi), st.floats(-np.pi, np.pi))
 def test_contact_hints_anywhere_never_certify_a_singular_box(f, theta1, alpha):
