@@ -222,11 +222,11 @@ def edge():
     return d.proof
 
 
-def test_an_edge_contacts_distance_is_proved_with_kkt_leaves(edge):
+def test_an_edge_contacts_distance_is_proved_with_aggregate_leaves(edge):
     v = verdict(edge)
     assert (v.status, v.reason) == ("verified", None)
     aggregates = edge["evidence"]["free_box"]["aggregates"]
-    assert len(aggregates) >= 1 and sum(t.count("K") for t in edge["evidence"]["free_box"]["cells"]) > 100
+    assert len(aggregates) >= 1 and sum(t.count("F") for t in edge["evidence"]["free_box"]["cells"]) > 100
 
 
 def tampered_aggregate(proof, change):
@@ -255,7 +255,7 @@ def test_a_tampered_aggregate_is_rejected(edge, how):
             a["sides"] = [float(s) for s in a["sides"]]
     v = tampered_aggregate(edge, change)
     assert v.status == "rejected", how
-    assert "(K)" in v.reason or "aggregate" in v.reason
+    assert "(F)" in v.reason or "aggregate" in v.reason
 
 
 def test_a_kkt_claim_a_hair_past_the_proof_is_rejected(edge):
@@ -269,11 +269,11 @@ def test_a_kkt_claim_a_hair_past_the_proof_is_rejected(edge):
 
 @settings(max_examples=8)
 @given(st.integers(0, 10**6))
-def test_a_split_collapsed_into_a_kkt_leaf_is_rejected(edge, pick):
-    cells = [(k, p) for k, t in enumerate(edge["evidence"]["free_box"]["cells"]) for p in split_nodes(t) if "K" in t]
+def test_a_split_collapsed_into_an_aggregate_leaf_is_rejected(edge, pick):
+    cells = [(k, p) for k, t in enumerate(edge["evidence"]["free_box"]["cells"]) for p in split_nodes(t) if "F" in t]
     k, at = cells[pick % len(cells)]
     tampered = copy.deepcopy(edge)
     t = tampered["evidence"]["free_box"]["cells"][k]
-    tampered["evidence"]["free_box"]["cells"][k] = t[:at] + "K" + t[at + 3:]
+    tampered["evidence"]["free_box"]["cells"][k] = t[:at] + "F" + t[at + 3:]
     v = verdict(tampered)
     assert v.status == "rejected" and f"cell {k}" in v.reason

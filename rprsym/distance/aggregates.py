@@ -13,7 +13,7 @@ An aggregate combines the tests: for weights a_i >= 0, sides s_i = +-1 and any m
 
 b_i the box's upper bound of rho_i where s_i = +1, its lower one where s_i = -1.  If F > 0 on X,
 then at every singular pose of X (S = 0) some s_i (rho_i - b_i) > 0: a leg length is outside the
-box, so X is pruned (test K).  That holds for any a_i >= 0 and mu: a contact's configuration is a
+box, so X is pruned (test F).  That holds for any a_i >= 0 and mu: a contact's configuration is a
 hint, never an assumption.  At a contact z*, the a_i and mu that solve its stationarity
 sum_i a_i s_i grad rho_i + mu grad S = 0 (the active legs, sum a_i = 1) make grad F vanish there, so
 the mean-value form F(m) + grad F(X) . (X - m) is tight to second order, and F(z*) is the gap times

@@ -296,7 +296,7 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         kkt = problem.aggregates.positive([x[~free] for x in X], mids.T)
         box_lo, box_hi, mids, score = box_lo[~kkt], box_hi[~kkt], mids[~kkt], score[~kkt]
         if cover:
-            cover.leaves(kkt, "K")
+            cover.leaves(kkt, "F")
         found = _refute(problem, box_lo, box_hi, mids)
         if found is not None:
             z, rho, segment = found

@@ -15,7 +15,7 @@ class Cover:
     of splits (axis letter and side, e.g. "T0A1"); leaves are kept with their reason, and
     `trees` writes each initial cell's tree in depth-first order, one token per node: R/T/A a
     split at the midpoint of rho1/theta1/alpha (its lower half first), L a leaf whose rho2 or rho3
-    enclosure misses the box, S a leaf where S excludes 0, K a leaf where a KKT aggregate is > 0."""
+    enclosure misses the box, S a leaf where S excludes 0, F a leaf where a KKT aggregate F is > 0."""
 
     def __init__(self, n):
         self.n, self.cell, self.path, self.done = n, np.arange(n), [""] * n, []

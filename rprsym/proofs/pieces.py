@@ -187,11 +187,11 @@ def entries(value):
 def _parse(tokens, at, lo, hi, leaves):
     """Parse one node of a cell's depth-first token string from position `at`: split tokens R/T/A
     halve the box at the float midpoint (both halves share it: they tile the parent exactly),
-    leaves L/S/K are collected with their box; returns the position after the node."""
+    leaves L/S/F are collected with their box; returns the position after the node."""
     if at >= len(tokens):
         raise Rejected("a cell's tree ends early (a leaf is missing)")
     t = tokens[at]
-    if t in "LSK":
+    if t in "LSF":
         leaves.append((t, lo, hi))
         return at + 1
     axis = "RTA".find(t)
@@ -212,7 +212,7 @@ def free_box_pieces(g, c, h, evidence, drawing=None):
     r_lo, r_hi = numbers(evidence["rho1"], 2)
     if not (Fraction(r_lo) <= Fraction(c[0]) - Fraction(h[0]) and Fraction(r_hi) >= Fraction(c[0]) + Fraction(h[0])):
         raise Rejected("the cover's rho1 range does not hold the box's")
-    return cover_pieces(g, c, h, r_lo, r_hi, evidence, "LSK", drawing)
+    return cover_pieces(g, c, h, r_lo, r_hi, evidence, "LSF", drawing)
 
 
 def unreachable_pieces(g, q, evidence):
@@ -248,7 +248,7 @@ def cover_pieces(g, c, h, r_lo, r_hi, evidence, reasons, drawing=None):
     test = _FreeBox(g, c, h, drawing, aggregates(evidence))
     for reason, verify, why in (("L", test.legs_outside, "its leg lengths may lie in the box"),
                                 ("S", test.excludes_zero, "S may vanish on it"),
-                                ("K", test.aggregate_positive, "no aggregate is certainly > 0 on it")):
+                                ("F", test.aggregate_positive, "no aggregate is certainly > 0 on it")):
         rows = [x for x in leaves if x[2] == reason]
         if not rows:
             continue
