@@ -125,7 +125,6 @@ class _FreeBox:
                 ok[rest] |= [v > 0 or v < 0 for v in mg]
         return ok
 
-
     def aggregate_positive(self, lo, hi):
         """(n,) True where some aggregate F = sum_i a_i s_i (rho_i - b_i) + mu S is certainly > 0 on the
         leaf, by its mean-value form F(m) + grad F (X) . (X - m) around the float midpoint m; b_i is
