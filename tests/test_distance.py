@@ -1,5 +1,6 @@
 """Distances and certificates (Section V.A), each checked by an independent computation."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -12,6 +13,7 @@ from rprsym.cli.main import main
 from rprsym.core.errors import InvalidBoxError, InvalidCubeError
 from rprsym.distance.certificates import certify_box
 from rprsym.distance import index
+from rprsym.distance.contacts import nearby_contacts
 from rprsym.distance.exact import CERTIFY_GAP, distance, exact_distance
 from rprsym.distance.sampled import sampled_distance
 from rprsym.kinematics import trigpoly
@@ -154,11 +156,11 @@ def test_an_edge_contacts_kkt_aggregate_prunes_what_the_leg_tests_need_tiny_boxe
     """The box d - CERTIFY_GAP L at an edge contact: without hints the L and S tests resolve the curve
     where the two legs trade places down to the gap (1.8e5 sub-boxes); the contact's aggregate prunes
     around it, and the certificate is the same."""
-    d = exact_distance(PAPER_ROBOT, EDGE_CENTER, certify=False)
-    assert d.contact == "edge"
-    h = [d.distance - CERTIFY_GAP * PAPER_ROBOT.length_scale] * 3
+    contact = nearby_contacts(PAPER_ROBOT, EDGE_CENTER)[0]
+    assert contact.kind == "edge" and contact.surface_multiplier is not None
+    h = [contact.distance - CERTIFY_GAP * PAPER_ROBOT.length_scale] * 3
     without = certify_box(PAPER_ROBOT, EDGE_CENTER, h, max_subboxes=60_000)
-    hinted = certify_box(PAPER_ROBOT, EDGE_CENTER, h, contacts=[d.config])
+    hinted = certify_box(PAPER_ROBOT, EDGE_CENTER, h, contacts=[contact])
     assert without.status == "undecided" and hinted.status == "certified" and hinted.subboxes < 20_000
 
 
@@ -166,7 +168,7 @@ def test_an_edge_contacts_kkt_aggregate_prunes_what_the_leg_tests_need_tiny_boxe
 @pytest.mark.parametrize("k", [1e-3, 1e3])
 def test_the_edge_contacts_aggregate_works_in_any_unit(k):
     """The paper's robot in millimetres or kilometres: the same edge contact, its aggregate the same
-    help (the stationarity's rows are weighed in units of L), the proof verified."""
+    help (its multipliers come from the contact's stationarity in units of L), the proof verified."""
     from conftest import scaled
     from rprsym.proofs import checker
 
@@ -179,13 +181,15 @@ def test_the_edge_contacts_aggregate_works_in_any_unit(k):
 
 
 @settings(max_examples=6, deadline=None)
-@given(st.floats(0.0, 1.0), st.floats(-np.pi, np.pi), st.floats(-np.pi, np.pi))
-def test_contact_hints_anywhere_never_certify_a_singular_box(f, theta1, alpha):
-    """A hint is any configuration: a box around a singular point stays refuted, a free one certified."""
-    d = exact_distance(PAPER_ROBOT, EDGE_CENTER, certify=False)
-    hints = [d.config, (10.0 + 30.0 * f, theta1, alpha)]
-    assert certify_box(PAPER_ROBOT, EDGE_CENTER, [d.distance * (1 + 1e-3)] * 3, contacts=hints).status == "refuted"
-    assert certify_box(PAPER_ROBOT, EDGE_CENTER, [d.distance * (1 - 1e-3)] * 3, contacts=hints[1:]).status == "certified"
+@given(st.floats(0.0, 10.0), st.floats(0.0, 10.0), st.floats(-1e-2, 1e-2))
+def test_aggregates_of_any_multipliers_never_certify_a_singular_box(a1, a2, mu):
+    """Any weights >= 0 and mu make a sound aggregate: with the edge contact's multipliers replaced by
+    arbitrary ones, a box around a singular point stays refuted and a free one certified."""
+    contact = nearby_contacts(PAPER_ROBOT, EDGE_CENTER)[0]
+    bogus = dataclasses.replace(contact, multipliers=(a1, a2 + 1e-3), surface_multiplier=mu)
+    d = contact.distance
+    assert certify_box(PAPER_ROBOT, EDGE_CENTER, [d * (1 + 1e-3)] * 3, contacts=[contact, bogus]).status == "refuted"
+    assert certify_box(PAPER_ROBOT, EDGE_CENTER, [d * (1 - 1e-3)] * 3, contacts=[bogus]).status == "certified"
 
 
 @pytest.mark.slow
@@ -203,9 +207,9 @@ def test_seven_unit_cube_with_a_tiny_margin_certifies():
         (lambda: certify_box(PAPER_ROBOT, [35, -25, 45], [1, 1, 1]), "leg length <= 0"),
         (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 0, 1]), "must be > 0"),
         (lambda: certify_box(PAPER_ROBOT, [3, 25, 45], [4, 1, 1]), "reaches a leg length <= 0"),
-        (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 1, 1], contacts=[[35, 0.1]]), "contact configurations"),
-        (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 1, 1], contacts=[[35, 0.1, float("nan")]]), "not finite"),
-        (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 1, 1], contacts=[[35, 0.1, 0.2]], tolerance=Tolerance.uniform(1e-3)),
+        (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 1, 1], contacts=[[35, 0.1, 0.2]]), "must be an rprsym.distance.contacts.Contact"),
+        (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 1, 1], contacts=7), "a list of Contacts, got 7"),
+        (lambda: certify_box(PAPER_ROBOT, [35, 25, 45], [1, 1, 1], contacts=[], tolerance=Tolerance.uniform(1e-3)),
          "not with a tolerance"),
         (lambda: distance(PAPER_ROBOT, [35, 25, 45], method="guess"), "unknown distance method"),
         (lambda: exact_distance(PAPER_ROBOT, [0, 25, 45]), "leg length <= 0"),

@@ -13,11 +13,11 @@ An aggregate combines the tests: for weights a_i >= 0, sides s_i = +-1 and any m
 
 b_i the box's upper bound of rho_i where s_i = +1, its lower one where s_i = -1.  If F > 0 on X,
 then at every singular pose of X (S = 0) some s_i (rho_i - b_i) > 0: a leg length is outside the
-box, so X is pruned (test F).  That holds for any a_i >= 0 and mu: a contact's configuration is a
-hint, never an assumption.  At a contact z*, the a_i and mu that solve its stationarity
-sum_i a_i s_i grad rho_i + mu grad S = 0 (the active legs, sum a_i = 1) make grad F vanish there, so
-the mean-value form F(m) + grad F(X) . (X - m) is tight to second order, and F(z*) is the gap times
-sum a_i: sub-boxes of ~ sqrt(gap) suffice around z*.
+box, so X is pruned (test F).  That holds for any a_i >= 0 and mu: a contact is a hint, never an
+assumption.  At a contact z*, its KKT multipliers (rprsym.distance.contacts: the
+active bounds' lambda_i and the surface's mu_c, sum_i lambda_i s_i grad rho_i = mu_c grad S) as a_i
+and -mu_c make grad F vanish there, so the mean-value form F(m) + grad F(X) . (X - m) is tight to
+second order, and F(z*) is the gap times sum a_i: sub-boxes of ~ sqrt(gap) suffice around z*.
 
 Only edge contacts give aggregates.  At a face contact the one leg's test holds over thin sub-boxes
 along the surface, and at a vertex contact the three legs' tests meet at a point: their sub-box
@@ -29,47 +29,35 @@ contact), and an aggregate there only costs its evaluations (the largest cube's 
 import numpy as np
 from flint import arb
 
+from ..core.errors import InvalidBoxError
 from ..proofs import format as proof_format
-from .chebyshev import ACTIVE_TOL
-
-RESIDUAL = 1e-6  # a contact's stationarity must be solved to this (relative): else it gives no aggregate
+from .contacts import Contact
 
 
 class Aggregates:
-    """The KKT aggregates of one certificate's box: `add` one per contact hint, `positive` tests sub-boxes.
+    """The KKT aggregates of one certificate's box: `add` one per edge contact, `positive` tests sub-boxes.
 
-    float_kernels, ball_kernels : the robot's generated kernels on floats and on balls; lo, hi : the
-    box's float bounds (3,), already rounded outwards; units : (L, 1, 1), to weigh the stationarity's
-    rows alike."""
+    ball_kernels : the robot's generated kernels on balls; lo, hi : the box's float bounds (3,),
+    already rounded outwards."""
 
-    def __init__(self, float_kernels, ball_kernels, lo, hi, units):
-        self.float_k, self.balls, self.lo, self.hi, self.units = float_kernels, ball_kernels, lo, hi, units
+    def __init__(self, ball_kernels, lo, hi):
+        self.balls, self.lo, self.hi = ball_kernels, lo, hi
         self.items = []  # (a (3,), s (3,), mu)
 
-    def add(self, config, c, h):
-        """The aggregate of an edge contact at the float configuration `config` with the box c +- h:
-        (a, s, mu), also kept in self.items; None (nothing kept) where two bounds are not active (not an
-        edge contact) or the stationarity has no solution with every a_i >= 0 (a degenerate contact, or
-        a configuration that is none)."""
-        z = np.asarray(config, dtype=float)
-        legs = self.float_k.slice_leg_lengths(*z)
-        q = np.array([z[0], legs[0], legs[1]])
-        s = np.where(q >= c, 1.0, -1.0)
-        ratio = np.abs(q - c) / h
-        active = np.flatnonzero(ratio >= ratio.max() * (1 - ACTIVE_TOL))
-        if len(active) != 2:  # face and vertex contacts need no aggregate (see the module docstring)
+    def add(self, contact):
+        """The aggregate of a contact (rprsym.distance.contacts.Contact, at the box's center): a_i its KKT
+        multipliers lambda_i on the active bounds (clipped at 0), s_i its signs there, mu minus its
+        surface multiplier, so that grad F = sum lambda_i s_i grad rho_i - mu_c grad S vanishes at it.
+        Returns (a, s, mu), also kept in self.items; None (nothing kept) unless it is an edge contact
+        whose multipliers solve its stationarity.  InvalidBoxError if it is not a Contact."""
+        if not isinstance(contact, Contact):
+            raise InvalidBoxError(f"a contact hint must be an rprsym.distance.contacts.Contact, got {contact!r}")
+        if contact.kind != "edge" or contact.surface_multiplier is None:  # see the module docstring
             return None
-        grad = np.vstack([[1.0, 0.0, 0.0], self.float_k.slice_leg_lengths_jacobian(*z)]) * self.units
-        ds = self.float_k.slice_function_gradient(*z) * self.units
-        scale = np.linalg.norm(ds) or 1.0
-        M = np.vstack([np.column_stack([grad[active].T * s[active], ds / scale]), np.append(np.ones(len(active)), 0.0)])
-        rhs = np.array([0.0, 0.0, 0.0, 1.0])
-        solution, *_ = np.linalg.lstsq(M, rhs, rcond=None)
-        if np.linalg.norm(M @ solution - rhs) > RESIDUAL or np.any(solution[:-1] < 0):
-            return None
-        a = np.zeros(3)
-        a[active] = solution[:-1]
-        self.items.append((a, s, float(solution[-1] / scale)))
+        a, s = np.zeros(3), np.ones(3)
+        a[list(contact.active)] = np.maximum(contact.multipliers, 0.0)
+        s[list(contact.active)] = contact.signs
+        self.items.append((a, s, -contact.surface_multiplier))
         return self.items[-1]
 
     def positive(self, X, mids):

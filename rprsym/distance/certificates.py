@@ -16,7 +16,7 @@ through the same generated kernels, which accept object arrays of balls):
   zero on the segment between them is located by bisection and verified in ball
   arithmetic (S of opposite certain signs at the ends of a tiny segment whose rho
   enclosures lie in B: a singular pose in B exists by the intermediate value theorem);
-- pruned if a KKT aggregate of a contact (`contacts`: float hints) is certainly > 0 on X
+- pruned if a KKT aggregate of an edge contact (`contacts`: hints) is certainly > 0 on X
   (rprsym.distance.aggregates: an edge contact's sub-boxes then shrink to ~ sqrt(gap), not ~ gap);
 - otherwise split along the coordinate that contributes most to the mean-value width.
 
@@ -134,9 +134,9 @@ class _Problem:
         self.inner_sq = [[arb(float(v)) ** 2 for v in b] for b in self.inner]
         # config-space distances: rho1 in units of L, angles in rad
         self.units = np.array([robot.length_scale, 1.0, 1.0])
-        self.aggregates = aggregates.Aggregates(self.float_k, self.exact, self.lo, self.hi, self.units)
-        for config in contacts:
-            self.aggregates.add(config, c, h)
+        self.aggregates = aggregates.Aggregates(self.exact, self.lo, self.hi)
+        for contact in contacts:
+            self.aggregates.add(contact)
 
     def legs_outside(self, X, mids):
         """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously): the enclosure of rho^2, and
@@ -252,9 +252,9 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         (rprsym.distance.robust certifies under tolerance: it checks the box and subdivides it.)
         With `proof`, Certificate.proof is then only the cover's evidence (rho1, edges, cells), which
         rprsym.distance.robust assembles into a "robust free box" proof.
-    contacts : configurations (rho1, theta1, alpha) where the surface is nearest the box, optional
-        Hints (any keeps the certificate sound): their KKT aggregates prune around them, and the
-        proof lists them (rprsym.distance.aggregates).  Not with a tolerance.
+    contacts : sequence of rprsym.distance.contacts.Contact at the box's center, optional
+        Hints (any keeps the certificate sound): the edge contacts' KKT aggregates prune around them,
+        and the proof lists them (rprsym.distance.aggregates).  Not with a tolerance.
 
     Returns
     -------
@@ -265,8 +265,9 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     max_boxes = count(max_subboxes, "max_subboxes", 1, BUDGET_LIMIT, InvalidBoxError)
     if contacts is not None and tolerance is not None:
         raise InvalidBoxError("contact hints are for the robot as given, not with a tolerance")
-    hints = () if contacts is None else vector(contacts, "contact configurations", InvalidBoxError).reshape(-1, 3)
-    problem = _Problem(robot, c, h, tolerance, hints)
+    if contacts is not None and not isinstance(contacts, (list, tuple)):
+        raise InvalidBoxError(f"contact hints must be a list of Contacts, got {contacts!r}")
+    problem = _Problem(robot, c, h, tolerance, contacts or ())
     lo, hi = problem.lo, problem.hi
     edges = np.linspace(-np.pi, np.pi, INITIAL_SPLITS + 1)
     edges[0], edges[-1] = np.nextafter(-np.pi, -np.inf), np.nextafter(np.pi, np.inf)  # |float pi| < pi: cover the seam

@@ -33,9 +33,10 @@ class Contact:
     q; config : its (rho1, theta1, alpha); active : the axes i with |q_i - c_i| = t w_i (1 a face,
     2 an edge, 3 a vertex contact); signs : sign(q_i - c_i) on them; multipliers : the KKT
     multipliers lambda_i of the active bounds (sum lambda_i w_i = 1); gradient : dt/dc (3,),
-    = -lambda_i s_i on the active axes; weight_gradient : dt/dw (3,), = -lambda_i t.
-    Where the contact is degenerate (the multipliers do not solve the KKT conditions), the
-    gradients are None.
+    = -lambda_i s_i on the active axes; weight_gradient : dt/dw (3,), = -lambda_i t;
+    surface_multiplier : mu of the stationarity sum_i lambda_i s_i grad q_i = mu grad S (S's own
+    units; rprsym.distance.aggregates uses it).  Where the contact is degenerate (the multipliers do
+    not solve the KKT conditions), the gradients and surface_multiplier are None.
     """
 
     kind: str
@@ -48,6 +49,7 @@ class Contact:
     gradient: tuple
     weight_gradient: tuple
     geometry_gradient: tuple
+    surface_multiplier: float
 
 
 def local_contact(robot, center, config, weights=None):
@@ -123,14 +125,15 @@ def contact_at(robot, center, weights, cfg):
     solution, *_ = np.linalg.lstsq(M, rhs, rcond=None)
     lam = solution[:-1]
     residual = np.linalg.norm(M @ solution - rhs)
-    gradient = weight_gradient = geometry_gradient = None
+    gradient = weight_gradient = geometry_gradient = mu = None
     if residual <= 1e-6 and np.all(lam >= -1e-9):
         g, gw = np.zeros(3), np.zeros(3)
         g[active], gw[active] = -lam * signs, -lam * t
         gradient, weight_gradient = tuple(map(float, g)), tuple(map(float, gw))
-        geometry_gradient = tuple(map(float, _geometry_gradient(robot, cfg, active, signs, lam, solution[-1] / scale)))
+        mu = float(solution[-1] / scale)
+        geometry_gradient = tuple(map(float, _geometry_gradient(robot, cfg, active, signs, lam, mu)))
     return Contact(contact_kind(len(active)), t, tuple(map(float, q)), tuple(map(float, cfg)), tuple(int(i) for i in active), tuple(float(x) for x in signs),
-                   tuple(float(x) for x in lam), gradient, weight_gradient, geometry_gradient)
+                   tuple(float(x) for x in lam), gradient, weight_gradient, geometry_gradient, mu)
 
 
 def _geometry_gradient(robot, cfg, active, signs, lam, mu):

@@ -59,7 +59,7 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
     contacts = nearby_contacts(robot, c, weights=w, spacing=spacing)
     best = (contacts[0].distance, np.array(contacts[0].witness), np.array(contacts[0].config))
     # the contacts about as near as the best: the certificate's KKT aggregates (hints: sound whatever they are)
-    hints = [k.config for k in contacts if k.distance <= contacts[0].distance * (1 + HINT_RANGE)]
+    hints = [k for k in contacts if k.distance <= contacts[0].distance * (1 + HINT_RANGE)]
     status, lower, free = "uncertified", None, None
     for _ in range(max_rounds if certify else 0):
         half = (best[0] - CERTIFY_GAP * robot.length_scale) * w
@@ -80,7 +80,7 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
         contact = local_contact(robot, c, robot.config_of(cert.witness_pose), w)
         witness = (float(np.max(np.abs(np.array(cert.witness) - c) / w)), np.array(cert.witness), robot.config_of(cert.witness_pose))
         best = min(witness, (contact.distance, np.array(contact.witness), np.array(contact.config)), key=lambda b: b[0])
-        hints = [best[2]] + hints
+        hints = [contact] + hints
     upper = index.witness_upper(robot, [best[2]], [c], w)[0] if status == "certified" else np.inf
     if status == "certified" and not np.isfinite(upper):
         status, lower = "undecided", None  # the witness is not proved singular: one side only
