@@ -10,6 +10,8 @@ import time
 
 import pytest
 
+from rprsym.cli import main as cli_main
+
 # the certified largest cube over the default range: the first ascent, then the surface index built on
 # a process pool, then the branch and bound
 COMMAND = [sys.executable, "-m", "rprsym", "box", "35", "25", "45", "--optimizer", "global", "--tolerance", "0.2", "--json"]
@@ -42,3 +44,143 @@ def test_a_signal_to_the_process_group_ends_everything_with_one_line(signum, cod
     while group_alive(proc.pid) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not group_alive(proc.pid), "a worker outlived the signal"
+
+
+# a pool's workers, as seen from a fork hook (which runs in the child before any of its Python code) and
+# from a task (after the initializer): prints the blocked signals at fork, then the blocked signals and
+# the dispositions of SIGINT and SIGTERM in the task
+POOL_SIGNALS = """
+import os, signal
+from rprsym.core import threads
+
+def blocked():
+    return sorted(int(s) for s in signal.pthread_sigmask(signal.SIG_BLOCK, []))
+
+os.register_at_fork(after_in_child=lambda: os.environ.__setitem__("AT_FORK", repr(blocked())))
+
+def seen():
+    return os.environ["AT_FORK"], blocked(), int(signal.getsignal(signal.SIGINT)), int(signal.getsignal(signal.SIGTERM))
+
+with threads.pool(2) as pool:
+    print([pool.submit(seen).result() for _ in range(4)])
+"""
+
+
+def test_a_pool_forks_its_workers_with_the_stop_signals_blocked_until_its_initializer_ran():
+    # forked with a stop signal deliverable, a worker would run the parent's KeyboardInterrupt handler
+    # until its initializer replaced it: a Ctrl-C in that window printed the worker's traceback
+    out = subprocess.run([sys.executable, "-c", POOL_SIGNALS], capture_output=True, text=True, check=True).stdout
+    for at_fork, blocked, sigint, sigterm in eval(out):  # noqa: S307 (our own script's repr output)
+        assert at_fork == repr(sorted([int(signal.SIGINT), int(signal.SIGTERM)]))
+        assert blocked == []
+        assert sigint == signal.SIG_IGN and sigterm == signal.SIG_DFL
+
+
+# pools made one after another until a Ctrl-C.  The parent only notes the Ctrl-C and ends the loop (an
+# exception would test CPython instead: one raised in a weakref callback is printed and dropped), while a
+# process forked with this handler raises KeyboardInterrupt, as a worker of a Ctrl-C'd rprsym would.
+POOL_LOOP = """
+import os, signal, sys, time
+from rprsym.core import threads
+PARENT, stop = os.getpid(), []
+
+def ctrl_c(signum, frame):
+    if os.getpid() != PARENT:
+        raise KeyboardInterrupt
+    stop.append(signum)
+
+signal.signal(signal.SIGINT, ctrl_c)
+print("ready", flush=True)
+while not stop:
+    with threads.pool(2) as pool:
+        pool.submit(time.sleep, 0.001).result()
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("after", [0.1 + 0.05 * i for i in range(12)])
+def test_a_ctrl_c_while_pools_fork_their_workers_prints_nothing_from_a_worker(after):
+    # most of this loop's time is forking: before the workers were forked with the signals blocked, 14 of
+    # 40 such interrupts printed a worker's traceback
+    proc = subprocess.Popen([sys.executable, "-c", POOL_LOOP], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    assert proc.stdout.readline() == "ready\n"
+    time.sleep(after)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert (proc.returncode, err) == (0, "")
+
+
+# a Ctrl-C raised in the parent while the pool forks its second worker (from a fork hook, so at a known
+# moment): it must reach the caller, with every worker stopped
+INTERRUPTED_LAUNCH = """
+import os, signal, sys
+from rprsym.core import threads
+forks = []
+
+def second_fork():
+    forks.append(1)
+    if len(forks) == 2:
+        signal.raise_signal(signal.SIGINT)
+
+os.register_at_fork(before=second_fork)
+try:
+    with threads.pool(2) as pool:
+        pass
+except KeyboardInterrupt:
+    print("interrupted")
+    sys.stdout.flush()
+    os._exit(130)
+"""
+
+# a Ctrl-C while the pool waits for its workers at the end of the block, then the exit that rprsym's CLI
+# makes after an interrupt (os._exit): the worker must not be left waiting for a task that never comes
+INTERRUPTED_SHUTDOWN = """
+import os, signal, sys, time
+from rprsym.core import threads
+
+def interrupt_the_parent():
+    os.kill(os.getppid(), signal.SIGINT)
+    time.sleep(0.5)
+
+try:
+    with threads.pool(1) as pool:
+        pool.submit(interrupt_the_parent)
+except KeyboardInterrupt:
+    print("interrupted")
+    sys.stdout.flush()
+    os._exit(130)
+"""
+
+
+@pytest.mark.parametrize("script", [INTERRUPTED_LAUNCH, INTERRUPTED_SHUTDOWN], ids=["launch", "shutdown"])
+def test_a_ctrl_c_while_a_pool_starts_or_ends_reaches_the_caller_and_stops_every_worker(script):
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    out, err = proc.communicate(timeout=60)
+    assert (proc.returncode, out, err) == (130, "interrupted\n", "")
+    deadline = time.monotonic() + 5
+    while group_alive(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not group_alive(proc.pid), "a worker outlived the interrupt"
+
+
+def fail_importing(cause):
+    def import_module(name):
+        raise ImportError("initialization failed") from cause
+    return import_module
+
+
+@pytest.mark.parametrize("cause, code, line", [(KeyboardInterrupt(), 130, "rprsym: interrupted\n"),
+                                                (cli_main.Terminated(), 143, "rprsym: terminated\n")])
+def test_a_signal_inside_an_extension_modules_import_is_an_interrupt(monkeypatch, capsys, cause, code, line):
+    # as scipy's HiGHS module, whose initialization turns the KeyboardInterrupt into an ImportError
+    monkeypatch.setattr(cli_main.importlib, "import_module", fail_importing(cause))
+    assert cli_main.main(["box", "35", "25", "45"]) == code
+    assert capsys.readouterr().err == line
+
+
+def test_an_import_error_of_another_cause_is_not_taken_for_an_interrupt(monkeypatch):
+    monkeypatch.setattr(cli_main.importlib, "import_module", fail_importing(OSError("no such library")))
+    with pytest.raises(ImportError):
+        cli_main.main(["box", "35", "25", "45"])
