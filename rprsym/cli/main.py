@@ -51,12 +51,14 @@ def main(argv=None):
     except RprsymError as exc:
         print(f"rprsym: error: {exc}", file=sys.stderr)
         return 2
-    except Terminated:
-        print("rprsym: terminated", file=sys.stderr)
-        return 143
-    except KeyboardInterrupt:
-        print("rprsym: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM as Terminated
+        return _interrupted(exc)
+    except ImportError as exc:
+        # a signal during an extension module's initialization (scipy's HiGHS, imported with the command's
+        # module) arrives as ImportError("initialization failed"), raised from the KeyboardInterrupt
+        if not isinstance(exc.__cause__, KeyboardInterrupt):
+            raise
+        return _interrupted(exc.__cause__)
     except BrokenPipeError:
         # the reader went away (| head): nothing more to say; stop Python's flush at exit failing again
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
@@ -68,6 +70,13 @@ def main(argv=None):
     finally:
         if in_main:
             signal.signal(signal.SIGTERM, previous)
+
+
+def _interrupted(exc):
+    """The one line and the exit code of an interrupt: 143 for SIGTERM (Terminated), 130 for Ctrl-C."""
+    terminated = isinstance(exc, Terminated)
+    print("rprsym: terminated" if terminated else "rprsym: interrupted", file=sys.stderr)
+    return 143 if terminated else 130
 
 
 def run():
