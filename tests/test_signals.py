@@ -6,11 +6,13 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
 
 from rprsym.cli import main as cli_main
+from rprsym.core import interrupts
 
 # the certified largest cube over the default range: the first ascent, then the surface index built on
 # a process pool, then the branch and bound
@@ -165,22 +167,71 @@ def test_a_ctrl_c_while_a_pool_starts_or_ends_reaches_the_caller_and_stops_every
     assert not group_alive(proc.pid), "a worker outlived the interrupt"
 
 
-def fail_importing(cause):
+def import_interrupted_by(signum, events):
+    """An import_module that receives `signum` half-way, then returns a module whose command notes that it ran."""
     def import_module(name):
-        raise ImportError("initialization failed") from cause
+        signal.raise_signal(signum)
+        events.append("imported")
+        return AnyCommand(events)
     return import_module
 
 
-@pytest.mark.parametrize("cause, code, line", [(KeyboardInterrupt(), 130, "rprsym: interrupted\n"),
-                                                (cli_main.Terminated(), 143, "rprsym: terminated\n")])
-def test_a_signal_inside_an_extension_modules_import_is_an_interrupt(monkeypatch, capsys, cause, code, line):
-    # as scipy's HiGHS module, whose initialization turns the KeyboardInterrupt into an ImportError
-    monkeypatch.setattr(cli_main.importlib, "import_module", fail_importing(cause))
-    assert cli_main.main(["box", "35", "25", "45"]) == code
+class AnyCommand:
+    """A command module whose every command notes that it ran."""
+
+    def __init__(self, events):
+        self.events = events
+
+    def __getattr__(self, name):
+        return lambda args: self.events.append("ran") or 0
+
+
+@pytest.mark.parametrize("signum, code, line", [(signal.SIGINT, 130, "rprsym: interrupted\n"),
+                                                 (signal.SIGTERM, 143, "rprsym: terminated\n")])
+def test_a_signal_during_the_commands_import_interrupts_it_once_the_import_ends(monkeypatch, capsys, signum, code, line):
+    # raised inside an import, the interrupt could be lost: scipy's HiGHS turns it into an ImportError, which a
+    # library's optional-import fallback may swallow
+    events = []
+    monkeypatch.setattr(cli_main.importlib, "import_module", import_interrupted_by(signum, events))
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        assert cli_main.main(["dk", "20", "20", "20"]) == code
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert events == ["imported"]
     assert capsys.readouterr().err == line
 
 
-def test_an_import_error_of_another_cause_is_not_taken_for_an_interrupt(monkeypatch):
-    monkeypatch.setattr(cli_main.importlib, "import_module", fail_importing(OSError("no such library")))
-    with pytest.raises(ImportError):
-        cli_main.main(["box", "35", "25", "45"])
+def test_deferred_raises_a_signal_of_the_block_once_after_it_and_restores_the_handlers():
+    calls = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: calls.append("handler"))
+    try:
+        with interrupts.deferred():
+            signal.raise_signal(signal.SIGINT)
+            signal.raise_signal(signal.SIGINT)
+            calls.append("block ends")
+        assert calls == ["block ends", "handler"]
+        with interrupts.deferred():
+            pass
+        assert calls == ["block ends", "handler"]
+        assert signal.pthread_sigmask(signal.SIG_BLOCK, []) & interrupts.STOP_SIGNALS == set()
+        signal.raise_signal(signal.SIGINT)
+        assert calls == ["block ends", "handler", "handler"]
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def test_deferred_in_another_thread_blocks_the_signals_there_and_leaves_the_handlers_alone():
+    seen = []
+
+    def block():
+        handler = signal.getsignal(signal.SIGINT)
+        with interrupts.deferred():
+            seen.append(signal.pthread_sigmask(signal.SIG_BLOCK, []) >= interrupts.STOP_SIGNALS)
+            seen.append(signal.getsignal(signal.SIGINT) is handler)
+        seen.append(signal.pthread_sigmask(signal.SIG_BLOCK, []) & interrupts.STOP_SIGNALS == set())
+
+    thread = threading.Thread(target=block)
+    thread.start()
+    thread.join()
+    assert seen == [True, True, True]

@@ -16,6 +16,7 @@ import warnings
 
 import numpy as np
 
+from ..core import interrupts
 from ..core.errors import RprsymError
 from .parser import build_parser
 
@@ -45,7 +46,9 @@ def main(argv=None):
                 sys.stdout.flush()
                 return exc.code
             module, name = args.func.rsplit(".", 1)  # the command's module, imported only when it runs
-            code = getattr(importlib.import_module(f"{__package__}.{module}"), name)(args)
+            with interrupts.deferred():  # a signal inside an import could be lost there (see interrupts)
+                command = getattr(importlib.import_module(f"{__package__}.{module}"), name)
+            code = command(args)
             sys.stdout.flush()  # a full disk or a closed pipe shows here, inside the handlers below
             return code
     except RprsymError as exc:
@@ -53,12 +56,6 @@ def main(argv=None):
         return 2
     except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM as Terminated
         return _interrupted(exc)
-    except ImportError as exc:
-        # a signal during an extension module's initialization (scipy's HiGHS, imported with the command's
-        # module) arrives as ImportError("initialization failed"), raised from the KeyboardInterrupt
-        if not isinstance(exc.__cause__, KeyboardInterrupt):
-            raise
-        return _interrupted(exc.__cause__)
     except BrokenPipeError:
         # the reader went away (| head): nothing more to say; stop Python's flush at exit failing again
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -20,13 +20,12 @@ import multiprocessing
 import numbers
 import os
 import signal
-import threading
 
+from . import interrupts
 from .errors import InvalidThreadsError
 
 ENVIRONMENT = "RPRSYM_THREADS"
 MAX_THREADS = 1024
-STOP_SIGNALS = frozenset({signal.SIGINT, signal.SIGTERM})
 
 
 def count(threads=None):
@@ -74,33 +73,19 @@ def _worker_signals():
     arrived since is delivered only now, under these dispositions (a SIGINT discarded, a SIGTERM fatal)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, interrupts.STOP_SIGNALS)
 
 
 def _launch(executor):
-    """Fork the executor's workers now, with SIGINT and SIGTERM deferred until they all exist.
-
-    In the workers: a forked worker runs the parent's Python handlers until its initializer replaces
-    them, and a Ctrl-C in that window raised KeyboardInterrupt inside the initializer, which printed the
-    worker's traceback (seen once in CI, at a Ctrl-C of `rprsym box`; 14 of 40 Ctrl-Cs of a loop that
-    makes pools).  They are forked with both signals blocked, so a signal waits for the initializer.
-    In the parent: an interrupt between a fork and multiprocessing's record of the child would leave a
-    worker that `pool` cannot find to stop, so the main thread's handlers only note a signal here and it
-    is raised again afterwards, under the caller's handlers.  (With the fork start method, the first
+    """Fork the executor's workers now, with SIGINT and SIGTERM held back until they all exist
+    (`interrupts.deferred`).  A forked worker runs the parent's Python handlers until its initializer
+    replaces them: a Ctrl-C in that window raised KeyboardInterrupt inside the initializer, which printed
+    the worker's traceback (seen once in CI, at a Ctrl-C of `rprsym box`; 14 of 40 Ctrl-Cs of a loop that
+    makes pools).  And an interrupt of the parent between a fork and multiprocessing's record of the
+    child would leave a worker that `pool` cannot find to stop.  (With the fork start method, the first
     submit forks every worker in the calling thread; `int` is the cheapest task to submit.)"""
-    noted = []
-    in_main = threading.current_thread() is threading.main_thread()  # only it has Python signal handlers
-    handlers = {signum: signal.signal(signum, lambda signum, frame: noted.append(signum))
-                for signum in STOP_SIGNALS} if in_main else {}
-    unblocked = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
-    try:
+    with interrupts.deferred():
         executor.submit(int)
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, unblocked)
-        for signum, handler in handlers.items():
-            signal.signal(signum, handler)
-    for signum in noted[:1]:
-        signal.raise_signal(signum)
 
 
 @contextlib.contextmanager
