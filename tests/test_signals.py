@@ -27,15 +27,24 @@ def group_alive(pgid):
     return True
 
 
+@pytest.fixture(scope="module")
+def command_seconds():
+    """The command's time uninterrupted on this machine: the signals go at fractions of it, so that each
+    lands in the same phase on a faster or a slower machine (13.6 s on the 2-core development machine)."""
+    start = time.monotonic()
+    subprocess.run(COMMAND, capture_output=True, check=True)
+    return time.monotonic() - start
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("signum, code, line", [(signal.SIGTERM, 143, "rprsym: terminated\n"), (signal.SIGINT, 130, "rprsym: interrupted\n")])
-@pytest.mark.parametrize("after", [1.5, 5.0, 9.0])
-def test_a_signal_to_the_process_group_ends_everything_with_one_line(signum, code, line, after):
+@pytest.mark.parametrize("fraction", [0.1, 0.35, 0.65])
+def test_a_signal_to_the_process_group_ends_everything_with_one_line(signum, code, line, fraction, command_seconds):
     # as from a terminal: SIGINT at its default action (a shell starts a background job, `cmd &`, with SIGINT
     # ignored, and a program rightly keeps it ignored: a test run launched that way would inherit it)
     proc = subprocess.Popen(COMMAND, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    time.sleep(after)
+    time.sleep(fraction * command_seconds)
     if proc.poll() is not None:
         pytest.fail(f"the command ended before the signal: {proc.stderr.read()}")
     os.killpg(proc.pid, signum)
