@@ -26,9 +26,9 @@ LENGTHS = ("a2x", "a3x", "a3y", "d1", "d2", "d3")
 
 @pytest.fixture(scope="module")
 def split():
-    # +-1e-2 L at half-width 5: the whole box of robots needs 5246 sub-boxes, each half about 5090, so a
-    # budget of 5200 makes the search halve it once
-    c = certify_robust(PAPER_ROBOT, CENTER, [5.0] * 3, Tolerance.uniform(1e-2 * L), max_splits=2, max_subboxes=5200, proof=True)
+    # +-1e-2 L at half-width 5: the whole box of robots needs 4440 sub-boxes, each half 4306-4308, so a
+    # budget of 4375 makes the search halve it once
+    c = certify_robust(PAPER_ROBOT, CENTER, [5.0] * 3, Tolerance.uniform(1e-2 * L), max_splits=2, max_subboxes=4375, proof=True)
     assert c.status == "certified"
     return c.proof
 
@@ -94,6 +94,32 @@ def test_a_moved_drawing_is_rejected(split, field, sign):
     tampered = copy.deepcopy(split)
     tampered["claim"]["geometry"][field] = _decimal_raised(split["claim"]["geometry"][field], f"{1 + sign * 1e-6!r}")
     assert verdict(tampered).status == "rejected"
+
+
+@pytest.fixture(scope="module")
+def tight():
+    # Example 1's cube near the robust limit at +-1e-3 L: d = 7.0569, first-order margin 0.0345, the
+    # robust lower bound 7.018 (the cube 1.1 margins inside d; the form in the kernels' geometry, which
+    # counted B3's share of the tolerance twice, reached 6.979, 2.25 margins)
+    c = certify_robust(PAPER_ROBOT, CENTER, [7.0155] * 3, Tolerance.uniform(1e-3 * L), refute=False, max_subboxes=30000, proof=True)
+    assert c.status == "certified"
+    return c.proof
+
+
+def test_a_cube_within_1_2_first_order_margins_of_d_is_certified_robustly_and_verifies(tight):
+    assert verdict(tight).status == "verified"
+
+
+@pytest.mark.parametrize("factor", ["1.5", "3"])
+def test_a_tight_proof_claimed_for_a_wider_tolerance_is_rejected_by_its_leaves(tight, factor):
+    # the claim and its box of robots widened together: the structure holds, so only the leaves' forms in
+    # the lengths (which take each length's width) can reject it
+    tampered = copy.deepcopy(tight)
+    tampered["claim"]["tolerance"] = {f: _decimal_raised(w, factor) for f, w in tight["claim"]["tolerance"].items()}
+    node = tampered["evidence"]["nodes"][0]
+    node["widths"] = [(float.fromhex(w) * float(factor) * (1 + 1e-12)).hex() for w in node["widths"]]
+    v = verdict(tampered)
+    assert v.status == "rejected" and "root box" not in v.reason
 
 
 def test_the_cli_writes_and_checks_a_robust_proof(tmp_path, capsys):

@@ -21,11 +21,13 @@ through the same generated kernels, which accept object arrays of balls):
 - otherwise split along the coordinate that contributes most to the mean-value width.
 
 Under a tolerance (every built robot at once) the geometry is a box of balls, and both tests also use
-the mean-value form in the geometry, f(m; drawing) + df/dz (X) (X - m) + df/dg (X) (g - drawing)
-(derivations/geometry_sensitivity.py): the naive enclosure counts the geometry's width once for every
-occurrence of a length.  The two tests still hold for the worst robot of each separately (S may vanish
-for one built robot and the legs reach the box for another), which is why the robust lower bound of a
-distance stays above the first-order one; rprsym.distance.robust halves the tolerance box where needed.
+the mean-value form in the six lengths l, f(m; drawing) + df/dz (X) (X - m) + df/dg (X) dg/dl (l - drawing)
+(derivations/geometry_sensitivity.py; g the kernels' geometry, dg/dl its `geometry_jacobian`): the naive
+enclosure counts the tolerance once for every occurrence of a length, and a form in g itself counts it
+about twice, since B3 = (b3x, b3y) moves with d1, d2, d3 and its balls hold their widths again (Example
+1's robust lower bounds of d_delta: 2.25 first-order margins below d in g, about 1.1 in the lengths).  The
+two tests still hold for the worst robot of each separately (S may vanish for one built robot and the legs
+reach the box for another); rprsym.distance.robust halves the tolerance box where needed.
 
 `certified` means every sub-box was pruned: arb's enclosures are rigorous, so no
 pose with leg lengths in B is singular.  Nothing on that path is a float comparison: the
@@ -48,11 +50,11 @@ from ..core.checks import REACH, count, vector, within
 from ..core.errors import InvalidBoxError
 from ..kinematics.direct import direct_kinematics
 from ..model.balls import BallKernels
+from ..model.geometry import LENGTH_FIELDS
 from ..model.robot import Robot, check_joint_vectors
 from ..proofs import format as proof_format
 from . import aggregates, cover_tree
 
-GEOMETRY_NAMES = ("a2x", "a3x", "a3y", "d1", "b3x", "b3y")  # the kernels' geometry, in their order
 INITIAL_SPLITS = 48  # of theta1 and of alpha
 UNREACHABLE_SPLITS = 8  # of theta1 and of alpha, for a proof that a joint vector has no assembly mode
 UNREACHABLE_BUDGET = 20_000  # its sub-boxes (about 1 s); a reachable joint vector uses all of them
@@ -115,6 +117,14 @@ def _points(values):
     return np.array([arb(float(v)) for v in values], dtype=object)
 
 
+def _length_offsets(ball_kernels, tolerance):
+    """[(column l of dg/dl over every built robot (6 balls), the ball l - drawing_l = [-t_l, t_l])] for
+    each length l with a tolerance t_l > 0."""
+    jacobian = np.asarray(ball_kernels.geometry_jacobian(), dtype=object).reshape(6, 6)
+    widths = [float(getattr(tolerance, f)) for f in LENGTH_FIELDS]
+    return [(jacobian[:, l], arb(0, w)) for l, w in enumerate(widths) if w > 0]
+
+
 def _certain(balls, op):
     """Elementwise rigorous comparison of balls (True only if certain)."""
     return np.array([op(b) for b in balls], dtype=bool)
@@ -125,8 +135,8 @@ class _Problem:
         # the pruning tests hold for every built robot; a witness is verified for the robot as given
         self.k, self.float_k = BallKernels(robot.manipulator, tolerance), robot.kernels
         self.exact = self.k if tolerance is None else BallKernels(robot.manipulator)
-        # the kernels' geometry of every built robot minus the drawing's: the offsets of the mean-value form in g
-        self.geometry_offsets = None if tolerance is None else [self.k.geometry[n] - self.exact.geometry[n] for n in GEOMETRY_NAMES]
+        # the mean-value form in the lengths: the columns of dg/dl over every built robot, each with its l - drawing
+        self.in_lengths = None if tolerance is None else _length_offsets(self.k, tolerance)
         self.lo, self.hi = rounded(c, h, outwards=True)
         self.inner = rounded(c, h, outwards=False)
         # the bounds squared in arb (never overflowing): outer ones to prune, inner ones for a witness
@@ -142,8 +152,8 @@ class _Problem:
         """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously): the enclosure of rho^2, and
         where that does not prune, the mean-value form rho(m) + d rho/dz (X) (X - m), whose width
         shrinks quadratically with X's (with it a certificate at a vertex contact needs 3-8x fewer
-        sub-boxes).  Under a tolerance the form is also in the geometry, rho(m; drawing) + d rho/dz (X)
-        (X - m) + d rho/dg (X) (g - drawing): the geometry's widths enter the naive enclosure with every
+        sub-boxes).  Under a tolerance the form is also in the lengths, rho(m; drawing) + d rho/dz (X)
+        (X - m) + d rho/dg (X) dg/dl (l - drawing): the tolerance enters the naive enclosure with every
         occurrence of a length, the form once.  Where a ball holds rho = 0 its derivative is not finite
         and the form prunes nothing."""
         r = self.k.slice_leg_lengths_squared(*X)  # no square roots: valid balls near rho = 0
@@ -156,14 +166,19 @@ class _Problem:
             Xr, mr = [x[rest] for x in X], [m[rest] for m in mids]
             offsets = [Xr[j] - _points(mr[j]) for j in range(3)]
             dz = self.k.slice_leg_lengths_jacobian(*Xr)
-            dg = self.k.slice_leg_lengths_geometry_jacobian(*Xr) if self.geometry_offsets is not None else None
+            dg = self.k.slice_leg_lengths_geometry_jacobian(*Xr) if self.in_lengths is not None else None
             drawing = self.exact.slice_leg_lengths(*[_points(m) for m in mr])
             for k, i in ((0, 1), (1, 2)):
                 b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3))
                 if dg is not None:
-                    b = b + sum(dg[:, k, j] * self.geometry_offsets[j] for j in range(6))
+                    b = b + self.along_lengths(dg[:, k])
                 out[rest] |= _certain(b, lambda v, lo=arb(float(self.lo[i])): v < lo) | _certain(b, lambda v, hi=arb(float(self.hi[i])): v > hi)
         return out
+
+    def along_lengths(self, dg):
+        """The lengths' term of a mean-value form: sum_l (df/dg . dg/dl) (l - drawing_l), from dg (n, 6),
+        df/dg in the kernels' geometry over the sub-boxes and every built robot."""
+        return sum(sum(dg[:, j] * column[j] for j in range(6)) * offset for column, offset in self.in_lengths)
 
     def legs_inside(self, X):
         """True when the ball box X certainly lies in the joint box (rho1, and the enclosures of rho2^2, rho3^2)."""
@@ -184,10 +199,10 @@ class _Problem:
         for s in (naive, mv):
             free |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
         rest = np.flatnonzero(~free)
-        if self.geometry_offsets is not None and len(rest):  # every built robot: the mean-value form in the geometry too
+        if self.in_lengths is not None and len(rest):  # every built robot: the mean-value form in the lengths too
             dg = self.k.slice_function_geometry_gradient(*[x[rest] for x in X])
             drawing = self.exact.slice_function(*[_points(m[rest]) for m in mids])
-            s = drawing + sum(grad[rest, j] * offsets[j][rest] for j in range(3)) + sum(dg[:, j] * self.geometry_offsets[j] for j in range(6))
+            s = drawing + sum(grad[rest, j] * offsets[j][rest] for j in range(3)) + self.along_lengths(dg)
             free[rest] |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
         # Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j.
         J = np.abs(self.float_k.slice_leg_lengths_jacobian(*mids)).sum(axis=1)

@@ -53,7 +53,6 @@ def sign(ball):
 
 # --- free box --------------------------------------------------------------------------------
 
-GEOMETRY_ORDER = ("a2x", "a3x", "a3y", "d1", "b3x", "b3y")  # the kernels' geometry arguments, in order
 
 
 def kernel_geometry(a2x, a3x, a3y, d1, d2, d3):
@@ -69,24 +68,28 @@ def kernel_geometry(a2x, a3x, a3y, d1, d2, d3):
 
 class _FreeBox:
     """The leaves of a free box's cover, verified against the box c +- h in batches (object arrays
-    of balls through the kernels).  With `drawing` (the geometry of one robot inside the balls of g:
-    a robust proof's leaf) also the mean-value forms in the geometry, around that robot.
-    `aggregates`: the evidence's KKT aggregates, [(a, s, mu)] (see `aggregates`)."""
+    of balls through the kernels).  With `drawing` (a robust proof's leaf: the kernels' geometry of its
+    center robot, inside the balls of g, and the six half-widths of its lengths) also the mean-value
+    forms in the six lengths around that robot.  `aggregates`: the evidence's KKT aggregates, [(a, s,
+    mu)] (see `aggregates`)."""
 
     def __init__(self, g, c, h, drawing=None, aggregates=()):
-        self.g, self.drawing, self.aggregates = g, drawing, aggregates
+        self.g, self.aggregates = g, aggregates
+        self.drawing, widths = drawing if drawing is not None else (None, ())
+        # d(kernel geometry)/d(lengths) over the leaf's robots, one column per length, with l - l0 in [-w, w]
+        jacobian = np.asarray(kernels.geometry_jacobian(**g), dtype=object).reshape(6, 6) if widths else None
+        self.lengths = [(jacobian[:, i], arb(0, w)) for i, w in enumerate(widths) if w > 0]
         self.bounds = [(arb(c[i]) - arb(h[i]), arb(c[i]) + arb(h[i])) for i in range(3)]  # (lo, hi) of rho1, rho2, rho3
         # the box's rho2, rho3 bounds squared, exactly enclosed
         self.lo_sq = [(arb(c[i]) - arb(h[i])) ** 2 for i in (1, 2)]
         self.hi_sq = [(arb(c[i]) + arb(h[i])) ** 2 for i in (1, 2)]
         self.lo = [arb(c[i]) - arb(h[i]) for i in (1, 2)]
         self.hi = [arb(c[i]) + arb(h[i]) for i in (1, 2)]
-        self.offsets = None if drawing is None else [g[k] - drawing[k] for k in GEOMETRY_ORDER]
 
     def legs_outside(self, lo, hi):
         """(n,) True where the leaf's rho2 or rho3 enclosure certainly misses the box: the enclosure of
         rho^2, or the mean-value form rho(m) + d rho/dz (X) (X - m) around the float midpoint m; with a
-        drawing rho(m; drawing) + d rho/dz (X) (X - m) + d rho/dg (X) (g - drawing) instead."""
+        drawing rho(m; drawing) + d rho/dz (X) (X - m) + d rho/dg (X) dg/dl (l - drawing) instead."""
         X = _balls(lo, hi)
         r = np.asarray(kernels.slice_leg_lengths_squared(*X, **self.g), dtype=object).reshape(len(lo), 2)
         out = np.array([any(v[k] < self.lo_sq[k] or v[k] > self.hi_sq[k] for k in (0, 1)) for v in r], dtype=bool)
@@ -100,14 +103,14 @@ class _FreeBox:
             for k in (0, 1):
                 v = at[:, k] + sum(dz[:, k, j] * (Xr[j] - mb[j]) for j in range(3))
                 if dg is not None:
-                    v = v + sum(dg[:, k, j] * self.offsets[j] for j in range(6))
+                    v = v + self.in_lengths(dg[:, k])
                 out[rest] |= [b < self.lo[k] or b > self.hi[k] for b in v]
         return out
 
     def excludes_zero(self, lo, hi):
         """(n,) True where S certainly has no zero on the leaf: directly, or by the mean-value form
         S(m) + grad S(X) . (X - m) around the float midpoint m (an exact point); with a drawing also
-        S(m; drawing) + grad S(X) . (X - m) + dS/dg (X) . (g - drawing)."""
+        S(m; drawing) + grad S(X) . (X - m) + dS/dg (X) dg/dl . (l - drawing)."""
         X = _balls(lo, hi)
         s = np.asarray(kernels.slice_function(*X, **self.g), dtype=object).ravel()
         ok = np.array([v > 0 or v < 0 for v in s], dtype=bool)
@@ -121,9 +124,13 @@ class _FreeBox:
             if self.drawing is not None:
                 dg = np.asarray(kernels.slice_function_geometry_gradient(*Xr, **self.g), dtype=object).reshape(len(rest), 6)
                 mg = np.asarray(kernels.slice_function(*mb, **self.drawing), dtype=object).ravel() + along
-                mg = mg + sum(dg[:, j] * self.offsets[j] for j in range(6))
+                mg = mg + self.in_lengths(dg)
                 ok[rest] |= [v > 0 or v < 0 for v in mg]
         return ok
+
+    def in_lengths(self, dg):
+        """sum over the lengths l of (df/dg . dg/dl) (l - l0), from df/dg (n, 6) in the kernels' geometry."""
+        return sum(sum(dg[:, j] * column[j] for j in range(6)) * offset for column, offset in self.lengths)
 
     def aggregate_positive(self, lo, hi):
         """(n,) True where some aggregate F = sum_i a_i s_i (rho_i - b_i) + mu S is certainly > 0 on the

@@ -35,7 +35,7 @@ def robust_free_box(g, claim, evidence):
         raise pieces.Rejected("nodes left after the tree")
     count = 0
     for k, cover in zip(leaves, covers):
-        count += pieces.free_box_pieces(_balls(nodes[k]), c, h, cover, _exact(nodes[k]))
+        count += pieces.free_box_pieces(_balls(nodes[k]), c, h, cover, (_exact(nodes[k]), nodes[k]["w"]))
     t = ", ".join(f"{f} +- {float(w)!r}" for f, w in zip(LENGTHS, widths) if w)
     return (f"the box {pieces.vec(c)} +- {pieces.vec(h)} holds no singular configuration of any robot built within "
             f"{t or 'no tolerance'} ({len(leaves)} boxes of robots, {count} leaves)"), count
