@@ -2,6 +2,7 @@
 left behind (the command runs in a process group of its own; the signal goes to the whole group, as
 a terminal's Ctrl-C or a service manager's stop does)."""
 
+import ast
 import os
 import signal
 import subprocess
@@ -81,7 +82,7 @@ def test_a_pool_forks_its_workers_with_the_stop_signals_blocked_until_its_initia
     # forked with a stop signal deliverable, a worker would run the parent's KeyboardInterrupt handler
     # until its initializer replaced it: a Ctrl-C in that window printed the worker's traceback
     out = subprocess.run([sys.executable, "-c", POOL_SIGNALS], capture_output=True, text=True, check=True).stdout
-    for at_fork, blocked, sigint, sigterm in eval(out):  # noqa: S307 (our own script's repr output)
+    for at_fork, blocked, sigint, sigterm in ast.literal_eval(out):
         assert at_fork == repr(sorted([int(signal.SIGINT), int(signal.SIGTERM)]))
         assert blocked == []
         assert sigint == signal.SIG_IGN and sigterm == signal.SIG_DFL

@@ -117,12 +117,12 @@ def _points(values):
     return np.array([arb(float(v)) for v in values], dtype=object)
 
 
-def _length_offsets(ball_kernels, tolerance):
+def _length_terms(ball_kernels, tolerance):
     """[(column l of dg/dl over every built robot (6 balls), the ball l - drawing_l = [-t_l, t_l])] for
     each length l with a tolerance t_l > 0."""
     jacobian = np.asarray(ball_kernels.geometry_jacobian(), dtype=object).reshape(6, 6)
-    widths = [float(getattr(tolerance, f)) for f in LENGTH_FIELDS]
-    return [(jacobian[:, l], arb(0, w)) for l, w in enumerate(widths) if w > 0]
+    widths = tolerance.widths
+    return [(jacobian[:, l], arb(0, widths[f])) for l, f in enumerate(LENGTH_FIELDS) if widths[f] > 0]
 
 
 def _certain(balls, op):
@@ -136,7 +136,7 @@ class _Problem:
         self.k, self.float_k = BallKernels(robot.manipulator, tolerance), robot.kernels
         self.exact = self.k if tolerance is None else BallKernels(robot.manipulator)
         # the mean-value form in the lengths: the columns of dg/dl over every built robot, each with its l - drawing
-        self.in_lengths = None if tolerance is None else _length_offsets(self.k, tolerance)
+        self.lengths = None if tolerance is None else _length_terms(self.k, tolerance)
         self.lo, self.hi = rounded(c, h, outwards=True)
         self.inner = rounded(c, h, outwards=False)
         # the bounds squared in arb (never overflowing): outer ones to prune, inner ones for a witness
@@ -166,7 +166,7 @@ class _Problem:
             Xr, mr = [x[rest] for x in X], [m[rest] for m in mids]
             offsets = [Xr[j] - _points(mr[j]) for j in range(3)]
             dz = self.k.slice_leg_lengths_jacobian(*Xr)
-            dg = self.k.slice_leg_lengths_geometry_jacobian(*Xr) if self.in_lengths is not None else None
+            dg = self.k.slice_leg_lengths_geometry_jacobian(*Xr) if self.lengths is not None else None
             drawing = self.exact.slice_leg_lengths(*[_points(m) for m in mr])
             for k, i in ((0, 1), (1, 2)):
                 b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3))
@@ -178,7 +178,7 @@ class _Problem:
     def along_lengths(self, dg):
         """The lengths' term of a mean-value form: sum_l (df/dg . dg/dl) (l - drawing_l), from dg (n, 6),
         df/dg in the kernels' geometry over the sub-boxes and every built robot."""
-        return sum(sum(dg[:, j] * column[j] for j in range(6)) * offset for column, offset in self.in_lengths)
+        return sum(sum(dg[:, j] * column[j] for j in range(6)) * offset for column, offset in self.lengths)
 
     def legs_inside(self, X):
         """True when the ball box X certainly lies in the joint box (rho1, and the enclosures of rho2^2, rho3^2)."""
@@ -199,7 +199,7 @@ class _Problem:
         for s in (naive, mv):
             free |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
         rest = np.flatnonzero(~free)
-        if self.in_lengths is not None and len(rest):  # every built robot: the mean-value form in the lengths too
+        if self.lengths is not None and len(rest):  # every built robot: the mean-value form in the lengths too
             dg = self.k.slice_function_geometry_gradient(*[x[rest] for x in X])
             drawing = self.exact.slice_function(*[_points(m[rest]) for m in mids])
             s = drawing + sum(grad[rest, j] * offsets[j][rest] for j in range(3)) + self.along_lengths(dg)

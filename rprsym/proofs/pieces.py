@@ -54,7 +54,6 @@ def sign(ball):
 # --- free box --------------------------------------------------------------------------------
 
 
-
 def kernel_geometry(a2x, a3x, a3y, d1, d2, d3):
     """The kernels' geometry from six length balls: b3x = (d1^2 + d3^2 - d2^2) / (2 d1), b3y =
     sqrt(d3^2 - b3x^2) (B3 left of B1->B2); Rejected unless a2x > 0, d1 > 0 and b3y^2 > 0 certainly
