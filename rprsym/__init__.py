@@ -7,7 +7,8 @@ caches; every function taking a robot also accepts a `Manipulator`.
 The package is a house of layers, one folder each, every import going down (README.md, "What is
 there"): core, model, kinematics, singular, distance, cubes, then workspace, motion and design,
 plotting, and the report and the command line on top.  This module exports the entry points;
-each is loaded when first used, so ``import rprsym`` stays light.
+each is loaded when first used (`Manipulator` and `Robot` too), so ``import rprsym`` stays light
+and ``import rprsym.proofs.checker`` loads nothing of the model or the search.
 """
 
 import importlib
@@ -24,12 +25,12 @@ from .core.errors import (
     InvalidRangeError,
     RprsymError,
 )
-from .model.geometry import Manipulator
-from .model.robot import Robot
 from .version import __version__ as __version__
 
 # name -> the module that defines it (imported on first access)
 ENTRY_POINTS = {
+    "Manipulator": "model.geometry",
+    "Robot": "model.robot",
     "AssemblyMode": "kinematics.direct",
     "direct_kinematics": "kinematics.direct",
     "direct_kinematics_batch": "kinematics.direct",
@@ -78,8 +79,6 @@ __all__ = [
     "InvalidPathError",
     "InvalidPoseError",
     "InvalidRangeError",
-    "Manipulator",
-    "Robot",
     "RprsymError",
     *sorted(ENTRY_POINTS),
 ]

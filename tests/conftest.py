@@ -91,3 +91,15 @@ def derivations():
     from rprsym.cli import derive
 
     return derive.run()
+
+
+def outcome(proof, **expected):
+    """The checker's answer about a proof object: "verified", "rejected" (its evidence or its claim fails)
+    or "refused" (not a proof: a field not as docs/proof-format.md declares it, InvalidProofError)."""
+    from rprsym.core.errors import InvalidProofError
+    from rprsym.proofs import checker
+
+    try:
+        return checker.check_proof(proof, **expected).status
+    except InvalidProofError:
+        return "refused"

@@ -15,17 +15,17 @@ import re
 
 import numpy as np
 import pytest
-from conftest import PAPER_ROBOT
+from conftest import PAPER_ROBOT, outcome
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rprsym
 from rprsym.cli.main import main
+from rprsym.core import proof_files
 from rprsym.core.errors import InvalidProofError
 from rprsym.distance.certificates import certify_box
 from rprsym.distance.exact import exact_distance
 from rprsym.proofs import checker
-from rprsym.proofs import format as proof_format
 
 CENTER = (41.6655, 24.8045, 44.1449)  # Example 1's optimum (to 4 decimals): d = 7.0569
 
@@ -103,7 +103,7 @@ def test_a_cell_with_a_leaf_removed_or_added_is_rejected(free, pick, how):
     k = pick % len(cells)
     tampered = copy.deepcopy(free)
     tampered["evidence"]["cells"][k] = cells[k][:-1] if how == "drop" else cells[k] + "S"
-    assert verdict(tampered).status == "rejected"
+    assert outcome(tampered) == ("refused" if tampered["evidence"]["cells"][k] == "" else "rejected")
 
 
 @pytest.mark.parametrize("where", ["rho1 low", "rho1 high", "first edge", "last edge", "cells"])
@@ -136,7 +136,7 @@ def test_a_moved_witness_is_rejected(request, which, end, axis, step):
 
 
 @settings(max_examples=8)
-@given(st.sampled_from(["singular", "dist"]), st.sampled_from(proof_format.GEOMETRY_FIELDS[:1] + proof_format.GEOMETRY_FIELDS[3:]),
+@given(st.sampled_from(["singular", "dist"]), st.sampled_from(proof_files.GEOMETRY_FIELDS[:1] + proof_files.GEOMETRY_FIELDS[3:]),
        st.sampled_from([-1, 1]))
 def test_a_witness_of_another_geometry_is_rejected(request, which, field, sign):
     """The geometry changed by 1e-6 relative moves the zero of S far off the witness's segment
@@ -154,15 +154,15 @@ def test_the_geometry_is_the_floats_computed_with_as_exact_decimals(free):
 
 
 def test_files_round_trip_and_the_cli_verifies_and_rejects(tmp_path, free, singular, capsys):
-    good = proof_format.write(tmp_path / "free.json.gz", free)
-    proof_format.write(tmp_path / "singular.json", singular)
+    good = proof_files.write(tmp_path / "free.json.gz", free)
+    proof_files.write(tmp_path / "singular.json", singular)
     assert rprsym.check(good).status == "verified"
     assert main(["check", str(good), str(tmp_path / "singular.json"), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert [r["status"] for r in out] == ["verified", "verified"]
     bad = copy.deepcopy(free)
     bad["claim"]["center"][0] = raised(bad["claim"]["center"][0], 1 + 1e-6)
-    proof_format.write(tmp_path / "bad.json", bad)
+    proof_files.write(tmp_path / "bad.json", bad)
     assert main(["check", str(tmp_path / "bad.json")]) == 1
     assert "rejected:" in capsys.readouterr().out
 
@@ -185,7 +185,7 @@ def test_unknown_kind_and_bad_geometry_are_not_proofs(free):
         verdict(p)
     p = copy.deepcopy(free)
     p["claim"]["geometry"]["d1"] = "seventeen"
-    with pytest.raises(InvalidProofError, match="not decimal numbers"):
+    with pytest.raises(InvalidProofError, match="claim.geometry.d1: 'seventeen' is not a plain decimal"):
         verdict(p)
 
 
@@ -253,6 +253,10 @@ def test_a_tampered_aggregate_is_rejected(edge, how):
             a["mu"] = raised(a["mu"], 1.01)
         else:
             a["sides"] = [float(s) for s in a["sides"]]
+    if how in ("a weight negative", "ints as floats"):  # not as the format declares them: not a proof
+        with pytest.raises(InvalidProofError, match=r"aggregates\[0\]\.(weights|sides)\[\d\]"):
+            tampered_aggregate(edge, change)
+        return
     v = tampered_aggregate(edge, change)
     assert v.status == "rejected", how
     assert "(F)" in v.reason or "aggregate" in v.reason

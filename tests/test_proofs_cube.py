@@ -12,14 +12,14 @@ import copy
 import re
 
 import pytest
-from conftest import PAPER_ROBOT
+from conftest import PAPER_ROBOT, outcome
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rprsym.cli.main import main
+from rprsym.core.errors import InvalidProofError
 from rprsym.cubes.optimum import largest_cube
-from rprsym.proofs import checker
-from rprsym.proofs import format as proof_format
+from rprsym.proofs import checker, reader
 
 RANGE = [(3.0, 13.0), (8.0, 12.0), (3.0, 13.0)]  # not a cube (O nodes), partly unreachable (U)
 
@@ -150,7 +150,7 @@ def test_an_unreachable_cover_cut_is_rejected(cube, pick, cell):
     cover = tampered["evidence"]["unreachable"][pick % len(cube["evidence"]["unreachable"])]
     k = cell % len(cover["cells"])
     cover["cells"][k] = cover["cells"][k][:-1]
-    assert verdict(tampered).status == "rejected"
+    assert outcome(tampered) == ("refused" if cover["cells"][k] == "" else "rejected")
 
 
 def test_an_unreachable_cover_with_a_singular_free_leaf_is_rejected(cube):
@@ -158,7 +158,8 @@ def test_an_unreachable_cover_with_a_singular_free_leaf_is_rejected(cube):
     tampered = copy.deepcopy(cube)
     cover = tampered["evidence"]["unreachable"][0]
     cover["cells"][0] = "S"
-    assert "not one of L" in verdict(tampered).reason
+    with pytest.raises(InvalidProofError, match=r"unreachable\[0\]\.cells\[0\]: unknown token 'S'"):
+        verdict(tampered)
 
 
 @pytest.mark.parametrize("field", ["a2x", "d1", "d3"])
@@ -174,7 +175,7 @@ def test_the_cli_writes_the_proof_and_refuses_it_for_a_local_optimizer(tmp_path,
             "--tolerance", "0.2"]
     assert main(args + ["--proof", str(path)]) == 0
     assert "proof" in capsys.readouterr().out
-    assert proof_format.read(path)["claim"]["kind"] == "largest cube"
+    assert reader.read_file(path)["claim"]["kind"] == "largest cube"
     assert main(["check", str(path)]) == 0
     assert "verified: the largest singularity-free cube inside the range" in capsys.readouterr().out
     assert main(["box", "8", "10", "8", "--proof", str(path)]) == 2
@@ -226,7 +227,7 @@ def test_a_contact_row_tampered_is_rejected(ridge, pick, field):
              "signs": [-s for s in row["signs"]],
              "offsets": [(1.0).hex() if s else x for s, x in zip(row["signs"], row["offsets"])],
              "weight": (0.0).hex()}[field]
-    assert verdict(tamper_row(ridge, leaf, 0, field, value)).status == "rejected"
+    assert outcome(tamper_row(ridge, leaf, 0, field, value)) == ("refused" if field == "weight" else "rejected")
 
 
 @settings(max_examples=4)

@@ -17,10 +17,10 @@ from hypothesis import strategies as st
 
 from rprsym import direct_kinematics
 from rprsym.cli.main import main
+from rprsym.core import proof_files
 from rprsym.motion import mode_change, tracking
 from rprsym.motion.evidence import mode_change_proof, motion_proof
 from rprsym.proofs import checker
-from rprsym.proofs import format as proof_format
 
 Q = np.array([17.0, 16.2, 16.6])  # a 6-mode joint vector of the slice rho1 = 17
 CUSP = np.array([15.96297361832481, 26.596306885952036])  # a cusp of that slice
@@ -100,7 +100,7 @@ def test_a_step_box_moved_off_the_branch_is_rejected(change, pick, axis, shift):
 def test_the_path_claimed_past_its_last_step_is_rejected(change):
     tampered = copy.deepcopy(change)
     w = tampered["claim"]["waypoints"]
-    w.append(proof_format.hexes(np.array([float.fromhex(x) for x in w[-1]]) * (1 + 1e-9)))
+    w.append(proof_files.hexes(np.array([float.fromhex(x) for x in w[-1]]) * (1 + 1e-9)))
     assert "do not reach the last waypoint" in verdict(tampered).reason
 
 

@@ -10,7 +10,7 @@ import copy
 from decimal import Decimal
 
 import pytest
-from conftest import PAPER_ROBOT
+from conftest import PAPER_ROBOT, outcome
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -85,7 +85,7 @@ def test_a_cut_tree_or_cover_is_rejected(split, how):
         e["tree"], e["nodes"], e["covers"] = "C", e["nodes"][:1], e["covers"][:1]
     else:
         e["tree"] = "SCX"
-    assert verdict(tampered).status == "rejected", how
+    assert outcome(tampered) == ("refused" if how == "token" else "rejected"), how
 
 
 @settings(max_examples=6)

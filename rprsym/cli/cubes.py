@@ -1,6 +1,7 @@
 """`rprsym distance`, `box`, `certify` and `examples`: distances, cubes and boxes, their certificates,
 and the paper's examples."""
 
+from ..core import proof_files
 from ..core.errors import UsageError
 from ..core.jsonable import plain
 from ..core.markup import to_text
@@ -9,7 +10,6 @@ from ..cubes import robust as robust_cubes
 from ..distance import robust
 from ..distance.certificates import certify_box
 from ..distance.exact import distance, exact_distance
-from ..proofs import format as proof_format
 from .proofs import written
 from .tables import emit, lengths_text, robot_of, table, tolerance_of, tolerance_text, vector
 
@@ -26,7 +26,7 @@ def cmd_distance(args):
     if args.proof is not None:
         if args.method != "exact":
             raise UsageError("--proof needs --method exact: a sampled distance proves nothing")
-        proof_format.check_path(args.proof)
+        proof_files.check_path(args.proof)
     center = [args.rho1, args.rho2, args.rho3]
     if args.proof is not None:
         d = exact_distance(robot, center, proof=True)
@@ -75,7 +75,7 @@ def cmd_box(args):
     if tolerance is not None:
         return _box_robust(args, robot, start, bounds, options, tolerance)
     if args.proof is not None:
-        proof_format.check_path(args.proof)
+        proof_files.check_path(args.proof)
         options["proof"] = True
     if args.shape == "cube":
         if args.optimizer == "global":
@@ -106,7 +106,7 @@ def cmd_certify(args):
     robot = robot_of(args)
     tolerance = tolerance_of(args, robot)
     if args.proof is not None:
-        proof_format.check_path(args.proof)
+        proof_files.check_path(args.proof)
     if tolerance is not None:
         return _certify_robust(args, robot, tolerance)
     c = certify_box(robot, [args.rho1, args.rho2, args.rho3], args.half_widths, max_subboxes=args.max_subboxes,

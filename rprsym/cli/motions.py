@@ -3,11 +3,11 @@ assembly-mode changes; their figures and animations."""
 
 import sys
 
+from ..core import proof_files
 from ..core.jsonable import plain
 from ..motion import tracking, waypoints
 from ..motion.evidence import mode_change_proof, motion_proof
 from ..motion.mode_change import mode_change
-from ..proofs import format as proof_format
 from ..plotting import files
 from ..plotting import motion as motion_plots
 from ..singular.regions import mode_regions
@@ -34,7 +34,7 @@ def motion_rows(motion):
 def check_outputs(args):
     """--plot, --animate and --proof, checked before the work."""
     if args.proof is not None:
-        proof_format.check_path(args.proof)
+        proof_files.check_path(args.proof)
     if args.plot is not None:
         files.check_path(args.plot)
     if args.animate is not None:

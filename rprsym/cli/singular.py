@@ -1,9 +1,9 @@
 """`rprsym slice` and `rprsym surface`: a slice's singular curves, cusps and mode regions; the surface."""
 
+from ..core import proof_files
 from ..core.checks import require
 from ..core.markup import plural
 from ..plotting import files, joint_space
-from ..proofs import format as proof_format
 from ..singular import surface
 from ..singular.evidence import slice_proof
 from ..singular.regions import mode_regions
@@ -32,7 +32,7 @@ def cmd_slice(args):
     if args.plot is not None:
         files.check_path(args.plot)
     if args.proof is not None:
-        proof_format.check_path(args.proof)
+        proof_files.check_path(args.proof)
     s = trace_slice(robot, args.rho1)
     regions = mode_regions(s, grid=args.grid)
     payload = {

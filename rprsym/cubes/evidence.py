@@ -14,8 +14,8 @@ half-width in `radii`.
 
 import numpy as np
 
+from ..core import proof_files
 from ..distance import first_order, index
-from ..proofs import format as proof_format
 
 # the eight children of a box, as signs of their offsets from its center (the proof's order)
 OFFSETS = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], dtype=float)
@@ -69,6 +69,6 @@ class Tree:
                 elif why[0] == "K":
                     followed.append(first_order.evidence(why[1]))
         lo, hi = index.segments(robot, np.array(list(configs), dtype=float).reshape(-1, 3))
-        return {"root": proof_format.hexes(root), "radii": proof_format.hexes(self.radii), "tree": "".join(tokens),
-                "segments": [[proof_format.hexes(a), proof_format.hexes(b)] for a, b in zip(lo, hi)],
+        return {"root": proof_files.hexes(root), "radii": proof_files.hexes(self.radii), "tree": "".join(tokens),
+                "segments": [[proof_files.hexes(a), proof_files.hexes(b)] for a, b in zip(lo, hi)],
                 "witnesses": witnesses, "unreachable": covers, "first_order": followed}

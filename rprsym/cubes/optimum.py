@@ -36,6 +36,7 @@ import heapq
 
 import numpy as np
 
+from ..core import proof_files
 from ..core.bounds import down, up
 from ..core.checks import count
 from ..core.errors import InvalidCubeError, InvalidSearchError
@@ -45,9 +46,9 @@ from ..distance.chebyshev import check_center
 from ..distance.contacts import follow, nearby_contacts
 from ..distance.exact import CERTIFY_GAP, exact_distance
 from ..kinematics.direct import direct_kinematics, direct_kinematics_batch
+from ..kinematics.verified import mode_box
 from ..model.balls import BallKernels
 from ..model.robot import Robot
-from ..proofs import format as proof_format
 from . import ascent
 from .evidence import OFFSETS, Tree
 
@@ -188,7 +189,7 @@ class _Search:
         cert = certify_box(self.robot, a.center, [half] * 3, proof=proof) if half > 0 and np.all(np.array(a.center) - half > 0) else None
         if cert is None or cert.status != "certified":
             return 0.0, d, None
-        return half, d, (proof_format.hexes([half] * 3), cert.proof["evidence"]) if proof else None
+        return half, d, (proof_files.hexes([half] * 3), cert.proof["evidence"]) if proof else None
 
 
 def reachable_start(robot, bounds, samples=9):
@@ -354,8 +355,11 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
 def _proof(robot, b, inside, center, lower, upper, tree, free):
     """The rprsym-proof/1 object of a certified largest cube: the tree's evidence for the upper
     bound and, when lower > 0, the free box (half-widths, cover) around the center for the lower."""
-    claim = {"kind": "largest cube", "geometry": proof_format.geometry(robot.manipulator), "bounds": [proof_format.hexes(r) for r in b],
-             "inside": bool(inside), "center": proof_format.hexes(center), "lower": float(lower).hex(), "upper": float(upper).hex()}
+    claim = {"kind": "largest cube", "geometry": proof_files.geometry(robot.manipulator), "bounds": [proof_files.hexes(r) for r in b],
+             "inside": bool(inside), "center": proof_files.hexes(center), "lower": float(lower).hex(), "upper": float(upper).hex()}
     if free is not None:
-        tree.update(half_widths=list(free[0]), free_box=free[1])
-    return proof_format.document(claim, tree)
+        mode = next((box for box in (mode_box(robot, center, m.pose) for m in direct_kinematics(robot, center)) if box is not None), None)
+        if mode is None:  # the center's assembly mode, part of the lower bound's claim, is not proved: no proof
+            return None
+        tree.update(half_widths=list(free[0]), free_box=free[1], mode=[proof_files.hexes(mode.center), proof_files.hexes(mode.radius)])
+    return proof_files.document(claim, tree)

@@ -29,8 +29,8 @@ contact), and an aggregate there only costs its evaluations (the largest cube's 
 import numpy as np
 from flint import arb
 
+from ..core import proof_files
 from ..core.errors import InvalidBoxError
-from ..proofs import format as proof_format
 from .contacts import Contact
 
 
@@ -83,5 +83,5 @@ class Aggregates:
     def evidence(self):
         """{"aggregates": [...]} for a proof (docs/proof-format.md; weights and mu as hexadecimal floats,
         sides as ints), or {} when there are none."""
-        items = [{"weights": proof_format.hexes(a), "sides": [int(v) for v in s], "mu": float(mu).hex()} for a, s, mu in self.items]
+        items = [{"weights": proof_files.hexes(a), "sides": [int(v) for v in s], "mu": float(mu).hex()} for a, s, mu in self.items]
         return {"aggregates": items} if items else {}

@@ -46,13 +46,13 @@ import dataclasses
 import numpy as np
 from flint import arb
 
+from ..core import proof_files
 from ..core.checks import REACH, count, vector, within
 from ..core.errors import InvalidBoxError
 from ..kinematics.direct import direct_kinematics
 from ..model.balls import BallKernels
 from ..model.geometry import LENGTH_FIELDS
 from ..model.robot import Robot, check_joint_vectors
-from ..proofs import format as proof_format
 from . import aggregates, cover_tree
 
 INITIAL_SPLITS = 48  # of theta1 and of alpha
@@ -317,7 +317,7 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         if found is not None:
             z, rho, segment = found
             pose = tuple(map(float, robot.pose_of(z)))
-            evidence = {"segment": [proof_format.hexes(e) for e in segment]}
+            evidence = {"segment": [proof_files.hexes(e) for e in segment]}
             return Certificate("refuted", examined, rho, pose, None, tuple(c), tuple(h),
                                _proof(robot, "singular point in box", c, h, evidence) if proof else None)
         axis = np.argmax(score, axis=1) if len(score) else np.zeros(0, int)
@@ -325,7 +325,7 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
             cover.split(axis)
         box_lo, box_hi = _split(box_lo, box_hi, axis)
     modes = len(direct_kinematics(robot, c))
-    evidence = {"rho1": proof_format.hexes([lo[0], hi[0]]), "edges": proof_format.hexes(edges), "cells": cover.trees(),
+    evidence = {"rho1": proof_files.hexes([lo[0], hi[0]]), "edges": proof_files.hexes(edges), "cells": cover.trees(),
                 **problem.aggregates.evidence()} if proof else None
     document = evidence if tolerance is not None or not proof else _proof(robot, "free box", c, h, evidence)
     return Certificate("certified", examined, None, None, modes, tuple(c), tuple(h), document)
@@ -363,13 +363,13 @@ def unreachable_cover(robot, rho, max_subboxes=UNREACHABLE_BUDGET):
         axis = 1 + np.argmax(box_hi[:, 1:] - box_lo[:, 1:], axis=1)
         cover.split(axis)
         box_lo, box_hi = _split(box_lo, box_hi, axis)
-    return {"edges": proof_format.hexes(edges), "cells": cover.trees()}
+    return {"edges": proof_files.hexes(edges), "cells": cover.trees()}
 
 
 def _proof(robot, kind, c, h, evidence):
-    claim = {"kind": kind, "geometry": proof_format.geometry(robot.manipulator), "center": proof_format.hexes(c),
-             "half_widths": proof_format.hexes(h)}
-    return proof_format.document(claim, evidence)
+    claim = {"kind": kind, "geometry": proof_files.geometry(robot.manipulator), "center": proof_files.hexes(c),
+             "half_widths": proof_files.hexes(h)}
+    return proof_files.document(claim, evidence)
 
 
 def _refute(problem, box_lo, box_hi, mids):

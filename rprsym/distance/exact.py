@@ -12,11 +12,11 @@ sub-boxes without, 1.0e4 with).  With status "certified" the distance is exact t
 
 import numpy as np
 
+from ..core import proof_files
 from ..core.bounds import down
 from ..core.checks import count
 from ..core.errors import InvalidCubeError
 from ..model.robot import Robot
-from ..proofs import format as proof_format
 from . import index
 from .certificates import certify_box
 from .chebyshev import check_center, check_weights, record
@@ -107,12 +107,12 @@ def _proof(robot, c, w, bounds, free, config):
     """The rprsym-proof/1 object of a certified distance: lower from the free box (none when lower
     is 0), upper from the segment across the witness where S changes sign."""
     lo, hi = index.segments(robot, [config])
-    claim = {"kind": "distance", "geometry": proof_format.geometry(robot.manipulator), "center": proof_format.hexes(c),
-             "weights": proof_format.hexes(w), "lower": float(bounds[0]).hex(), "upper": float(bounds[1]).hex()}
-    evidence = {"segment": [proof_format.hexes(lo[0]), proof_format.hexes(hi[0])]}
+    claim = {"kind": "distance", "geometry": proof_files.geometry(robot.manipulator), "center": proof_files.hexes(c),
+             "weights": proof_files.hexes(w), "lower": float(bounds[0]).hex(), "upper": float(bounds[1]).hex()}
+    evidence = {"segment": [proof_files.hexes(lo[0]), proof_files.hexes(hi[0])]}
     if free is not None:
-        evidence.update(half_widths=proof_format.hexes(free[0]), free_box=free[1]["evidence"])
-    return proof_format.document(claim, evidence)
+        evidence.update(half_widths=proof_files.hexes(free[0]), free_box=free[1]["evidence"])
+    return proof_files.document(claim, evidence)
 
 
 def distance(robot, center, method="exact", *, weights=None, resolution=None, certify=True):

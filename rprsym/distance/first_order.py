@@ -40,9 +40,9 @@ import itertools
 import numpy as np
 from flint import arb, arb_mat
 
+from ..core import proof_files
 from ..core.bounds import upper
 from .contacts import follow_jacobian
-from ..proofs import format as proof_format
 
 ATTEMPTS = 4  # Krawczyk tests per contact, each on a box grown to the last operator's reach
 GROWTH = 1.25  # a box's radii over the reach it must hold
@@ -222,6 +222,6 @@ def box_bound(robot, balls, c, r, contacts, target):
 
 def evidence(kept):
     """A `K` leaf's entry of the proof: per contact signs, offsets, mid, rad, inverse (row by row) and weight."""
-    return [{"signs": list(row.signs), "offsets": proof_format.hexes(row.offsets), "mid": proof_format.hexes(row.mid),
-             "rad": proof_format.hexes(row.rad), "inverse": proof_format.hexes(row.inverse.ravel()), "weight": float(w).hex()}
+    return [{"signs": list(row.signs), "offsets": proof_files.hexes(row.offsets), "mid": proof_files.hexes(row.mid),
+             "rad": proof_files.hexes(row.rad), "inverse": proof_files.hexes(row.inverse.ravel()), "weight": float(w).hex()}
             for row, w in kept]

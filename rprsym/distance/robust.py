@@ -30,13 +30,13 @@ from fractions import Fraction
 
 import numpy as np
 
+from ..core import proof_files
 from ..core.bounds import down, up
 from ..core.errors import InvalidCubeError
 from ..model.geometry import LENGTH_FIELDS, Manipulator
 from ..model.robot import Robot
 from ..model.tolerance import Tolerance
-from ..proofs import format as proof_format
-from .certificates import check_box, certify_box
+from .certificates import certify_box, check_box
 from .chebyshev import check_center
 from .contacts import local_contact, nearby_contacts
 from .exact import CERTIFY_GAP, exact_distance, upper_bound
@@ -152,8 +152,8 @@ def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS,
         bm, bt, depth = stack.pop()
         cert = certify_box(robot if bm is m else Robot(bm), c, h, max_subboxes=max_subboxes, tolerance=bt, proof=proof)
         examined += cert.subboxes
-        nodes.append({"lengths": proof_format.hexes(getattr(bm, f) for f in LENGTH_FIELDS),
-                      "widths": proof_format.hexes(getattr(bt, f) for f in LENGTH_FIELDS)})
+        nodes.append({"lengths": proof_files.hexes(getattr(bm, f) for f in LENGTH_FIELDS),
+                      "widths": proof_files.hexes(getattr(bt, f) for f in LENGTH_FIELDS)})
         if cert.status == "certified":
             done += 1
             tree.append("C")
@@ -176,10 +176,10 @@ def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS,
 
 
 def _proof(m, t, c, h, evidence):
-    claim = {"kind": "robust free box", "geometry": proof_format.geometry(m),
-             "tolerance": proof_format.geometry(t),  # the half-widths' exact decimals, as the geometry's
-             "center": proof_format.hexes(c), "half_widths": proof_format.hexes(h)}
-    return proof_format.document(claim, evidence)
+    claim = {"kind": "robust free box", "geometry": proof_files.geometry(m),
+             "tolerance": proof_files.geometry(t),  # the half-widths' exact decimals, as the geometry's
+             "center": proof_files.hexes(c), "half_widths": proof_files.hexes(h)}
+    return proof_files.document(claim, evidence)
 
 
 def first_order(robot, center, tolerance, contacts=None):

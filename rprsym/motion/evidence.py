@@ -1,7 +1,7 @@
 """Proof files of motions (rprsym-proof/1): a tracked motion's chained Krawczyk boxes ("motion") and
 two configurations of opposite aspects ("aspects"), for `rprsym check` (docs/proof-format.md)."""
 
-from ..proofs import format as proof_format
+from ..core import proof_files
 
 
 def motion_proof(robot, motion, changes_mode=False):
@@ -10,22 +10,22 @@ def motion_proof(robot, motion, changes_mode=False):
     claims that the closed path ends at another assembly mode.  None unless the motion is regular."""
     if motion.status != "regular" or motion.start_box is None or motion.end_box is None:
         return None
-    claim = {"kind": "motion", "geometry": proof_format.geometry(robot.manipulator),
-             "waypoints": [proof_format.hexes(q) for q in motion.waypoints], "start_box": _box(motion.start_box),
+    claim = {"kind": "motion", "geometry": proof_files.geometry(robot.manipulator),
+             "waypoints": [proof_files.hexes(q) for q in motion.waypoints], "start_box": _box(motion.start_box),
              "end_box": _box(motion.end_box), "changes_mode": bool(changes_mode),
              "labels": {"start_mode": motion.start_mode, "end_mode": motion.end_mode}}
-    steps = [[int(k), float(t0).hex(), float(t1).hex(), proof_format.hexes(mid), proof_format.hexes(rad)]
+    steps = [[int(k), float(t0).hex(), float(t1).hex(), proof_files.hexes(mid), proof_files.hexes(rad)]
              for k, t0, t1, mid, rad in motion.trail]
-    return proof_format.document(claim, {"steps": steps})
+    return proof_files.document(claim, {"steps": steps})
 
 
 def aspects_proof(robot, configurations, labels=None):
     """The proof that two configurations have opposite aspects: kind "aspects", each given as (joint
     vector, ModeBox of rprsym.kinematics.verified: its pose box, the one solution there)."""
-    claim = {"kind": "aspects", "geometry": proof_format.geometry(robot.manipulator),
-             "configurations": [{"rho": proof_format.hexes(rho), "mid": proof_format.hexes(b.center), "rad": proof_format.hexes(b.radius)}
+    claim = {"kind": "aspects", "geometry": proof_files.geometry(robot.manipulator),
+             "configurations": [{"rho": proof_files.hexes(rho), "mid": proof_files.hexes(b.center), "rad": proof_files.hexes(b.radius)}
                                 for rho, b in configurations], "labels": labels or {}}
-    return proof_format.document(claim, {})
+    return proof_files.document(claim, {})
 
 
 def mode_change_proof(robot, change):
@@ -41,4 +41,4 @@ def mode_change_proof(robot, change):
 
 def _box(box):
     mid, rad = box
-    return [proof_format.hexes(mid), proof_format.hexes(rad)]
+    return [proof_files.hexes(mid), proof_files.hexes(rad)]

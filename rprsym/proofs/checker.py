@@ -1,14 +1,17 @@
 """The independent proof checker behind `rprsym check`.
 
 Its trusted base is python-flint (arb balls), the generated kernels (rprsym.kernels, checked against
-a fresh SymPy derivation by the tests) and the modules of rprsym.proofs (this one, `pieces`: numbers,
-covers and segments, `cube`: the largest cube's tree, `robust`: a box free for every built robot, `motion`: Krawczyk boxes, `slices`: a slice's
-cover, `format`: the file); it imports nothing of the search, the
-optimizers, the tracker or the certifier (tests/test_layout.py enforces it) and re-derives
-everything it needs from the claim: the geometry as balls around the claim's decimal strings (B3
-by the law of cosines in arb), the claimed box from its center and half-widths, each piece of the
-evidence verified on its own and the claim concluded from the pieces.  docs/proof-format.md is the
-specification; see there for what each kind claims and what proves it.
+a fresh SymPy derivation by the tests) and the modules of rprsym.proofs: `reader` (the file's bytes
+to JSON, every size bounded), `schema` (each field's declared type, length and range), `claims` (claims
+as exact numbers, and when one implies another), `pieces` (covers and segments), `cube` and
+`first_order` (the largest cube's tree), `robust` (a box free for every built robot), `motion`
+(Krawczyk boxes) and `slices` (a slice's cover).  It imports nothing of the search, the optimizers,
+the tracker, the certifier or the robot model (tests/test_layout.py enforces it; `import
+rprsym.proofs.checker` loads no other rprsym module but rprsym.core.errors and the kernels), and
+re-derives everything it needs from the claim: the geometry as balls around the claim's exact
+decimals (B3 by the law of cosines in arb), each piece of the evidence verified on its own and the
+claim concluded from the pieces.  docs/proof-format.md is the specification: for each kind, the
+theorem the evidence proves, as numbered steps naming the function that checks each.
 
 Kinds: "free box" (no singular configuration has its leg lengths in the box), "singular point in
 box" (one has), "distance" (lower <= d(center) <= upper, d the weighted Chebyshev distance to the
@@ -22,23 +25,45 @@ the box: `robust`).
 """
 
 import dataclasses
-import decimal
+import math
 import time
 from fractions import Fraction
 
 from flint import arb
 
 from ..core.errors import InvalidProofError
-from . import cube, motion, pieces, robust, slices
-from . import format as proof_format
+from . import claims, cube, motion, pieces, reader, robust, schema, slices
 
 
 @dataclasses.dataclass(frozen=True)
 class Verdict:
-    """status "verified" or "rejected"; claim : the claim in words; reason : the first failing
-    piece (None when verified); pieces : pieces verified; seconds : the check's time; tightest : for
-    a largest cube, about the smallest upper bound the evidence proves (the largest leaf bound, to
-    a float: a claim may be weaker than its evidence), else None."""
+    """The checker's answer about one proof.
+
+    Attributes
+    ----------
+    status : str
+        "verified" (every piece verified, the claim follows, and it implies what was expected) or
+        "rejected".
+    kind : str
+        The proof's kind.
+    claim : str
+        The claim in words, its numbers as the shortest decimals of the file's doubles.
+    reason : str or None
+        The first failing piece, or what the claim lacks against the expectation; None when verified.
+    pieces : int
+        Pieces of the evidence verified.
+    seconds : float
+        The check's wall-clock time.
+    tightest : float or None
+        For a largest cube, about the smallest upper bound the evidence proves (the largest leaf bound,
+        to a float: a claim may be weaker than its evidence); else None.
+    robot : str
+        The six lengths of the robot the claim is about, in words.
+    geometry : dict
+        The six lengths exactly as the file writes them (decimal strings).
+    statement : dict
+        The claim as exact numbers (rprsym.proofs.claims.exact): what `--expect` is compared with.
+    """
 
     status: str
     kind: str
@@ -47,52 +72,133 @@ class Verdict:
     pieces: int
     seconds: float
     tightest: float = None
+    robot: str = ""
+    geometry: dict = None
+    statement: dict = None
 
 
-def check(path):
-    """Check the proof file at `path`: a Verdict; InvalidProofError if it is not a proof."""
-    return check_proof(proof_format.read(path))
+def check(path, geometry=None, expect=None, tolerance=None):
+    """Check the proof file at `path` (.json or .json.gz).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The proof file.
+    geometry : Manipulator or mapping, optional
+        The robot the proof must be about: anything with the six lengths a2x, a3x, a3y, d1, d2, d3 as
+        attributes or keys (floats, read exactly).  A proof about another robot is rejected, naming the
+        lengths that differ.
+    expect : mapping, optional
+        The claim expected, as fields of the kind (rprsym.proofs.claims.EXPECTABLE: e.g. {"kind": "free
+        box", "center": (35, 25, 45), "half_widths": 5}); a proof whose claim does not imply it is
+        rejected, naming the difference.
+    tolerance : Tolerance or mapping, optional
+        For a "robust free box" proof, the built robots it must cover: the six half-widths (as
+        attributes or keys); the file's tolerance must be at least these.  Ignored for other kinds.
+
+    Returns
+    -------
+    Verdict
+
+    Raises
+    ------
+    InvalidProofError
+        When the file is not a proof: unreadable, not JSON, beyond the format's limits, or a field
+        that is not as declared (docs/proof-format.md); the message names the field.
+
+    Examples
+    --------
+    >>> import rprsym
+    >>> v = rprsym.check("reports/proofs/free_box_ex1.json.gz")        # doctest: +SKIP
+    >>> v.status, v.claim                                               # doctest: +SKIP
+    ('verified', 'the box (41.6655, ...) +- (6.95, ...) holds no singular configuration (... leaves)')
+    """
+    return check_proof(reader.read_file(path), geometry, expect, tolerance)
 
 
-def check_proof(proof):
-    """Check a proof object (the parsed file): a Verdict."""
+def check_bytes(raw, geometry=None, expect=None, tolerance=None):
+    """Check a proof given as the bytes of its file (see `check`)."""
+    return check_proof(reader.parse(raw), geometry, expect, tolerance)
+
+
+def check_proof(proof, geometry=None, expect=None, tolerance=None):
+    """Check a proof object (the parsed JSON of a file, see `check`): a Verdict."""
     start = time.perf_counter()
-    claim = proof["claim"]
-    kind = claim.get("kind")
-    if kind not in CHECKS:
-        raise InvalidProofError(f"unknown proof kind {kind!r} (known: {', '.join(sorted(CHECKS))})")
+    kind, claim, evidence = schema.validate(proof)
+    statement = claims.exact(kind, claim)
+    wanted = _wanted(statement, geometry, expect, tolerance)
+    written = {f: claim["geometry"][f].text for f in schema.GEOMETRY_FIELDS}
+    robot = robot_words(claim["geometry"])
+
+    def verdict(status, words, reason, count=0, tightest=None):
+        return Verdict(status, kind, words, reason, count, time.perf_counter() - start, tightest, robot, written, statement)
+
     try:
-        g = _geometry(claim.get("geometry"))
-        words, count, *tightest = CHECKS[kind](g, claim, proof["evidence"])
+        g = _geometry(claim["geometry"])
+        words, count, *tightest = CHECKS[kind](g, claim, evidence)
     except pieces.Rejected as e:
-        return Verdict("rejected", kind, kind, str(e), 0, time.perf_counter() - start)
-    except InvalidProofError:
+        return verdict("rejected", kind, str(e))
+    except InvalidProofError:  # a cross-reference of the evidence out of range: not a proof
         raise
-    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as e:
-        return Verdict("rejected", kind, kind, f"malformed evidence ({type(e).__name__}: {e})", 0, time.perf_counter() - start)
-    return Verdict("verified", kind, words, None, count, time.perf_counter() - start, *tightest)
+    except (ArithmeticError, ValueError, TypeError, IndexError, KeyError, MemoryError) as e:
+        # not reached by any file the schema accepts (the fuzzer of tests/test_checker_fuzz.py looks
+        # for one); if it were, the claim is not proved, and the file gets a verdict, not a traceback
+        return verdict("rejected", kind, f"the checker could not evaluate the evidence ({type(e).__name__}: {e})")
+    difference = None if wanted is None else claims.implies(kind, statement, wanted)
+    if difference is not None:
+        return verdict("rejected", words, f"verified, but not the claim expected: {difference}", count, *tightest)
+    return verdict("verified", words, None, count, *tightest)
 
 
-def _length(text):
-    """A decimal string as a ball: the exact point when it is a float's exact value, else arb's
-    enclosure of the decimal."""
-    if not isinstance(text, str):
-        raise TypeError(f"a length must be a decimal string, got {text!r}")
-    exact = decimal.Decimal(text)
-    value = float(text)
-    return arb(value) if decimal.Decimal(value) == exact else arb(text)
+def _wanted(statement, geometry, expect, tolerance):
+    """The exact claim expected from `geometry`, `expect` and `tolerance` (None: nothing expected)."""
+    robust = statement["kind"] == "robust free box" and tolerance is not None
+    if geometry is None and not expect and not robust:
+        return None
+    wanted = claims.expected(statement, dict(expect or {}))
+    if geometry is not None:
+        wanted["geometry"] = _given_lengths(geometry, "geometry")
+    if robust and wanted["kind"] == "robust free box":
+        wanted["tolerance"] = _given_lengths(tolerance, "tolerance")
+    return wanted
+
+
+def _given_lengths(source, what):
+    """The six lengths of a Manipulator, a Tolerance or a mapping, exactly."""
+    out = []
+    for field in schema.GEOMETRY_FIELDS:
+        value = source.get(field) if isinstance(source, dict) else getattr(source, field, None)
+        number = isinstance(value, (int, float, Fraction)) and not isinstance(value, bool)
+        if not number or (isinstance(value, float) and not math.isfinite(value)):
+            raise InvalidProofError(f"the expected {what}'s {field} must be a finite number, got {reader.shown(value)}")
+        out.append(Fraction(value))
+    return tuple(out)
+
+
+def robot_words(geometry):
+    """The six lengths in words: a length that is a double's exact decimal (as rprsym writes them) as
+    that double's shortest decimal, any other as written."""
+    def shown(x):
+        return repr(float(x.value)) if Fraction(float(x.value)) == x.value else x.text
+    return ", ".join(f"{f} = {shown(geometry[f])}" for f in schema.GEOMETRY_FIELDS)
+
+
+def _ball(x):
+    """An exact decimal as a ball holding it: exact when it is a double, else the quotient of two exact integers."""
+    return arb(float(x.value)) if Fraction(float(x.value)) == x.value else arb(x.value.numerator) / arb(x.value.denominator)
 
 
 def _geometry(fields):
-    """The kernels' geometry in balls from the claim's decimal strings: each ball holds the decimal;
-    b3x = (d1^2 + d3^2 - d2^2) / (2 d1), b3y = sqrt(d3^2 - b3x^2) (B3 left of B1->B2)."""
-    if not isinstance(fields, dict) or set(fields) != set(proof_format.GEOMETRY_FIELDS):
-        raise InvalidProofError(f"the claim's geometry must have exactly {', '.join(proof_format.GEOMETRY_FIELDS)}")
-    try:
-        v = {k: _length(fields[k]) for k in proof_format.GEOMETRY_FIELDS}
-    except (ValueError, TypeError, decimal.InvalidOperation) as e:
-        raise InvalidProofError(f"the claim's geometry is not decimal numbers: {e}") from None
-    return pieces.kernel_geometry(*(v[k] for k in proof_format.GEOMETRY_FIELDS))
+    """The kernels' geometry in balls from the claim's exact decimals, after checking exactly that they
+    describe a valid robot (a2x and the sides > 0: the schema; a platform triangle that is not flat; A3
+    on neither A1 nor A2)."""
+    v = {f: fields[f].value for f in schema.GEOMETRY_FIELDS}
+    sides = sorted((v["d1"], v["d2"], v["d3"]))
+    if not sides[2] < sides[0] + sides[1]:
+        raise pieces.Rejected("the geometry's platform sides d1, d2, d3 make no triangle (or a flat one)")
+    if (v["a3x"], v["a3y"]) in ((0, 0), (v["a2x"], 0)):
+        raise pieces.Rejected("the geometry's A3 coincides with A1 or A2")
+    return pieces.kernel_geometry(*(_ball(fields[f]) for f in schema.GEOMETRY_FIELDS))
 
 
 def _free_box(g, claim, evidence):
@@ -114,23 +220,24 @@ def _singular_point(g, claim, evidence):
 # --- a distance ------------------------------------------------------------------------------
 
 def _distance(g, claim, evidence):
-    c = pieces.numbers(claim["center"], 3)
-    w = pieces.numbers(claim["weights"], 3)
-    lower, upper = pieces.number(claim["lower"]), pieces.number(claim["upper"])
-    if not all(x > 0 for x in w) or not 0 <= lower <= upper:
-        raise pieces.Rejected("weights must be > 0 and 0 <= lower <= upper")
+    c, w, lower, upper = claim["center"], claim["weights"], claim["lower"], claim["upper"]
+    if not lower <= upper:
+        raise pieces.Rejected("lower must be <= upper")
     n = 0
     if lower > 0:
-        h = pieces.numbers(evidence["half_widths"], 3)
+        if "half_widths" not in evidence or "free_box" not in evidence:
+            raise pieces.Rejected("a lower bound > 0 needs the evidence's half_widths and free_box")
+        h = evidence["half_widths"]
         if not all(Fraction(lower) * Fraction(wi) <= Fraction(hi) for wi, hi in zip(w, h)):
             raise pieces.Rejected("the free box is smaller than lower x weights")
-        pieces.box({"center": claim["center"], "half_widths": evidence["half_widths"]})
+        pieces.box({"center": c, "half_widths": h})
         n += pieces.free_box_pieces(g, c, h, evidence["free_box"])
     rho = pieces.singular_segment(g, evidence["segment"])
     gap = [abs(r - arb(ci)) / arb(wi) for r, ci, wi in zip(rho, c, w)]
     if not all(x <= arb(upper) for x in gap):
         raise pieces.Rejected("the witness's singular point is not certainly within upper of the center")
-    return f"the distance from {pieces.vec(c)} to the singularity surface lies in [{lower!r}, {upper!r}]", n + 1
+    return (f"the distance from {pieces.vec(c)} (weights {pieces.vec(w)}) to the singularity surface lies in "
+            f"[{lower!r}, {upper!r}]"), n + 1
 
 
 CHECKS = {"free box": _free_box, "singular point in box": _singular_point, "distance": _distance, "largest cube": cube.largest_cube,

@@ -9,8 +9,8 @@ from fractions import Fraction
 
 from flint import arb
 
-from . import first_order, pieces
-
+from ..core.errors import InvalidProofError
+from . import first_order, motion, pieces
 
 # --- the largest cube over a range ------------------------------------------------------------
 
@@ -22,8 +22,10 @@ class _Leaves:
 
     def __init__(self, g, claim, evidence, bounds):
         self.g, self.bounds, self.inside = g, bounds, claim["inside"]
-        self.upper = pieces.number(claim["upper"])
+        self.upper = claim["upper"]
         self.segments, self.witnesses, self.covers = evidence["segments"], iter(evidence["witnesses"]), iter(evidence["unreachable"])
+        if any(k >= len(self.segments) for k in evidence["witnesses"]):
+            raise InvalidProofError("evidence.witnesses: an index past the end of evidence.segments")
         self.followed = iter(evidence.get("first_order", []))
         self.enclosures, self.pieces, self.tightest = {}, 0, 0.0
 
@@ -83,7 +85,7 @@ def _children(c, r, r_kid, at):
 def _tree_pieces(g, claim, evidence, bounds):
     """Verify the tree of boxes of centers: it covers the range and every leaf's bound is <= upper."""
     F = Fraction
-    root, radii, tree = pieces.numbers(evidence["root"], 3), [pieces.number(x) for x in evidence["radii"]], evidence["tree"]
+    root, radii, tree = evidence["root"], evidence["radii"], evidence["tree"]
     if not all(F(x) - F(radii[0]) <= F(lo) and F(x) + F(radii[0]) >= F(hi) for x, (lo, hi) in zip(root, bounds)):
         raise pieces.Rejected("the root box does not hold the range")
     leaves = _Leaves(g, claim, evidence, bounds)
@@ -105,30 +107,35 @@ def _tree_pieces(g, claim, evidence, bounds):
 
 
 def _lower_pieces(g, claim, evidence, bounds):
-    """Verify the lower bound: the free box around the center holds the cube center +- lower (inside
-    the range with `inside`); returns the cover's leaves."""
+    """Verify the lower bound: the center has an assembly mode (a Krawczyk box of the evidence's
+    `mode` holds exactly one configuration with its leg lengths) and the free box around it holds the
+    cube center +- lower (inside the range with `inside`); returns the pieces verified."""
     F = Fraction
-    center, lower = pieces.numbers(claim["center"], 3), pieces.number(claim["lower"])
+    center, lower = claim["center"], claim["lower"]
+    if not all(k in evidence for k in ("half_widths", "free_box", "mode")):
+        raise pieces.Rejected("a lower bound > 0 needs the evidence's half_widths, free_box and mode")
     if not all(F(lo) <= F(x) <= F(hi) for x, (lo, hi) in zip(center, bounds)):
         raise pieces.Rejected("the lower bound's center is outside the range")
     if claim["inside"] and not all(F(lo) <= F(x) - F(lower) and F(x) + F(lower) <= F(hi) for x, (lo, hi) in zip(center, bounds)):
         raise pieces.Rejected("the lower bound's cube is not inside the range")
-    h = pieces.numbers(evidence["half_widths"], 3)
+    h = evidence["half_widths"]
     if not all(F(lower) <= F(x) for x in h):
         raise pieces.Rejected("the free box is smaller than the lower bound's cube")
-    pieces.box({"center": claim["center"], "half_widths": evidence["half_widths"]})
-    return pieces.free_box_pieces(g, center, h, evidence["free_box"])
+    if not motion.holds_one(g, evidence["mode"], center):
+        raise pieces.Rejected("the lower bound's center is not proved to have an assembly mode (its mode box fails the Krawczyk test)")
+    pieces.box({"center": center, "half_widths": h})
+    return 1 + pieces.free_box_pieces(g, center, h, evidence["free_box"])
 
 
 def largest_cube(g, claim, evidence):
     """Check a "largest cube" claim: (its words, pieces verified, the tightest upper bound proved)."""
-    bounds = [pieces.numbers(x, 2) for x in claim["bounds"]]
-    center, lower, upper = pieces.numbers(claim["center"], 3), pieces.number(claim["lower"]), pieces.number(claim["upper"])
-    if len(bounds) != 3 or not all(0 < lo < hi for lo, hi in bounds) or not 0 <= lower <= upper or not isinstance(claim["inside"], bool):
-        raise pieces.Rejected("the range must be 3 intervals 0 < lo < hi, 0 <= lower <= upper, inside true or false")
+    bounds, center, lower, upper = claim["bounds"], claim["center"], claim["lower"], claim["upper"]
+    if not all(lo < hi for lo, hi in bounds) or not lower <= upper:
+        raise pieces.Rejected("the range must be 3 intervals lo < hi, and lower <= upper")
     leaves = _tree_pieces(g, claim, evidence, bounds)
     n = leaves.pieces + (_lower_pieces(g, claim, evidence, bounds) if lower > 0 else 0)
     words = "inside" if claim["inside"] else "centered in"
-    region = " x ".join(f"[{lo:.12g}, {hi:.12g}]" for lo, hi in bounds)
+    region = " x ".join(f"[{lo!r}, {hi!r}]" for lo, hi in bounds)
+    free = f"; {pieces.vec(center)} +- {lower!r} is free and its center has an assembly mode" if lower > 0 else ""
     return (f"the largest singularity-free cube {words} the range {region} (centers with an assembly mode) has half-width in "
-            f"[{lower!r}, {upper!r}]; {pieces.vec(center)} +- {lower!r} is free ({n} pieces)"), n, leaves.tightest
+            f"[{lower!r}, {upper!r}]{free} ({n} pieces)"), n, leaves.tightest

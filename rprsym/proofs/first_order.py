@@ -39,14 +39,13 @@ def _jacobian(g, U, z, d):
 
 def _row(g, c, r, row, at):
     """Verify one contact row over the box c +- r: (A, g as 3 balls, lambda, max |o| as a Fraction)."""
-    d = row["signs"]
-    if not (isinstance(d, list) and len(d) == 3 and all(s in (-1, 0, 1) and not isinstance(s, bool) for s in d) and any(d)):
-        raise pieces.Rejected(f"node {at} (K): signs must be 3 of -1, 0, 1, not all 0")
-    o, mid, rad = pieces.numbers(row["offsets"], 3), pieces.numbers(row["mid"], 4), pieces.numbers(row["rad"], 4)
-    Y, lam = arb_mat(4, 4, pieces.numbers(row["inverse"], 16)), pieces.number(row["weight"])
-    if any(o[i] != 0 for i in range(3) if d[i]) or not all(w > 0 for w in rad) or not lam > 0:
-        raise pieces.Rejected(f"node {at} (K): offsets must be 0 on the signed axes, radii and weight > 0")
+    d, o, mid, rad, lam = row["signs"], row["offsets"], row["mid"], row["rad"], row["weight"]
+    Y = arb_mat(4, 4, row["inverse"])
+    if not any(d) or any(o[i] != 0 for i in range(3) if d[i]):
+        raise pieces.Rejected(f"node {at} (K): signs must not all be 0, and offsets must be 0 on the signed axes")
     U = [arb(m, w) for m, w in zip(mid, rad)]
+    if not U[0] > 0:
+        raise pieces.Rejected(f"node {at} (K): rho1 may be <= 0 on the box U (a leg length)")
     if not all(v > 0 for v in pieces.entries(kernels.slice_leg_lengths_squared(*U[:3], **g))):
         raise pieces.Rejected(f"node {at} (K): a leg length may be 0 on the box U")
     z = [arb(v) for v in mid[:3]]

@@ -54,10 +54,16 @@ def krawczyk(g, X, w0, d, t_mid, half, tau):
 
 
 def _box(entry):
-    mid, rad = pieces.numbers(entry[0], 3), pieces.numbers(entry[1], 3)
-    if not all(r > 0 for r in rad):
-        raise pieces.Rejected("a pose box must have radii > 0")
+    """A pose box [mid, rad] (the schema has rad > 0) as three balls."""
+    mid, rad = entry
     return [arb(m, r) for m, r in zip(mid, rad)]
+
+
+def holds_one(g, entry, rho):
+    """True when the pose box `entry` ([mid, rad]) holds exactly one configuration with the leg lengths
+    rho (floats, exactly): K(X, {rho}) lies in the interior of X (Krawczyk)."""
+    _, inside = krawczyk(g, _box(entry), [arb(v) for v in rho], None, None, None, arb(0))
+    return inside
 
 
 def _narrowed(g, enclosure, w0, d, t):
@@ -84,11 +90,13 @@ def _chain(g, w, start, steps):
     first = link = _narrowed(g, [a.intersection(b) for a, b in zip(start, k)], q0, None, None)
     segment, t_end, sign = 0, 0.0, None
     for n, step in enumerate(steps):
-        seg, t0, t1 = int(step[0]), pieces.number(step[1]), pieces.number(step[2])
+        seg, t0, t1 = step[0], step[1], step[2]
         if seg == segment + 1 and t_end == 1.0 and t0 == 0.0:
             segment, t_end = seg, 0.0
         if seg != segment or t0 != t_end or not 0.0 <= t0 < t1 <= 1.0:
             raise pieces.Rejected(f"step {n}: does not start where the last one ended (segment {segment}, t = {t_end!r})")
+        if seg > len(w) - 2:
+            raise pieces.Rejected(f"step {n}: segment {seg} is past the last waypoint")
         w0, w1 = [arb(v) for v in w[seg]], [arb(v) for v in w[seg + 1]]
         d = [b - a for a, b in zip(w0, w1)]
         X = _box(step[3:5])
@@ -121,21 +129,17 @@ def _apart(a, b):
 
 def motion(g, claim, evidence):
     """Check a "motion" claim: its words and the steps verified."""
-    w = [pieces.numbers(q, 3) for q in claim["waypoints"]]
-    if len(w) < 2 or not all(x > 0 for q in w for x in q):
-        raise pieces.Rejected("a path needs 2 or more waypoints of positive leg lengths")
+    w = claim["waypoints"]  # the schema: 2 or more, leg lengths > 0
     start, steps = _box(claim["start_box"]), evidence["steps"]
-    if not steps or [claim["end_box"][0], claim["end_box"][1]] != [steps[-1][3], steps[-1][4]]:
+    if claim["end_box"] != [steps[-1][3], steps[-1][4]]:
         raise pieces.Rejected("the end box is not the last step's box")
     first, last, sign, n = _chain(g, w, start, steps)
     words = (f"the configuration in the start box at {pieces.vec(w[0])}, followed along the {len(w)}-waypoint path, stays "
              f"non-singular (det A {'>' if sign > 0 else '<'} 0) and ends at the one in the end box at {pieces.vec(w[-1])}")
-    if claim["changes_mode"] is True:
+    if claim["changes_mode"]:
         if w[0] != w[-1] or not _apart(first, last):
             raise pieces.Rejected("the path is not closed or its end configuration is not certainly another one")
         words += ": a non-singular change of assembly mode"
-    elif claim["changes_mode"] is not False:
-        raise pieces.Rejected("changes_mode must be true or false")
     return f"{words} ({n} steps)", n
 
 
@@ -143,15 +147,12 @@ def aspects(g, claim, evidence):
     """Check an "aspects" claim: two configurations, each the one solution of its box at its joint
     vector, with det A of certain, opposite signs."""
     signs = []
-    for n, c in enumerate(claim["configurations"]):
-        q = [arb(v) for v in pieces.numbers(c["rho"], 3)]
-        X = _box((c["mid"], c["rad"]))
-        _, inside = krawczyk(g, X, q, None, None, None, arb(0))
-        if not inside:
+    for n, c in enumerate(claim["configurations"]):  # the schema: two, leg lengths > 0
+        if not holds_one(g, (c["mid"], c["rad"]), c["rho"]):
             raise pieces.Rejected(f"configuration {n}: its box does not hold exactly one solution")
-        signs.append(_det_sign(g, X))
-    if len(signs) != 2 or sorted(signs) != [-1, 1]:
+        signs.append(_det_sign(g, _box((c["mid"], c["rad"]))))
+    if sorted(signs) != [-1, 1]:
         raise pieces.Rejected("the two configurations' det A signs are not certainly opposite")
-    rho = [pieces.numbers(c["rho"], 3) for c in claim["configurations"]]
+    rho = [c["rho"] for c in claim["configurations"]]
     return (f"the configurations at {pieces.vec(rho[0])} and {pieces.vec(rho[1])} have opposite aspects (det A {signs[0]:+d}, "
             f"{signs[1]:+d}): no non-singular motion joins them"), 2

@@ -19,31 +19,18 @@ class Rejected(Exception):
     """A piece of the evidence that does not verify (the message says which and why)."""
 
 
-# --- numbers (claims about floats are compared exactly, as fractions) ---------------------------------------------------------------------------------
-
-def number(text):
-    """A float from its hexadecimal string (exactly)."""
-    if not isinstance(text, str):
-        raise ValueError(f"a number must be a hexadecimal string, got {text!r}")
-    return float.fromhex(text)
-
-
-def numbers(texts, n):
-    values = [number(t) for t in texts]
-    if len(values) != n:
-        raise ValueError(f"expected {n} numbers, got {len(values)}")
-    return values
-
+# --- numbers (the claims' floats are compared exactly, as fractions) -------------------------------
 
 def hull(a, b):
     return arb(a).union(arb(b))
 
 
 def box(claim):
-    """The claimed box: (center, half-widths) floats with every h_i > 0 and c_i - h_i > 0 (exactly)."""
-    c, h = numbers(claim["center"], 3), numbers(claim["half_widths"], 3)
-    if not all(x > 0 for x in h) or not all(Fraction(a) > Fraction(b) for a, b in zip(c, h)):
-        raise Rejected("the box must have half-widths > 0 and leg lengths > 0")
+    """The claimed box: (center, half-widths) with c_i - h_i > 0 (exactly): every joint vector of the
+    box has positive leg lengths (the schema has h_i > 0 already)."""
+    c, h = claim["center"], claim["half_widths"]
+    if not all(Fraction(a) > Fraction(b) for a, b in zip(c, h)):
+        raise Rejected("the box must have leg lengths > 0 (center - half-width > 0)")
     return c, h
 
 
@@ -164,11 +151,9 @@ def aggregates(evidence):
     s (3 of -1 or +1), mu (a number); none when the evidence lists none."""
     out = []
     for item in evidence.get("aggregates", []):
-        a, s, mu = numbers(item["weights"], 3), item["sides"], number(item["mu"])
-        if not (all(x >= 0 for x in a) and any(x > 0 for x in a)):
+        a, s, mu = item["weights"], item["sides"], item["mu"]
+        if not any(x > 0 for x in a):
             raise Rejected("an aggregate's weights must be >= 0, one of them > 0")
-        if len(s) != 3 or any(type(v) is not int or v not in (-1, 1) for v in s):
-            raise Rejected("an aggregate's sides must be 3 of -1 and +1")
         out.append((a, s, mu))
     return out
 
@@ -189,32 +174,36 @@ def entries(value):
     return list(value.ravel()) if hasattr(value, "ravel") else [value]
 
 
-def _parse(tokens, at, lo, hi, leaves):
-    """Parse one node of a cell's depth-first token string from position `at`: split tokens R/T/A
-    halve the box at the float midpoint (both halves share it: they tile the parent exactly),
-    leaves L/S/F are collected with their box; returns the position after the node."""
-    if at >= len(tokens):
-        raise Rejected("a cell's tree ends early (a leaf is missing)")
-    t = tokens[at]
-    if t in "LSF":
-        leaves.append((t, lo, hi))
-        return at + 1
-    axis = "RTA".find(t)
-    if axis < 0:
-        raise Rejected(f"unknown token {t!r} in a cell's tree")
-    m = 0.5 * (lo[axis] + hi[axis])
-    if not lo[axis] < m < hi[axis]:
-        raise Rejected("a split of a cell too narrow to halve")
-    upper_lo, lower_hi = list(lo), list(hi)
-    upper_lo[axis] = lower_hi[axis] = m
-    at = _parse(tokens, at + 1, lo, lower_hi, leaves)
-    return _parse(tokens, at, upper_lo, hi, leaves)
+def _parse(tokens, lo, hi, leaves):
+    """Parse a cell's depth-first token string (single characters: the schema read it): split tokens
+    R/T/A halve the box at the float midpoint (both halves share it: they tile the parent exactly),
+    leaves L/S/F are collected with their box.  An explicit stack, not recursion: the depth of a tree
+    is bounded by the string's length only."""
+    stack, at = [(lo, hi)], 0
+    while stack:
+        lo, hi = stack.pop()
+        if at >= len(tokens):
+            raise Rejected("a cell's tree ends early (a leaf is missing)")
+        t = tokens[at]
+        at += 1
+        if t in ("L", "S", "F"):
+            leaves.append((t, lo, hi))
+            continue
+        axis = ("R", "T", "A").index(t)
+        m = 0.5 * (lo[axis] + hi[axis])
+        if not lo[axis] < m < hi[axis]:
+            raise Rejected("a split of a cell too narrow to halve")
+        upper_lo, lower_hi = list(lo), list(hi)
+        upper_lo[axis] = lower_hi[axis] = m
+        stack += [(upper_lo, hi), (lo, lower_hi)]  # the lower half is parsed first
+    if at != len(tokens):
+        raise Rejected("tokens left after a cell's tree")
 
 
 def free_box_pieces(g, c, h, evidence, drawing=None):
     """Verify a free-box cover of the box c +- h (with `drawing`, a robust proof's leaf: see _FreeBox);
     returns the number of leaves verified."""
-    r_lo, r_hi = numbers(evidence["rho1"], 2)
+    r_lo, r_hi = evidence["rho1"]
     if not (Fraction(r_lo) <= Fraction(c[0]) - Fraction(h[0]) and Fraction(r_hi) >= Fraction(c[0]) + Fraction(h[0])):
         raise Rejected("the cover's rho1 range does not hold the box's")
     return cover_pieces(g, c, h, r_lo, r_hi, evidence, "LSF", drawing)
@@ -231,7 +220,7 @@ def unreachable_pieces(g, q, evidence):
 def cover_pieces(g, c, h, r_lo, r_hi, evidence, reasons, drawing=None):
     """Verify the cover [r_lo, r_hi] x (edges)^2 of cells whose leaves have one of `reasons`
     against the box c +- h (h may be 0: a point); returns the number of leaves verified."""
-    edges = [number(e) for e in evidence["edges"]]
+    edges = evidence["edges"]
     n = len(edges) - 1
     if n < 1 or any(not a < b for a, b in zip(edges, edges[1:])):
         raise Rejected("the cover's angle edges must be 2 or more increasing numbers")
@@ -244,9 +233,10 @@ def cover_pieces(g, c, h, r_lo, r_hi, evidence, reasons, drawing=None):
     for k, tokens in enumerate(cells):
         i, j = divmod(k, n)
         first = len(leaves)
-        end = _parse(tokens, 0, [r_lo, edges[i], edges[j]], [r_hi, edges[i + 1], edges[j + 1]], leaves)
-        if end != len(tokens):
-            raise Rejected(f"cell {k}: tokens left after its tree")
+        try:
+            _parse(tokens, [r_lo, edges[i], edges[j]], [r_hi, edges[i + 1], edges[j + 1]], leaves)
+        except Rejected as e:
+            raise Rejected(f"cell {k}: {e}") from None
         leaves[first:] = [(k, m + 1, *leaf) for m, leaf in enumerate(leaves[first:])]
     if any(x[2] not in reasons for x in leaves):
         raise Rejected(f"a leaf's reason is not one of {', '.join(reasons)}")
@@ -267,7 +257,7 @@ def cover_pieces(g, c, h, r_lo, r_hi, evidence, reasons, drawing=None):
 def singular_segment(g, segment):
     """Verify that S has certain opposite signs at the ends of the segment (two configurations
     (rho1, theta1, alpha)); returns the ball enclosures (rho1, rho2, rho3) of its joint vectors."""
-    a, b = (numbers(e, 3) for e in segment)
+    a, b = segment  # the schema has rho1 > 0 at both ends, so on the whole segment
     signs = [sign(entries(kernels.slice_function(*[arb(x) for x in e], **g))[0]) for e in (a, b)]
     if signs[0] * signs[1] != -1:
         raise Rejected("S does not take certain opposite signs at the witness segment's ends")
@@ -279,4 +269,5 @@ def singular_segment(g, segment):
 
 
 def vec(values):
-    return "(" + ", ".join(f"{v:.12g}" for v in values) + ")"
+    """Floats as a verdict prints them: each the shortest decimal that reads back as the same double."""
+    return "(" + ", ".join(repr(float(v)) for v in values) + ")"

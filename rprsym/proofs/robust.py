@@ -10,67 +10,56 @@ from fractions import Fraction
 
 from flint import arb
 
-from . import format as proof_format
-from . import pieces
+from ..core.errors import InvalidProofError
+from . import pieces, schema
 
-LENGTHS = proof_format.GEOMETRY_FIELDS
+LENGTHS = schema.GEOMETRY_FIELDS
 
 
 def robust_free_box(g, claim, evidence):
     """Verify that no robot of the claim's tolerance box has a singular configuration in the box."""
     del g  # the drawing's balls: the leaves carry their own robots
     c, h = pieces.box(claim)
-    drawing = [_decimal(claim["geometry"][f]) for f in LENGTHS]
-    widths = [_decimal(claim["tolerance"][f]) for f in LENGTHS]
-    if any(w < 0 for w in widths):
-        raise pieces.Rejected("a tolerance must be >= 0")
+    drawing = [claim["geometry"][f].value for f in LENGTHS]
+    widths = [claim["tolerance"][f].value for f in LENGTHS]  # the schema: each >= 0
     tree, nodes, covers = evidence["tree"], [_node(n) for n in evidence["nodes"]], evidence["covers"]
     if len(nodes) != len(tree) or tree.count("C") != len(covers):
-        raise pieces.Rejected("the tree, its nodes and its covers do not match in number")
+        raise InvalidProofError("evidence: the tree, its nodes and its covers do not match in number")
     root = nodes[0]
     if not all(lo <= d - w and hi >= d + w for (lo, hi), d, w in zip(root["box"], drawing, widths)):
         raise pieces.Rejected("the root box of robots does not hold the claimed tolerance box")
-    leaves = []
-    if _walk(tree, nodes, 0, leaves) != len(tree):
-        raise pieces.Rejected("nodes left after the tree")
+    leaves = _walk(tree, nodes)
     count = 0
     for k, cover in zip(leaves, covers):
         count += pieces.free_box_pieces(_balls(nodes[k]), c, h, cover, (_exact(nodes[k]), nodes[k]["w"]))
-    t = ", ".join(f"{f} +- {float(w)!r}" for f, w in zip(LENGTHS, widths) if w)
+    t = ", ".join(f"{f} +- {claim['tolerance'][f].text}" for f, w in zip(LENGTHS, widths) if w)
     return (f"the box {pieces.vec(c)} +- {pieces.vec(h)} holds no singular configuration of any robot built within "
             f"{t or 'no tolerance'} ({len(leaves)} boxes of robots, {count} leaves)"), count
 
 
-def _decimal(text):
-    if not isinstance(text, str):
-        raise TypeError(f"a length must be a decimal string, got {text!r}")
-    return Fraction(text)
-
-
 def _node(node):
-    """A box of robots: six centers and six half-widths >= 0 (floats), with its exact intervals."""
-    m, w = pieces.numbers(node["lengths"], 6), pieces.numbers(node["widths"], 6)
-    if any(x < 0 for x in w):
-        raise pieces.Rejected("a box of robots has a negative half-width")
+    """A box of robots: six centers and six half-widths >= 0 (floats: the schema), with its exact intervals."""
+    m, w = node["lengths"], node["widths"]
     return {"m": m, "w": w, "box": [(Fraction(a) - Fraction(b), Fraction(a) + Fraction(b)) for a, b in zip(m, w)]}
 
 
-def _walk(tree, nodes, at, leaves):
-    """Check the subtree at position `at` (depth-first: `S` a split, its two children follow; `C` a
-    leaf); collects the leaves' positions; returns the position after the subtree."""
-    if at >= len(tree):
-        raise pieces.Rejected("the tree of robots ends early")
-    if tree[at] == "C":
-        leaves.append(at)
-        return at + 1
-    if tree[at] != "S":
-        raise pieces.Rejected(f"unknown token {tree[at]!r} in the tree of robots")
-    first = at + 1
-    second = _walk(tree, nodes, first, leaves)
-    end = _walk(tree, nodes, second, leaves)
-    if not _covers(nodes[at]["box"], nodes[first]["box"], nodes[second]["box"]):
-        raise pieces.Rejected(f"the two halves of box of robots {at} do not cover it")
-    return end
+def _walk(tree, nodes):
+    """Check the tree of boxes of robots, depth-first (`S` a split, whose two subtrees follow; `C` a
+    leaf), and that every split's two halves cover it; returns the leaves' positions.  Read from its
+    end as prefix notation, with a stack of the subtrees read so far (no recursion: the depth is
+    bounded by the string's length only): a `C` is a subtree, an `S` joins the two on top."""
+    subtrees = []  # the start positions of complete subtrees, the first child on top
+    for at in range(len(tree) - 1, -1, -1):
+        if tree[at] == "S":
+            if len(subtrees) < 2:
+                raise pieces.Rejected("the tree of robots ends early (a split lacks a child)")
+            first, second = subtrees.pop(), subtrees.pop()
+            if not _covers(nodes[at]["box"], nodes[first]["box"], nodes[second]["box"]):
+                raise pieces.Rejected(f"the two halves of box of robots {at} do not cover it")
+        subtrees.append(at)
+    if subtrees != [0]:
+        raise pieces.Rejected("nodes left after the tree of robots")
+    return [at for at, token in enumerate(tree) if token == "C"]
 
 
 def _covers(parent, a, b):

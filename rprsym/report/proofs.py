@@ -9,11 +9,10 @@ timings.json.
 
 import time
 
-from ..core import output, threads
+from ..core import output, proof_files, threads
 from ..cubes import examples
 from ..motion.evidence import mode_change_proof
 from ..proofs import checker
-from ..proofs import format as proof_format
 from ..singular.evidence import slice_proof
 
 FOLDER = "proofs"
@@ -91,7 +90,7 @@ def write(p, raw, folder, workers=None):
     claim without its proof file is listed with verdict "missing" (it would be a bug)."""
     folder = output.directory(folder, "proof folder")
     folder.mkdir(parents=True, exist_ok=True)
-    written = [(name, what, proof and proof_format.write(folder / f"{name}.json.gz", proof)) for name, what, proof in candidates(p, raw)]
+    written = [(name, what, proof and proof_files.write(folder / f"{name}.json.gz", proof)) for name, what, proof in candidates(p, raw)]
     paths = [path for _, _, path in written if path]
     with threads.pool(min(threads.count(workers), max(len(paths), 1))) as pool:
         checked = dict(zip(paths, threads.ordered(pool, _check, paths)))

@@ -1,7 +1,7 @@
 """The proof file of a slice's completeness (rprsym-proof/1, kind "slice complete"), for `rprsym check`:
 the torus cover of rprsym.singular.completeness, each strand cell with its axis and witness."""
 
-from ..proofs import format as proof_format
+from ..core import proof_files
 from . import completeness
 
 
@@ -13,9 +13,9 @@ def slice_proof(robot, slice_):
     c = slice_.completeness
     if c is None or c.status != "complete":
         return None
-    claim = {"kind": "slice complete", "geometry": proof_format.geometry(robot.manipulator), "rho1": float(slice_.rho1).hex(),
+    claim = {"kind": "slice complete", "geometry": proof_files.geometry(robot.manipulator), "rho1": float(slice_.rho1).hex(),
              "witness_distance": float(completeness.WITNESS).hex()}
-    strands = [[cell.axis, *proof_format.hexes(cell.witness)] for cell in c.cells if cell.reason == "strand"]
+    strands = [[cell.axis, *proof_files.hexes(cell.witness)] for cell in c.cells if cell.reason == "strand"]
     evidence = {"offset": float(completeness.OFFSET).hex(), "half_side": float(completeness.PI_UP).hex(), "tree": c.tree,
                 "strands": strands}
-    return proof_format.document(claim, evidence)
+    return proof_files.document(claim, evidence)
