@@ -157,6 +157,12 @@ def build_parser():
 
     p = sub.add_parser("check", parents=[output_format], help="verify proof files (rprsym-proof/1) with the independent checker")
     p.add_argument("files", nargs="+", metavar="FILE", help="proof files (.json or .json.gz)")
+    p.add_argument("--geometry", metavar="FILE.toml",
+                   help="the robot every proof must be about (its six lengths, exactly; a [tolerance] table: the built robots "
+                        "a robust proof must cover): a proof of another robot is rejected")
+    p.add_argument("--expect", action="append", metavar="FIELD=VALUE",
+                   help="a field of the claim expected, repeatable (kind=free-box, center=35,25,45, half_widths=5, lower=5.2, ...: "
+                        "docs/proof-format.md, 'Expected claims'): a proof whose claim does not imply it is rejected")
     p.set_defaults(func="proofs.cmd_check")
 
     p = sub.add_parser("workspace", parents=[common], help="DK images of a joint-space box: components, aspects, regular workspace")
