@@ -4,6 +4,8 @@ numeric code never imports SymPy, and no module is longer than about 400 lines."
 
 import ast
 import pathlib
+import subprocess
+import sys
 
 import pytest
 
@@ -125,10 +127,25 @@ def test_numeric_code_never_imports_sympy(path):
 
 
 def test_the_checker_trusts_only_flint_the_kernels_and_its_own_parsing():
-    """rprsym/proofs imports nothing of the search (distance, cubes, motion, singular, kinematics) nor
-    the Robot: only core (errors, output files), the generated kernels and its own format module."""
+    """rprsym/proofs imports nothing of the search (distance, cubes, motion, singular, kinematics), the
+    robot model or the writers (rprsym.core.proof_files): of core only its errors, the generated
+    kernels and its own modules (reader, schema, claims and the kinds)."""
     for path in sorted((PACKAGE / "proofs").glob("*.py")):
-        rooms = {r for _, r in imported_rooms(path.read_text(), path.relative_to(PACKAGE))}
+        source = path.read_text()
+        rooms = {r for _, r in imported_rooms(source, path.relative_to(PACKAGE))}
         assert rooms <= {"core", "kernels", "proofs"}, (path.name, rooms)
-    checker = (PACKAGE / "proofs" / "checker.py").read_text()
-    assert "from ..model" not in checker and "balls" not in checker.split('"""', 2)[2].split("def ")[0]
+        core = {n.module for n in ast.walk(ast.parse(source)) if isinstance(n, ast.ImportFrom) and (n.module or "").startswith("core")}
+        assert core <= {"core.errors"}, (path.name, core)
+
+
+def test_the_trusted_base_is_the_checker_the_kernels_and_the_errors():
+    """The rprsym modules `import rprsym.proofs.checker` loads, measured in a fresh interpreter: the
+    package root, the errors, the kernels and the checker's own modules; no model, no search, no writer."""
+    code = "import sys, rprsym.proofs.checker; print(' '.join(sorted(m for m in sys.modules if m.startswith('rprsym'))))"
+    loaded = set(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split())
+    own = {f"rprsym.proofs.{p.stem}" for p in (PACKAGE / "proofs").glob("*.py") if p.stem != "__init__"}
+    generated = {f"rprsym._generated.{p.stem}" for p in (PACKAGE / "_generated").glob("*.py") if p.stem != "__init__"}
+    allowed = {"rprsym", "rprsym.version", "rprsym.core", "rprsym.core.errors", "rprsym.kernels", "rprsym._generated",
+               "rprsym.proofs"} | own | generated
+    assert loaded <= allowed, sorted(loaded - allowed)
+    assert {"rprsym.proofs.checker", "rprsym.proofs.reader", "rprsym.kernels"} <= loaded
