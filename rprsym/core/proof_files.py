@@ -33,7 +33,7 @@ def geometry(manipulator):
     (a TOML's "16.54" is the float 16.5399999999999991473...; the proof is about that robot).
     `manipulator` is anything with the six attributes a2x, a3x, a3y, d1, d2, d3 (a Manipulator, a
     Tolerance)."""
-    return {f: str(decimal.Decimal(float(getattr(manipulator, f)))) for f in GEOMETRY_FIELDS}
+    return {f: format(decimal.Decimal(float(getattr(manipulator, f))), "f") for f in GEOMETRY_FIELDS}
 
 
 def check_path(path):
