@@ -142,7 +142,6 @@ NUMBERS = [
 ]
 
 LIMITS = [  # requests that would exhaust the memory or run for hours: refused up front, the limit named
-    (["slice", "17", "--grid", "100000"], "above the limit 1000"),
     (["surface", "--slices", "100000000"], "above the limit 5000"),
     (["distance", "35", "25", "45", "--method", "sampled", "--resolution", "1e-3"], "below the supported 0.0005 L"),
     (["distance", "1e6", "1e6", "1e6"], "magnitude above the supported"),
@@ -283,7 +282,7 @@ def test_distance_at_a_singular_point_is_zero_not_an_error(capsys):
 def test_a_broken_pipe_is_quiet():
     # `rprsym slice 17 --json | head -c 1`: the reader goes away after one byte of an output far larger
     # than the pipe's buffer, so the writer meets a closed pipe: no traceback, exit 141 like a shell pipeline.
-    proc = subprocess.run(f"{sys.executable} -m rprsym slice 17 --json --grid 20 | head -c 1 >/dev/null; exit ${{PIPESTATUS[0]}}",
+    proc = subprocess.run(f"{sys.executable} -m rprsym slice 17 --json | head -c 1 >/dev/null; exit ${{PIPESTATUS[0]}}",
                           shell=True, executable="/bin/bash", capture_output=True, text=True, timeout=120)
     assert (proc.returncode, proc.stderr) == (141, ""), proc.stderr
 
@@ -331,7 +330,7 @@ API = [
     (lambda: pattern_search.hooke_jeeves(lambda x: 0.0, [1.0, 1.0, 1.0], step=float("nan"), final_step=1e-3), errors.InvalidSearchError, "step"),
     (lambda: workspace_image(M, [40, 50, 40], [1, 1, 1], grid=0), errors.InvalidBoxError, "grid"),
     (lambda: workspace_image(M, [40, 50, 40], [1, 1, 1], samples=0), errors.InvalidBoxError, "samples"),
-    (lambda: mode_regions(trace_slice(M, 17.0), grid=0), errors.InvalidSliceError, "region grid"),
+    (lambda: mode_regions(trace_slice(M, 17.0), extent=(0, 10)), errors.InvalidSliceError, "region extent"),
     # issue 19: calls that raised a bare NumPy or Python error, or were accepted
     (lambda: tracking.closeness(M, [0.0, 20.0, 20.0], POSE), errors.InvalidJointVectorError, "leg length <= 0"),
     (lambda: tracking.closeness(M, RHO, (float("nan"), 0.0, 0.0)), errors.InvalidPoseError, "not finite"),

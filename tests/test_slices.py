@@ -170,13 +170,13 @@ def test_cusp_detector_rejects_an_ordinary_point(paper_slice):
 
 
 def test_regions_have_even_mode_counts_and_include_six(paper_slice):
-    r = mode_regions(paper_slice, grid=120)
-    counts = {x["modes"] for x in r.regions}
+    r = mode_regions(paper_slice)
+    counts = {x.modes for x in r.regions}
     assert counts <= {0, 2, 4, 6} and {0, 2, 4, 6} <= counts
-    # a region's sample point has that many modes, by the DK directly
+    # a region's point has that many modes, by the DK directly, and the count is proved there
     for x in r.regions:
-        q = [paper_slice.rho1, *x["point"]]
-        assert len(direct_kinematics(paper_slice.manipulator, q)) == x["modes"]
+        q = [paper_slice.rho1, *x.point]
+        assert len(direct_kinematics(paper_slice.manipulator, q)) == x.modes and x.proved
 
 
 def test_tracer_benchmark_geometry_has_turning_points(paper_slice):
@@ -233,13 +233,20 @@ def test_unknown_mesh_suffix_is_rejected():
 
 
 def test_slice_cli_json_and_plot(capsys, tmp_path):
-    code = main(["slice", "17", "--json", "--grid", "60", "--plot", str(tmp_path / "f3.png")])
+    code = main(["slice", "17", "--json", "--plot", str(tmp_path / "f3.png")])
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and data["rho1"] == 17.0
     assert len(data["cusps"]) >= 4 and all(len(p) == 2 for p in data["cusps"])
     assert all(len(v) == 2 for b in data["branches"] for v in b)
-    assert {"modes", "area", "point"} <= set(data["regions"][0])
+    assert {"modes", "area", "point", "clearance", "proved", "bounded"} == set(data["regions"][0])
+    lo2, hi2, lo3, hi3 = data["frame"]
+    assert sum(r["area"] for r in data["regions"]) == pytest.approx((hi2 - lo2) * (hi3 - lo3), rel=1e-12)
     assert (tmp_path / "f3.png").stat().st_size > 10_000
+
+
+def test_the_deprecated_grid_option_is_accepted_and_said_so(capsys):
+    assert main(["slice", "17", "--grid", "60"]) == 0
+    assert "--grid is deprecated and ignored" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

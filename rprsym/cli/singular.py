@@ -1,7 +1,10 @@
 """`rprsym slice` and `rprsym surface`: a slice's singular curves, cusps and mode regions; the surface."""
 
-from ..core import proof_files
+import sys
+
+from ..core import output, proof_files
 from ..core.checks import require
+from ..core.jsonable import plain
 from ..core.markup import plural
 from ..plotting import files, joint_space
 from ..singular import surface
@@ -9,7 +12,7 @@ from ..singular.evidence import slice_proof
 from ..singular.regions import mode_regions
 from ..singular.tracer import trace_slice
 from .proofs import written
-from .tables import emit, robot_of, table
+from .tables import emit, in_unit, robot_of, table
 
 
 def _completeness(s):
@@ -34,7 +37,9 @@ def cmd_slice(args):
     if args.proof is not None:
         proof_files.check_path(args.proof)
     s = trace_slice(robot, args.rho1)
-    regions = mode_regions(s, grid=args.grid)
+    if args.grid is not None:
+        print("rprsym: warning: --grid is deprecated and ignored: the regions come from the traced curves", file=sys.stderr)
+    regions = mode_regions(s)
     payload = {
         "rho1": s.rho1,
         "geometry": robot.manipulator.name,
@@ -44,7 +49,8 @@ def cmd_slice(args):
         "cusps": [list(c.rho[1:]) for c in s.cusps],
         "cusps_proved": [c.box is not None for c in s.cusps],
         "turning_points": s.turning_points.tolist(),
-        "regions": regions.regions,
+        "regions": plain(regions.regions),
+        "frame": list(regions.frame),
     }
     if args.plot is not None:
         files.save(joint_space.slice_figure(s, regions), args.plot)
@@ -58,7 +64,12 @@ def cmd_slice(args):
         + table(["cusp", "rho2", "rho3", "|P|", "|P'|", "|P''|", "triple root"],
                 [(i + 1, c.rho[1], c.rho[2], *c.triple_root, "proved" if c.box is not None else "undecided") for i, c in enumerate(s.cusps)])
         + "\n\n"
-        + table(["region", "modes", "area", "rho2", "rho3"], [(i + 1, r["modes"], r["area"], *r["point"]) for i, r in enumerate(regions.regions)])
+        + f"regions of the frame rho2 in [{regions.frame[0]:.6g}, {regions.frame[1]:.6g}], rho3 in [{regions.frame[2]:.6g}, "
+        f"{regions.frame[3]:.6g}] (area {regions.area:.6g}; each region's mode count proved at its point, the farthest from its boundary)\n"
+        + table(["region", "modes", "proved", in_unit(robot, "area", 2), "share", in_unit(robot, "rho2"), in_unit(robot, "rho3"),
+                 in_unit(robot, "clearance")],
+                [(i + 1, r.modes, "yes" if r.proved else "no", r.area, f"{r.area / regions.area:.2%}", *r.point, r.clearance)
+                 for i, r in enumerate(regions.regions)])
     )
     rows = written(args, slice_proof(robot, s), s.status)
     if rows:
@@ -71,7 +82,8 @@ def cmd_slice(args):
 def cmd_surface(args):
     robot = robot_of(args)
     require("skimage", *(["trimesh"] if args.mesh else []), purpose="rprsym surface")
-    paths = {"mesh": surface.mesh_path, "points": surface.points_path, "plot": files.check_path}
+    paths = {"mesh": surface.mesh_path, "points": surface.points_path, "plot": files.check_path,
+             "explore": lambda path: output.file(path, {".html"}, "slice explorer")}
     for name, check in paths.items():
         if getattr(args, name) is not None:
             check(getattr(args, name))
@@ -85,6 +97,11 @@ def cmd_surface(args):
         written["points"] = str(surf.save_points(args.points))
     if args.plot is not None:
         written["plot"] = str(files.save(joint_space.surface_figure(surf), args.plot))
+    if args.explore is not None:
+        views = [(s.rho1, [b.points for b in s.branches], [c.rho[1:] for c in s.cusps], mode_regions(s)) for s in surf.slices]
+        page = "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>slices</title></head><body>\n" + \
+            joint_space.slice_explorer_html(views, robot.manipulator.unit, include_plotlyjs=True) + "\n</body></html>\n"
+        written["explore"] = str(output.write_text(args.explore, page))
     payload = {
         "rho1_range": list(surf.rho1_range),
         "geometry": robot.manipulator.name,

@@ -56,6 +56,23 @@ def closed_polyline(points):
     return np.vstack([points, points[:1]])
 
 
+def draw_regions(ax, regions, fontsize=8):
+    """A slice's regions (rprsym.singular.regions.Regions) filled by their mode count (grey levels of
+    MODE_COLOURS: 0, 2, 4, 6 modes), with a colour bar."""
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path
+
+    cmap = ListedColormap(MODE_COLOURS)
+    norm = BoundaryNorm([-1, 1, 3, 5, 7], cmap.N)
+    for r in regions.regions:
+        path = Path.make_compound_path(*(Path(ring, closed=True) for ring in r.rings))
+        ax.add_patch(PathPatch(path, facecolor=cmap(norm(r.modes)), edgecolor="none", zorder=0))
+    bar = ax.figure.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=ax, ticks=[0, 2, 4, 6], fraction=0.046, pad=0.04)
+    bar.set_label("real assembly modes", fontsize=fontsize)
+
+
 def joint_axes(ax):
     """rho2, rho3 horizontal and rho1 vertical, as the paper's Figs. 4, 5 and 8."""
     ax.set_xlabel(r"$\rho_2$")

@@ -10,11 +10,10 @@ Figures are pyplot-free (matplotlib.figure.Figure) and saved with rprsym.plottin
 """
 
 import numpy as np
-from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 
 from ..core import output
-from .files import MODE_COLOURS, joint_axes
+from .files import draw_regions, joint_axes
 
 FRAMES = 60  # frames of an animation
 GIF_SUFFIXES = {".gif"}
@@ -43,13 +42,7 @@ def draw_robot(ax, manipulator, pose, colour="k", label=None, alpha=1.0):
 
 def _path_on_slice(ax, slice_, regions, motion):
     if regions is not None:
-        modes = np.where(regions.modes % 2 == 0, regions.modes, np.nan)
-        d2, d3 = regions.rho2[1] - regions.rho2[0], regions.rho3[1] - regions.rho3[0]
-        extent = (regions.rho2[0] - d2 / 2, regions.rho2[-1] + d2 / 2, regions.rho3[0] - d3 / 2, regions.rho3[-1] + d3 / 2)
-        cmap = ListedColormap(MODE_COLOURS)
-        im = ax.imshow(modes.T, origin="lower", extent=extent, cmap=cmap, norm=BoundaryNorm([-1, 1, 3, 5, 7], cmap.N), interpolation="nearest")
-        bar = ax.figure.colorbar(im, ax=ax, ticks=[0, 2, 4, 6], fraction=0.046, pad=0.04)
-        bar.set_label("real assembly modes", fontsize=8)
+        draw_regions(ax, regions)
     for b in slice_.branches:
         ax.plot(*np.vstack([b.points, b.points[:1]]).T, "k-", lw=0.8)
     if slice_.cusps:

@@ -36,8 +36,8 @@ def _slice(raw):
         "turning_points": len(s.turning_points),
         "max_residual": float(residuals.max()) if len(residuals) else 0.0,
         "cusps": [plain(c) for c in s.cusps],
-        "regions": sorted((plain(r) for r in regions.regions), key=lambda r: (-r["area"], r["modes"])),
-        "region_grid": len(regions.rho2),
+        "regions": [plain(r) for r in regions.regions],  # largest first
+        "region_frame": list(regions.frame),
     }
 
 
