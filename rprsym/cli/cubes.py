@@ -11,7 +11,7 @@ from ..distance import robust
 from ..distance.certificates import certify_box
 from ..distance.exact import distance, exact_distance
 from .proofs import written
-from .tables import emit, lengths_text, robot_of, table, tolerance_of, tolerance_text, vector
+from .tables import emit, joint_range, lengths_text, robot_of, table, tolerance_of, tolerance_text, vector
 
 
 def cmd_distance(args):
@@ -39,17 +39,6 @@ def cmd_distance(args):
     rows += written(args, d.proof, d.status)
     emit(args, {**plain(d), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
     return 0
-
-
-def joint_range(args):
-    """--range: None (the default range), 2 numbers (every leg) or 6 (lo, hi per leg)."""
-    if args.range is None:
-        return None
-    if len(args.range) == 2:
-        return [tuple(args.range)] * 3
-    if len(args.range) == 6:
-        return [tuple(args.range[i:i + 2]) for i in (0, 2, 4)]
-    raise UsageError(f"--range takes 2 numbers (every leg) or 6 (lo hi per leg), got {len(args.range)}")
 
 
 # The options of `box` that only one optimizer reads: given to another, they would be silently ignored.

@@ -74,6 +74,10 @@ def tolerance_option(p):
                         "(default: the geometry file's [tolerance] table, if any)")
 
 
+def range_option(p, what):
+    p.add_argument("--range", type=number, nargs="+", metavar="RHO", help=f"LO HI for every leg, or LO1 HI1 LO2 HI2 LO3 HI3: {what}")
+
+
 def proof_option(p, what):
     p.add_argument("--proof", metavar="FILE.json[.gz]",
                    help=f"write the proof of {what} (rprsym-proof/1; verify it with `rprsym check`)")
@@ -104,7 +108,7 @@ def build_parser():
     p = sub.add_parser("slice", parents=[common], help="singular curves, cusps and mode regions of a slice rho1 = const")
     p.add_argument("rho1", type=number, metavar="RHO1")
     p.add_argument("--plot", metavar="FILE", help="write the Fig. 3 equivalent (.png, .pdf, .svg)")
-    p.add_argument("--grid", type=positive_int, default=200, help="cells per axis of the mode-region grid (default 200)")
+    p.add_argument("--grid", type=positive_int, help=argparse.SUPPRESS)  # deprecated: the regions come from the traced curves
     proof_option(p, "a complete slice (the torus cover of its completeness proof)")
     p.set_defaults(func="singular.cmd_slice")
 
@@ -116,6 +120,8 @@ def build_parser():
     p.add_argument("--mesh", metavar="FILE", help="write the mesh (.ply, .stl, .obj)")
     p.add_argument("--points", metavar="FILE.npz", help="write the traced slice points")
     p.add_argument("--plot", metavar="FILE", help="write the Fig. 4 equivalent (.png, .pdf, .svg)")
+    p.add_argument("--explore", metavar="FILE.html", help="write the slice explorer: a slider over the traced slices, each with its "
+                   "regions by mode count and its cusps (one offline HTML file)")
     p.set_defaults(func="singular.cmd_surface")
 
     p = sub.add_parser("distance", parents=[common], help="Chebyshev distance from a joint vector to the singularities")
@@ -206,9 +212,21 @@ def build_parser():
     joint_vector(p, "the joint vector's leg lengths")
     p.add_argument("--from", dest="from_mode", type=positive_int, required=True, metavar="MODE", help="the start mode (rprsym dk numbering)")
     p.add_argument("--to", dest="to_mode", type=positive_int, required=True, metavar="MODE", help="the end mode")
+    range_option(p, "the joint limits every waypoint keeps (default: any leg of at least 0.02 L for cusp loops, the default "
+                    "range [0.2 L, 2.5 L] widened to hold the joint vector for pose paths)")
     motion_options(p)
     proof_option(p, "a found (the certified loop) or impossible (opposite aspects) mode change")
     p.set_defaults(func="motions.cmd_mode_change")
+
+    p = sub.add_parser("modes", parents=[common], help="a joint vector's modes as a graph of mode changes; without one, where "
+                       "the robot's modes are over its joint range and whether it can change mode without a singularity")
+    p.add_argument("rho", type=number, nargs="*", metavar="RHO", help="RHO1 RHO2 RHO3: the joint vector (none: the whole joint range)")
+    range_option(p, "the joint range (default [0.2 L, 2.5 L]); the mode changes keep within it")
+    p.add_argument("--slices", type=positive_int, metavar="N", help="the map: rho1 levels searched (default 12)")
+    p.add_argument("--tries", type=int, metavar="N", help="the map: joint vectors whose pairs are tried for a mode change (default 4)")
+    p.add_argument("--plot", metavar="FILE", help="the mode graph beside the poses, or the map (.png, .pdf, .svg)")
+    p.add_argument("--proofs", metavar="DIR", help="write each found or impossible mode change's proof into DIR")
+    p.set_defaults(func="motions.cmd_modes")
 
     p = sub.add_parser("reproduce", parents=[common], help="the whole paper: report.tex/pdf, offline index.html, results.json, figures")
     p.add_argument("--out", metavar="DIR", default="reports", help="output directory (default reports/)")

@@ -3,6 +3,7 @@
 import json
 import sys
 
+from ..core.errors import UsageError
 from ..model.geometry import LENGTH_FIELDS, Manipulator
 from ..model.robot import Robot
 from ..model.tolerance import Tolerance
@@ -46,6 +47,23 @@ def tolerance_of(args, robot):
     else:
         t = None
     return None if t is None or t.exact else t.check(robot.manipulator)
+
+
+def joint_range(args):
+    """--range: None (the default), 2 numbers (every leg) or 6 (lo, hi per leg)."""
+    if args.range is None:
+        return None
+    if len(args.range) == 2:
+        return [tuple(args.range)] * 3
+    if len(args.range) == 6:
+        return [tuple(args.range[i:i + 2]) for i in (0, 2, 4)]
+    raise UsageError(f"--range takes 2 numbers (every leg) or 6 (lo hi per leg), got {len(args.range)}")
+
+
+def in_unit(robot, name, power=1):
+    """A column header with the robot's unit, when it has one: "x [mm]", "area [mm^2]"."""
+    unit = robot.manipulator.unit
+    return f"{name} [{unit}{'' if power == 1 else f'^{power}'}]" if unit else name
 
 
 def lengths_text(manipulator):
