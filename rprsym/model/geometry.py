@@ -28,6 +28,7 @@ LENGTH_FIELDS = ("a2x", "a3x", "a3y", "d1", "d2", "d3")
 DEGENERACY_RTOL = 1e-12
 MAX_FILE_SIZE = 1 << 20  # bytes: a geometry file is a few lines
 MAX_NAME = 200  # characters of a robot's name
+MAX_UNIT = 12  # characters of a length unit's name
 
 
 def read_document(path):
@@ -61,6 +62,9 @@ class Manipulator:
         Platform sides |B1B2|, |B2B3|, |B1B3|, > 0, a non-flat triangle.
     name : str, optional
         A label, carried into files and reports.
+    unit : str, optional
+        The length unit's name ("mm", "m", ...), a label printed with lengths; rprsym computes the same
+        in any unit (every default length is a fraction of the robot's length scale L = `scale`).
 
     Raises
     ------
@@ -76,6 +80,7 @@ class Manipulator:
     d2: float
     d3: float
     name: str = ""
+    unit: str = ""
 
     def __post_init__(self):
         for field in LENGTH_FIELDS:
@@ -87,6 +92,8 @@ class Manipulator:
             raise InvalidGeometryError(f"name must be a string, got {self.name!r}")
         if len(self.name) > MAX_NAME or any(unicodedata.category(ch) in ("Cc", "Cf", "Cs", "Co", "Cn") for ch in self.name):
             raise InvalidGeometryError(f"name {self.name[:MAX_NAME]!r} must be at most {MAX_NAME} printable characters")
+        if not isinstance(self.unit, str) or len(self.unit) > MAX_UNIT or any(not (ch.isalnum() or ch in "µ_.") for ch in self.unit):
+            raise InvalidGeometryError(f"unit {self.unit!r} must be a short name (at most {MAX_UNIT} letters or digits, e.g. \"mm\")")
         for field in ("d1", "d2", "d3"):
             if getattr(self, field) <= 0:
                 raise InvalidGeometryError(f"{field} = {getattr(self, field)} must be positive")
@@ -119,6 +126,25 @@ class Manipulator:
             raise InvalidGeometryError(f"A3 = ({self.a3x}, {self.a3y}) coincides with A1 = (0, 0)")
         if math.hypot(self.a3x - self.a2x, self.a3y) <= DEGENERACY_RTOL * scale:
             raise InvalidGeometryError(f"A3 = ({self.a3x}, {self.a3y}) coincides with A2 = ({self.a2x}, 0)")
+
+    @classmethod
+    def from_points(cls, A1, A2, A3, B1, B2, B3, name="", unit=""):
+        """The robot of six points in a designer's own coordinates: A1, A2, A3 the base's (any world
+        frame), B1, B2, B3 the platform's (any platform frame), each (x, y) in one length unit.
+
+        The frame, and the transforms of poses between it and rprsym's, are
+        ``rprsym.model.frames.Frame.of(A1, A2, A3, B1, B2, B3)``; a platform given clockwise (B3 to the
+        right of B1 -> B2) is the reflection of rprsym's robot, with the same joint space.
+
+        Examples
+        --------
+        >>> m = Manipulator.from_points((100, 50), (500, 50), (250, 350), (0, 0), (100, 0), (-20, 88), unit="mm")
+        >>> round(m.a2x, 9), round(m.a3x, 9), round(m.a3y, 9), round(m.d1, 9)
+        (400.0, 150.0, 300.0, 100.0)
+        """
+        from .frames import Frame
+
+        return cls(**Frame.of(A1, A2, A3, B1, B2, B3).lengths, name=name, unit=unit)
 
     @classmethod
     def paper(cls):
@@ -162,12 +188,13 @@ class Manipulator:
         if not isinstance(table, Mapping):
             raise GeometryFileError(f"{source}: [manipulator] must be a table of a2x, a3x, a3y, d1, d2, d3, got {table!r}")
         missing = [k for k in LENGTH_FIELDS if k not in table]
-        unknown = sorted(set(table) - set(LENGTH_FIELDS) - {"name"})
+        unknown = sorted(set(table) - set(LENGTH_FIELDS) - {"name", "unit"})
         if missing:
             raise GeometryFileError(f"{source}: [manipulator] is missing {', '.join(missing)}")
         if unknown:
-            raise GeometryFileError(f"{source}: [manipulator] has unknown key(s) {', '.join(unknown)}")
-        return cls(**{k: table[k] for k in LENGTH_FIELDS}, name=table.get("name", ""))
+            hint = " (the length unit's key is unit, e.g. unit = \"mm\")" if "units" in unknown else ""
+            raise GeometryFileError(f"{source}: [manipulator] has unknown key(s) {', '.join(unknown)}{hint}")
+        return cls(**{k: table[k] for k in LENGTH_FIELDS}, name=table.get("name", ""), unit=table.get("unit", ""))
 
     @classmethod
     def from_toml(cls, path):
@@ -186,5 +213,7 @@ class Manipulator:
         lines = ["[manipulator]"]
         if self.name:
             lines.append(f"name = {json.dumps(self.name)}")  # a JSON string is a TOML basic string
+        if self.unit:
+            lines.append(f"unit = {json.dumps(self.unit)}")
         lines += [f"{k} = {getattr(self, k)!r}" for k in LENGTH_FIELDS]
         return "\n".join(lines) + "\n"
