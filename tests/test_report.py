@@ -28,7 +28,7 @@ from rprsym.cli.main import main
 from rprsym.core import markup
 from rprsym.distance.certificates import certify_box
 from rprsym.model.paper import PAPER
-from rprsym.report import render, reproduce
+from rprsym.report import compute, render, reproduce
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -308,10 +308,20 @@ def test_html_in_headless_chromium_makes_no_request_and_logs_no_error(runs):
         page.on("pageerror", lambda exc: errors.append(str(exc)))
         page.goto((b / "index.html").resolve().as_uri(), wait_until="load")
         page.wait_for_selector("#surface3d canvas", timeout=30_000)
+        page.wait_for_selector("#slices .main-svg", timeout=30_000)
         page.wait_for_timeout(1000)
         mathml = page.locator("math").count()
+        explorer = page.evaluate("""() => { const d = document.getElementById('slices');
+            const steps = d.layout.sliders[0].steps;
+            return {steps: steps.length, shown: steps.map(s => s.args[0].visible.filter(v => v).length),
+                    fills: d.data.filter(t => t.fill === 'toself').length, title: d.layout.title.text}; }""")
+        page.evaluate("() => Plotly.update('slices', document.getElementById('slices').layout.sliders[0].steps[2].args[0], "
+                      "document.getElementById('slices').layout.sliders[0].steps[2].args[1])")
+        moved = page.evaluate("() => document.getElementById('slices').layout.title.text")
         browser.close()
     assert not errors
+    assert explorer["steps"] == compute.DRAFT.explorer_slices and min(explorer["shown"]) >= 2 and explorer["fills"] >= explorer["steps"]
+    assert explorer["title"].startswith("ρ₁ = ") and moved != explorer["title"]
     assert requests and all(u.startswith(base + "/") for u in requests), [u for u in requests if not u.startswith(base)]
     assert mathml > 50
 

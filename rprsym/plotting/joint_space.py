@@ -2,12 +2,11 @@
 slices, meshes, cubes, a sweep's rows) and computes nothing."""
 
 import numpy as np
-from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 from matplotlib.ticker import MaxNLocator
 
-from .files import MODE_COLOURS, closed_polyline, cube_edges, joint_axes
+from .files import MODE_COLOURS, closed_polyline, cube_edges, draw_regions, joint_axes
 
 
 def slice_figure(slice_, regions=None):
@@ -15,14 +14,7 @@ def slice_figure(slice_, regions=None):
     fig = Figure(figsize=(6.4, 6.0))
     ax = fig.add_subplot()
     if regions is not None:
-        modes = np.where(regions.modes % 2 == 0, regions.modes, np.nan)
-        cmap = ListedColormap(MODE_COLOURS)
-        norm = BoundaryNorm([-1, 1, 3, 5, 7], cmap.N)
-        d2, d3 = regions.rho2[1] - regions.rho2[0], regions.rho3[1] - regions.rho3[0]
-        extent = (regions.rho2[0] - d2 / 2, regions.rho2[-1] + d2 / 2, regions.rho3[0] - d3 / 2, regions.rho3[-1] + d3 / 2)
-        im = ax.imshow(modes.T, origin="lower", extent=extent, cmap=cmap, norm=norm, interpolation="nearest")
-        bar = fig.colorbar(im, ax=ax, ticks=[0, 2, 4, 6], fraction=0.046, pad=0.04)
-        bar.set_label("real assembly modes")
+        draw_regions(ax, regions, fontsize=10)
     for branch in slice_.branches:
         closed = closed_polyline(branch.points)
         ax.plot(closed[:, 0], closed[:, 1], "k-", lw=0.9)
@@ -214,3 +206,51 @@ def margin_figure(curves, margin=None):
     ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     return fig
+
+
+def slice_explorer_html(slices, unit="", div_id="slices", include_plotlyjs=False):
+    """An interactive plotly view of a robot's slices (a div): a slider over rho1, each slice's regions
+    filled by their mode count (the grey levels of the static figures), its singular curves and cusps.
+
+    slices : [(rho1, branches' points [(n, 2)], cusps [(rho2, rho3)], Regions)] (rprsym.singular.regions),
+    in rho1 order.  Regions are painted largest outline first: in a planar subdivision, a region inside
+    another's hole has the smaller outline, so the painting shows the holes.
+    """
+    import plotly.graph_objects as go
+    from shapely.geometry import LineString, Polygon
+
+    traces, owner = [], []
+    for k, (rho1, branches, cusps, regions) in enumerate(slices):
+        tol = 2e-4 * max(regions.frame[1] - regions.frame[0], regions.frame[3] - regions.frame[2])
+        for r in sorted(regions.regions, key=lambda r: -Polygon(r.rings[0]).area):
+            ring = np.asarray(Polygon(r.rings[0]).simplify(tol).exterior.coords)
+            traces.append(go.Scatter(x=ring[:, 0], y=ring[:, 1], fill="toself", mode="lines", line={"width": 0},
+                                     fillcolor=MODE_COLOURS[min(r.modes // 2, len(MODE_COLOURS) - 1)], hoverinfo="text",
+                                     text=f"{r.modes} modes, area {r.area:.4g}", showlegend=False, visible=k == 0))
+            owner.append(k)
+        for b in branches:
+            line = np.asarray(LineString(np.vstack([b, b[:1]])).simplify(tol).coords)
+            traces.append(go.Scatter(x=line[:, 0], y=line[:, 1], mode="lines", line={"color": "black", "width": 1},
+                                     hoverinfo="skip", showlegend=False, visible=k == 0))
+            owner.append(k)
+        if cusps:
+            c = np.asarray(cusps)
+            traces.append(go.Scatter(x=c[:, 0], y=c[:, 1], mode="markers", marker={"color": "crimson", "size": 8, "symbol": "circle-open",
+                                     "line": {"width": 2}}, name="cusps", hoverinfo="x+y", showlegend=False, visible=k == 0))
+            owner.append(k)
+    unit_text = f" [{unit}]" if unit else ""
+    steps = [{"method": "update", "label": f"{rho1:.4g}", "args": [{"visible": [o == k for o in owner]},
+              {"title": f"ρ₁ = {rho1:.6g}{unit_text}: {len(branches)} curve{'s' if len(branches) != 1 else ''}, {len(cusps)} cusps"}]}
+             for k, (rho1, branches, cusps, _) in enumerate(slices)]
+    fig = go.Figure(traces)
+    frames = [reg.frame for *_, reg in slices]
+    hi2 = max((f[1] for f in frames), default=1.0)
+    hi3 = max((f[3] for f in frames), default=1.0)
+    fig.update_layout(
+        xaxis={"range": [0, hi2], "title": "ρ₂" + unit_text}, yaxis={"range": [0, hi3], "title": "ρ₃" + unit_text, "scaleanchor": "x"},
+        width=620, height=660, margin={"l": 50, "r": 20, "t": 70, "b": 40}, plot_bgcolor="white",
+        title={"text": steps[0]["args"][1]["title"] if steps else "", "y": 0.97}, sliders=[{"steps": steps, "active": 0,
+                                                                                      "currentvalue": {"prefix": "ρ₁ = "}}],
+        annotations=[{"text": "regions: white 0, light grey 2, grey 4, dark grey 6 modes; red circles: cusps", "showarrow": False,
+                      "xref": "paper", "yref": "paper", "x": 0, "y": 1.06, "xanchor": "left", "font": {"size": 11}}])
+    return fig.to_html(full_html=False, include_plotlyjs=include_plotlyjs, div_id=div_id, config={"displaylogo": False})

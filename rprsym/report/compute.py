@@ -14,6 +14,8 @@ import concurrent.futures
 import dataclasses
 import time
 
+import numpy as np
+
 from ..core import threads
 from ..cubes import boxes, examples, optimum
 from ..distance import index
@@ -28,12 +30,11 @@ from ..workspace import images, regular
 
 OVERLAY_SLICES = 10  # traced slices drawn on the Fig. 4 equivalent
 INDEX_REACH = 1.0  # the surface index covers rho1 up to the searched ranges' top + this x L
-MOTION_GRID = 120  # the mode-count grid that picks the joint vector of the mode changes
 # The progress bar's weight of each task: its share of a run's work (seconds on one core of the
 # development machine, rounded), so the bar moves with the work done rather than the tasks counted
 # (the longest tasks are submitted first and finish late).
 WEIGHTS = {"tolerance": 30, "motion": 24, "landscape": 10, "optimum": 10, "global": 8, "box": 7, "workspace": 4, "hooke_jeeves_exact": 4,
-           "surface": 3}
+           "surface": 3, "explorer": 4}
 DEFAULT_WEIGHT = 1
 AFTER_CUBES = ("workspace", "box", "landscape", "tolerance")  # the tasks of an example that start at its best cube
 
@@ -48,7 +49,6 @@ class Detail:
     tolerance: float  # the gap the certified searches prove, a fraction of L
     surface_levels: int  # marching-cubes rho1 levels over the surface's range
     surface_grid: int  # angle samples per turn for the mesh
-    region_grid: int  # DK mode-count grid of the Fig. 3 equivalent
     landscape: int  # samples per axis of the map of d through each example's optimum
     motion_levels: tuple  # the slices the mode-change search tries (rprsym.motion.mode_change.LEVELS)
     final_step: float  # Hooke-Jeeves's final step on the exact distance, a fraction of L
@@ -56,10 +56,11 @@ class Detail:
     figure_dpi: int  # the PNG figures' resolution (the PDF ones are vector graphics)
     tolerances: tuple = (1e-4, 1e-3, 1e-2)  # the geometry tolerances of the margin curve, fractions of L
     cover_steps: int = 6  # bisections of the tolerance the examples' cubes are proved to tolerate
+    explorer_slices: int = 24  # the slices of the HTML report's slice explorer
 
 
-FULL = Detail("full", optimum.TOLERANCE, 200, 128, 200, 33, mode_change.LEVELS, boxes.FINAL_STEP, images.GRID, 150)
-DRAFT = Detail("draft", 1e-2, 40, 48, 60, 9, (0.0,), 1e-2, 48, 60, (1e-3,), 2)
+FULL = Detail("full", optimum.TOLERANCE, 200, 128, 33, mode_change.LEVELS, boxes.FINAL_STEP, images.GRID, 150)
+DRAFT = Detail("draft", 1e-2, 40, 48, 9, (0.0,), 1e-2, 48, 60, (1e-3,), 2, 6)
 DETAILS = {d.name: d for d in (FULL, DRAFT)}
 
 
@@ -82,7 +83,7 @@ class Plan:
         return {
             "detail": self.detail.name, "slice_rho1": self.slice_rho1, "surface_range": list(self.surface_range),
             "surface_levels": self.detail.surface_levels, "surface_grid": self.detail.surface_grid,
-            "overlay_slices": OVERLAY_SLICES, "region_grid": self.detail.region_grid,
+            "overlay_slices": OVERLAY_SLICES,
             "margin": self.settings.margin, "paper_resolution": self.settings.resolution,
             "global_radius": self.settings.global_radius, "workspace_grid": self.detail.workspace_grid,
             "final_step": self.settings.final_step, "joint_range": [list(b) for b in self.joint_range],
@@ -112,7 +113,18 @@ def index_range(p):
 
 def slice_task(robot, rho1, detail):
     s = trace_slice(robot, rho1)
-    return s, mode_regions(s, detail.region_grid), slice_residuals(s)
+    return s, mode_regions(s), slice_residuals(s)
+
+
+def explorer_task(robot, rho1_range, count):
+    """The slice explorer's slices: `count` levels of rho1 across the range, each traced, with its regions:
+    [(rho1, branches' points, cusps' (rho2, rho3), Regions)]."""
+    lo, hi = rho1_range
+    out = []
+    for rho1 in lo + (np.arange(count) + 0.5) * (hi - lo) / count:
+        s = trace_slice(robot, float(rho1))
+        out.append((s.rho1, [b.points for b in s.branches], [c.rho[1:] for c in s.cusps], mode_regions(s)))
+    return out
 
 
 def surface_task(robot, rho1_range, detail):
@@ -183,17 +195,18 @@ def landscape_task(robot, center, direction, bounds, samples):
 
 def motion_task(robot, rho1, levels):
     """Non-singular assembly-mode changes in the slice rho1: at a joint vector of its region with the
-    most assembly modes (the largest such region's cell), every pair of modes (rprsym.motion.mode_change)."""
-    regions = mode_regions(trace_slice(robot, rho1), MOTION_GRID)
-    most = max(r["modes"] for r in regions.regions)
-    region = max((r for r in regions.regions if r["modes"] == most), key=lambda r: r["area"])
-    q = (rho1, *region["point"])
+    most assembly modes (the largest such region's representative point), every pair of modes
+    (rprsym.motion.mode_change)."""
+    regions = mode_regions(trace_slice(robot, rho1))
+    most = max(r.modes for r in regions.regions)
+    region = max((r for r in regions.regions if r.modes == most), key=lambda r: r.area)
+    q = (rho1, *region.point)
     return q, direct_kinematics(robot, q), mode_change.connections(robot, q, levels=levels)
 
 
 def showcase(pairs):
     """The mode change the report draws: the first pair found by one loop around a cusp of the slice itself."""
-    single = [m for m in pairs if m.status == "found" and " then " not in m.loop and "(q1" not in m.loop]
+    single = [m for m in pairs if m.status == "found" and m.strategy == "cusp loop"]
     return single[0] if single else next((m for m in pairs if m.status == "found"), None)
 
 
@@ -218,7 +231,7 @@ def run(p, workers=None, progress=True, on_result=None):
     """Run every task of plan `p`; returns (results by task key, wall seconds by task key, CPU seconds by
     task key, wall seconds of the whole).
 
-    Keys: ("optimum",), ("slice",), ("surface",), ("motion",), ("example", name, step), ("workspace", name),
+    Keys: ("optimum",), ("slice",), ("surface",), ("explorer",), ("motion",), ("example", name, step), ("workspace", name),
     ("box", name), ("landscape", name), ("tolerance", name); the wall seconds also hold ("index",), the
     surface index built first, on every core, which the whole's include.  A task's wall seconds count the
     time it waited for a core (this process draws the figures meanwhile); its CPU seconds do not.  The tasks of AFTER_CUBES start
@@ -238,7 +251,8 @@ def run(p, workers=None, progress=True, on_result=None):
     jobs += [(("example", e.name, step), example_task, (r, e, step, s))
              for e in p.examples for step in examples.steps(e) if step != "global"]
     jobs += [(("surface",), surface_task, (r, p.surface_range, p.detail)), (("motion",), motion_task, (r, p.slice_rho1, p.detail.motion_levels)),
-             (("slice",), slice_task, (r, p.slice_rho1, p.detail))]
+             (("slice",), slice_task, (r, p.slice_rho1, p.detail)),
+             (("explorer",), explorer_task, (r, p.surface_range, p.detail.explorer_slices))]
     after = [(kind, e.name) for kind in AFTER_CUBES for e in p.examples]
     total = sum(weight(key) for key, _, _ in jobs) + sum(weight(k) for k in after)
     results = {}

@@ -97,8 +97,9 @@ def _slice(results):
                "excluded by ball arithmetic ($S \\ne 0$) or crossed by one monotone arc of a traced branch, leaves no singular "
                "configuration outside the curves drawn. " if s["status"] == "complete" else
                "Its completeness is undecided: the ball-arithmetic cover of its torus did not close, and a curve may be missing. ")
-            + f"Regions are shaded by their number of real assembly "
-            f"modes (direct kinematics on a {s['region_grid']} $\\times$ {s['region_grid']} grid). ")
+            + "Regions are shaded by their number of real assembly modes: each is a face of the planar arrangement of the "
+            "traced curves (faces of one count sharing an edge joined), its area that of its polygon, its count proved in "
+            "ball arithmetic at its point farthest from its boundary. ")
     if results["paper_robot"]:
         text += "The paper's Fig.~3 shows the same slice: a curve with cusps bounding regions of 2, 4 and 6 modes; it prints no numbers for it."
     out += [para(text), figure("slice", f"Singular curves of the slice $\\rho_1 = {s['rho1']:g}$, cusps circled.", results)]
@@ -108,11 +109,19 @@ def _slice(results):
                      "(largest of $|P|, |P'|, |P''|$ relative to the coefficients), proved where a Krawczyk test "
                      "encloses a unique triple root in a small box.",
                      ["cusp", "$\\rho_2$", "$\\rho_3$", "$\\theta_1$ [rad]", "$\\alpha$ [rad]", "triple root", "proof"], rows))
-    rows = [(r["modes"], f(r["area"], 2), vec(r["point"], 3)) for r in s["regions"] if r["area"] >= 1.0]
-    small = sum(1 for r in s["regions"] if r["area"] < 1.0)
-    out.append(table("Assembly-mode regions of the slice (area in length unit$^2$; a cell inside each)"
-                     + (f"; {small} slivers under 1 unit$^2$ at the cusps are not listed" if small else "") + ".",
-                     ["modes", "area", "point $(\\rho_2, \\rho_3)$"], rows))
+    rows = [(r["modes"], f(r["area"], 2), vec(r["point"], 3), f(r["clearance"], 3), "proved" if r["proved"] else "not proved")
+            for r in s["regions"]]
+    lo2, hi2, lo3, hi3 = s["region_frame"]
+    out.append(table(f"Assembly-mode regions of the slice within the frame $\\rho_2 \\in [{lo2:.4g}, {hi2:.4g}]$, "
+                     f"$\\rho_3 \\in [{lo3:.4g}, {hi3:.4g}]$ (areas in length unit$^2$, adding up to the frame's; the point "
+                     "farthest from each region's boundary, its clearance, and its mode count's proof).",
+                     ["modes", "area", "point $(\\rho_2, \\rho_3)$", "clearance", "count"], rows))
+    out.append({"kind": "interactive", "name": "slices",
+                "note": "The slice explorer: drag the slider to move through the slices $\\rho_1$ of the surface's range; each slice's "
+                        "regions are shaded by their number of assembly modes (white 0 to dark grey 6), its singular curves drawn, "
+                        "its cusps circled (plotly, embedded; no network).",
+                "tex_note": "The HTML report (\\texttt{index.html}) has a slice explorer: a slider over $\\rho_1$ showing each slice's "
+                            "regions, curves and cusps."})
     return out
 
 

@@ -126,8 +126,9 @@ def _axis(title, values):
 
 def interactive(p, raw):
     """{name: HTML} of the interactive views: "surface3d", a plotly 3-D view (plotly.js embedded) of the
-    surface mesh and each certified cube; "motion", the animated mode change (when one was found)."""
-    out = {"surface3d": _surface3d(p, raw)}
+    surface mesh and each certified cube; "slices", the slice explorer (a slider over rho1, each slice's
+    regions by mode count, its curves and cusps); "motion", the animated mode change (when one was found)."""
+    out = {"surface3d": _surface3d(p, raw), "slices": joint_space.slice_explorer_html(raw[("explorer",)], p.robot.manipulator.unit)}
     motion = _shown(raw)
     if motion is not None:
         out["motion"] = motion_plots.motion_html(p.robot.manipulator, motion)
