@@ -30,6 +30,12 @@ DENSITY = 2e-4  # the traced chords are densified every DENSITY x L before the d
 
 def draw(rng):
     """One random valid robot and its slice rho1."""
+    m = draw_robot(rng)
+    return m, rng.uniform(0.05, 1.5) * m.scale
+
+
+def draw_robot(rng):
+    """One random valid robot: a base as in the tests, a platform 0.1 to 10 times the base (log-uniform)."""
     while True:
         a2x, a3x, a3y = rng.uniform(3, 30), rng.uniform(-15, 30), rng.uniform(-20, 20)
         if math.hypot(a3x, a3y) < 1 or math.hypot(a3x - a2x, a3y) < 1:
@@ -39,10 +45,9 @@ def draw(rng):
         d2 = math.sqrt(d1**2 + d3**2 - 2 * d1 * d3 * math.cos(beta))
         k = 10 ** rng.uniform(-1, 1) * base / max(d1, d2, d3)
         try:
-            m = Manipulator(a2x, a3x, a3y, d1 * k, d2 * k, d3 * k, name="probe")
+            return Manipulator(a2x, a3x, a3y, d1 * k, d2 * k, d3 * k, name="probe")
         except InvalidGeometryError:
             continue
-        return m, rng.uniform(0.05, 1.5) * m.scale
 
 
 def miss(m, s, brute):

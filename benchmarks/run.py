@@ -25,6 +25,8 @@
    kinematics on the same path (its default spacing, L/500), both timed in this run: joint-space
    path length per second and steps per second; and the mode-change planner (one pair, and every
    pair of the 6-mode joint vector).
+11. Modes: a mode change on a robot in mm that nobody tuned for (against the certified tracking of the path it
+   finds) and the mode graph of the paper's 6-mode joint vector (every pair answered).
 10. Tolerance: a certificate free for every robot built within +-delta (rprsym.distance.robust) against
    the nominal certificate of the same box (Example 1's cube, h = 6.8), and the robust distance against
    the exact one at (20, 20, 20), both timed in this run (delta = 1e-4 L and 1e-3 L).
@@ -414,6 +416,28 @@ def tracking_benchmark():
     }
 
 
+def modes_benchmark():
+    """Mode changes on a robot nobody tuned for (the issue-33 robot in mm, where the cusp loops do not
+    reach) and the mode graph of the paper's 6-mode joint vector, against the certified tracking of one
+    of the changes found alone (the certificate's share of the planner's time)."""
+    from rprsym.motion import mode_change, tracking
+    from rprsym.motion.graph import mode_graph
+
+    mm = Manipulator(a2x=400, a3x=150, a3y=300, d1=100, d2=120, d3=90, unit="mm")
+    rho = (250, 406.312345, 131.873129)
+    t = time.perf_counter()
+    change = mode_change.mode_change(Robot(mm), rho, 1, 3)
+    one = time.perf_counter() - t
+    t = time.perf_counter()
+    tracking.track(Robot(mm), change.waypoints, start_mode=1)
+    tracked = time.perf_counter() - t
+    t = time.perf_counter()
+    graph = mode_graph(Robot.paper(), (17.0, 16.2, 16.6))
+    six = time.perf_counter() - t
+    return {"mm_robot_1_to_3_seconds": one, "mm_robot_strategy": change.strategy, "mm_robot_certified_tracking_seconds": tracked,
+            "planner_over_tracking": one / tracked, "paper_mode_graph_seconds": six, "paper_mode_graph": graph.summary}
+
+
 def tolerance_benchmark():
     from rprsym.distance.certificates import certify_box
     from rprsym.distance.exact import exact_distance
@@ -456,6 +480,7 @@ def tolerance_benchmark():
 
 
 BENCHMARKS = {
+    "modes": modes_benchmark,
     "tolerance": tolerance_benchmark,
     "tracking": tracking_benchmark,
     "kernel_det_a": kernel_benchmark,

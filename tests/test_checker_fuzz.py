@@ -9,6 +9,11 @@ Two properties, for every mutant:
    as not a proof (InvalidProofError, exit 2) -- never another exception, never a hang;
 2. when it says verified, the mutant's claim is implied by the original's
    (rprsym.proofs.claims.implies): a mutation can weaken what a proof claims, never strengthen it.
+   One exception: a mutant about another robot whose lengths all lie within 1e-9 of the original's (a
+   decimal cut past its double's digits) may verify, the evidence's margins covering so small a change;
+   implication cannot judge a claim about another robot, so its claim must be implied once its
+   geometry is set back to the original's.  Likewise a pose box re-shaped around the same midpoint that
+   still passes its Krawczyk test names the same configuration by another box (`renamed`).
 
 The README's test command runs MUTANTS examples per kind; `pytest -m full` runs FULL_MUTANTS.
 """
@@ -158,11 +163,33 @@ def check_mutant(name, data):
     assert "could not evaluate" not in (verdict.reason or ""), verdict.reason  # the schema lets no such input through
     if verdict.status == "verified":
         kind, claim, _ = schema.validate(json.loads(raw))
-        reference = sample(name)
-        ref_kind, ref_claim, _ = schema.validate(reference)
-        weaker = claims.implies(ref_kind, claims.exact(ref_kind, ref_claim), claims.exact(kind, claim))
-        assert weaker is None, (path, op, pick, weaker)
+        ref_kind, ref_claim, _ = schema.validate(sample(name))
+        stronger, weaker = claims.exact(ref_kind, ref_claim), claims.exact(kind, claim)
+        if neighbours(stronger["geometry"], weaker["geometry"]):
+            # a length's decimal cut far past its double's digits: another robot, whose claim the
+            # original's cannot imply; the rest of the claim must still be implied
+            weaker["geometry"] = stronger["geometry"]
+        renamed(stronger, weaker)
+        difference = claims.implies(ref_kind, stronger, weaker)
+        assert difference is None, (path, op, pick, difference)
     return verdict.status
+
+
+def renamed(stronger, weaker):
+    """A pose box of a motion or an aspects claim re-shaped around the same midpoint (its radii permuted or
+    changed) that still passes its Krawczyk test names the same configuration by another box: set it back."""
+    for key in ("start_box", "end_box"):
+        if key in weaker and weaker[key] != stronger[key] and weaker[key][0] == stronger[key][0]:
+            weaker[key] = stronger[key]
+    if "configurations" in weaker:
+        mids = {(rho, mid): rad for rho, mid, rad in stronger["configurations"]}
+        weaker["configurations"] = tuple(sorted((rho, mid, mids.get((rho, mid), rad)) for rho, mid, rad in weaker["configurations"]))
+
+
+def neighbours(a, b):
+    """True when two geometries (six exact lengths) differ, each length by at most 1e-9 of the largest."""
+    scale = max(abs(x) for x in a)
+    return a != b and all(abs(x - y) <= scale / 10**9 for x, y in zip(a, b))
 
 
 FUZZ = settings(max_examples=MUTANTS, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
