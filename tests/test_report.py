@@ -315,8 +315,8 @@ def test_html_in_headless_chromium_makes_no_request_and_logs_no_error(runs):
             const steps = d.layout.sliders[0].steps;
             return {steps: steps.length, shown: steps.map(s => s.args[0].visible.filter(v => v).length),
                     fills: d.data.filter(t => t.fill === 'toself').length, title: d.layout.title.text}; }""")
-        page.evaluate("() => Plotly.update('slices', document.getElementById('slices').layout.sliders[0].steps[2].args[0], "
-                      "document.getElementById('slices').layout.sliders[0].steps[2].args[1])")
+        page.evaluate("""() => { const s = document.getElementById('slices').layout.sliders[0];
+            const step = s.steps[(s.active + 1) % s.steps.length]; return Plotly.update('slices', step.args[0], step.args[1]); }""")
         moved = page.evaluate("() => document.getElementById('slices').layout.title.text")
         browser.close()
     assert not errors

@@ -220,23 +220,24 @@ def slice_explorer_html(slices, unit="", div_id="slices", include_plotlyjs=False
     from shapely.geometry import LineString, Polygon
 
     traces, owner = [], []
+    start = max(range(len(slices)), key=lambda k: (len(slices[k][3].regions), -k)) if slices else 0  # the richest slice first
     for k, (rho1, branches, cusps, regions) in enumerate(slices):
         tol = 2e-4 * max(regions.frame[1] - regions.frame[0], regions.frame[3] - regions.frame[2])
         for r in sorted(regions.regions, key=lambda r: -Polygon(r.rings[0]).area):
             ring = np.asarray(Polygon(r.rings[0]).simplify(tol).exterior.coords)
             traces.append(go.Scatter(x=ring[:, 0], y=ring[:, 1], fill="toself", mode="lines", line={"width": 0},
                                      fillcolor=MODE_COLOURS[min(r.modes // 2, len(MODE_COLOURS) - 1)], hoverinfo="text",
-                                     text=f"{r.modes} modes, area {r.area:.4g}", showlegend=False, visible=k == 0))
+                                     text=f"{r.modes} modes, area {r.area:.4g}", showlegend=False, visible=k == start))
             owner.append(k)
         for b in branches:
             line = np.asarray(LineString(np.vstack([b, b[:1]])).simplify(tol).coords)
             traces.append(go.Scatter(x=line[:, 0], y=line[:, 1], mode="lines", line={"color": "black", "width": 1},
-                                     hoverinfo="skip", showlegend=False, visible=k == 0))
+                                     hoverinfo="skip", showlegend=False, visible=k == start))
             owner.append(k)
         if cusps:
             c = np.asarray(cusps)
             traces.append(go.Scatter(x=c[:, 0], y=c[:, 1], mode="markers", marker={"color": "crimson", "size": 8, "symbol": "circle-open",
-                                     "line": {"width": 2}}, name="cusps", hoverinfo="x+y", showlegend=False, visible=k == 0))
+                                     "line": {"width": 2}}, name="cusps", hoverinfo="x+y", showlegend=False, visible=k == start))
             owner.append(k)
     unit_text = f" [{unit}]" if unit else ""
     steps = [{"method": "update", "label": f"{rho1:.4g}", "args": [{"visible": [o == k for o in owner]},
@@ -249,7 +250,7 @@ def slice_explorer_html(slices, unit="", div_id="slices", include_plotlyjs=False
     fig.update_layout(
         xaxis={"range": [0, hi2], "title": "ρ₂" + unit_text}, yaxis={"range": [0, hi3], "title": "ρ₃" + unit_text, "scaleanchor": "x"},
         width=620, height=660, margin={"l": 50, "r": 20, "t": 70, "b": 40}, plot_bgcolor="white",
-        title={"text": steps[0]["args"][1]["title"] if steps else "", "y": 0.97}, sliders=[{"steps": steps, "active": 0,
+        title={"text": steps[start]["args"][1]["title"] if steps else "", "y": 0.97}, sliders=[{"steps": steps, "active": start,
                                                                                       "currentvalue": {"prefix": "ρ₁ = "}}],
         annotations=[{"text": "regions: white 0, light grey 2, grey 4, dark grey 6 modes; red circles: cusps", "showarrow": False,
                       "xref": "paper", "yref": "paper", "x": 0, "y": 1.06, "xanchor": "left", "font": {"size": 11}}])

@@ -125,7 +125,8 @@ def _axis(title, values):
 
 
 def interactive(p, raw):
-    """{name: HTML} of the interactive views: "surface3d", a plotly 3-D view (plotly.js embedded) of the
+    """{name: HTML} of the interactive views (plotly.js is embedded once, in the page's head: render.html):
+    "surface3d", a plotly 3-D view of the
     surface mesh and each certified cube; "slices", the slice explorer (a slider over rho1, each slice's
     regions by mode count, its curves and cusps); "motion", the animated mode change (when one was found)."""
     out = {"surface3d": _surface3d(p, raw), "slices": joint_space.slice_explorer_html(raw[("explorer",)], p.robot.manipulator.unit)}
@@ -159,4 +160,4 @@ def _surface3d(p, raw):
     axes = {name: _axis(title, values) for name, title, values in (("xaxis", "ρ₂", v[:, 1]), ("yaxis", "ρ₃", v[:, 2]),
                                                                    ("zaxis", "ρ₁", v[:, 0]))}
     fig.update_layout(scene=dict(**axes, aspectmode="data"), margin=dict(l=10, r=10, t=10, b=40), legend=dict(x=0, y=1))
-    return fig.to_html(full_html=False, include_plotlyjs=True, div_id="surface3d", config={"displaylogo": False})
+    return fig.to_html(full_html=False, include_plotlyjs=False, div_id="surface3d", config={"displaylogo": False})

@@ -41,10 +41,16 @@ def latex(title, results, blocks):
 
 
 def html(title, results, blocks, interactive, timings, has_pdf):
-    """The text of index.html; `interactive`: {name: trusted HTML} (the plotly views); `has_pdf`: link report.pdf."""
+    """The text of index.html; `interactive`: {name: trusted HTML} (the plotly views, whose plotly.js is
+    embedded once in the head, before any of them); `has_pdf`: link report.pdf."""
+    plotly_js = ""
+    if interactive:
+        from plotly.offline import get_plotlyjs
+
+        plotly_js = Markup(f'<script type="text/javascript">{get_plotlyjs()}</script>')
     return _environment(False).get_template("index.html.j2").render(
         title=title, results=results, blocks=blocks, fragments=kernels.latex_fragments(), interactive={k: Markup(v) for k, v in interactive.items()}, timings=timings,
-        has_pdf=has_pdf)
+        has_pdf=has_pdf, plotly_js=plotly_js)
 
 
 def tex_engine():
