@@ -10,6 +10,7 @@ import sys
 
 from ..core.errors import UsageError
 from ..version import __version__
+from . import help as help_texts
 
 # Defaults printed in the help (tests/test_cli.py checks them against the constants they document,
 # which the parser does not import: `rprsym --version` and `rprsym dk` start without SciPy).
@@ -59,8 +60,8 @@ def positive_int(text):
 
 
 def joint_vector(p, help_text):
-    for name in ("rho1", "rho2", "rho3"):
-        p.add_argument(name, type=number, metavar=name.upper(), help=help_text if name == "rho1" else None)
+    for i, name in enumerate(("rho1", "rho2", "rho3"), 1):
+        p.add_argument(name, type=number, metavar=name.upper(), help=f"{help_text}: leg {i}'s length (robot's unit)")
 
 
 def motion_options(p):
@@ -83,6 +84,13 @@ def proof_option(p, what):
                    help=f"write the proof of {what} (rprsym-proof/1; verify it with `rprsym check`)")
 
 
+def command(sub, name, parents, summary):
+    """A subcommand's parser: its one-line summary (in `rprsym --help`), its description and an example
+    (rprsym.cli.help)."""
+    return sub.add_parser(name, parents=parents, help=summary, description=help_texts.description(name),
+                          epilog=help_texts.epilog(name), formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
 def build_parser():
     parser = Parser(prog="rprsym", description="Singularities of planar 3-RPR parallel manipulators.")
     parser.add_argument("--version", action=Version)
@@ -92,27 +100,27 @@ def build_parser():
     common = Parser(add_help=False, parents=[output_format])
     common.add_argument("--geometry", metavar="FILE.toml", help="robot geometry (default: the paper's robot)")
 
-    p = sub.add_parser("derive", parents=[output_format], help="run the SymPy derivations and print their checks (geometry-free)")
+    p = command(sub, "derive", [output_format], "run the SymPy derivations and print their checks (geometry-free)")
     p.add_argument("--write", action="store_true", help="also regenerate rprsym/_generated (kernels and LaTeX fragments)")
     p.set_defaults(func="studies.cmd_derive")
 
-    p = sub.add_parser("ik", parents=[common], help="inverse kinematics of a pose (x, y, alpha [rad])")
-    for name in ("x", "y", "alpha"):
-        p.add_argument(name, type=number)
+    p = command(sub, "ik", [common], "inverse kinematics of a pose (x, y, alpha [rad])")
+    for name, what in (("x", "B1's x (robot's unit)"), ("y", "B1's y (robot's unit)"), ("alpha", "the angle of B1 -> B2 (rad)")):
+        p.add_argument(name, type=number, help=what)
     p.set_defaults(func="kinematics.cmd_ik")
 
-    p = sub.add_parser("dk", parents=[common], help="all assembly modes of a joint vector")
+    p = command(sub, "dk", [common], "all assembly modes of a joint vector")
     joint_vector(p, "the joint vector's leg lengths")
     p.set_defaults(func="kinematics.cmd_dk")
 
-    p = sub.add_parser("slice", parents=[common], help="singular curves, cusps and mode regions of a slice rho1 = const")
-    p.add_argument("rho1", type=number, metavar="RHO1")
+    p = command(sub, "slice", [common], "singular curves, cusps and mode regions of a slice rho1 = const")
+    p.add_argument("rho1", type=number, metavar="RHO1", help="the slice's first leg length (robot's unit)")
     p.add_argument("--plot", metavar="FILE", help="write the Fig. 3 equivalent (.png, .pdf, .svg)")
     p.add_argument("--grid", type=positive_int, help=argparse.SUPPRESS)  # deprecated: the regions come from the traced curves
     proof_option(p, "a complete slice (the torus cover of its completeness proof)")
     p.set_defaults(func="singular.cmd_slice")
 
-    p = sub.add_parser("surface", parents=[common], help="the joint-space singularity surface for rho1 in (A, B]")
+    p = command(sub, "surface", [common], "the joint-space singularity surface for rho1 in (A, B]")
     p.add_argument("--rho1-min", type=number, default=0.0, metavar="A", help="the lower end of the rho1 range, excluded (default 0)")
     p.add_argument("--rho1-max", type=number, metavar="B", help="the upper end (default 2.4 L, L the robot's length scale: 50 for the paper's robot)")
     p.add_argument("--slices", type=positive_int, default=50, help="traced slices (default 50)")
@@ -124,19 +132,22 @@ def build_parser():
                    "regions by mode count and its cusps (one offline HTML file)")
     p.set_defaults(func="singular.cmd_surface")
 
-    p = sub.add_parser("distance", parents=[common], help="Chebyshev distance from a joint vector to the singularities")
+    p = command(sub, "distance", [common], "Chebyshev distance from a joint vector to the singularities")
     joint_vector(p, "the center's leg lengths")
-    p.add_argument("--method", choices=["exact", "sampled"], default="exact")
+    p.add_argument("--method", choices=["exact", "sampled"], default="exact",
+                   help="exact: the distance to the true surface, its bounds proved (default); sampled: to a sampled surface, "
+                        "the paper's Eq. (7), an upper bound")
     p.add_argument("--resolution", type=number, help="sampled: the surface's spacing (default L / 40, L the robot's length scale)")
     proof_option(p, "a certified distance's lower and upper bounds")
     tolerance_option(p)
     p.set_defaults(func="cubes.cmd_distance")
 
-    p = sub.add_parser("box", parents=[common], help="maximal singularity-free cube or box and its joint limits")
+    p = command(sub, "box", [common], "maximal singularity-free cube or box and its joint limits")
     joint_vector(p, "the start center's leg lengths")
     p.add_argument("--optimizer", choices=["ascent", "hooke-jeeves", "global"], default="ascent",
                    help="ascent: local max-min ascent (default); hooke-jeeves: the paper's; global: the certified largest cube")
-    p.add_argument("--shape", choices=["cube", "box"], default="cube")
+    p.add_argument("--shape", choices=["cube", "box"], default="cube",
+                   help="cube: equal half-widths (default); box: three half-widths, the largest volume (local)")
     p.add_argument("--range", type=number, nargs="+", metavar="RHO",
                    help="joint range of the center: LO HI for every leg, or LO1 HI1 LO2 HI2 LO3 HI3 (default [0.2 L, 2.5 L])")
     p.add_argument("--inside", action="store_true", help="global: the whole cube must lie inside the range")
@@ -152,16 +163,17 @@ def build_parser():
     tolerance_option(p)
     p.set_defaults(func="cubes.cmd_box")
 
-    p = sub.add_parser("certify", parents=[common], help="prove a joint-space box singularity-free, or refute it")
+    p = command(sub, "certify", [common], "prove a joint-space box singularity-free, or refute it")
     joint_vector(p, "the box's center")
-    p.add_argument("--half-widths", type=number, nargs=3, required=True, metavar="H")
+    p.add_argument("--half-widths", type=number, nargs=3, required=True, metavar="H",
+                   help="the box's half-widths along rho1, rho2, rho3 (robot's unit)")
     p.add_argument("--max-subboxes", type=positive_int, default=MAX_SUBBOXES, metavar="N",
                    help=f"sub-boxes of the cover examined before 'undecided' (default {MAX_SUBBOXES})")
     proof_option(p, "a certified (free) or refuted (singular point) box")
     tolerance_option(p)
     p.set_defaults(func="cubes.cmd_certify")
 
-    p = sub.add_parser("check", parents=[output_format], help="verify proof files (rprsym-proof/1) with the independent checker")
+    p = command(sub, "check", [output_format], "verify proof files (rprsym-proof/1) with the independent checker")
     p.add_argument("files", nargs="+", metavar="FILE", help="proof files (.json or .json.gz)")
     p.add_argument("--geometry", metavar="FILE.toml",
                    help="the robot every proof must be about (its six lengths, exactly; a [tolerance] table: the built robots "
@@ -171,17 +183,19 @@ def build_parser():
                         "docs/proof-format.md, 'Expected claims'): a proof whose claim does not imply it is rejected")
     p.set_defaults(func="proofs.cmd_check")
 
-    p = sub.add_parser("workspace", parents=[common], help="DK images of a joint-space box: components, aspects, regular workspace")
+    p = command(sub, "workspace", [common], "DK images of a joint-space box: components, aspects, regular workspace")
     joint_vector(p, "the box's center")
-    p.add_argument("--half-widths", type=number, nargs=3, required=True, metavar="H")
+    p.add_argument("--half-widths", type=number, nargs=3, required=True, metavar="H",
+                   help="the box's half-widths along rho1, rho2, rho3 (robot's unit)")
     p.add_argument("--grid", type=positive_int, default=128, help="voxels per axis (default 128)")
     p.add_argument("--plot", metavar="FILE", help="write the Fig. 6 / Fig. 9 equivalent")
     p.set_defaults(func="studies.cmd_workspace")
 
-    p = sub.add_parser("sweep", parents=[common], help="largest certified cube over a grid of link dimensions")
+    p = command(sub, "sweep", [common], "largest certified cube over a grid of link dimensions")
     p.add_argument("--param", action="append", required=True, metavar="NAME=START:STOP:COUNT",
                    help="a swept parameter (a2x, a3x, a3y, d1, d2, d3 or scale); repeat for a grid")
-    p.add_argument("--backend", choices=["serial", "processes", "dask"], default="serial")
+    p.add_argument("--backend", choices=["serial", "processes", "dask"], default="serial",
+                   help="serial (default), processes on this machine, or Dask (--scheduler)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="dask scheduler address (default: a local cluster)")
     p.add_argument("--workers", type=positive_int, help="processes or Dask workers (default: the CPU count)")
     p.add_argument("--margin-fraction", type=number, default=0.005,
@@ -196,10 +210,10 @@ def build_parser():
     tolerance_option(p)
     p.set_defaults(func="studies.cmd_sweep")
 
-    p = sub.add_parser("examples", parents=[common], help="Examples 1 and 2 of Section V.B, paper vs computed (Q0 scaled to another robot)")
+    p = command(sub, "examples", [common], "Examples 1 and 2 of Section V.B, paper vs computed (Q0 scaled to another robot)")
     p.set_defaults(func="cubes.cmd_examples")
 
-    p = sub.add_parser("path", parents=[common], help="track an assembly mode along a joint path, every step certified")
+    p = command(sub, "path", [common], "track an assembly mode along a joint path, every step certified")
     p.add_argument("waypoints", metavar="WAYPOINTS.csv", help="columns rho1, rho2, rho3, a waypoint a row (an optional header line)")
     start = p.add_mutually_exclusive_group(required=True)
     start.add_argument("--start-mode", type=positive_int, metavar="MODE", help="the mode at the first waypoint, as rprsym dk numbers them")
@@ -208,7 +222,7 @@ def build_parser():
     proof_option(p, "a regular motion (its chained Krawczyk boxes)")
     p.set_defaults(func="motions.cmd_path")
 
-    p = sub.add_parser("mode-change", parents=[common], help="a non-singular assembly-mode change: a closed joint path between two modes")
+    p = command(sub, "mode-change", [common], "a non-singular assembly-mode change: a closed joint path between two modes")
     joint_vector(p, "the joint vector's leg lengths")
     p.add_argument("--from", dest="from_mode", type=positive_int, required=True, metavar="MODE", help="the start mode (rprsym dk numbering)")
     p.add_argument("--to", dest="to_mode", type=positive_int, required=True, metavar="MODE", help="the end mode")
@@ -218,7 +232,7 @@ def build_parser():
     proof_option(p, "a found (the certified loop) or impossible (opposite aspects) mode change")
     p.set_defaults(func="motions.cmd_mode_change")
 
-    p = sub.add_parser("modes", parents=[common], help="a joint vector's modes as a graph of mode changes; without one, where "
+    p = command(sub, "modes", [common], "a joint vector's modes as a graph of mode changes; without one, where "
                        "the robot's modes are over its joint range and whether it can change mode without a singularity")
     p.add_argument("rho", type=number, nargs="*", metavar="RHO", help="RHO1 RHO2 RHO3: the joint vector (none: the whole joint range)")
     range_option(p, "the joint range (default [0.2 L, 2.5 L]); the mode changes keep within it")
@@ -228,7 +242,7 @@ def build_parser():
     p.add_argument("--proofs", metavar="DIR", help="write each found or impossible mode change's proof into DIR")
     p.set_defaults(func="motions.cmd_modes")
 
-    p = sub.add_parser("reproduce", parents=[common], help="the whole paper: report.tex/pdf, offline index.html, results.json, figures")
+    p = command(sub, "reproduce", [common], "the whole paper: report.tex/pdf, offline index.html, results.json, figures")
     p.add_argument("--out", metavar="DIR", default="reports", help="output directory (default reports/)")
     p.add_argument("--q0", type=number, nargs="+", metavar="RHO", help="initial cube centers, 3 numbers each (default: the paper's, scaled)")
     p.add_argument("--no-pdf", action="store_true", help="do not compile report.pdf")

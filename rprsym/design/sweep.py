@@ -22,11 +22,43 @@ from .rows import Settings, evaluate, row_key
 
 
 def sweep(parameters, settings=Settings(), backend="serial", out_dir=None, workers=None, scheduler=None, progress=True, base=None):
-    """Evaluate every grid point (see the module docstring); returns the rows in grid order.
+    """The certified largest cube of every robot of a grid of link dimensions (rprsym.design.sweep).
 
-    With `out_dir`, rows already in its journal under the same key are reused and every new row
-    is appended as soon as it is done; when the sweep stops early (an interrupt, a failed
-    worker) the finished rows stay in the journal and in sweep.csv, and the error propagates.
+    Parameters
+    ----------
+    parameters : mapping or list of (name, values)
+        The swept parameters: a2x, a3x, a3y, d1, d2, d3 or scale (every length times it), each with
+        its values (rprsym.design.grid.grid); the others are the base robot's.
+    settings : rprsym.design.rows.Settings
+        Each robot's search, in fractions of its own L: margin, tolerance, range, spacing, budget, and
+        an optional geometry tolerance.
+    backend : "serial", "processes" or "dask"
+        Where the robots run (each on one thread); the rows are the same on every back-end.
+    out_dir : path, optional
+        A folder for sweep.jsonl (the journal: rows already there under the same key are reused, every
+        new row appended as it is done, so an interrupted sweep resumes) and sweep.csv.
+    workers : int, optional
+        Processes or Dask workers (default the CPU count).
+    scheduler : str, optional
+        A Dask scheduler's address (default a local cluster).
+    progress : bool
+        Show a tqdm bar over the robots.
+    base : Manipulator, optional
+        The robot the parameters change (default the paper's).
+
+    Returns
+    -------
+    list of dict
+        One row per grid point, in grid order: the robot's lengths, its cube's center, distance, half-width,
+        joint limits, status and gap (rprsym.design.rows.evaluate).
+
+    Examples
+    --------
+    >>> from rprsym import sweep
+    >>> from rprsym.design.rows import Settings
+    >>> rows = sweep({"d1": [16.0, 17.04]}, Settings(tolerance=1e-2), progress=False)  # doctest: +SKIP
+    >>> [r["status"] for r in rows]                                                              # doctest: +SKIP
+    ['certified', 'certified']
     """
     from tqdm import tqdm
 

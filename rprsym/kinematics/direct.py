@@ -46,7 +46,19 @@ CHUNK = 8192
 
 @dataclasses.dataclass(frozen=True)
 class AssemblyMode:
-    """One solution of the direct kinematics: pose of B1, platform angle and aspect."""
+    """One solution of the direct kinematics.
+
+    Attributes
+    ----------
+    x, y : float
+        B1's position, length unit.
+    alpha : float
+        The angle of B1 -> B2 from the x-axis, rad, in [-pi, pi).
+    det_sign : int
+        The aspect: the sign of det A (+1 or -1).
+    pose : (x, y, alpha)
+        The three together.
+    """
 
     x: float
     y: float
@@ -84,7 +96,29 @@ class DirectKinematicsBatch:
 
 
 def direct_kinematics(robot, rho):
-    """All real assembly modes of one joint vector (rho1, rho2, rho3), sorted by alpha (mode 1 first)."""
+    """All real assembly modes of one joint vector, sorted by alpha (mode 1 first): the order `rprsym dk`
+    prints and every other command numbers them in (rprsym.kinematics.direct: the roots of the
+    direct-kinematics polynomial, each polished and checked).
+
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+    rho : (rho1, rho2, rho3)
+        The leg lengths, length unit.
+
+    Returns
+    -------
+    list of AssemblyMode
+        Each with its pose (x, y: B1, length unit; alpha: the angle of B1 -> B2, rad in [-pi, pi)) and
+        det_sign (its aspect); empty when the robot cannot reach rho.
+
+    Examples
+    --------
+    >>> from rprsym import Robot, direct_kinematics
+    >>> modes = direct_kinematics(Robot.paper(), (17.0, 16.2, 16.6))
+    >>> len(modes), [m.det_sign for m in modes]
+    (6, [-1, 1, 1, -1, -1, 1])
+    """
     robot = Robot.of(robot)
     rho = check_joint_vectors(rho, robot)
     if rho.shape != (3,):
@@ -93,16 +127,38 @@ def direct_kinematics(robot, rho):
 
 
 def direct_kinematics_batch(robot, rho, threads=None, backend="numpy"):
-    """All real assembly modes of joint vectors rho (N, 3); see the module docstring.
+    """All real assembly modes of many joint vectors at once (rprsym.kinematics.direct explains how).
 
-    Chunks of CHUNK joint vectors run on `threads` threads (rprsym.core.threads.count());
-    NumPy's batched eigenvalue and array kernels release the GIL.  Chunks are
-    independent: the result does not depend on the thread count.
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+    rho : array_like (N, 3)
+        Joint vectors (rho1, rho2, rho3), length unit.
+    threads : int, optional
+        Threads (default rprsym.core.threads.count()): chunks of CHUNK joint vectors run in parallel
+        (NumPy's batched kernels release the GIL); the result does not depend on the thread count.
+    backend : "numpy" or "numba"
+        "numpy" (the default, the reference) or "numba": the same steps as one compiled loop
+        (rprsym.kinematics.compiled, the extra ``rprsym[fast]``), ~8x faster on large batches; the same
+        counts, aspects and poses to rounding, but within rounding of the singularity surface, where a
+        double root may come out as one mode or as two ~sqrt(rounding) L apart.
 
-    backend : "numpy" (the default, the reference) or "numba": the same steps as one compiled
-        loop (rprsym.kinematics.compiled, the extra ``rprsym[fast]``), ~8x faster on large batches;
-        the same counts, aspects and poses to rounding, but within rounding of the singularity
-        surface, where a double root may come out as one mode or as two ~sqrt(rounding) L apart.
+    Returns
+    -------
+    DirectKinematicsBatch
+        ``rho`` (N, 3); ``poses`` (N, 6, 3), each row's modes (x, y, alpha) sorted by alpha, the rows past
+        ``count[i]`` NaN (det_a, aspect and leg_lengths accept that padding); ``det_sign`` (N, 6), each
+        mode's aspect, 0 past the count; ``count`` (N,), the number of modes (0 to 6);
+        ``modes(i)``, row i as a list of AssemblyMode.
+
+    Examples
+    --------
+    >>> from rprsym import Manipulator, direct_kinematics_batch
+    >>> b = direct_kinematics_batch(Manipulator.paper(), [[17.0, 16.2, 16.6], [20.0, 25.0, 20.0], [1.0, 1.0, 60.0]])
+    >>> b.count.tolist(), b.poses.shape
+    ([6, 2, 0], (3, 6, 3))
+    >>> b.det_sign[1].tolist()
+    [1, -1, 0, 0, 0, 0]
     """
     robot = Robot.of(robot)
     rho = check_joint_vectors(rho, robot).reshape(-1, 3)

@@ -77,7 +77,10 @@ def freeze(value):
 
 
 class Robot:
-    """A planar 3-RPR manipulator bound to the generated kernels (see the module docstring).
+    """A planar 3-RPR manipulator bound to the generated kernels, with the caches of what is costly and
+    asked for again (rprsym.model.robot: traced slices, the surface index, sampled surfaces; bounded,
+    read-only, emptied by `clear`).  Every function taking a robot also takes a Manipulator; pass one
+    Robot to a series of calls to reuse its caches.
 
     Parameters
     ----------
@@ -91,7 +94,16 @@ class Robot:
         Every kernel of rprsym.kernels with this geometry bound:
         ``robot.kernels.NAME(*args) == rprsym.kernels.NAME(*args, **manipulator.kernel_geometry)``.
     length_scale : float
-        L, the largest base or platform dimension (length unit).
+        L, the largest base or platform dimension (length unit): every default length is a fraction of it.
+
+    Examples
+    --------
+    >>> from rprsym import Manipulator, Robot
+    >>> robot = Robot(Manipulator.paper())        # or Robot.paper()
+    >>> robot.length_scale
+    20.84
+    >>> robot == Robot(Manipulator.paper())       # robots are equal when their geometries are
+    True
     """
 
     def __init__(self, manipulator):
