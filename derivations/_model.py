@@ -1,6 +1,6 @@
 """The symbolic 3-RPR manipulator shared by the derivation scripts.
 
-Conventions (DEVELOPERS.md): frame at A1, x-axis through A2, so A1 = (0, 0),
+Conventions (docs/concepts.md): frame at A1, x-axis through A2, so A1 = (0, 0),
 A2 = (a2x, 0), A3 = (a3x, a3y).  The pose (x, y, alpha) is B1 and the angle of
 B1->B2.  The platform point B3 is given in the platform frame (origin B1, x-axis
 along B1->B2) as (b3x, b3y) = d3 (cos beta, sin beta); working with (b3x, b3y)

@@ -9,7 +9,7 @@ import textwrap
 ROBOT = "docs/examples/robot_mm.toml"
 
 COMMANDS = {
-    "derive": ("Run the SymPy derivations (derivations/*.py) in isolation and print their exact checks; --write "
+    "derive": ("Run the SymPy derivation scripts (derivations/) in isolation and print their exact checks; --write "
                "regenerates the kernels in rprsym/_generated.", "rprsym derive"),
     "ik": ("The inverse kinematics of one pose: the three leg lengths, det A of Eq. (2) and its sign (the aspect). "
            "The pose is B1's position (x, y) and the angle alpha of B1 -> B2, in rprsym's frame (A1 at the origin, "

@@ -52,16 +52,29 @@ SURFACE_RTOL = 1e-9  # a start within this fraction of L of the surface is on it
 
 @dataclasses.dataclass(frozen=True)
 class Ascent:
-    """Where the ascent ended.
+    """Where the max-min ascent of the distance ended (a local method: no claim of optimality).
 
-    start : the initial center; center : the final center; weights : the box shape ((1, 1, 1) for
-    a cube); distance : the exact Distance there, weighted by the shape (certified when asked);
-    objective : t, the distance or, with `inside`, the largest half-width inside the range too;
-    contacts : the active Contacts at the end, their kinds and multipliers; gain : the last
-    predicted gain (length unit: how far from a KKT point); stop : why it stopped, "kkt" (a KKT
-    point), "trust_region" (the trust radius fell below STEP_RTOL x L), "degenerate" (no contact has
-    KKT multipliers) or "iterations" (the limit); it is a local method, so none of them is a claim of optimality; iterations, evaluations : counts (evaluations: exact distances); path :
-    ((center, weights, t), ...) of the accepted steps, the start first.
+    Attributes
+    ----------
+    start, center : tuple
+        The initial and the final center, length unit.
+    weights : tuple
+        The box's shape ((1, 1, 1) for a cube).
+    distance : Distance
+        The exact distance at the center, weighted by the shape (certified when asked).
+    objective : float
+        t: the distance or, with `inside`, the largest half-width inside the joint range too, length unit.
+    contacts : tuple of Contact
+        The active contacts at the end.
+    gain : float
+        The last predicted gain, length unit: how far from a KKT point.
+    stop : str
+        Why it stopped: "kkt" (a KKT point), "trust_region" (the trust radius fell below STEP_RTOL L),
+        "degenerate" (no contact has KKT multipliers) or "iterations" (the limit).
+    iterations, evaluations : int
+        Iterations, and exact distances computed.
+    path : tuple
+        ((center, weights, t), ...) of the accepted steps, the start first.
     """
 
     start: tuple
@@ -151,7 +164,7 @@ def _step(problem, models, x, trust):
 
 
 def ascend(robot, start, *, shape=False, bounds=None, inside=False, max_iterations=MAX_ITERATIONS, spacing=None, certify=True):
-    """The local max-min ascent from `start` (see the module docstring).
+    """The local max-min ascent from `start` (see the module rprsym.cubes.ascent).
 
     Parameters
     ----------
@@ -174,6 +187,13 @@ def ascend(robot, start, *, shape=False, bounds=None, inside=False, max_iteratio
     Returns
     -------
     Ascent
+
+    Examples
+    --------
+    >>> import rprsym
+    >>> a = rprsym.ascend(rprsym.Robot.paper(), (20, 20, 20))
+    >>> a.stop, round(a.objective, 3), [round(v, 3) for v in a.center]
+    ('kkt', 2.405, [17.971, 21.64, 24.198])
     """
     robot = Robot.of(robot)
     c0 = check_center(start, robot)

@@ -49,14 +49,25 @@ OPTIMIZERS = ("hooke-jeeves", "ascent", "global")
 class Optimality:
     """What is known of a box's optimality.
 
-    status : "certified" (the largest over the range, to `gap`), "undecided" (the search's budget
-    ran out; both bounds are proved) or "local" (a local optimizer: no claim); upper_bound, gap :
-    the proved upper bound of the largest cube's distance d over the range and upper_bound - d
-    (None where local); center_boxes : the certified search's boxes of centers; stop : the local
-    optimizer's stop ("kkt", "trust_region", "iterations", or "lattice" for Hooke-Jeeves); path :
-    the ascent's accepted steps ((center, weights, t), ...), empty for the other optimizers;
-    bounds : the joint range of the center ((lo, hi),) * 3 (None for Hooke-Jeeves without one);
-    proof : the rprsym-proof/1 object of a certified largest cube (optimize_cube(proof=True)), else None.
+    Attributes
+    ----------
+    status : str
+        "certified" (the largest over the range, to `gap`), "undecided" (the search's budget ran out;
+        both bounds are proved) or "local" (a local optimizer: no claim).
+    upper_bound : float or None
+        The proved upper bound of the largest cube's distance d over the range, length unit.
+    gap : float or None
+        upper_bound - d, length unit.
+    center_boxes : int or None
+        The certified search's boxes of centers.
+    stop : str or None
+        The local optimizer's stop: "kkt", "trust_region", "iterations", or "lattice" (Hooke-Jeeves).
+    path : tuple
+        The ascent's accepted steps ((center, weights, t), ...); empty for the other optimizers.
+    bounds : tuple or None
+        The center's joint range ((lo, hi),) * 3 (None for Hooke-Jeeves without one).
+    proof : dict or None
+        The rprsym-proof/1 object of a certified largest cube (optimize_cube(proof=True)).
     """
 
     status: str
@@ -71,17 +82,36 @@ class Optimality:
 
 @dataclasses.dataclass(frozen=True)
 class SafeBox:
-    """A singularity-free box: center, exact distance (shape-weighted), half-widths, joint limits.
+    """A singularity-free box of joint limits: the center, its distance, the margin and Eq. (9).
 
-    status : the one status of the result, what the user may take as proved: "certified" when the
-    joint limits are proved free (the certificate) and, for the "global" optimizer, the cube is
-    proved the largest to the gap; "refuted" when the certificate found a singular point in the
-    box; "undecided" otherwise (a certificate or a search whose budget ran out).  start : the
-    optimizer's initial center; distance : the exact, certified Distance at `center` (before the
-    margin); half_widths : (d - s) w; joint_limits : Eq. (9); certificate :
-    rprsym.distance.certificates.Certificate of the box; optimizer : one of OPTIMIZERS; shape :
-    "cube" or "box"; optimality : Optimality; contacts : the active contacts
-    (rprsym.distance.contacts.Contact) at the center.
+    Attributes
+    ----------
+    status : str
+        What the user may take as proved: "certified" when the joint limits are proved free (the
+        certificate) and, for the "global" optimizer, the cube is proved the largest to the gap;
+        "refuted" when the certificate found a singular point in the box; "undecided" otherwise.
+    start : tuple
+        The optimizer's initial center, length unit.
+    center : tuple
+        The box's center Q0, length unit.
+    distance : Distance
+        The exact, certified distance at the center (before the margin).
+    half_widths : tuple
+        (d - s) w, length unit.
+    margin : float
+        The security value s of Eq. (9), length unit.
+    joint_limits : tuple
+        Eq. (9): ((rho1 min, rho1 max), (rho2 ...), (rho3 ...)), length unit.
+    certificate : Certificate
+        The box's certificate.
+    optimizer : str
+        One of OPTIMIZERS ("ascent", "hooke-jeeves", "global").
+    shape : str
+        "cube" or "box".
+    optimality : Optimality
+        What is known of its optimality.
+    contacts : tuple of Contact
+        The active contacts at the center.
     """
 
     status: str
@@ -169,7 +199,7 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
     robot : Robot or Manipulator
     start : 3 leg lengths, the initial center Q0 ("global": optional, default a reachable
         center of the range)
-    optimizer : "hooke-jeeves", "ascent" or "global" (see the module docstring)
+    optimizer : "hooke-jeeves", "ascent" or "global" (see the module rprsym.cubes.boxes)
     method : "exact" or "sampled"
         The distance Hooke-Jeeves climbs.
     margin : float, optional
@@ -201,6 +231,17 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
     -------
     SafeBox: the exact distance of the optimized center before the margin, half-width d - s,
     the joint limits of Eq. (9), the cube's certificate and what is known of its optimality.
+
+    Examples
+    --------
+    Joint limits by Eq. (9) from the ascent's cube at (20, 20, 20), with the default margin s = L/200:
+
+    >>> import rprsym
+    >>> b = rprsym.optimize_cube(rprsym.Robot.paper(), (20, 20, 20))
+    >>> b.status, b.optimality.status
+    ('certified', 'local')
+    >>> [(round(lo, 3), round(hi, 3)) for lo, hi in b.joint_limits]
+    [(15.671, 20.272), (19.339, 23.941), (21.897, 26.499)]
     """
     robot = Robot.of(robot)
     margin = check_margin(robot, margin)
@@ -240,7 +281,17 @@ def optimize_box(robot, start, *, margin=None, bounds=None, proof=False):
     """Maximal-volume axis-aligned box (unequal half-widths t w, prod w = 1): the ascent over its
     center and shape from `start` (rprsym.cubes.ascent with shape=True: a local optimum, said so in
     its Optimality); then margin and certificate.  Its volume is 8 (t - s)^3.  `proof`: keep the distance's and the
-    certificate's proofs."""
+    certificate's proofs.
+
+    Examples
+    --------
+    The box (unequal half-widths) of joint limits from (20, 20, 20), with the default margin s = L/200:
+
+    >>> import rprsym
+    >>> b = rprsym.optimize_box(rprsym.Robot.paper(), (20, 20, 20))
+    >>> b.status, b.shape, [round(h, 3) for h in b.half_widths]
+    ('certified', 'box', [3.855, 1.853, 1.931])
+    """
     robot = Robot.of(robot)
     c0 = check_center(start, robot)
     margin = check_margin(robot, margin)

@@ -139,7 +139,7 @@ def search_range(robot, example, settings):
 
 
 def run_step(robot, example, step, settings, proof=False):
-    """One step of an example (see the module docstring): a StepResult; with `proof`, every proved
+    """One step of an example (see the module rprsym.cubes.examples): a StepResult; with `proof`, every proved
     distance, certificate and largest cube carries its proof (rprsym-proof/1)."""
     robot = Robot.of(robot)
     q0 = example.q0

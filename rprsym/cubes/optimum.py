@@ -61,19 +61,36 @@ REDISCOVER = 2  # halvings of a kept box after which its contacts are searched f
 
 @dataclasses.dataclass(frozen=True)
 class Optimum:
-    """The result of the certified search for the largest cube.
+    """The result of the certified search for the largest singularity-free cube over a joint range.
 
-    center : the best center found; distance : the exact, certified Distance there; lower_bound :
-    the proved lower bound of the largest cube's half-width over the range (the distance's proved
-    lower bound, its certified cube, or with `inside` the smaller distance to the range's faces,
-    rounded down); upper_bound : the proved upper bound (every operation rounded up); gap :
-    upper_bound - lower_bound, rounded up; status : "certified" (gap <= tolerance)
-    or "undecided" (the budget ran out, or the lower bound could not be certified); center_boxes :
-    boxes of centers examined; exact_distances : exact distances computed; ascents : local ascents
-    run; contacts : the
-    active contacts at the center; bounds : the joint range ((lo, hi),) * 3; inside : whether the
-    cube had to lie inside it; tolerance : the gap asked for; proof : the rprsym-proof/1 object of a
-    certified result (largest_cube(proof=True)), else None.
+    Attributes
+    ----------
+    center : tuple
+        The best center found, length unit.
+    distance : Distance
+        The exact, certified distance there.
+    lower_bound : float
+        Proved lower bound of the largest cube's half-width over the range (the certified cube at the
+        center or, with `inside`, the smaller distance to the range's faces), rounded down, length unit.
+    upper_bound : float
+        Proved upper bound (every operation rounded up), length unit.
+    gap : float
+        upper_bound - lower_bound, rounded up, length unit.
+    status : str
+        "certified" (gap <= tolerance) or "undecided" (the budget ran out, or the lower bound could not
+        be certified).
+    center_boxes, exact_distances, ascents : int
+        Boxes of centers examined, exact distances computed, local ascents run.
+    contacts : tuple of Contact
+        The active contacts at the center.
+    bounds : tuple
+        The joint range ((lo, hi),) * 3, length unit.
+    inside : bool
+        Whether the cube had to lie inside the range.
+    tolerance : float
+        The gap asked for, length unit.
+    proof : dict or None
+        The rprsym-proof/1 object of a certified result (largest_cube(proof=True)).
     """
 
     center: tuple
@@ -223,7 +240,7 @@ def _meets(centers, r, b):
 
 def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None, max_center_boxes=BUDGET, spacing=None, progress=False,
                  proof=False):
-    """The certified largest singularity-free cube over a joint range (see the module docstring).
+    """The certified largest singularity-free cube over a joint range (see the module rprsym.cubes.optimum).
 
     Parameters
     ----------
@@ -251,6 +268,15 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
     Returns
     -------
     Optimum
+
+    Examples
+    --------
+    The largest free cube centered in [15, 25]^3, proved to 0.05:
+
+    >>> import rprsym
+    >>> o = rprsym.largest_cube(rprsym.Robot.paper(), bounds=[(15, 25)] * 3, tolerance=0.05)
+    >>> o.status, round(o.lower_bound, 3), o.gap <= 0.05
+    ('certified', 2.405, True)
     """
     from tqdm import tqdm
 

@@ -34,16 +34,33 @@ OPTIMIZERS = ("ascent", "global")
 
 @dataclasses.dataclass(frozen=True)
 class RobustCube:
-    """The cube c +- (h - s), free for every built robot.
+    """The cube c +- (h - s) of joint limits, free for every built robot within a tolerance.
 
-    status : "certified" (the cube is proved free for every built robot and, "global", the optimum is
-    proved within the gap) or "undecided" (h not proved above s, or the gap not closed); optimizer;
-    start, center; distance : the RobustDistance at the center (h = distance.lower, and the nominal d);
-    margin : s; half_width : h - s (None when h <= s); joint_limits : Eq. (9) (None likewise);
-    lower_bound, upper_bound, gap : "global": the proved bounds of the largest cube free for every
-    built robot over the range (h, rounded down with `inside` to the range's faces; the smallest proved
-    upper bound; their difference rounded up), else None; optima : "global": {robot name: (its proved
-    upper bound, its best center)} for the drawing and the witness robot; reason : why undecided.
+    Attributes
+    ----------
+    status : str
+        "certified" (free for every built robot and, "global", the optimum proved within the gap) or
+        "undecided" (h not proved above s, or the gap not closed).
+    optimizer : str
+        "ascent" or "global".
+    start, center : tuple
+        The initial and the final center, length unit.
+    distance : RobustDistance
+        At the center: h = distance.lower, and the drawing's d.
+    margin : float
+        s, length unit.
+    half_width : float or None
+        h - s (None when h <= s), length unit.
+    joint_limits : tuple or None
+        Eq. (9), length unit.
+    lower_bound, upper_bound, gap : float or None
+        "global": the proved bounds of the largest cube free for every built robot over the range, and
+        their difference rounded up, length unit; else None.
+    optima : dict or None
+        "global": {robot name: (its proved upper bound, its best center)} for the drawing and the
+        witness robot.
+    reason : str or None
+        Why undecided.
     """
 
     status: str
@@ -63,7 +80,7 @@ class RobustCube:
 
 def robust_cube(robot, start, tolerance, optimizer="ascent", *, margin=None, bounds=None, inside=False, gap=None,
                 max_center_boxes=optimum.BUDGET, progress=False):
-    """The cube free for every built robot (see the module docstring).
+    """The cube free for every built robot (see the module rprsym.cubes.robust).
 
     Parameters
     ----------
@@ -80,6 +97,14 @@ def robust_cube(robot, start, tolerance, optimizer="ascent", *, margin=None, bou
     Returns
     -------
     RobustCube
+
+    Examples
+    --------
+    >>> import rprsym
+    >>> from rprsym.cubes.robust import robust_cube
+    >>> cube = robust_cube(rprsym.Robot.paper(), (20, 20, 20), 0.01)
+    >>> cube.status, round(cube.half_width, 3)
+    ('certified', 2.276)
     """
     robot = Robot.of(robot)
     t = check_tolerance(robot, tolerance)

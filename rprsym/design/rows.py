@@ -34,15 +34,28 @@ ROW_STATUSES = ("certified", "undecided", "refuted", "invalid", "error")
 
 @dataclasses.dataclass(frozen=True)
 class Settings:
-    """Per-geometry computation settings (all of them enter the result).
+    """Per-geometry settings of a design sweep (all of them enter the result).
 
-    margin, tolerance, spacing : fractions of each geometry's length scale L (for the paper's
-    robot, L = 20.84: margin 0.104, tolerance 0.021, index spacing 0.65); max_center_boxes : the
-    certified search's boxes of centers per geometry; joint_range : (lo, hi), every leg's stroke as
-    fractions of L (rprsym.model.robot.JOINT_RANGE by default); geometry_tolerance : a Tolerance in the
-    length unit of the geometries (one manufacturing process for every design, so not a fraction of L),
-    or None: with it each row has the proved lower bound of d_delta at its center (robust_distance,
-    rprsym.distance.robust) and the half-width left after the margin (robust_half_width).
+    Attributes
+    ----------
+    margin, tolerance, spacing : float
+        Fractions of each geometry's length scale L (for the paper's robot, L = 20.84: margin 0.104,
+        tolerance 0.021, index spacing 0.65): the security value s, the gap each certified search
+        proves, the surface index's spacing.
+    max_center_boxes : int
+        The certified search's budget of boxes of centers, per geometry.
+    joint_range : tuple
+        (lo, hi): every leg's stroke, as fractions of L (rprsym.model.robot.JOINT_RANGE by default).
+    geometry_tolerance : Tolerance or None
+        A manufacturing tolerance in the geometries' length unit (one process for every design, so not a
+        fraction of L): with it each row has the proved lower bound of d_delta at its center and the
+        half-width left after the margin (robust_half_width).
+
+    Examples
+    --------
+    >>> from rprsym.design.rows import Settings
+    >>> Settings(tolerance=0.01).margin
+    0.005
     """
 
     margin: float = 0.005  # security value s of Eq. (9)

@@ -64,15 +64,23 @@ BUDGET_LIMIT = 10**8  # sub-boxes: about a day of work
 
 @dataclasses.dataclass(frozen=True)
 class Certificate:
-    """Result of `box`.
+    """The result of `rprsym.certify_box`: is the joint-space box free of singularities?
 
-    status : "certified" (no singular pose in the box, proved), "refuted" (a verified
-        singular pose in it: the witness) or "undecided" (the budget ran out)
-    subboxes : number of sub-boxes examined
-    witness : joint vector (rho1, rho2, rho3) of a verified singular pose in the box, or None
-    witness_pose : its pose (x, y, alpha), or None
-    modes : the constant number of real assembly modes over a certified box, else None
-    proof : the rprsym-proof/1 object of a certified or refuted box (certify_box(proof=True)), else None
+    Attributes
+    ----------
+    status : str
+        "certified" (no singular configuration in the box, proved), "refuted" (a verified singular
+        configuration in it: the witness) or "undecided" (the budget ran out).
+    subboxes : int
+        Sub-boxes examined.
+    witness, witness_pose : tuple or None
+        A verified singular configuration in the box: its joint vector and its pose (x, y, alpha).
+    modes : int or None
+        The number of real assembly modes, constant over a certified box.
+    center, half_widths : tuple
+        The box, length unit.
+    proof : dict or None
+        The rprsym-proof/1 object of a certified or refuted box (certify_box(proof=True)).
     """
 
     status: str
@@ -102,8 +110,7 @@ def check_box(robot, center, half_widths):
 
 
 def rounded(c, h, outwards):
-    """Float bounds (lo, hi) of the exact box c +/- h, each rounded once and then moved one ulp
-    outwards (holding the box: for pruning) or inwards (inside it: for a witness)."""
+    """Float bounds of the box c +/- h, rounded then moved one ulp outwards (to prune) or inwards (a witness)."""
     sign = 1 if outwards else -1
     return np.nextafter(c - h, -sign * np.inf), np.nextafter(c + h, sign * np.inf)
 
@@ -118,8 +125,7 @@ def _points(values):
 
 
 def _length_terms(ball_kernels, tolerance):
-    """[(column l of dg/dl over every built robot (6 balls), the ball l - drawing_l = [-t_l, t_l])] for
-    each length l with a tolerance t_l > 0."""
+    """[(dg/dl's column l over every built robot (6 balls), the ball [-t_l, t_l])] for each length with t_l > 0."""
     jacobian = np.asarray(ball_kernels.geometry_jacobian(), dtype=object).reshape(6, 6)
     widths = tolerance.widths
     return [(jacobian[:, l], arb(0, widths[f])) for l, f in enumerate(LENGTH_FIELDS) if widths[f] > 0]
@@ -274,6 +280,18 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     Returns
     -------
     Certificate
+
+    Examples
+    --------
+    The cube (20, 20, 20) +- 1 of the paper's robot is free, with 4 assembly modes; +- 4 is refuted:
+
+    >>> import rprsym
+    >>> c = rprsym.certify_box(rprsym.Robot.paper(), (20, 20, 20), (1, 1, 1))
+    >>> c.status, c.modes
+    ('certified', 4)
+    >>> c = rprsym.certify_box(rprsym.Robot.paper(), (20, 20, 20), (4, 4, 4))
+    >>> c.status, [round(r, 3) for r in c.witness]
+    ('refuted', [18.755, 20.737, 17.271])
     """
     robot = Robot.of(robot)
     c, h = check_box(robot, center, half_widths)

@@ -25,19 +25,40 @@ def contact_kind(active):
 
 @dataclasses.dataclass(frozen=True)
 class Distance:
-    """Weighted Chebyshev distance from `center` to the singularity surface.
+    """The weighted Chebyshev distance d from a joint vector to the singularity surface.
 
-    center : the joint vector Q0; distance : d (length unit); witness : joint vector
-    (rho1, rho2, rho3) of the closest singular point found; config : its (rho1, theta1,
-    alpha); pose : (x, y, alpha); contact : "vertex", "edge" or "face"; method : "sampled"
-    or "exact"; weights : the box shape w; status : of the proof that the box (d -
-    CERTIFY_GAP L) w is singularity-free: "certified", "refuted" (a closer singular point
-    exists: d is only an upper bound), "undecided" (the certifier's budget ran out) or
-    "uncertified" (no proof tried: a sampled distance, certify=False, or a box reaching rho <= 0);
-    lower, upper : proved bounds of the true distance (None where not proved): lower the
-    certified box's half-width, upper the distance to the witness once it is verified singular
-    (rprsym.distance.index.witness_upper), both rounded outwards.  "certified" means both hold
-    and upper - lower <= CERTIFY_GAP x L plus rounding.
+    d is the half-width of the largest box ``center +- d * weights`` free of singular joint vectors (with
+    the weights (1, 1, 1), the largest cube; the paper's distance, Section 4).
+
+    Attributes
+    ----------
+    center : tuple
+        The joint vector Q0 (rho1, rho2, rho3), length unit.
+    distance : float
+        d, length unit.
+    witness : tuple
+        The joint vector of the nearest singular point found, length unit.
+    config : tuple
+        Its configuration (rho1, theta1, alpha), length unit and rad.
+    pose : tuple
+        Its pose (x, y, alpha), length unit and rad.
+    contact : str
+        "vertex", "edge" or "face": how many of the box's bounds the witness touches (3, 2 or 1).
+    method : str
+        "sampled" or "exact".
+    weights : tuple
+        The box's shape w (dimensionless).
+    status : str
+        The proof that the box of half-width (d - CERTIFY_GAP L) w is free: "certified", "refuted" (a
+        nearer singular point exists, d is only an upper bound), "undecided" (the certifier's budget ran
+        out) or "uncertified" (no proof tried: a sampled distance, certify=False, or a box reaching
+        rho <= 0).
+    lower, upper : float or None
+        Proved bounds of the true distance, rounded outwards (None where not proved): lower the certified
+        box's half-width, upper the distance to the witness once it is verified singular. "certified"
+        means both hold and upper - lower <= CERTIFY_GAP L plus rounding.
+    proof : dict or None
+        The rprsym-proof/1 object (exact_distance(proof=True)), else None.
     """
 
     center: tuple

@@ -29,14 +29,35 @@ SEEDS = 8
 class Contact:
     """A local contact: the singular point nearest to a center near a seed, and how its distance moves.
 
-    kind : "face", "edge" or "vertex" (1, 2 or 3 active bounds); distance : t, the weighted Chebyshev distance max_i |q_i - c_i| / w_i (length unit); witness :
-    q; config : its (rho1, theta1, alpha); active : the axes i with |q_i - c_i| = t w_i (1 a face,
-    2 an edge, 3 a vertex contact); signs : sign(q_i - c_i) on them; multipliers : the KKT
-    multipliers lambda_i of the active bounds (sum lambda_i w_i = 1); gradient : dt/dc (3,),
-    = -lambda_i s_i on the active axes; weight_gradient : dt/dw (3,), = -lambda_i t;
-    surface_multiplier : mu of the stationarity sum_i lambda_i s_i grad q_i = mu grad S (S's own
-    units; rprsym.distance.aggregates uses it).  Where the contact is degenerate (the multipliers do
-    not solve the KKT conditions), the gradients and surface_multiplier are None.
+    Attributes
+    ----------
+    kind : str
+        "face", "edge" or "vertex" (1, 2 or 3 active bounds).
+    distance : float
+        t, the weighted Chebyshev distance ``max_i |q_i - c_i| / w_i``, length unit.
+    witness : ndarray (3,)
+        The singular joint vector q, length unit.
+    config : ndarray (3,)
+        Its (rho1, theta1, alpha).
+    active : tuple of int
+        The axes i with ``|q_i - c_i| = t w_i``.
+    signs : tuple of int
+        sign(q_i - c_i) on them.
+    multipliers : tuple of float
+        The KKT multipliers lambda_i of the active bounds (sum lambda_i w_i = 1).
+    gradient : ndarray (3,) or None
+        dt/dc (dimensionless), = -lambda_i s_i on the active axes.
+    weight_gradient : ndarray (3,) or None
+        dt/dw (length unit), = -lambda_i t.
+    geometry_gradient : ndarray (6,) or None
+        dt/d(a2x, a3x, a3y, d1, d2, d3) (dimensionless).
+    surface_multiplier : float or None
+        mu of the stationarity ``sum_i lambda_i s_i grad q_i = mu grad S`` (in S's own units).
+
+    Notes
+    -----
+    Where the contact is degenerate (the multipliers do not solve the KKT conditions), the gradients and
+    surface_multiplier are None.
     """
 
     kind: str

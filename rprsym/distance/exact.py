@@ -29,7 +29,7 @@ MAX_ROUNDS = 100  # refinement rounds from witnesses (each one certificate)
 
 
 def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, max_rounds=6, proof=False):
-    """The exact weighted Chebyshev distance (see the module docstring), with its certificate.
+    """The exact weighted Chebyshev distance (see the module rprsym.distance.exact), with its certificate.
 
     Parameters
     ----------
@@ -52,6 +52,18 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
     Returns
     -------
     Distance (method "exact")
+
+    Examples
+    --------
+    The distance of the paper's Q0 = (20, 20, 20): a vertex contact (the nearest singular point touches
+    a corner of the cube), proved within CERTIFY_GAP L:
+
+    >>> import rprsym
+    >>> d = rprsym.exact_distance(rprsym.Robot.paper(), (20, 20, 20))
+    >>> round(d.distance, 4), d.contact, d.status
+    (1.1126, 'vertex', 'certified')
+    >>> d.lower <= d.distance <= d.upper
+    True
     """
     robot = Robot.of(robot)
     c, w = check_center(center, robot), check_weights(weights)

@@ -54,11 +54,25 @@ BISECT = 3  # halvings of the interval between the largest certified and the sma
 
 @dataclasses.dataclass(frozen=True)
 class RobustCertificate:
-    """status : "certified" (free for every built robot), "refuted" or "undecided"; tolerance_boxes :
-    boxes of the tolerance the proof used; subboxes : joint-space sub-boxes examined in all;
-    witness_robot : a built robot (Manipulator) with a verified singular point in the box, witness : its
-    joint vector, witness_pose : its pose (None unless refuted); reason : why undecided; proof : the
-    rprsym-proof/1 object (certify_robust(proof=True)), else None."""
+    """Is a joint-space box free of singularities for every built robot within a tolerance?
+
+    Attributes
+    ----------
+    status : str
+        "certified" (free for every built robot), "refuted" or "undecided".
+    tolerance_boxes : int
+        Boxes of the tolerance the proof used.
+    subboxes : int
+        Joint-space sub-boxes examined in all.
+    witness_robot : Manipulator or None
+        A built robot with a verified singular point in the box (refuted only).
+    witness, witness_pose : tuple or None
+        That point's joint vector and pose (refuted only).
+    reason : str or None
+        Why undecided.
+    proof : dict or None
+        The rprsym-proof/1 object (certify_robust(proof=True)).
+    """
 
     status: str
     tolerance_boxes: int
@@ -72,14 +86,33 @@ class RobustCertificate:
 
 @dataclasses.dataclass(frozen=True)
 class RobustDistance:
-    """d_delta(c) bounded: lower (the robustly certified cube's half-width, weights 1) <= d_delta <= upper
-    (the distance to a verified singular point of a built robot: the drawing's certified distance or the
-    witness robot's followed contact, whichever is smaller); nominal : the drawing's Distance; witness_robot : the
-    Manipulator of the upper bound; sensitivity : dd/d(a2x, a3x, a3y, d1, d2, d3) of the contact that
-    governs the prediction (its geometry_gradient); first_order : the predicted d - d_delta (see
-    `first_order`; None when no contact has a gradient);
-    status : "certified" (both bounds proved) or "undecided"; certificate : the lower bound's
-    RobustCertificate; lower_proof, upper_proof : with robust_distance(proof=True), the bounds' proofs."""
+    """The distance d_delta of a joint vector to the singularities of every built robot, bounded.
+
+    Attributes
+    ----------
+    center : tuple
+        The joint vector, length unit.
+    lower : float or None
+        Proved lower bound of d_delta (the robustly certified cube's half-width, weights 1), length unit.
+    upper : float or None
+        Proved upper bound: the distance to a verified singular point of a built robot (the drawing's
+        certified distance or the witness robot's followed contact, whichever is smaller), length unit.
+    nominal : Distance
+        The drawing's distance d.
+    witness_robot : Manipulator or None
+        The built robot of the upper bound.
+    sensitivity : ndarray (6,) or None
+        dd/d(a2x, a3x, a3y, d1, d2, d3) of the contact that governs the prediction (dimensionless).
+    first_order : float or None
+        The predicted margin d - d_delta (rprsym.distance.robust.first_order), length unit; None when no
+        contact has a gradient.
+    status : str
+        "certified" (both bounds proved) or "undecided".
+    certificate : RobustCertificate
+        The lower bound's certificate.
+    lower_proof, upper_proof : dict or None
+        With robust_distance(proof=True), the bounds' proofs.
+    """
 
     center: tuple
     lower: float
@@ -133,7 +166,15 @@ def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS,
     that only needs "certified" or not: the bounds of robust_distance, covered_tolerance).  With `proof`, a certified result
     carries the rprsym-proof/1 object of kind "robust free box" (RobustCertificate.proof): the tree of
     halved tolerance boxes in depth-first order, each leaf with its cover; a refuted one the witness
-    robot's "singular point in box" proof."""
+    robot's "singular point in box" proof.
+
+    Examples
+    --------
+    >>> import rprsym
+    >>> from rprsym.distance.robust import certify_robust
+    >>> certify_robust(rprsym.Robot.paper(), (20, 20, 20), (1, 1, 1), 0.01).status
+    'certified'
+    """
     robot = Robot.of(robot)
     c, h = check_box(robot, center, half_widths)
     t = check_tolerance(robot, tolerance)
@@ -206,10 +247,22 @@ def first_order(robot, center, tolerance, contacts=None):
 
 
 def robust_distance(robot, center, tolerance, max_splits=SEARCH_SPLITS, max_subboxes=SEARCH_BUDGET, proof=False, nominal=None):
-    """The distance d_delta(center) for every built robot, bounded (see the module docstring).  With
+    """The distance d_delta(center) for every built robot, bounded (see the module rprsym.distance.robust).  With
     `proof`, RobustDistance.lower_proof is the "robust free box" proof of the cube center +- lower and
     upper_proof the "distance" proof of the witness robot's distance (its geometry is that robot).
-    `nominal`: the drawing's exact Distance at the center if known (with its proof when `proof`)."""
+    `nominal`: the drawing's exact Distance at the center if known (with its proof when `proof`).
+
+    Examples
+    --------
+    Every length within +- 0.01 of the drawing's: the distance drops from d = 1.113 to d_delta in
+    [1.097, 1.098]:
+
+    >>> import rprsym
+    >>> from rprsym.distance.robust import robust_distance
+    >>> r = robust_distance(rprsym.Robot.paper(), (20, 20, 20), 0.01)
+    >>> r.status, round(r.lower, 3), round(r.upper, 3), round(r.nominal.distance, 3)
+    ('certified', 1.097, 1.098, 1.113)
+    """
     robot = Robot.of(robot)
     t = check_tolerance(robot, tolerance)
     c = check_center(center, robot)

@@ -75,6 +75,15 @@ def sampled_distance(robot, center, *, weights=None, resolution=None):
     Returns
     -------
     Distance (method "sampled", status "not tried")
+
+    Examples
+    --------
+    >>> import rprsym
+    >>> d = rprsym.sampled_distance(rprsym.Robot.paper(), (20, 20, 20))
+    >>> round(d.distance, 2), d.status
+    (1.24, 'uncertified')
+
+    The sampled distance is an upper bound of the exact one (1.1126 here, `exact_distance`).
     """
     robot = Robot.of(robot)
     c, w = check_center(center, robot), check_weights(weights)

@@ -77,6 +77,7 @@ class DirectKinematicsBatch:
     Attributes
     ----------
     rho : ndarray (N, 3)
+        The joint vectors (rho1, rho2, rho3), length unit.
     poses : ndarray (N, 6, 3)
         Solutions (x, y, alpha) sorted by alpha in [-pi, pi); rows past count[i] are NaN.
     det_sign : ndarray (N, 6) of int

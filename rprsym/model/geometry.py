@@ -1,6 +1,6 @@
 """The manipulator geometry: a validated, immutable description of a planar 3-RPR robot.
 
-Frame (DEVELOPERS.md): origin at A1, x-axis through A2, so A1 = (0, 0),
+Frame (docs/concepts.md): origin at A1, x-axis through A2, so A1 = (0, 0),
 A2 = (a2x, 0) with a2x > 0, A3 = (a3x, a3y).  The platform triangle has sides
 d1 = |B1B2|, d2 = |B2B3|, d3 = |B1B3|; beta is its angle at B1 (law of cosines),
 with B3 to the left of B1->B2, so in the platform frame (origin B1, x-axis along
@@ -71,6 +71,17 @@ class Manipulator:
     InvalidGeometryError
         Naming the offending value: non-finite or non-positive lengths, a2x <= 0,
         a platform that violates the triangle inequality or is flat, A3 on A1 or A2.
+
+    Examples
+    --------
+    A robot in millimetres (docs/examples/robot_mm.toml); beta is the platform's angle at B1, rad:
+
+    >>> from rprsym import Manipulator
+    >>> m = Manipulator(a2x=400, a3x=150, a3y=300, d1=100, d2=120, d3=90, unit="mm")
+    >>> round(m.beta, 6)
+    1.363765
+    >>> Manipulator.paper().d3
+    20.84
     """
 
     a2x: float
@@ -198,7 +209,7 @@ class Manipulator:
 
     @classmethod
     def from_toml(cls, path):
-        """Read a geometry file: a TOML document with one [manipulator] table (DEVELOPERS.md) and an
+        """Read a geometry file: a TOML document with one [manipulator] table (docs/formats.md) and an
         optional [tolerance] table (rprsym.model.tolerance); GeometryFileError as `read_document`."""
         document = read_document(path)
         extra = sorted(set(document) - {"manipulator", "tolerance"})  # [tolerance]: rprsym.model.tolerance

@@ -22,7 +22,21 @@ from .geometry import LENGTH_FIELDS, Manipulator, read_document
 
 @dataclasses.dataclass(frozen=True)
 class Tolerance:
-    """The half-widths (length unit, >= 0) of the box of built robots around a drawing."""
+    """The half-widths of the box of built robots around a drawing.
+
+    A built robot's lengths lie within the drawing's +- these (length unit, >= 0), independently.
+
+    Attributes
+    ----------
+    a2x, a3x, a3y, d1, d2, d3 : float
+        The tolerance of each length of `rprsym.Manipulator`, length unit, >= 0.
+
+    Examples
+    --------
+    >>> from rprsym.model.tolerance import Tolerance
+    >>> Tolerance.uniform(0.05).d1
+    0.05
+    """
 
     a2x: float = 0.0
     a3x: float = 0.0

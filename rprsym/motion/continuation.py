@@ -56,7 +56,7 @@ def samples(waypoints, spacing):
 
 
 def follow(robot, waypoints, start_pose, spacing=None, jump=JUMP):
-    """Follow the mode at `start_pose` (at waypoints[0]) by nearest roots; see the module docstring.
+    """Follow the mode at `start_pose` (at waypoints[0]) by nearest roots; see the module rprsym.motion.continuation.
 
     spacing : the samples' spacing along the path (length unit; default SPACING x L); jump : the
     largest step of the tracked pose that is not a lost branch (a fraction of L, radians for alpha).

@@ -316,7 +316,7 @@ def mode_change(robot, rho, from_mode, to_mode, *, limits=None, levels=LEVELS, r
     limits : [(lo, hi)] * 3, optional
         Joint limits every waypoint keeps (length unit; rho must lie within them); default legs of at
         least MIN_LEG x L (search_limits).
-    levels, radii, max_cusps : the cusp loops searched (see the module docstring)
+    levels, radii, max_cusps : the cusp loops searched (see the module rprsym.motion.mode_change)
     max_steps : int
         The certified tracker's budget per path.
 
@@ -327,8 +327,8 @@ def mode_change(robot, rho, from_mode, to_mode, *, limits=None, levels=LEVELS, r
     Examples
     --------
     >>> from rprsym import Robot, mode_change
-    >>> c = mode_change(Robot.paper(), (17.0, 16.2, 16.6), 2, 3)  # doctest: +SKIP
-    >>> c.status, c.strategy                                     # doctest: +SKIP
+    >>> c = mode_change(Robot.paper(), (17.0, 16.2, 16.6), 2, 3)
+    >>> c.status, c.strategy
     ('found', 'cusp loop')
     """
     robot = Robot.of(robot)

@@ -28,8 +28,21 @@ TRIES = 4  # spots whose same-aspect pairs are tried for a mode change
 
 @dataclasses.dataclass(frozen=True)
 class Spot:
-    """A region of a slice: its representative joint vector (length unit), its number of modes (proved
-    there when `proved`), its area in its slice (length unit^2) and the point's clearance (length unit)."""
+    """A region of a slice, represented by one joint vector.
+
+    Attributes
+    ----------
+    rho : tuple
+        The representative joint vector, length unit.
+    modes : int
+        Its number of assembly modes.
+    proved : bool
+        True when that number is proved there.
+    area : float
+        The region's area in its slice, length unit^2.
+    clearance : float
+        The point's distance to the region's boundary, length unit.
+    """
 
     rho: tuple
     modes: int

@@ -69,8 +69,12 @@ def point_to_point(robot, start_pose, goal_pose, limits=None, grid=GRID, max_ste
     >>> from rprsym import Robot, direct_kinematics, point_to_point
     >>> robot = Robot.paper()
     >>> m = direct_kinematics(robot, (17.0, 16.2, 16.6))
-    >>> point_to_point(robot, m[0].pose, m[2].pose).status  # doctest: +SKIP
+    >>> [mode.det_sign for mode in m]
+    [-1, 1, 1, -1, -1, 1]
+    >>> point_to_point(robot, m[1].pose, m[2].pose).status   # modes 2 and 3: one aspect
     'found'
+    >>> point_to_point(robot, m[0].pose, m[2].pose).status   # modes 1 and 3: proved apart
+    'impossible'
     """
     robot = Robot.of(robot)
     p0, p1 = (check_poses(p, robot) for p in (start_pose, goal_pose))

@@ -57,10 +57,22 @@ MAX_WAYPOINTS = 100_000  # each segment takes at least one certified step (about
 
 @dataclasses.dataclass(frozen=True)
 class Sample:
-    """The tracked configuration at one certified step end.
+    """The tracked configuration at the end of one certified step.
 
-    s : path parameter in [0, 1]; rho : joint vector (3,); pose : (x, y, alpha), alpha in [-pi, pi);
-    det_a : det(A) (length unit^4); aspect : its sign; closeness : sigma_min of N (see the module).
+    Attributes
+    ----------
+    s : float
+        The path parameter, in [0, 1].
+    rho : ndarray (3,)
+        The joint vector, length unit.
+    pose : tuple
+        (x, y, alpha), alpha in [-pi, pi).
+    det_a : float
+        det A, length unit^4.
+    aspect : int
+        Its sign.
+    closeness : float
+        sigma_min of the normalized Jacobian N (rprsym.motion.tracking): 0 at a singularity, dimensionless.
     """
 
     s: float
@@ -73,21 +85,41 @@ class Sample:
 
 @dataclasses.dataclass(frozen=True)
 class Motion:
-    """The result of `track`.
+    """The result of `rprsym.track`: a joint-space path followed through the platform's poses.
 
-    status : "regular" (every step certified to the end), "singular" (stopped at `crossing`) or
-    "undecided" (a step that could not be certified, at `samples[-1]`; `reason` says why).
-    certified : True when the status is proved (regular, or singular with a verified crossing).
-    start_mode, end_mode : 1-based indices in the direct-kinematics order of rprsym dk at the
-    first and last waypoint, each proved (`proved_mode`: the mode's ModeBox lies in the Krawczyk box
-    that holds the tracked configuration there); None where that is not proved (a start given as a
-    mode index is that mode by definition), end_mode None unless regular.  end_pose : the tracked pose at the end
-    (or where it stopped).  min_closeness : the smallest sample closeness.  det_a_bound : a certified
-    lower bound of |det A| over every certified step.  steps, rejected : accepted and refused steps.
-    end_box : (mid, rad), the last certified step's pose box, which holds exactly one solution at
-    the last waypoint (None unless regular).  start_box, trail : the start's Krawczyk box (mid, rad)
-    and every certified step (segment k, t0, t1, mid, rad), kept for the motion's proof
-    (rprsym.motion.evidence.motion_proof); not part of the plain result.
+    Attributes
+    ----------
+    status : str
+        "regular" (every step certified to the end), "singular" (stopped at `crossing`) or "undecided"
+        (a step that could not be certified, at ``samples[-1]``; `reason` says why).
+    certified : bool
+        True when the status is proved (regular, or singular with a verified crossing).
+    start_mode, end_mode : int or None
+        1-based mode numbers in the order of ``rprsym dk`` at the first and last waypoint, each proved
+        (the mode's box lies in the Krawczyk box that holds the tracked configuration there); None where
+        not proved; end_mode is None unless regular.
+    end_pose : tuple
+        The tracked pose at the end (or where it stopped).
+    min_closeness : float
+        The smallest sample closeness.
+    det_a_bound : float
+        A certified lower bound of ``|det A|`` over every certified step, length unit^4.
+    crossing : Crossing or None
+        The singular configuration where a singular motion stopped.
+    samples : tuple of Sample
+        One per certified step.
+    waypoints : ndarray (n, 3)
+        The joint path, length unit.
+    steps, rejected : int
+        Accepted and refused steps.
+    reason : str or None
+        Why undecided.
+    end_box : tuple or None
+        (mid, rad), the last certified step's pose box, which holds exactly one solution at the last
+        waypoint (None unless regular).
+    start_box, trail : tuple
+        The start's Krawczyk box (mid, rad) and every certified step (segment k, t0, t1, mid, rad), kept
+        for the motion's proof (rprsym.motion.evidence.motion_proof).
     """
 
     status: str
@@ -202,7 +234,7 @@ def mode_index(robot, rho, pose, modes=None):
 
 
 def track(robot, waypoints, *, start_mode=None, start_pose=None, max_steps=MAX_STEPS, progress=False):
-    """Follow one assembly mode along a joint path, every step certified (see the module docstring).
+    """Follow one assembly mode along a joint path, every step certified (see the module rprsym.motion.tracking).
 
     Parameters
     ----------
@@ -221,6 +253,16 @@ def track(robot, waypoints, *, start_mode=None, start_pose=None, max_steps=MAX_S
     Returns
     -------
     Motion
+
+    Examples
+    --------
+    >>> import rprsym
+    >>> motion = rprsym.track(rprsym.Robot.paper(), [(20, 20, 20), (22, 20, 21)], start_mode=1)
+    >>> motion.status, motion.start_mode, motion.end_mode
+    ('regular', 1, 2)
+
+    The mode's number changes (modes are numbered by alpha at each joint vector, as `rprsym dk` prints
+    them): the motion is regular, the platform stays in one aspect.
     """
     from tqdm import tqdm
 

@@ -13,7 +13,7 @@ HEADER = ("rho1", "rho2", "rho3")
 
 
 def read_csv(path):
-    """Waypoints (n, 3) from a CSV file (see the module docstring); WaypointFileError naming the line otherwise.
+    """Waypoints (n, 3) from a CSV file (the module rprsym.motion.waypoints); else WaypointFileError naming the line.
 
     The values are only parsed here: rprsym.motion.tracking.check_waypoints checks them (finite, > 0, n >= 2).
     """

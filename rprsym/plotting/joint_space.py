@@ -123,7 +123,10 @@ def cube_slices_figure(slices, box, window=1.6):
 
 
 def sweep_map(rows, x, y, base, value="half_width"):
-    """A design sweep's objective over two swept parameters, the base robot (a Manipulator) marked."""
+    """A design sweep's objective over two swept parameters, the base robot (a Manipulator) marked.
+
+    Lengths are labelled with the base's unit (its ``unit``, when it has one).
+    """
     xs = sorted({float(r[x]) for r in rows})
     ys = sorted({float(r[y]) for r in rows})
     Z = np.full((len(ys), len(xs)), np.nan)
@@ -135,13 +138,15 @@ def sweep_map(rows, x, y, base, value="half_width"):
     dx = (xs[1] - xs[0]) / 2 if len(xs) > 1 else 0.5
     dy = (ys[1] - ys[0]) / 2 if len(ys) > 1 else 0.5
     im = ax.imshow(Z, origin="lower", extent=(xs[0] - dx, xs[-1] + dx, ys[0] - dy, ys[-1] + dy), aspect="auto", cmap="viridis")
-    fig.colorbar(im, ax=ax, label="certified cube half-width" if value == "half_width" else value)
+    unit = f" [{base.unit}]" if base.unit else ""  # every swept length is in the base's unit
+    fig.colorbar(im, ax=ax, label=f"certified cube half-width{unit}" if value == "half_width" else value)
+
     def at_base(name):  # `scale` multiplies every length of the base: 1 there
         return 1.0 if name == "scale" else getattr(base, name)
 
     ax.plot([at_base(x)], [at_base(y)], "r*", ms=14, label="the base robot")
-    ax.set_xlabel(x)
-    ax.set_ylabel(y)
+    ax.set_xlabel(x if x == "scale" else x + unit)
+    ax.set_ylabel(y if y == "scale" else y + unit)
     ax.legend(loc="upper left")
     ax.set_title("Largest certified singularity-free cube over the sweep")
     return fig

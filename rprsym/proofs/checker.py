@@ -108,10 +108,16 @@ def check(path, geometry=None, expect=None, tolerance=None):
 
     Examples
     --------
-    >>> import rprsym
-    >>> v = rprsym.check("reports/proofs/free_box_ex1.json.gz")        # doctest: +SKIP
-    >>> v.status, v.claim                                               # doctest: +SKIP
-    ('verified', 'the box (41.6655, ...) +- (6.95, ...) holds no singular configuration (... leaves)')
+    A proof written by the search (here a free box's, as ``rprsym certify --proof`` writes it),
+    checked by the checker alone:
+
+    >>> import json, pathlib, tempfile, rprsym
+    >>> box = rprsym.certify_box(rprsym.Robot.paper(), (20, 20, 20), (1, 1, 1), proof=True)
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "box.json"
+    >>> _ = path.write_text(json.dumps(box.proof))
+    >>> v = rprsym.check(path)
+    >>> v.status, v.claim
+    ('verified', 'the box (20.0, 20.0, 20.0) +- (1.0, 1.0, 1.0) holds no singular configuration (2461 leaves)')
     """
     return check_proof(reader.read_file(path), geometry, expect, tolerance)
 

@@ -69,13 +69,23 @@ class Cell:
 
 @dataclasses.dataclass(frozen=True)
 class Completeness:
-    """The proof that a slice is complete (see the module docstring).
+    """The proof that a slice is complete (rprsym.singular.completeness explains the cover).
 
-    status : "complete" (proved) or "undecided"; cells : the leaves of the cover in the tree's
-    depth-first order; tree : the cover as one token per node in depth-first order ("T"/"A": split
-    at the midpoint of theta1/alpha, "E"/"S"/"U": a leaf excluded/strand/undecided); undecided_area :
-    rad^2 of undecided cells; missed : (t0, t1) ranges of theta1 where an arc has no vertex or a chord
-    jumps; branches : the traced branches' (theta1, alpha) vertices with the witnesses inserted.
+    Attributes
+    ----------
+    status : str
+        "complete" (proved) or "undecided".
+    cells : tuple
+        The cover's leaves in the tree's depth-first order.
+    tree : str
+        The cover, one token per node in depth-first order: "T"/"A" a split at the midpoint of
+        theta1/alpha; "E"/"S"/"U" a leaf excluded/strand/undecided.
+    undecided_area : float
+        The area of the undecided cells, rad^2.
+    missed : tuple
+        (t0, t1) ranges of theta1 where an arc has no vertex or a chord jumps, rad.
+    branches : tuple
+        The traced branches' (theta1, alpha) vertices with the witnesses inserted, rad.
     """
 
     status: str
@@ -288,8 +298,7 @@ def float_zero(f, bounds, axis, samples=9):
 
 
 def prove(robot, slice_, max_cells=MAX_CELLS):
-    """The Completeness of a traced slice (see the module docstring); after `max_cells` nodes of the
-    tree the cells still unexamined are left undecided."""
+    """The Completeness of a traced slice (rprsym.singular.completeness's method); past `max_cells` nodes, undecided."""
     f = _Function(robot, slice_.rho1)
     branches = _Branches(robot, slice_)
     vertices = branches.points

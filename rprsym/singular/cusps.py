@@ -21,11 +21,20 @@ AXIS_GAP = 1e-3
 
 @dataclasses.dataclass(frozen=True)
 class Cusp:
-    """A cusp of a slice: joint vector, configuration and the DK triple-root residuals.
+    """A cusp of a slice: its joint vector, configuration and the direct kinematics' triple root.
 
-    rho : (rho1, rho2, rho3); theta1, alpha : configuration (radians); pose : (x, y, alpha)
-    of B1; triple_root : |P|, |P'|, |P''| at alpha over the DK coefficient scale; box : the
-    rprsym.kinematics.verified.CuspBox in which a triple root is proved to lie (None: not proved).
+    Attributes
+    ----------
+    rho : tuple
+        (rho1, rho2, rho3), length unit.
+    theta1, alpha : float
+        The configuration, rad.
+    pose : tuple
+        (x, y, alpha) of B1, length unit and rad.
+    triple_root : tuple
+        ``|P|``, ``|P'|``, ``|P''|`` at alpha over the direct-kinematics coefficient scale (dimensionless).
+    box : CuspBox or None
+        The rprsym.kinematics.verified.CuspBox in which a triple root is proved to lie; None: not proved.
     """
 
     rho: tuple

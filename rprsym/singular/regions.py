@@ -62,8 +62,19 @@ class Region:
 
 @dataclasses.dataclass(frozen=True)
 class Regions:
-    """The regions of the slice rho1 within the frame (rho2 in [frame[0], frame[1]], rho3 in [frame[2],
-    frame[3]]), largest first; `area` is the frame's (the regions' areas add up to it)."""
+    """The regions of a slice within a frame of (rho2, rho3), largest first.
+
+    Attributes
+    ----------
+    rho1 : float
+        The slice, length unit.
+    frame : tuple
+        (rho2 lo, rho2 hi, rho3 lo, rho3 hi), length unit.
+    regions : tuple of Region
+        Largest first; their areas add up to the frame's.
+    area : float
+        The frame's area, length unit^2 (a property).
+    """
 
     rho1: float
     frame: tuple

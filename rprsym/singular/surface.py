@@ -34,12 +34,24 @@ MAX_CELLS = 5e7  # mesh grid points (8 bytes each, a few arrays of them)
 
 @dataclasses.dataclass(frozen=True)
 class Surface:
-    """The singularity surface of a manipulator over rho1_range.
+    """The singularity surface of a manipulator over a range of rho1 (the paper's Fig. 5).
 
-    vertices : (n, 3) joint vectors (rho1, rho2, rho3) on the surface.
-    faces : (m, 3) vertex indices.
-    configs : (n, 3) the vertices' (rho1, theta1, alpha).
-    slices : tuple of rprsym.singular.tracer.Slice, the traced stack (may be empty).
+    Attributes
+    ----------
+    manipulator : Manipulator
+        The robot.
+    rho1_range : tuple
+        (lo, hi), length unit.
+    vertices : ndarray (n, 3)
+        Joint vectors (rho1, rho2, rho3) on the surface, length unit.
+    faces : ndarray (m, 3)
+        Vertex indices of the mesh's triangles.
+    configs : ndarray (n, 3)
+        The vertices' (rho1, theta1, alpha), length unit and rad.
+    slices : tuple of Slice
+        The traced stack (may be empty).
+    points : ndarray (k, 3)
+        The traced slices' vertices as joint vectors (a property), length unit.
     """
 
     manipulator: object
@@ -156,7 +168,7 @@ def trace_levels(robot, levels, workers=None, progress=False):
 
 
 def build_surface(robot, rho1_range=None, slices=50, levels=100, grid=128, progress=True, workers=None):
-    """The singularity surface: traced slices and a mesh (see the module docstring).
+    """The singularity surface: traced slices and a mesh (see the module rprsym.singular.surface).
 
     Parameters
     ----------
@@ -173,6 +185,15 @@ def build_surface(robot, rho1_range=None, slices=50, levels=100, grid=128, progr
     workers : int, optional
         Processes tracing the slices, one thread each (default rprsym.core.threads.count();
         1 traces in this process).
+
+    Examples
+    --------
+    A coarse surface of the paper's robot (4 slices, a 24^3 level-set grid):
+
+    >>> import rprsym
+    >>> surface = rprsym.build_surface(rprsym.Robot.paper(), slices=4, levels=20, grid=24, progress=False, workers=1)
+    >>> len(surface.slices), surface.vertices.shape[1], surface.faces.shape[1]
+    (4, 3, 3)
     """
     robot = Robot.of(robot)
     lo, hi = check_range(robot, rho1_range, slices)

@@ -64,10 +64,15 @@ MISSED_PAD = 0.02
 class Branch:
     """One closed singular curve of a slice.
 
-    configs : (n, 2) array of (theta1, alpha), radians, alpha unwrapped along the curve.
-    points : (n, 2) array of (rho2, rho3), the image by Eq. (6); the polyline closes
-        from the last vertex back to the first.
-    closed : always True (every singular curve of a slice is closed on the torus).
+    Attributes
+    ----------
+    configs : ndarray (n, 2)
+        Its vertices' configurations (theta1, alpha), rad, alpha unwrapped along the curve.
+    points : ndarray (n, 2)
+        Their images (rho2, rho3) by Eq. (6), length unit; the polyline closes from the last vertex
+        back to the first.
+    closed : bool
+        Always True: every singular curve of a slice is closed on the torus.
     """
 
     configs: np.ndarray
@@ -77,11 +82,26 @@ class Branch:
 
 @dataclasses.dataclass(frozen=True)
 class Slice:
-    """All singular curves of the slice rho1 = const of a manipulator.
+    """All singular curves of the slice rho1 = const of a manipulator (the paper's Fig. 4).
 
-    branches : tuple of Branch; cusps : tuple of Cusp; turning_points : (k, 2) array of
-    (theta1, alpha) where the curve folds back in theta1; completeness : the
-    rprsym.singular.completeness.Completeness proof (its status "complete" or "undecided").
+    Attributes
+    ----------
+    manipulator : Manipulator
+        The robot.
+    rho1 : float
+        The slice's leg length, length unit.
+    branches : tuple of Branch
+        The closed singular curves.
+    cusps : tuple of Cusp
+        The cusps on them.
+    turning_points : ndarray (k, 2)
+        The (theta1, alpha) where a curve folds back in theta1, rad.
+    completeness : Completeness or None
+        The proof that no singular configuration of the slice escapes the branches.
+    status : str
+        "complete" (proved) or "undecided" (a property, from `completeness`).
+    points : ndarray (n, 2)
+        Every branch's vertices (rho2, rho3) as one array (a property), length unit.
     """
 
     manipulator: Manipulator
@@ -260,6 +280,15 @@ def trace_slice(robot, rho1, prove=True):
         vertex on S = 0 to RESIDUAL_RTOL and chords within CHORD_RTOL x L; cusps, each proved;
         the completeness proof (status "complete", or "undecided" with what it could not show).
         Kept by the robot: the same Robot returns the same (read-only) Slice again.
+
+    Examples
+    --------
+    The paper's slice rho1 = 17 (its Fig. 4), proved complete:
+
+    >>> import rprsym
+    >>> s = rprsym.trace_slice(rprsym.Robot.paper(), 17.0)
+    >>> s.status, len(s.branches), len(s.cusps)
+    ('complete', 1, 6)
     """
     robot = Robot.of(robot)
     rho1 = check_rho1(rho1, robot)
@@ -270,7 +299,7 @@ def trace_slice(robot, rho1, prove=True):
 
 def complete(robot, rho1):
     """The slice traced, proved complete, and traced again with denser samples where the proof names
-    a missed range (see the module docstring)."""
+    a missed range (see the module rprsym.singular.tracer)."""
     extra = np.zeros(0)
     for attempt in range(RETRACES + 1):
         s = traced(robot, rho1, extra)

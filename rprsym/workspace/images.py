@@ -42,13 +42,26 @@ PROVED_CONSTANT = {"certified": True, "refuted": False, "undecided": None}
 
 @dataclasses.dataclass(frozen=True)
 class Component:
-    """One connected component of the image of a joint-space box.
+    """One connected component of the image of a joint-space box in the workspace.
 
-    aspect : sign of det(A) on it; volume : Monte Carlo volume (length^2 rad) and
-    volume_error (one standard error); mesh_volume : from the boundary mesh;
-    bbox : ((x0, x1), (y0, y1), (a0, a1)); regular_box : the same layout;
-    regular_disc : {"center": (x, y), "radius": r, "alpha_range": (a0, a1)};
-    mesh : (vertices (n, 3), faces (m, 3)) of its boundary; samples : (k, 3) poses.
+    Attributes
+    ----------
+    aspect : int
+        The sign of det A on it.
+    volume, volume_error : float
+        Its Monte Carlo volume and one standard error, length unit^2 rad.
+    mesh_volume : float
+        The volume inside its boundary mesh, length unit^2 rad.
+    bbox : tuple
+        ((x0, x1), (y0, y1), (alpha0, alpha1)).
+    regular_box : tuple
+        A box of poses inside the component, the same layout.
+    regular_disc : dict
+        {"center": (x, y), "radius": r, "alpha_range": (a0, a1)}.
+    mesh : tuple
+        (vertices (n, 3), faces (m, 3)) of its boundary.
+    samples : ndarray (k, 3)
+        Poses (x, y, alpha) sampled in it.
     """
 
     aspect: int
@@ -64,6 +77,22 @@ class Component:
 
 @dataclasses.dataclass(frozen=True)
 class Image:
+    """The image of a joint-space box in the workspace (x, y, alpha), component by component.
+
+    Attributes
+    ----------
+    center, half_widths : tuple
+        The joint-space box, length unit.
+    components : list of Component
+        Its connected components.
+    aspects_constant : bool or None
+        True when the box is certified free (each component keeps its aspect), False when refuted (a
+        sign change of det A in it), None when undecided.
+    grid : tuple
+        The (x, y, alpha) axes of the level-set grid.
+    box_status : str
+        The joint box's certificate: "certified", "refuted" or "undecided".
+    """
     center: tuple
     half_widths: tuple
     components: list
@@ -104,10 +133,20 @@ def _label_periodic(mask):
 
 
 def workspace_image(robot, center, half_widths, grid=GRID, samples=200_000, seed=0):
-    """The components of the image of the box center +/- half_widths (see the module docstring).
+    """The components of the image of the box center +/- half_widths (see the module rprsym.workspace.images).
 
     robot : Robot or Manipulator; grid : voxels per axis (MIN_GRID to MAX_GRID); samples :
     Monte Carlo samples per component (1 to MAX_SAMPLES); seed : of the Monte Carlo samples.
+
+    Examples
+    --------
+    The cube (20, 20, 20) +- 1 of joint space is certified free: its image is one component per
+    assembly mode (4), each of one aspect:
+
+    >>> import rprsym
+    >>> image = rprsym.workspace_image(rprsym.Robot.paper(), (20, 20, 20), (1, 1, 1), grid=24, samples=2000)
+    >>> image.box_status, [c.aspect for c in image.components]
+    ('certified', [1, 1, -1, -1])
     """
     robot = Robot.of(robot)
     c, h = check_box(robot, center, half_widths)
