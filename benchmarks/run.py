@@ -42,7 +42,9 @@ pip install -e '.[bench]').
 
 import argparse
 import json
+import os
 import pathlib
+import platform
 import sys
 import time
 
@@ -495,6 +497,21 @@ BENCHMARKS = {
 }
 
 
+def machine():
+    """What the figures were measured on: the docs' performance page states it."""
+    import flint
+
+    return {
+        "date": time.strftime("%Y-%m-%d"),
+        "platform": platform.platform(),
+        "processor": platform.processor() or platform.machine(),
+        "cores": os.cpu_count(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "python-flint": flint.__version__,
+    }
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
@@ -502,6 +519,7 @@ def main():
     args = parser.parse_args()
     results = {name: BENCHMARKS[name]() for name in (args.only or BENCHMARKS)}
     if args.json:
+        results = {"machine": machine(), **results}
         print(json.dumps(results, indent=2))
         return
     def show(values, indent):

@@ -14,7 +14,7 @@ from conftest import ROOT
 PACKAGE = ROOT / "rprsym"
 MODULES = sorted(p for p in PACKAGE.rglob("*.py") if "_generated" not in p.parts)
 # The house: each folder (or top-level module) and its layer; an import may only go to a lower layer
-# or stay inside its own folder.  README.md's table "What is there" lists the same folders.
+# or stay inside its own folder.  docs/architecture.md's table lists the same folders.
 LAYERS = {
     "core": 0, "version": 0, "kernels": 0,
     "model": 1,
