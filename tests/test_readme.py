@@ -1,16 +1,13 @@
-"""The README's set-up commands and its runnable examples."""
+"""The README: the front page, beginning with the two set-up commands.
+
+Its guide, examples and reference live in the documentation site (tests/test_docs.py runs their code).
+"""
 
 import re
-
-import pytest
 
 from conftest import ROOT
 
 README = (ROOT / "README.md").read_text()
-
-
-def python_blocks():
-    return re.findall(r"```python\n(.*?)```", README, flags=re.S)
 
 
 def test_readme_begins_with_the_two_set_up_commands():
@@ -18,8 +15,7 @@ def test_readme_begins_with_the_two_set_up_commands():
     assert len(first) == 2 and first[0].endswith("rprsym reproduce") and "pytest" in first[1]
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("index", range(len(python_blocks())))
-def test_python_examples_run(index, capsys):
-    exec(compile(python_blocks()[index], f"README.md python block {index + 1}", "exec"), {})
-    assert "Traceback" not in capsys.readouterr().err
+def test_readme_is_a_front_page_that_points_to_the_docs():
+    assert len(README.splitlines()) <= 150
+    for page in re.findall(r"`(docs/[\w/.-]+\.(?:md|toml))`", README):
+        assert (ROOT / page).is_file(), page
