@@ -152,7 +152,7 @@ def test_the_cache_is_keyed_by_every_compiled_source(monkeypatch, tmp_path):
     assert len(seen) == len(copies) + 1
 
 
-@pytest.mark.slow
+@pytest.mark.full  # a compile with bounds checks: half a minute
 def test_no_access_out_of_bounds(tmp_path):
     """numba does not check indices: compiled afresh with NUMBA_BOUNDSCHECK=1 (in a new cache), the
     loop runs over random and hard joint vectors without an IndexError."""
@@ -172,7 +172,7 @@ def test_no_access_out_of_bounds(tmp_path):
     assert int(done.stdout.split()[-1]) > 3000
 
 
-@pytest.mark.slow
+@pytest.mark.full  # a compile without a cache: twenty seconds
 def test_an_unwritable_cache_compiles_without_one(tmp_path):
     """Where the cache directory cannot be made (here XDG_CACHE_HOME is a file), the loop compiles
     uncached and gives the same modes; nothing is written, not even numba's cache beside the sources

@@ -60,12 +60,13 @@ def test_the_robust_ascent_cube_is_free_for_built_robots_and_below_the_drawings(
 
 @pytest.mark.slow
 def test_a_sweep_row_under_a_tolerance_has_the_robust_half_width():
-    settings = Settings(max_center_boxes=2_000, geometry_tolerance=Tolerance.uniform(DELTA))
+    coarse = dict(max_center_boxes=2_000, tolerance=0.05, spacing=1 / 12)  # the robust columns, not the optimum, are tested
+    settings = Settings(geometry_tolerance=Tolerance.uniform(DELTA), **coarse)
     row = evaluate({"d2": 16.54}, settings)
     assert row["status"] in ("certified", "undecided") and row["reason"] == ""
     assert 0 < row["robust_distance"] < row["distance"]
     assert row["robust_half_width"] == pytest.approx(row["robust_distance"] - settings.margin * L)
-    nominal = evaluate({"d2": 16.54}, Settings(max_center_boxes=2_000))
+    nominal = evaluate({"d2": 16.54}, Settings(**coarse))
     assert nominal["robust_distance"] is None and nominal["half_width"] == row["half_width"]  # the nominal columns unchanged
 
 

@@ -37,9 +37,15 @@ def command_seconds():
     return time.monotonic() - start
 
 
+STOPS = {signal.SIGTERM: (signal.SIGTERM, 143, "rprsym: terminated\n"), signal.SIGINT: (signal.SIGINT, 130, "rprsym: interrupted\n")}
+CI_PAIRS = {(signal.SIGTERM, 0.1), (signal.SIGINT, 0.35), (signal.SIGTERM, 0.65)}
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("signum, code, line", [(signal.SIGTERM, 143, "rprsym: terminated\n"), (signal.SIGINT, 130, "rprsym: interrupted\n")])
-@pytest.mark.parametrize("fraction", [0.1, 0.35, 0.65])
+@pytest.mark.parametrize("signum, code, line, fraction", [
+    # each moment of the command with one signal in CI; every pair with `pytest -m full`
+    (*STOPS[signum], fraction) if (signum, fraction) in CI_PAIRS else pytest.param(*STOPS[signum], fraction, marks=pytest.mark.full)
+    for signum in STOPS for fraction in (0.1, 0.35, 0.65)])
 def test_a_signal_to_the_process_group_ends_everything_with_one_line(signum, code, line, fraction, command_seconds):
     # as from a terminal: SIGINT at its default action (a shell starts a background job, `cmd &`, with SIGINT
     # ignored, and a program rightly keeps it ignored: a test run launched that way would inherit it)
