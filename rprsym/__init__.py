@@ -4,11 +4,12 @@ The numeric code runs on kernels generated from the SymPy derivations in derivat
 (rprsym.kernels); it never imports SymPy.  `Robot` binds them to one geometry and keeps its
 caches; every function taking a robot also accepts a `Manipulator`.
 
-The package is a house of layers, one folder each, every import going down (README.md, "What is
-there"): core, model, kinematics, singular, distance, cubes, then workspace, motion and design,
-plotting, and the report and the command line on top.  This module exports the entry points;
-each is loaded when first used (`Manipulator` and `Robot` too), so ``import rprsym`` stays light
-and ``import rprsym.proofs.checker`` loads nothing of the model or the search.
+The package is a house of layers, one folder each, every import going down (docs/architecture.md):
+core, model, kinematics, singular, distance, cubes, then workspace, motion and design, plotting,
+and the report and the command line on top.  This module exports the entry points; each is loaded
+when first used (`Manipulator` and `Robot` too), so ``import rprsym`` stays light and
+``import rprsym.proofs.checker`` loads nothing of the model or the search.  The documentation site
+(docs/, ``python -m sphinx -b html docs docs/_build/html``) is the guide and the reference.
 """
 
 import importlib

@@ -11,21 +11,28 @@ rounds some products differently with its thread count.
 
 `pool` is the process pool every parallel loop uses: its workers ignore Ctrl-C, and when the
 parent is interrupted it stops them at once (the finished results are the caller's to keep),
-so an interrupt gives one line, not a traceback per worker, and no wait for running tasks.
+so an interrupt gives one line, not a traceback per worker, and no wait for running tasks.  Its
+workers end with their parent however it ends (a signal's default action, SIGKILL, the OOM killer).
 """
 
 import concurrent.futures
 import contextlib
+import ctypes
 import multiprocessing
 import numbers
 import os
 import signal
+import sys
+import threading
+import time
 
 from . import interrupts
 from .errors import InvalidThreadsError
 
 ENVIRONMENT = "RPRSYM_THREADS"
 MAX_THREADS = 1024
+PR_SET_PDEATHSIG = 1  # linux/prctl.h
+WATCH_SECONDS = 0.5  # where there is no parent-death signal: how often a worker looks for its parent
 
 
 def count(threads=None):
@@ -65,15 +72,47 @@ def call_single(fn, *args, **kwargs):
         return fn(*args, **kwargs)
 
 
-def _worker_signals():
+def _worker_signals(parent):
     """Worker initializer: Ctrl-C goes to the whole process group and the parent alone handles it; a
     termination signal ends the worker at once.  (A forked worker inherits the parent's SIGTERM
     handler, which raises an exception: the pool would catch it as a task's error, and the worker
     would outlive the signal.)  The worker was forked with both signals blocked (`_launch`): one that
-    arrived since is delivered only now, under these dispositions (a SIGINT discarded, a SIGTERM fatal)."""
+    arrived since is delivered only now, under these dispositions (a SIGINT discarded, a SIGTERM fatal).
+    And the worker ends with its parent, however the parent ends (`_die_with`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _die_with(parent)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, interrupts.STOP_SIGNALS)
+
+
+def _die_with(parent):
+    """End this worker when the process `parent` ends (SIGTERM, SIGKILL, the OOM killer, a crash).
+
+    On Linux the kernel sends SIGKILL at the parent's death (prctl PR_SET_PDEATHSIG; it fires when
+    the thread that forked ends, and `pool` forks in the thread that holds the pool until its end);
+    elsewhere a daemon thread watches the parent id.  A parent already gone ends the worker here.
+    """
+    if not _parent_death_signal():
+        threading.Thread(target=_watch, args=(parent,), daemon=True, name="rprsym-parent-watch").start()
+    if os.getppid() != parent:
+        os._exit(1)
+
+
+def _parent_death_signal():
+    """Ask the Linux kernel for SIGKILL at the parent's death; False where it cannot (not Linux)."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        return libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def _watch(parent):
+    while os.getppid() == parent:
+        time.sleep(WATCH_SECONDS)
+    os._exit(1)
 
 
 def _launch(executor):
@@ -99,7 +138,7 @@ def pool(workers):
     cancelled future (InvalidStateError) and the process can hang at exit waiting for it.  Hence `ordered`
     instead of Executor.map, whose iterator cancels the pending futures when it is left early."""
     before = {child.pid for child in multiprocessing.active_children()}
-    executor = concurrent.futures.ProcessPoolExecutor(workers, initializer=_worker_signals)
+    executor = concurrent.futures.ProcessPoolExecutor(workers, initializer=_worker_signals, initargs=(os.getpid(),))
     try:
         _launch(executor)
         yield executor
