@@ -11,7 +11,7 @@ from ..distance import robust
 from ..distance.certificates import certify_box
 from ..distance.exact import distance, exact_distance
 from .proofs import written
-from .tables import emit, joint_range, lengths_text, robot_of, table, tolerance_of, tolerance_text, vector
+from .tables import emit, joint_range, lengths_text, robot_of, table, tolerance_of, tolerance_text, value_header, vector
 
 
 def cmd_distance(args):
@@ -37,7 +37,7 @@ def cmd_distance(args):
             ("witness (rho)", vector(d.witness)), ("witness pose (x, y, alpha)", vector(d.pose)), ("contact", d.contact),
             ("method", d.method), ("status", d.status)]
     rows += written(args, d.proof, d.status)
-    emit(args, {**plain(d), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
+    emit(args, {**plain(d), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", value_header(robot)], rows))
     return 0
 
 
@@ -82,12 +82,14 @@ def cmd_box(args):
         rows += [("largest cube over the range", f"{o.status}: d <= {o.upper_bound:.6f}, gap {o.gap:.6f} ({o.center_boxes} boxes of centers)")]
     else:
         rows += [("optimality", f"local ({o.stop})")]
+    if b.shape == "box":
+        rows += [("box shape w", vector(b.distance.weights, 6))]
     rows += [("margin s", b.margin), ("half-widths (d - s) w", vector(b.half_widths, 6))]
     rows += [(f"rho{i + 1} limits", f"[{lo:.6f}, {hi:.6f}]") for i, (lo, hi) in enumerate(b.joint_limits)]
     rows += [("certificate", f"{b.certificate.status} ({b.certificate.subboxes} sub-boxes)"),
              ("assembly modes in the box", str(b.certificate.modes) if b.certificate.modes is not None else "-")]
     rows += written(args, o.proof, o.status)
-    emit(args, {**plain(b), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
+    emit(args, {**plain(b), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", value_header(robot)], rows))
     return 0
 
 
@@ -105,7 +107,7 @@ def cmd_certify(args):
             ("witness pose", vector(c.witness_pose) if c.witness_pose else "-"),
             ("assembly modes", str(c.modes) if c.modes is not None else "-")]
     rows += written(args, c.proof, c.status)
-    emit(args, {**plain(c), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
+    emit(args, {**plain(c), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", value_header(robot)], rows))
     return 0
 
 
@@ -118,7 +120,7 @@ def _certify_robust(args, robot, tolerance):
             ("witness robot", "-" if w is None else lengths_text(w)),
             ("witness (rho)", vector(c.witness) if c.witness else "-")] + ([("reason", c.reason)] if c.reason else [])
     rows += written(args, c.proof, c.status)
-    emit(args, {**plain(c), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", "value"], rows))
+    emit(args, {**plain(c), **({"proof": rows[-1][1]} if args.proof else {})}, table(["quantity", value_header(robot)], rows))
     return 0
 
 
@@ -143,7 +145,7 @@ def _box_robust(args, robot, start, bounds, options, tolerance):
         rows += [("optimality", "local (the drawing's ascent)")]
     rows += [("margin s (left for the joint sensors)", b.margin), ("half-width h - s", b.half_width if b.half_width is not None else "-")]
     rows += [(f"rho{i + 1} limits", f"[{lo:.6f}, {hi:.6f}]") for i, (lo, hi) in enumerate(b.joint_limits or ())]
-    emit(args, plain(b), table(["quantity", "value"], rows))
+    emit(args, plain(b), table(["quantity", value_header(robot)], rows))
     return 0
 
 
@@ -156,7 +158,7 @@ def _distance_robust(args, robot, tolerance):
             ("margin d - d_delta", f"[{n.lower - d.upper:.6g}, {n.upper - d.lower:.6g}]" if d.status == "certified" and n.status == "certified" else "-"),
             ("first-order prediction", f"{d.first_order:.6g}" if d.first_order is not None else "-"),
             ("witness robot", lengths_text(d.witness_robot) if d.witness_robot is not None else "-"), ("status", d.status)]
-    emit(args, plain(d), table(["quantity", "value"], rows))
+    emit(args, plain(d), table(["quantity", value_header(robot)], rows))
     return 0
 
 

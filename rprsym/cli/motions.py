@@ -16,19 +16,19 @@ from ..plotting import motion as motion_plots
 from ..singular.regions import mode_regions
 from ..singular.tracer import trace_slice
 from .proofs import written
-from .tables import emit, in_unit, joint_range, robot_of, table, vector
+from .tables import emit, in_unit, joint_range, robot_of, table, value_header, vector
 
 
-def motion_rows(motion):
-    """The table rows of a tracked motion."""
+def motion_rows(motion, first="status"):
+    """The table rows of a tracked motion; `first` names its status row."""
     c = motion.crossing
-    return [("status", motion.status + (" (certified)" if motion.certified else "")),
+    return [(first, motion.status + (" (certified)" if motion.certified else "")),
             ("start mode", motion.start_mode), ("end mode", motion.end_mode if motion.end_mode else "-"),
             ("end pose (x, y, alpha)", vector(motion.end_pose, 6)),
             ("min closeness sigma_min(N)", f"{motion.min_closeness:.6g}"),
-            ("|det A| certified >=", f"{motion.det_a_bound:.6g}"),
+            ("|det A| certified >= (length unit^4)", f"{motion.det_a_bound:.6g}"),
             ("certified steps (rejected)", f"{motion.steps} ({motion.rejected})"),
-            ("crossing s, rho", "-" if c is None else f"s = {c.s:.9g}, rho = {vector(c.rho, 6)}"),
+            ("crossing (path parameter s, rho)", "-" if c is None else f"s = {c.s:.9g}, rho = {vector(c.rho, 6)}"),
             ("crossing pose", "-" if c is None else vector(c.pose, 6))] + ([("reason", motion.reason)] if motion.reason else [])
 
 
@@ -59,7 +59,7 @@ def cmd_path(args):
     write_outputs(args, robot, motion)
     rows = motion_rows(motion) + written(args, motion_proof(robot, motion), motion.status)
     emit(args, {**plain(motion), **({"proof": rows[-1][1]} if args.proof else {})},
-         f"tracked motion along {len(w)} waypoints\n" + table(["quantity", "value"], rows))
+         f"tracked motion along {len(w)} waypoints\n" + table(["quantity", value_header(robot)], rows))
     return 0
 
 
@@ -71,12 +71,12 @@ def cmd_mode_change(args):
     rows = [("status", plan.status), ("reason", plan.reason), ("aspects (det A signs)", f"{plan.aspects[0]:+d}, {plan.aspects[1]:+d}"),
             ("strategy", plan.strategy or "-"), ("path", plan.loop or "-"), ("cusp loops screened", plan.searched)]
     if plan.motion is not None:
-        rows += motion_rows(plan.motion)
+        rows += motion_rows(plan.motion, first="tracking")
         write_outputs(args, robot, plan.motion)
     elif args.plot is not None or args.animate is not None:
         print(f"rprsym: note: no figure written: the mode change is {plan.status}, there is no motion to draw", file=sys.stderr)
     rows += written(args, mode_change_proof(robot, plan), plan.status)
-    emit(args, {**plain(plan), **({"proof": rows[-1][1]} if args.proof else {})}, f"assembly-mode change {plan.from_mode} -> {plan.to_mode} at rho = {rho}\n" + table(["quantity", "value"], rows))
+    emit(args, {**plain(plan), **({"proof": rows[-1][1]} if args.proof else {})}, f"assembly-mode change {plan.from_mode} -> {plan.to_mode} at rho = {rho}\n" + table(["quantity", value_header(robot)], rows))
     return 0
 
 

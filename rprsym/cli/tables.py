@@ -60,6 +60,12 @@ def joint_range(args):
     raise UsageError(f"--range takes 2 numbers (every leg) or 6 (lo hi per leg), got {len(args.range)}")
 
 
+def value_header(robot):
+    """The value column's header of a quantity/value table, naming the robot's length unit if it has one."""
+    unit = robot.manipulator.unit
+    return f"value (lengths in {unit})" if unit else "value"
+
+
 def in_unit(robot, name, power=1):
     """A column header with the robot's unit, when it has one: "x [mm]", "area [mm^2]"."""
     unit = robot.manipulator.unit

@@ -57,7 +57,7 @@ def _path_on_slice(ax, slice_, regions, motion):
     if motion.crossing is not None:
         ax.plot(*motion.crossing.rho[1:], "X", color="crimson", ms=9, label="singular crossing")
     off = np.max(np.abs(w[:, 0] - slice_.rho1))
-    where = "" if off == 0 else f" (path projected; rho1 within {off:.3g} of it)"
+    where = "" if off == 0 else f"\n(projected: rho1 off it by up to {off:.3g})"
     ax.set_title(rf"Joint path on the slice $\rho_1 = {slice_.rho1:g}$" + where, fontsize=9)
     ax.set_xlabel(r"$\rho_2$")
     ax.set_ylabel(r"$\rho_3$")
