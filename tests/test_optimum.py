@@ -282,3 +282,24 @@ def test_a_cube_inside_the_range_stays_inside_it():
     assert np.all(center - half >= lo - 1e-9) and np.all(center + half <= hi + 1e-9)
     assert b.optimality.status == "certified" and b.optimality.gap <= 0.02
     assert half[0] <= b.distance.distance and b.certificate.status == "certified" and b.status == "certified"
+
+
+def test_the_progress_shows_the_gap_closing_and_is_closed_by_an_interrupt(monkeypatch, capsys):
+    """The bar shows the proved bounds and the queue, not the budget; an interrupt mid-search leaves it
+    closed, so whatever is printed next starts a line of its own."""
+    calls = {"n": 0}
+    split = optimum._children
+
+    def interrupted(*args):
+        calls["n"] += 1
+        if calls["n"] == 4:
+            raise KeyboardInterrupt
+        return split(*args)
+
+    monkeypatch.setattr(optimum, "_children", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        optimum.largest_cube(PAPER_ROBOT, (41.6655, 24.8045, 44.1449), bounds=[(38, 45), (21, 28), (41, 48)], progress=True)
+    err = capsys.readouterr().err
+    last = err.replace("\r", "\n").rstrip("\n").splitlines()[-1]
+    assert err.endswith("\n") and "boxes of centers" in last and "gap" in last and "queued" in last
+    assert "100000" not in err  # the budget is a limit, not the goal

@@ -300,7 +300,14 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
     pad = float(np.spacing(np.max(np.abs(root)) + 2 * half))  # no box of centers reaches beyond root +- 2 half
     tree = Tree() if proof else None
     heap, set_aside, examined, order = [], 0.0, 0, 0
-    bar = tqdm(total=budget, desc="largest cube", unit="box", disable=not progress)
+    # the proved gap closing towards the tolerance, and the boxes queued: the budget is only a limit
+    bar = tqdm(desc="largest cube", unit=" boxes", disable=not progress,
+               bar_format="{desc}: {n} boxes of centers [{elapsed}, {rate_fmt}]{postfix}")
+
+    def show():
+        upper = max(set_aside, -heap[0][0] if heap else 0.0, search.lower)
+        bar.set_postfix_str(f"lower {search.lower:.6g}, upper {upper:.6g}, gap {upper - search.lower:.3g} "
+                            f"-> {tolerance:.3g}, {len(heap)} queued", refresh=False)
 
     def bounded(c, r, u, contacts, why):
         """The box c +- r's bound and its reason: U(c) + r (u = U(c), reason `why`), or where that misses
@@ -324,6 +331,7 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
         the closest), and the box is bounded again with the contacts found."""
         nonlocal set_aside, examined, order
         examined += len(centers)
+        show()
         bar.update(len(centers))
         upper, kept, why = search.center_bounds(centers, contacts)
         searchable = search.in_range(centers) & np.all(centers > 0, axis=1)
@@ -351,21 +359,23 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
             heapq.heappush(heap, (-box, order, tuple(c), r, tuple(k for k in kept[i] if k.distance <= reach), found_at,
                                   nodes[i]))
 
-    push(root[None], half, [], np.inf, tree.new(1, 0, half) if tree else [None])
-    while heap and examined < budget:
-        bound, _, c, r, contacts, discovered, node = heap[0]
-        if -bound <= search.lower + tolerance:
-            break
-        heapq.heappop(heap)
-        centers, rc = _children(np.array(c), r, pad)
-        meets = _meets(centers, rc, b)
-        nodes = [None] * int(meets.sum())
-        if tree is not None:
-            nodes = tree.new(len(nodes), tree.depth[node] + 1, rc)
-            kids = iter(nodes)
-            tree.split(node, [next(kids) if m else None for m in meets])
-        push(centers[meets], rc, list(contacts), discovered, nodes)
-    bar.close()
+    try:
+        push(root[None], half, [], np.inf, tree.new(1, 0, half) if tree else [None])
+        while heap and examined < budget:
+            bound, _, c, r, contacts, discovered, node = heap[0]
+            if -bound <= search.lower + tolerance:
+                break
+            heapq.heappop(heap)
+            centers, rc = _children(np.array(c), r, pad)
+            meets = _meets(centers, rc, b)
+            nodes = [None] * int(meets.sum())
+            if tree is not None:
+                nodes = tree.new(len(nodes), tree.depth[node] + 1, rc)
+                kids = iter(nodes)
+                tree.split(node, [next(kids) if m else None for m in meets])
+            push(centers[meets], rc, list(contacts), discovered, nodes)
+    finally:  # closed on every way out (an interrupt too): the next line starts clean
+        bar.close()
     lower, d, free = search.prove(proof)
     upper = max(lower, set_aside, max((-h[0] for h in heap), default=0.0))
     gap = float(up(upper - lower))

@@ -318,7 +318,7 @@ class _Run:
                 p, link, box, t = *step, t1
                 self.steps += 1
                 self.samples.append(sample(self.robot, path.s(k, t), path.q(k, t), p))
-                self.bar.update(self.samples[-1].s - self.bar.n)
+                self.bar.update(min(self.samples[-1].s, 1.0) - self.bar.n)  # s may pass 1 by rounding
                 h = min(1.5 * h, MAX_STEP * self.L)
         end = proved_mode(self.robot, path.w[-1], box)
         reason = "" if end is not None else "the end configuration is not proved to be one of rprsym dk's modes"
