@@ -108,3 +108,13 @@ def test_cli_errors(capsys, argv, message):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err
+
+
+@pytest.mark.slow
+def test_a_margin_of_zero_gives_the_distances_proved_free_box_certified():
+    """With s = 0 the cube of half-width d touches the surface, which no certificate can prove: the
+    result is the distance's own free box (half-width its proved lower bound), certified at once."""
+    b = boxes.optimize_cube(PAPER_ROBOT, (30, 50, 35), margin=0.0)
+    assert b.status == "certified" and b.certificate.status == "certified"
+    assert b.half_widths == (b.distance.lower,) * 3 and b.distance.lower < b.distance.distance
+    assert b.certificate.subboxes < 50_000  # the touching cube ran to 229266-274172 sub-boxes, undecided

@@ -97,7 +97,8 @@ class SafeBox:
     distance : Distance
         The exact, certified distance at the center (before the margin).
     half_widths : tuple
-        (d - s) w, length unit.
+        (d - s) w, length unit; the distance's proved free box, d.lower w, where s is smaller than
+        what the distance leaves unproved (s = 0: the cube of half-width d touches the surface).
     margin : float
         The security value s of Eq. (9), length unit.
     joint_limits : tuple
@@ -170,14 +171,21 @@ def _finish(robot, start, center, weights, margin, optimizer, shape, optimality,
     """The certified Distance (d if given), the box after the margin (its half-width at most `limit`
     before the margin: the range's faces for a cube that must lie inside) and its certificate, the
     active contacts (from the surface index of `spacing`, the one the optimizer used); with `proof`,
-    the distance and the certificate carry their proofs."""
+    the distance and the certificate carry their proofs.
+
+    A margin smaller than what the distance leaves unproved (d - d.lower, about CERTIFY_GAP L; a margin
+    of 0 above all) would ask to certify a box that touches the surface, which no budget can: the box is
+    then the distance's proved free box, of half-width d.lower, certified as the distance certified it
+    (its contacts' aggregates given to the certificate)."""
     d = d or exact_distance(robot, center, weights=weights, spacing=spacing, proof=proof)
     size = min(d.distance, limit)
     if margin >= size:
         raise InvalidCubeError(f"margin s = {margin} must be smaller than the distance d = {size:.6g}")
-    half_widths = (size - margin) * np.asarray(weights)
-    cert = certify_box(robot, center, half_widths, proof=proof)
-    active = tuple(k for k in nearby_contacts(robot, center, weights=weights, spacing=spacing) if k.distance <= d.distance * (1 + ascent.ACTIVE))
+    nearby = nearby_contacts(robot, center, weights=weights, spacing=spacing)
+    touching = d.lower is not None and size - margin > d.lower
+    half_widths = (d.lower if touching else size - margin) * np.asarray(weights)
+    cert = certify_box(robot, center, half_widths, proof=proof, contacts=nearby if touching else None)
+    active = tuple(k for k in nearby if k.distance <= d.distance * (1 + ascent.ACTIVE))
     return SafeBox(box_status(cert.status, optimality.status), tuple(map(float, start)), tuple(map(float, center)), d,
                    tuple(map(float, half_widths)), margin, joint_limits(center, half_widths), cert, optimizer, shape, optimality, active)
 
