@@ -118,3 +118,15 @@ def test_a_margin_of_zero_gives_the_distances_proved_free_box_certified():
     assert b.status == "certified" and b.certificate.status == "certified"
     assert b.half_widths == (b.distance.lower,) * 3 and b.distance.lower < b.distance.distance
     assert b.certificate.subboxes < 50_000  # the touching cube ran to 229266-274172 sub-boxes, undecided
+
+
+@pytest.mark.parametrize("start, says", [((10, 45, 10), "has no assembly mode"), ((60, 30, 30), "rho1 = 60 not in [4.168, 52.1]")])
+def test_a_start_the_ascent_cannot_use_says_why(start, says, capsys):
+    """Which of the two: outside the joint range (naming the leg), or no assembly mode (with a joint
+    vector near it that has one, which itself has modes)."""
+    assert main(["box", *map(str, start)]) == 2
+    err = capsys.readouterr().err
+    assert says in err and err.count("\n") == 1
+    if "no assembly mode" in says:
+        near = [float(v) for v in err.split("around it: [")[1].split("]")[0].split(", ")]
+        assert direct_kinematics(PAPER_ROBOT, near) and max(abs(a - b) for a, b in zip(near, start)) <= PAPER_ROBOT.length_scale

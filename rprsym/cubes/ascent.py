@@ -37,7 +37,7 @@ from ..core.errors import InvalidCubeError
 from ..distance.chebyshev import check_center
 from ..distance.contacts import local_contact, nearby_contacts, same_contact
 from ..distance.exact import exact_distance
-from ..kinematics.direct import direct_kinematics
+from ..kinematics.direct import direct_kinematics, direct_kinematics_batch
 from ..model.robot import Robot
 
 TRUST = 0.05  # initial trust radius, a fraction of L (log-weights: the same number)
@@ -48,6 +48,7 @@ ACCEPT = 0.1  # accept a step that gains at least this fraction of the predicted
 ACTIVE = 1e-7  # a contact within this (relative) of the distance is active at the end
 MAX_ITERATIONS = 200
 SURFACE_RTOL = 1e-9  # a start within this fraction of L of the surface is on it
+GRID_STEPS = 16  # a start without an assembly mode: the grid (spacing L/16, out to L) of the nearest with one
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,8 +109,20 @@ class _Problem:
         return x[:3] * self.L, (_weights(x[3:]) if self.shape else np.ones(3))
 
     def reachable(self, x):
+        return self.unreachable(x) is None
+
+    def unreachable(self, x):
+        """Why the center of x cannot start the ascent (outside the range, or no assembly mode), or None."""
         c, _ = self.unpack(x)
-        return bool(np.all(c > 0) and np.all(c >= self.lo) and np.all(c <= self.hi) and direct_kinematics(self.robot, c))
+        out = [i for i in range(3) if not self.lo[i] <= c[i] <= self.hi[i]]
+        if out:
+            return "leaves the joint range: " + ", ".join(f"rho{i + 1} = {c[i]:.6g} not in [{self.lo[i]:.6g}, {self.hi[i]:.6g}]" for i in out)
+        if direct_kinematics(self.robot, c):
+            return None
+        near = nearest_assembled(self.robot, c, self.lo, self.hi)
+        where = ("no joint vector with one within L" if near is None else
+                 f"the nearest that has one, on a grid of L/{GRID_STEPS} steps around it: {[round(float(v), 6) for v in near]}")
+        return f"has no assembly mode (the platform cannot be assembled there); {where}"
 
     def linear(self, contact, w):
         """(value, gradient in x) of a contact, or None where it is degenerate."""
@@ -143,6 +156,21 @@ class _Problem:
         c, w = self.unpack(x)
         self.evaluations += 1
         return nearby_contacts(self.robot, c, weights=w, spacing=self.spacing)[0]
+
+
+def nearest_assembled(robot, c, lo, hi):
+    """About the nearest joint vector to c (Chebyshev) inside [lo, hi] that has an assembly mode: the first
+    found on the shells of a grid of spacing L / GRID_STEPS around c, out to L; None if none."""
+    h = robot.length_scale / GRID_STEPS
+    for k in range(1, GRID_STEPS + 1):
+        ticks = np.arange(-k, k + 1) * h
+        grid = c + np.stack(np.meshgrid(ticks, ticks, ticks, indexing="ij"), axis=-1).reshape(-1, 3)
+        shell = grid[(np.max(np.abs(grid - c), axis=1) >= k * h - h / 2) & np.all((grid > 0) & (grid >= lo) & (grid <= hi), axis=1)]
+        if len(shell):
+            found = shell[direct_kinematics_batch(robot, shell).count > 0]
+            if len(found):
+                return found[np.argmin(np.linalg.norm(found - c, axis=1))]
+    return None
 
 
 def _step(problem, models, x, trust):
@@ -200,8 +228,9 @@ def ascend(robot, start, *, shape=False, bounds=None, inside=False, max_iteratio
     max_iterations = count(max_iterations, "max_iterations", 1, 10**6, InvalidCubeError)
     problem = _Problem(robot, shape, robot.joint_range(bounds), inside, spacing)
     x = np.concatenate([c0 / robot.length_scale, [0.0, 0.0]]) if shape else c0 / robot.length_scale
-    if not problem.reachable(x):
-        raise InvalidCubeError(f"start {c0.tolist()} has no assembly mode or leaves the joint range: the ascent needs a reachable center")
+    why = problem.unreachable(x)
+    if why is not None:
+        raise InvalidCubeError(f"start {c0.tolist()} {why}: the ascent needs a center with an assembly mode inside the range")
     contacts = [problem.closest(x)]
     if contacts[0].distance <= SURFACE_RTOL * robot.length_scale:
         raise InvalidCubeError(f"start {c0.tolist()} lies on the singularity surface (distance {contacts[0].distance:.3g}): "
