@@ -185,3 +185,11 @@ def test_a_start_at_a_cusp_is_undecided_not_an_error():
     # crossing's Krawczyk test proves, so the motion is undecided, and says why
     assert (motion.status, motion.certified) == ("undecided", False)
     assert motion.reason.startswith("the start configuration could not be certified")
+
+
+def test_an_impossible_mode_change_draws_why(tmp_path, capsys):
+    """--plot of a change with no motion draws the two poses and their aspects (it wrote nothing)."""
+    figure = tmp_path / "why.png"
+    assert main(["mode-change", "17", "16.2", "16.6", "--from", "1", "--to", "3", "--plot", str(figure), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["status"] == "impossible"
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and figure.stat().st_size > 10_000

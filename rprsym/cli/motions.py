@@ -7,6 +7,7 @@ import sys
 from ..core import output, proof_files
 from ..core.errors import UsageError
 from ..core.jsonable import plain
+from ..kinematics.direct import direct_kinematics
 from ..motion import graph, mode_map, tracking, waypoints
 from ..motion.evidence import mode_change_proof, motion_proof
 from ..motion.mode_change import mode_change
@@ -73,8 +74,13 @@ def cmd_mode_change(args):
     if plan.motion is not None:
         rows += motion_rows(plan.motion, first="tracking")
         write_outputs(args, robot, plan.motion)
-    elif args.plot is not None or args.animate is not None:
-        print(f"rprsym: note: no figure written: the mode change is {plan.status}, there is no motion to draw", file=sys.stderr)
+    else:
+        if args.plot is not None:  # why there is no motion: the two poses and their aspects
+            modes = direct_kinematics(robot, rho)
+            poses = [modes[k - 1].pose for k in (plan.from_mode, plan.to_mode)]
+            files.save(motion_plots.modes_figure(robot.manipulator, plan, poses), args.plot)
+        if args.animate is not None:
+            print(f"rprsym: note: no animation written: the mode change is {plan.status}, there is no motion to animate", file=sys.stderr)
     rows += written(args, mode_change_proof(robot, plan), plan.status)
     emit(args, {**plain(plan), **({"proof": rows[-1][1]} if args.proof else {})}, f"assembly-mode change {plan.from_mode} -> {plan.to_mode} at rho = {rho}\n" + table(["quantity", value_header(robot)], rows))
     return 0
