@@ -193,3 +193,11 @@ def test_an_impossible_mode_change_draws_why(tmp_path, capsys):
     assert main(["mode-change", "17", "16.2", "16.6", "--from", "1", "--to", "3", "--plot", str(figure), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["status"] == "impossible"
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and figure.stat().st_size > 10_000
+
+
+def test_a_path_one_ulp_long_proves_its_end_mode():
+    """The last step's box (+-2e-11) is smaller than the end mode's Krawczyk box: the two nest the other
+    way round, which proves the end mode as well (it was "regular" with end_mode None)."""
+    w = [(17.0, 16.2, 16.6), (17.0, 16.2, float(np.nextafter(16.6, 20)))]
+    motion = tracking.track(PAPER_ROBOT, w, start_mode=2)
+    assert motion.status == "regular" and motion.end_mode == 2 and motion.reason == ""

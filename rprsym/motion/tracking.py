@@ -196,14 +196,18 @@ def start_configuration(robot, w0, start_mode, start_pose):
 
 
 def holds(robot, rho, pose, box):
-    """True when the ModeBox (rprsym.kinematics.verified) of a float pose at rho lies inside the
-    pose box (mid, rad): the one solution at rho that a Krawczyk test proved in the box is then
-    the pose's mode, within BOX_RTOL x L (rad for alpha) of it."""
+    """True when the ModeBox (rprsym.kinematics.verified) of a float pose at rho and the pose box
+    (mid, rad) nest: each holds exactly one solution at rho (both proved by Krawczyk tests), so where
+    one lies inside the other, the two are the same, the pose's mode within BOX_RTOL x L (rad for
+    alpha) of it.  (A short last step's box, +-2e-11, is smaller than the mode's box: inside it.)"""
     mid, rad = box
     pose = np.array(pose, dtype=float)
     pose[2] = mid[2] + wrap(pose[2] - mid[2])  # the representative of alpha next to the box's
     b = mode_box(robot, rho, pose)
-    return b is not None and all(arb(float(m), float(r)).contains(arb(c, e)) for m, r, c, e in zip(mid, rad, b.center, b.radius))
+    if b is None:
+        return False
+    steps, modes = [arb(float(m), float(r)) for m, r in zip(mid, rad)], [arb(c, e) for c, e in zip(b.center, b.radius)]
+    return all(s.contains(m) for s, m in zip(steps, modes)) or all(m.contains(s) for s, m in zip(steps, modes))
 
 
 def proved_mode(robot, rho, box):
