@@ -295,11 +295,11 @@ def test_a_full_disk_is_one_line_and_exit_2(argv):
     assert (proc.returncode, proc.stderr) == (2, "rprsym: error: cannot write the output: No space left on device\n")
 
 
-def test_an_impossible_mode_change_says_why_it_draws_nothing(bad, capsys):
-    assert main(["mode-change", "17", "16.2", "16.6", "--from", "1", "--to", "2", "--plot", "m.png", "--json"]) == 0
+def test_an_impossible_mode_change_draws_why_and_says_it_animates_nothing(bad, capsys):
+    assert main(["mode-change", "17", "16.2", "16.6", "--from", "1", "--to", "2", "--plot", "m.png", "--animate", "m.gif", "--json"]) == 0
     out, err = capsys.readouterr()
-    assert json.loads(out)["status"] == "impossible" and not (bad / "m.png").exists()
-    assert err == "rprsym: note: no figure written: the mode change is impossible, there is no motion to draw\n"
+    assert json.loads(out)["status"] == "impossible" and (bad / "m.png").exists() and not (bad / "m.gif").exists()
+    assert err == "rprsym: note: no animation written: the mode change is impossible, there is no motion to animate\n"
 
 
 M = Manipulator.paper()

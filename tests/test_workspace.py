@@ -5,11 +5,13 @@ import json
 import numpy as np
 import pytest
 
-from rprsym import Manipulator, det_a, leg_lengths
+from rprsym import InvalidBoxError, Manipulator, det_a, leg_lengths
 from rprsym.cli.main import main
 from rprsym.workspace import regular
 from rprsym.workspace.images import workspace_image
 from rprsym.workspace.singularities import singularity_conic
+
+from conftest import PAPER_ROBOT
 
 M = Manipulator.paper()
 CENTRE, HALF = (41.8457, 25.0, 44.3438), (6.955, 6.955, 6.955)  # Example 1's exact Hooke-Jeeves cube
@@ -92,3 +94,10 @@ def test_a_box_with_singularities_is_not_merged_into_branches():
     m = Manipulator(10.0, 4.0, 8.0, 6.0, 5.0, 7.0)
     im = workspace_image(m, (9.0, 8.0, 7.5), (0.3, 0.3, 0.3), grid=48, samples=2000)
     assert im.box_status == "refuted"
+
+
+def test_a_grid_too_coarse_for_the_image_is_an_error_not_a_traceback():
+    """16 voxels per axis over the image of a 0.5-cube: no voxel centre falls in it (an argmin of an
+    empty sequence, a traceback, before)."""
+    with pytest.raises(InvalidBoxError, match="finer grid"):
+        workspace_image(PAPER_ROBOT, (20, 20, 20), (0.5, 0.5, 0.5), grid=16)

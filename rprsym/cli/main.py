@@ -18,6 +18,7 @@ import numpy as np
 
 from ..core import interrupts
 from ..core.errors import RprsymError
+from .deprecated import modernize
 from .parser import build_parser
 
 
@@ -41,7 +42,7 @@ def main(argv=None):
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
-                args = build_parser().parse_args(argv)
+                args = build_parser().parse_args(modernize(sys.argv[1:] if argv is None else argv))
             except SystemExit as exc:  # --help, --version: printed, to be flushed inside these handlers
                 sys.stdout.flush()
                 return exc.code

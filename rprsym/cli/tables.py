@@ -7,6 +7,7 @@ from ..core.errors import UsageError
 from ..model.geometry import LENGTH_FIELDS, Manipulator
 from ..model.robot import Robot
 from ..model.tolerance import Tolerance
+from . import deprecated
 
 
 def table(headers, rows):
@@ -83,7 +84,10 @@ def tolerance_text(tolerance):
 
 
 def emit(args, payload, text):
-    """Print the JSON payload (--json: sorted keys, never NaN) or the text."""
+    """Print the JSON payload (--json: sorted keys, never NaN; moved fields under their old names too,
+    rprsym.cli.deprecated) or the text."""
+    if args.json:
+        payload = deprecated.old_fields(getattr(args, "command", None), payload)
     print(json.dumps(payload, indent=2, sort_keys=True, allow_nan=False) if args.json else text)
 
 

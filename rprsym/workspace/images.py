@@ -159,6 +159,9 @@ def workspace_image(robot, center, half_widths, grid=GRID, samples=200_000, seed
     g = box_gap(robot, c, h, poses)
     det = robot.kernels.det_a(X, Y, A)
     labels, n = _label_periodic(g <= 0)
+    if n == 0 and direct_kinematics(robot, c):  # the image exists (c has a mode) but no voxel centre falls in it
+        raise InvalidBoxError(f"a grid of {grid} voxels per axis resolves no part of the box's image (half-widths "
+                              f"{h.tolist()} are small against the region the grid spans): use a finer grid")
     free = certify_box(robot, c, h, max_subboxes=CERTIFY_BUDGET).status
     if free == "certified":  # only then is the image one copy of the box per assembly mode
         labels = _merge_to_branches(robot, c, labels, n, (x, y, a), det)
