@@ -85,17 +85,48 @@ RHO_MONOMIALS.setflags(write=False)
 
 
 def derivation_checks():
-    """{script: {check: passed}}: the exact checks each derivation recorded when it ran."""
+    """The exact checks each derivation recorded when it ran.
+
+    Returns
+    -------
+    dict
+        {script: {check in words: passed}}, the scripts of derivations/ in DERIVATIONS' order.
+
+    Examples
+    --------
+    >>> from rprsym import kernels
+    >>> all(all(checks.values()) for checks in kernels.derivation_checks().values())
+    True
+    """
     return {name: json.loads((_TEX / f"{name}.json").read_text())["checks"] for name in DERIVATIONS}
 
 
 def latex_fragments():
-    """{script: LaTeX text}: each derivation's equations, printed by sympy.latex."""
+    """Each derivation's equations, as sympy.latex printed them.
+
+    Returns
+    -------
+    dict
+        {script: LaTeX text (amsmath equation environments and prose)}.
+
+    Examples
+    --------
+    >>> from rprsym import kernels
+    >>> list(kernels.latex_fragments())[:2]
+    ['concurrence', 'velocity_model']
+    """
     return {name: (_TEX / f"{name}.tex").read_text() for name in DERIVATIONS}
 
 
 def sympy_version():
-    """The SymPy version that generated the kernels (from their headers)."""
+    """The SymPy version that generated the kernels (from their headers), a string, or None.
+
+    Examples
+    --------
+    >>> from rprsym import kernels
+    >>> kernels.sympy_version()
+    '1.14.0'
+    """
     header = (GENERATED / "pose.py").read_text().splitlines()[:6]
     return next((line.split("SymPy ")[1].split(";")[0] for line in header if "SymPy " in line), None)
 

@@ -288,8 +288,24 @@ def optimize_cube(robot, start, optimizer="ascent", method="exact", *, margin=No
 def optimize_box(robot, start, *, margin=None, bounds=None, proof=False):
     """Maximal-volume axis-aligned box (unequal half-widths t w, prod w = 1): the ascent over its
     center and shape from `start` (rprsym.cubes.ascent with shape=True: a local optimum, said so in
-    its Optimality); then margin and certificate.  Its volume is 8 (t - s)^3.  `proof`: keep the distance's and the
-    certificate's proofs.
+    its Optimality); then margin and certificate.  Its volume is 8 (t - s)^3.
+
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+    start : 3 leg lengths
+        The ascent's initial center, length unit.
+    margin : float, optional
+        The security value s of Eq. (9), length unit (default MARGIN x L).
+    bounds : [(lo, hi)] * 3, optional
+        The joint range of the center (default rprsym.model.robot.JOINT_RANGE x L).
+    proof : bool
+        Keep the distance's and the certificate's proofs.
+
+    Returns
+    -------
+    SafeBox
+        Shape "box", optimality "local".
 
     Examples
     --------

@@ -6,10 +6,27 @@ from .rows import Settings, evaluate
 
 
 def optimize(bounds, settings=Settings(), maxiter=5, popsize=6, seed=0, base=None):
-    """Link dimensions maximizing the certified cube's half-width within `bounds` ({name: (lo, hi)}).
+    """Link dimensions maximizing the certified cube's half-width within `bounds`.
 
-    Differential evolution over the named parameters, each candidate evaluated as a sweep
-    row (uncertified or failed geometries score 0).  Returns (best point, its row).
+    Differential evolution (scipy) over the named parameters, each candidate evaluated as a sweep
+    row (rprsym.design.rows.evaluate; uncertified or failed geometries score 0).  A heuristic: the
+    best point found is not proved the best design.
+
+    Parameters
+    ----------
+    bounds : dict
+        {name: (lo, hi)}, names of rprsym.design.grid.PARAMETERS (lengths in the base's unit).
+    settings : Settings
+        Every candidate's computation settings.
+    maxiter, popsize, seed : int
+        Differential evolution's generations, population factor and seed.
+    base : Manipulator, optional
+        The geometry whose other lengths stay fixed (default the paper's robot).
+
+    Returns
+    -------
+    (dict, dict)
+        The best point found and its sweep row.
     """
     from scipy.optimize import differential_evolution
 

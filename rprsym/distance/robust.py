@@ -162,11 +162,30 @@ def _refute_at_corners(robot, c, h, m, t, budget, proof=False):
 
 def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS, max_subboxes=SPLIT_BUDGET, refute=True, proof=False):
     """Certify, refute or leave undecided that the joint box is free for every built robot (see the
-    module); refute=False skips the drawing's certificate and the search of the corner robots (a search
-    that only needs "certified" or not: the bounds of robust_distance, covered_tolerance).  With `proof`, a certified result
-    carries the rprsym-proof/1 object of kind "robust free box" (RobustCertificate.proof): the tree of
-    halved tolerance boxes in depth-first order, each leaf with its cover; a refuted one the witness
-    robot's "singular point in box" proof.
+    module rprsym.distance.robust).
+
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+        The drawing.
+    center, half_widths : sequences of 3 floats
+        The joint box, length unit.
+    tolerance : Tolerance or float
+        The box of built robots (a float: every length +- it), length unit.
+    max_splits : int
+        Halvings of the tolerance box along its widest length where a cover's budget runs out.
+    max_subboxes : int
+        Each cover's budget of joint-space sub-boxes.
+    refute : bool
+        False skips the drawing's certificate and the search of the corner robots (for a search that
+        only needs "certified" or not: the bounds of robust_distance, covered_tolerance).
+    proof : bool
+        A certified result carries the "robust free box" proof (the tree of tolerance boxes, each
+        leaf with its cover); a refuted one the witness robot's "singular point in box" proof.
+
+    Returns
+    -------
+    RobustCertificate
 
     Examples
     --------
@@ -247,10 +266,27 @@ def first_order(robot, center, tolerance, contacts=None):
 
 
 def robust_distance(robot, center, tolerance, max_splits=SEARCH_SPLITS, max_subboxes=SEARCH_BUDGET, proof=False, nominal=None):
-    """The distance d_delta(center) for every built robot, bounded (see the module rprsym.distance.robust).  With
-    `proof`, RobustDistance.lower_proof is the "robust free box" proof of the cube center +- lower and
-    upper_proof the "distance" proof of the witness robot's distance (its geometry is that robot).
-    `nominal`: the drawing's exact Distance at the center if known (with its proof when `proof`).
+    """The distance d_delta(center) for every built robot, bounded (see the module rprsym.distance.robust).
+
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+        The drawing.
+    center : 3 leg lengths
+        The joint vector, length unit.
+    tolerance : Tolerance or float
+        The box of built robots (a float: every length +- it), length unit.
+    max_splits, max_subboxes : int
+        The lower bound's robust certificates' settings (certify_robust).
+    proof : bool
+        RobustDistance.lower_proof is then the "robust free box" proof of the cube center +- lower,
+        upper_proof the "distance" proof of the witness robot's distance (its geometry that robot).
+    nominal : Distance, optional
+        The drawing's exact distance at the center if known (with its proof when `proof`).
+
+    Returns
+    -------
+    RobustDistance
 
     Examples
     --------

@@ -135,8 +135,23 @@ def _label_periodic(mask):
 def workspace_image(robot, center, half_widths, grid=GRID, samples=200_000, seed=0):
     """The components of the image of the box center +/- half_widths (see the module rprsym.workspace.images).
 
-    robot : Robot or Manipulator; grid : voxels per axis (MIN_GRID to MAX_GRID); samples :
-    Monte Carlo samples per component (1 to MAX_SAMPLES); seed : of the Monte Carlo samples.
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+    center, half_widths : sequences of 3 floats
+        The joint-space box, length unit.
+    grid : int
+        Voxels per axis of the pose grid (MIN_GRID to MAX_GRID); a box whose image no voxel centre
+        falls in is an InvalidBoxError asking for a finer grid.
+    samples : int
+        Monte Carlo samples per component (1 to MAX_SAMPLES), for its volume.
+    seed : int
+        Of the Monte Carlo samples.
+
+    Returns
+    -------
+    Image
+        Its components (aspect, volumes, bounding and regular boxes, mesh) and the box's certificate.
 
     Examples
     --------
