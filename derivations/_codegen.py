@@ -108,6 +108,29 @@ def parameters_section(args, scalar=False):
     return lines
 
 
+# The docstrings' examples: a value of each argument (the paper's robot supplies the geometry).
+EXAMPLE_VALUES = {"x": "10.0", "y": "12.0", "alpha": "0.7", "cos_alpha": "np.cos(0.7)", "sin_alpha": "np.sin(0.7)",
+                  "rho1": "17.0", "rho2": "16.2", "rho3": "16.6", "theta1": "1.0", "theta2": "2.0", "theta3": "2.5"}
+GEOMETRY_ARGS = ("a2x", "a3x", "a3y", "d1", "b3x", "b3y")
+
+
+def examples_section(kernel):
+    """numpydoc Examples section: the kernel on the paper's robot; an array kernel over a batch of 5
+    values of its first argument (the batch's axis comes first), a scalar twin against its array kernel."""
+    names = [str(a) for a in kernel.args if str(a) not in GEOMETRY_ARGS]
+    lines = ["Examples", "--------", ">>> import numpy as np", ">>> from rprsym import Manipulator, kernels",
+             ">>> g = Manipulator.paper().kernel_geometry"]
+    if kernel.scalar:
+        array_args = ", ".join("0.7" if n == "cos_alpha" else EXAMPLE_VALUES[n] for n in names if n != "sin_alpha")
+        args = ", ".join(EXAMPLE_VALUES[n] for n in names)
+        base = kernel.name.removesuffix("_scalar")
+        return lines + [f">>> bool(np.allclose(kernels.{kernel.name}({args}, **g), np.ravel(kernels.{base}({array_args}, **g))))", "True"]
+    if not names:
+        return lines + [f">>> kernels.{kernel.name}(**g).shape", str(tuple(kernel.shape))]
+    args = ", ".join([f"np.full(5, {EXAMPLE_VALUES[names[0]]})"] + [EXAMPLE_VALUES[n] for n in names[1:]])
+    return lines + [f">>> kernels.{kernel.name}({args}, **g).shape", str((5,) + tuple(kernel.shape))]
+
+
 def docstring(kernel, ops):
     """numpydoc docstring of a kernel."""
     lines = [kernel.summary, ""]
@@ -123,8 +146,8 @@ def docstring(kernel, ops):
         lines += ["Returns", "-------", f"ndarray, shape {shape}"]
     lines += ["    " + line for line in kernel.returns.strip().splitlines()]
     lines += ["", "Notes", "-----"] + (SCALAR_NOTE if kernel.scalar else BROADCAST_NOTE).splitlines()
-    lines += ["", f"Generated: {ops} operations after common-subexpression elimination."]
-    return lines
+    lines += ["", f"Generated: {ops} operations after common-subexpression elimination.", ""]
+    return lines + examples_section(kernel)
 
 
 @dataclasses.dataclass

@@ -55,5 +55,13 @@ def concurrence(theta1, theta2, theta3, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 14 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.concurrence(np.full(5, 1.0), 2.0, 2.5, **g).shape
+    (5,)
     """
     return _value(-a2x*numpy.sin(theta2)*numpy.sin(theta1 - theta3) + (a3x*numpy.sin(theta3) - a3y*numpy.cos(theta3))*numpy.sin(theta1 - theta2))

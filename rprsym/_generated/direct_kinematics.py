@@ -58,6 +58,14 @@ def dk_fourier_matrix(a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 1263 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.dk_fourier_matrix(**g).shape
+    (7, 10)
     """
     _c0 = (a2x)*(a2x)
     _c1 = (a3x)*(a3x)*(a3x)*(a3x)
@@ -268,6 +276,14 @@ def platform_position(alpha, rho1, rho2, rho3, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 39 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.platform_position(np.full(5, 0.7), 17.0, 16.2, 16.6, **g).shape
+    (5, 3)
     """
     _c0 = numpy.sin(alpha)
     _c1 = numpy.cos(alpha)
@@ -307,6 +323,14 @@ def platform_position_scalar(cos_alpha, sin_alpha, rho1, rho2, rho3, a2x, a3x, a
     elimination.
 
     Generated: 37 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> bool(np.allclose(kernels.platform_position_scalar(np.cos(0.7), np.sin(0.7), 17.0, 16.2, 16.6, **g), np.ravel(kernels.platform_position(0.7, 17.0, 16.2, 16.6, **g))))
+    True
     """
     _c0 = -a3y + b3x*sin_alpha + b3y*cos_alpha
     _c1 = (rho1)*(rho1)

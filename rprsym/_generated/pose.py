@@ -56,6 +56,14 @@ def leg_lengths(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 32 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.leg_lengths(np.full(5, 10.0), 12.0, 0.7, **g).shape
+    (5, 3)
     """
     _c0 = numpy.sin(alpha)
     _c1 = numpy.cos(alpha)
@@ -91,6 +99,14 @@ def constraint_residuals(x, y, alpha, rho1, rho2, rho3, a2x, a3x, a3y, d1, b3x, 
     a valid ball).
 
     Generated: 32 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.constraint_residuals(np.full(5, 10.0), 12.0, 0.7, 17.0, 16.2, 16.6, **g).shape
+    (5, 3)
     """
     _c0 = numpy.sin(alpha)
     _c1 = numpy.cos(alpha)
@@ -125,6 +141,14 @@ def jacobian_a(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 48 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.jacobian_a(np.full(5, 10.0), 12.0, 0.7, **g).shape
+    (5, 3, 3)
     """
     _c0 = 2*x
     _c1 = 2*y
@@ -171,6 +195,14 @@ def det_a(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 33 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.det_a(np.full(5, 10.0), 12.0, 0.7, **g).shape
+    (5,)
     """
     _c0 = numpy.sin(alpha)
     _c1 = _c0*d1 + y
@@ -206,6 +238,14 @@ def det_a_gradient(x, y, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 67 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.det_a_gradient(np.full(5, 10.0), 12.0, 0.7, **g).shape
+    (5, 3)
     """
     _c0 = numpy.sin(alpha)
     _c1 = numpy.cos(alpha)
@@ -254,6 +294,14 @@ def leg_lengths_scalar(x, y, cos_alpha, sin_alpha, a2x, a3x, a3y, d1, b3x, b3y):
     elimination.
 
     Generated: 30 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> bool(np.allclose(kernels.leg_lengths_scalar(10.0, 12.0, np.cos(0.7), np.sin(0.7), **g), np.ravel(kernels.leg_lengths(10.0, 12.0, 0.7, **g))))
+    True
     """
     return numpy.sqrt((x)*(x) + (y)*(y)), numpy.sqrt((d1*sin_alpha + y)*(d1*sin_alpha + y) + (-a2x + cos_alpha*d1 + x)*(-a2x + cos_alpha*d1 + x)), numpy.sqrt((-a3x + b3x*cos_alpha - b3y*sin_alpha + x)*(-a3x + b3x*cos_alpha - b3y*sin_alpha + x) + (-a3y + b3x*sin_alpha + b3y*cos_alpha + y)*(-a3y + b3x*sin_alpha + b3y*cos_alpha + y))
 
@@ -286,6 +334,14 @@ def constraint_residuals_scalar(x, y, cos_alpha, sin_alpha, rho1, rho2, rho3, a2
     elimination.
 
     Generated: 30 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> bool(np.allclose(kernels.constraint_residuals_scalar(10.0, 12.0, np.cos(0.7), np.sin(0.7), 17.0, 16.2, 16.6, **g), np.ravel(kernels.constraint_residuals(10.0, 12.0, 0.7, 17.0, 16.2, 16.6, **g))))
+    True
     """
     return -(rho1)*(rho1) + (x)*(x) + (y)*(y), -(rho2)*(rho2) + (d1*sin_alpha + y)*(d1*sin_alpha + y) + (-a2x + cos_alpha*d1 + x)*(-a2x + cos_alpha*d1 + x), -(rho3)*(rho3) + (-a3x + b3x*cos_alpha - b3y*sin_alpha + x)*(-a3x + b3x*cos_alpha - b3y*sin_alpha + x) + (-a3y + b3x*sin_alpha + b3y*cos_alpha + y)*(-a3y + b3x*sin_alpha + b3y*cos_alpha + y)
 
@@ -317,6 +373,14 @@ def jacobian_a_scalar(x, y, cos_alpha, sin_alpha, a2x, a3x, a3y, d1, b3x, b3y):
     elimination.
 
     Generated: 46 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> bool(np.allclose(kernels.jacobian_a_scalar(10.0, 12.0, np.cos(0.7), np.sin(0.7), **g), np.ravel(kernels.jacobian_a(10.0, 12.0, 0.7, **g))))
+    True
     """
     _c0 = 2*x
     _c1 = 2*y
@@ -359,6 +423,14 @@ def det_a_scalar(x, y, cos_alpha, sin_alpha, a2x, a3x, a3y, d1, b3x, b3y):
     elimination.
 
     Generated: 31 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> bool(np.allclose(kernels.det_a_scalar(10.0, 12.0, np.cos(0.7), np.sin(0.7), **g), np.ravel(kernels.det_a(10.0, 12.0, 0.7, **g))))
+    True
     """
     _c0 = d1*sin_alpha + y
     _c1 = -a3y + b3x*sin_alpha + b3y*cos_alpha + y

@@ -60,6 +60,14 @@ def slice_function_geometry_gradient(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x
     a valid ball).
 
     Generated: 64 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_function_geometry_gradient(np.full(5, 17.0), 1.0, 0.7, **g).shape
+    (5, 6)
     """
     _c0 = numpy.sin(theta1)
     _c1 = numpy.sin(alpha)
@@ -110,6 +118,14 @@ def slice_leg_lengths_geometry_jacobian(rho1, theta1, alpha, a2x, a3x, a3y, d1, 
     a valid ball).
 
     Generated: 51 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_leg_lengths_geometry_jacobian(np.full(5, 17.0), 1.0, 0.7, **g).shape
+    (5, 2, 6)
     """
     _c0 = numpy.cos(alpha)
     _c1 = rho1*numpy.cos(theta1)
@@ -149,6 +165,14 @@ def geometry_jacobian(a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 23 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.geometry_jacobian(**g).shape
+    (6, 6)
     """
     _c0 = d1**(-1.0)
     _c1 = b3x - d1

@@ -61,6 +61,14 @@ def slice_function(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 35 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_function(np.full(5, 17.0), 1.0, 0.7, **g).shape
+    (5,)
     """
     _c0 = numpy.sin(alpha)
     _c1 = numpy.sin(theta1)
@@ -101,6 +109,14 @@ def slice_function_gradient(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 82 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_function_gradient(np.full(5, 17.0), 1.0, 0.7, **g).shape
+    (5, 3)
     """
     _c0 = numpy.sin(theta1)
     _c1 = numpy.cos(theta1)
@@ -155,6 +171,14 @@ def slice_function_hessian(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 124 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_function_hessian(np.full(5, 17.0), 1.0, 0.7, **g).shape
+    (5, 3, 3)
     """
     _c0 = numpy.cos(theta1)
     _c1 = numpy.sin(theta1)
@@ -223,6 +247,14 @@ def slice_leg_lengths(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 32 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_leg_lengths(np.full(5, 17.0), 1.0, 0.7, **g).shape
+    (5, 2)
     """
     _c0 = numpy.sin(alpha)
     _c1 = rho1*numpy.sin(theta1)
@@ -259,6 +291,14 @@ def slice_leg_lengths_squared(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 28 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_leg_lengths_squared(np.full(5, 17.0), 1.0, 0.7, **g).shape
+    (5, 2)
     """
     _c0 = numpy.sin(alpha)
     _c1 = rho1*numpy.sin(theta1)
@@ -295,6 +335,14 @@ def slice_leg_lengths_jacobian(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y)
     a valid ball).
 
     Generated: 69 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_leg_lengths_jacobian(np.full(5, 17.0), 1.0, 0.7, **g).shape
+    (5, 2, 3)
     """
     _c0 = numpy.sin(theta1)
     _c1 = numpy.sin(alpha)
@@ -345,6 +393,14 @@ def slice_leg_lengths_hessian(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 149 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_leg_lengths_hessian(np.full(5, 17.0), 1.0, 0.7, **g).shape
+    (5, 2, 3, 3)
     """
     _c0 = numpy.sin(alpha)
     _c1 = numpy.sin(theta1)
@@ -416,6 +472,14 @@ def slice_alpha_fourier(rho1, theta1, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 97 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_alpha_fourier(np.full(5, 17.0), 1.0, **g).shape
+    (5, 5)
     """
     _c0 = numpy.sin(theta1)
     _c1 = a3x*d1
@@ -464,6 +528,14 @@ def slice_fourier(rho1, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 50 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_fourier(np.full(5, 17.0), **g).shape
+    (5, 5, 5)
     """
     _c0 = (1/2)*rho1
     _c1 = _c0*a2x
@@ -510,6 +582,14 @@ def slice_alpha_fourier_dtheta1(rho1, theta1, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 119 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.slice_alpha_fourier_dtheta1(np.full(5, 17.0), 1.0, **g).shape
+    (5, 5)
     """
     _c0 = numpy.cos(theta1)
     _c1 = a3x*d1

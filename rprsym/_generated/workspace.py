@@ -55,6 +55,14 @@ def singularity_conic(alpha, a2x, a3x, a3y, d1, b3x, b3y):
     a valid ball).
 
     Generated: 90 operations after common-subexpression elimination.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rprsym import Manipulator, kernels
+    >>> g = Manipulator.paper().kernel_geometry
+    >>> kernels.singularity_conic(np.full(5, 0.7), **g).shape
+    (5, 6)
     """
     _c0 = numpy.sin(alpha)
     _c1 = _c0*a3y
