@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rprsym import Manipulator, Robot, direct_kinematics, leg_lengths
+from rprsym import InvalidGeometryError, Manipulator, Robot, direct_kinematics, leg_lengths
 from rprsym.cubes import boxes
 from rprsym.distance.certificates import certify_box
 from rprsym.distance.exact import distance
@@ -98,3 +98,14 @@ def test_the_default_settings_are_fractions_of_the_length_scale():
         assert boxes.check_margin(robot, None) == pytest.approx(k * boxes.check_margin(PAPER_ROBOT, None), rel=1e-15)
         lo, hi = surface.check_range(robot, None, 1)
         assert (lo, hi / k) == pytest.approx((0.0, 2.4 * 20.84))
+
+
+@pytest.mark.parametrize("k", [1e-15, 1e13])  # L = 2.1e-14 and 2.1e14
+def test_the_extreme_supported_units_give_the_papers_modes(k):
+    """At the ends of the supported range the direct kinematics' coefficients (sixteen lengths
+    multiplied) stay normal doubles; at 2e-29 they underflowed and the robot had 0 modes, silently."""
+    m0 = Manipulator.paper()
+    m = Manipulator(*(k * v for v in (m0.a2x, m0.a3x, m0.a3y, m0.d1, m0.d2, m0.d3)))
+    assert len(direct_kinematics(m, [17 * k, 16.2 * k, 16.6 * k])) == len(direct_kinematics(m0, [17, 16.2, 16.6])) == 6
+    with pytest.raises(InvalidGeometryError):
+        Manipulator(*(k * 1e-2 * v if k < 1 else k * 1e2 * v for v in (m0.a2x, m0.a3x, m0.a3y, m0.d1, m0.d2, m0.d3)))

@@ -79,7 +79,7 @@ def cmd_box(args):
             ("exact distance d (before margin)", b.distance.distance),
             ("contacts", ", ".join(k.kind for k in b.contacts) or b.distance.contact)]
     if o.upper_bound is not None:
-        rows += [("largest cube over the range", f"{o.status}: d <= {o.upper_bound:.6f}, gap {o.gap:.6f} ({o.center_boxes} boxes of centers)")]
+        rows += [("largest cube centered in the range", f"{o.status} (centers with an assembly mode): d <= {o.upper_bound:.6f}, gap {o.gap:.6f} ({o.center_boxes} boxes of centers)")]
     else:
         rows += [("optimality", f"local ({o.stop})")]
     if b.shape == "box":
@@ -115,7 +115,8 @@ def _certify_robust(args, robot, tolerance):
     c = robust.certify_robust(robot, [args.rho1, args.rho2, args.rho3], args.half_widths, tolerance, max_subboxes=args.max_subboxes,
                               proof=args.proof is not None)
     w = c.witness_robot
-    rows = [("status", f"{c.status} for every built robot (tolerances {tolerance_text(tolerance)})"),
+    said = {"certified": "certified for every built robot", "refuted": "refuted: a built robot (the witness robot) is singular in the box"}
+    rows = [("status", f"{said.get(c.status, c.status)} (tolerances {tolerance_text(tolerance)})"),
             ("tolerance boxes", c.tolerance_boxes), ("sub-boxes examined", c.subboxes),
             ("witness robot", "-" if w is None else lengths_text(w)),
             ("witness (rho)", vector(c.witness) if c.witness else "-")] + ([("reason", c.reason)] if c.reason else [])
@@ -132,7 +133,7 @@ def _box_robust(args, robot, start, bounds, options, tolerance):
         options["progress"] = not args.json
     b = robust_cubes.robust_cube(robot, start, tolerance, args.optimizer, margin=args.margin, bounds=bounds, gap=gap, **options)
     d = b.distance
-    rows = [("status", f"{b.status} for every built robot" + (f" ({b.reason})" if b.reason else "")),
+    rows = [("status", (f"{b.status} for every built robot" if b.status == "certified" else b.status) + (f" ({b.reason})" if b.reason else "")),
             ("tolerances", tolerance_text(tolerance)),
             ("optimized center", vector(b.center, 6)), ("nominal distance d", d.nominal.distance),
             ("proved bounds of d_delta [lower, upper]", f"[{d.lower:.9g}, {'-' if d.upper is None else format(d.upper, '.9g')}]"),

@@ -59,9 +59,9 @@ def cmd_slice(args):
     text = (
         f"slice rho1 = {s.rho1:g}: {plural(len(s.branches), 'branch', 'branches')}, {plural(len(s.cusps), 'cusp')}; "
         f"{_said(payload['completeness'])}\n"
-        + table(["branch", "vertices", "rho2 min", "rho2 max", "rho3 min", "rho3 max"], rows)
+        + table(["branch", "vertices", *(in_unit(robot, f"rho{i} {end}") for i in (2, 3) for end in ("min", "max"))], rows)
         + "\n\n"
-        + table(["cusp", "rho2", "rho3", "|P|", "|P'|", "|P''|", "triple root"],
+        + table(["cusp", in_unit(robot, "rho2"), in_unit(robot, "rho3"), "|P|", "|P'|", "|P''|", "triple root"],
                 [(i + 1, c.rho[1], c.rho[2], *c.triple_root, "proved" if c.box is not None else "undecided") for i, c in enumerate(s.cusps)])
         + "\n\n"
         + f"regions of the frame rho2 in [{regions.frame[0]:.6g}, {regions.frame[1]:.6g}], rho3 in [{regions.frame[2]:.6g}, "

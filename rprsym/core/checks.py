@@ -4,8 +4,8 @@ support, and the optional extras a command needs.
 Every check raises a subclass of RprsymError naming the value (and, where a limit applies, the
 limit), so the command line prints one line and exits 2, and the API raises an error that is
 also a ValueError.  Magnitudes: a geometry's lengths are at most MAX_LENGTH and its length scale
-L at least MIN_SCALE (the kernels multiply up to eight lengths, which must stay finite and
-normal in double precision); joint vectors, poses and centers lie within REACH x L of the base.
+L at least MIN_SCALE (the kernels multiply up to eight lengths and the direct kinematics' polynomial
+sixteen, which must stay finite and normal in double precision); joint vectors, poses and centers lie within REACH x L of the base.
 """
 
 import importlib.util
@@ -19,8 +19,10 @@ import numpy as np
 
 from .errors import InvalidValueError, MissingExtraError
 
-MAX_LENGTH = 1e30
-MIN_SCALE = 1e-30
+# The direct kinematics' polynomial multiplies up to sixteen lengths: with L in [1e-15, 1e15] its
+# coefficients stay normal doubles (at 2e-29 they underflowed, and a robot had 0 modes, silently)
+MAX_LENGTH = 1e15
+MIN_SCALE = 1e-15
 REACH = 1e4  # joint vectors and positions: |v| <= REACH x L (the workspace spans a few L)
 MAX_ANGLE = 1e6  # rad: larger angles lose every digit of their remainder modulo 2 pi
 
