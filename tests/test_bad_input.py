@@ -180,8 +180,8 @@ OUTPUT_PATHS = [
 ]
 
 MOTIONS = [
-    (["path", "path-nan.csv", "--start-mode", "1"], "is not finite"),
-    (["path", "path-negative.csv", "--start-mode", "1"], "has a leg length <= 0"),
+    (["path", "path-nan.csv", "--start-mode", "1"], "line 3: leg lengths must be finite and > 0"),
+    (["path", "path-negative.csv", "--start-mode", "1"], "line 2: leg lengths must be finite and > 0"),
     (["path", "path-one.csv", "--start-mode", "1"], "at least two waypoints"),
     (["path", "path-same.csv", "--start-mode", "1"], "zero length"),
     (["path", "path-columns.csv", "--start-mode", "1"], "line 1: expected 3 values"),

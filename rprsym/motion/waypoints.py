@@ -15,7 +15,8 @@ HEADER = ("rho1", "rho2", "rho3")
 def read_csv(path):
     """Waypoints (n, 3) from a CSV file (the module rprsym.motion.waypoints); else WaypointFileError naming the line.
 
-    The values are only parsed here: rprsym.motion.tracking.check_waypoints checks them (finite, > 0, n >= 2).
+    A value that is not a finite number > 0 is named with its line here; rprsym.motion.tracking's
+    check_waypoints checks the rest (the path's size and reach).
     """
     data = read_regular_file(path, "waypoint file", WaypointFileError, MAX_FILE_SIZE)
     try:
@@ -32,9 +33,12 @@ def read_csv(path):
         if len(cells) != 3:
             raise WaypointFileError(f"{path} line {number}: expected 3 values rho1, rho2, rho3, got {len(cells)}")
         try:
-            rows.append([float(c) for c in cells])
+            values = [float(c) for c in cells]
         except ValueError:
             raise WaypointFileError(f"{path} line {number}: not a number in {row!r}") from None
+        if not all(np.isfinite(v) and v > 0 for v in values):
+            raise WaypointFileError(f"{path} line {number}: leg lengths must be finite and > 0, got {values}")
+        rows.append(values)
     if not rows:
         raise WaypointFileError(f"{path} holds no waypoint")
     return np.array(rows)
