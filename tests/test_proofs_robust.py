@@ -128,3 +128,15 @@ def test_the_cli_writes_and_checks_a_robust_proof(tmp_path, capsys):
                  "--proof", str(path)]) == 0
     assert main(["check", str(path)]) == 0
     assert "robust free box" in capsys.readouterr().out
+
+
+def test_a_proof_about_the_drawing_alone_is_rejected_when_a_tolerance_is_expected():
+    """A free box's proof is about the drawing: given the built robots a reviewer expects (a geometry
+    file's [tolerance] table), it is not their claim; with a tolerance of 0 it is."""
+    from rprsym.distance.certificates import certify_box
+
+    proof = certify_box(PAPER_ROBOT, (20, 20, 20), (1, 1, 1), proof=True).proof
+    m = PAPER_ROBOT.manipulator
+    assert checker.check_proof(proof, geometry=m, tolerance=Tolerance.uniform(0.0)).status == "verified"
+    v = checker.check_proof(proof, geometry=m, tolerance=Tolerance.uniform(1e-3))
+    assert v.status == "rejected" and "drawing alone" in v.reason

@@ -94,7 +94,9 @@ def check(path, geometry=None, expect=None, tolerance=None):
         rejected, naming the difference.
     tolerance : Tolerance or mapping, optional
         For a "robust free box" proof, the built robots it must cover: the six half-widths (as
-        attributes or keys); the file's tolerance must be at least these.  Ignored for other kinds.
+        attributes or keys); the file's tolerance must be at least these.  A proof of another kind is
+        about the drawing alone: with a tolerance wider than 0 it is rejected (verified, but not the
+        claim expected).
 
     Returns
     -------
@@ -151,6 +153,8 @@ def check_proof(proof, geometry=None, expect=None, tolerance=None):
         # for one); if it were, the claim is not proved, and the file gets a verdict, not a traceback
         return verdict("rejected", kind, f"the checker could not evaluate the evidence ({type(e).__name__}: {e})")
     difference = None if wanted is None else claims.implies(kind, statement, wanted)
+    if difference is None and kind != "robust free box" and tolerance is not None and any(_given_lengths(tolerance, "tolerance")):
+        difference = "the claim is about the drawing alone, not every robot built within the tolerance"
     if difference is not None:
         return verdict("rejected", words, f"verified, but not the claim expected: {difference}", count, *tightest)
     return verdict("verified", words, None, count, *tightest)
