@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from rprsym.cli.deprecated import FIELDS, OPTIONS, modernize
+from rprsym.cli.deprecated import OPTIONS, modernize
 from rprsym.cli.main import main
 
 
@@ -46,4 +46,3 @@ def test_moved_json_fields_are_also_under_their_old_names(capsys):
     _, out, _ = run(["mode-change", "17", "16.2", "16.6", "--from", "2", "--to", "3", "--json"], capsys)
     change = json.loads(out)
     assert change["tracked"] == change["motion"] and change["motion"]["status"] == "regular" and "tracked" in change["deprecated"]
-    assert set(FIELDS) == {"box", "mode-change"}

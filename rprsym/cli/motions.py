@@ -78,7 +78,7 @@ def cmd_mode_change(args):
         if args.plot is not None:  # why there is no motion: the two poses and their aspects
             modes = direct_kinematics(robot, rho)
             poses = [modes[k - 1].pose for k in (plan.from_mode, plan.to_mode)]
-            files.save(motion_plots.modes_figure(robot.manipulator, plan, poses), args.plot)
+            files.save(modes_plots.modes_figure(robot.manipulator, plan, poses), args.plot)
         if args.animate is not None:
             print(f"rprsym: note: no animation written: the mode change is {plan.status}, there is no motion to animate", file=sys.stderr)
     rows += written(args, mode_change_proof(robot, plan), plan.status)

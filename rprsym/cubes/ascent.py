@@ -109,16 +109,19 @@ class _Problem:
         return x[:3] * self.L, (_weights(x[3:]) if self.shape else np.ones(3))
 
     def reachable(self, x):
-        return self.unreachable(x) is None
+        """The center of x lies in the range and has an assembly mode (the test of every trial step)."""
+        c, _ = self.unpack(x)
+        return bool(np.all(c > 0) and np.all(c >= self.lo) and np.all(c <= self.hi) and direct_kinematics(self.robot, c))
 
     def unreachable(self, x):
-        """Why the center of x cannot start the ascent (outside the range, or no assembly mode), or None."""
+        """Why the start x cannot start the ascent (outside the range, or no assembly mode), or None;
+        only for the start: it searches for a joint vector with a mode, which a trial step needs not."""
+        if self.reachable(x):
+            return None
         c, _ = self.unpack(x)
-        out = [i for i in range(3) if not self.lo[i] <= c[i] <= self.hi[i]]
+        out = [i for i in range(3) if not 0 < c[i] or not self.lo[i] <= c[i] <= self.hi[i]]
         if out:
             return "leaves the joint range: " + ", ".join(f"rho{i + 1} = {c[i]:.6g} not in [{self.lo[i]:.6g}, {self.hi[i]:.6g}]" for i in out)
-        if direct_kinematics(self.robot, c):
-            return None
         near = nearest_assembled(self.robot, c, self.lo, self.hi)
         where = ("no joint vector with one within L" if near is None else
                  f"the nearest that has one, on a grid of L/{GRID_STEPS} steps around it: {[round(float(v), 6) for v in near]}")

@@ -1,5 +1,6 @@
-"""Figures of assembly modes: a joint vector's mode graph beside its poses, and a robot's mode map.
-They draw what they are given (rprsym.motion.graph.ModeGraph, rprsym.motion.mode_map.ModeMap)."""
+"""Figures of assembly modes: two modes that no motion joins, a joint vector's mode graph beside its
+poses, and a robot's mode map.  They draw what they are given (rprsym.motion.mode_change.ModeChange,
+rprsym.motion.graph.ModeGraph, rprsym.motion.mode_map.ModeMap)."""
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -9,6 +10,27 @@ from .motion import draw_robot, platform
 
 ASPECT_COLOURS = {1: "#1f78b4", -1: "#e6550d", 0: "0.5"}  # det A > 0, < 0, not proved
 POSE_COLOURS = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02"]
+
+
+def modes_figure(manipulator, change, poses):
+    """A mode change without a motion (impossible or undecided): the robot at the two modes' poses,
+    each coloured by its aspect (the sign of det A), and the answer in the title."""
+    fig = Figure(figsize=(5.6, 5.0))
+    ax = fig.add_subplot()
+    for mode, pose, aspect in zip((change.from_mode, change.to_mode), poses, change.aspects):
+        colour = ASPECT_COLOURS.get(aspect, ASPECT_COLOURS[0])
+        sign = {1: "det A > 0", -1: "det A < 0"}.get(aspect, "aspect not proved")
+        draw_robot(ax, manipulator, pose, colour, f"mode {mode} ({sign})")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.legend(loc="best", fontsize=8)
+    why = {"impossible": "different aspects: every motion between them\ncrosses a singularity (proved)",
+           "undecided": "no certified motion found (not a proof that none exists)"}.get(change.status, change.status)
+    ax.set_title(f"Modes {change.from_mode} and {change.to_mode} at rho = {tuple(round(float(r), 6) for r in change.rho)}:\n{why}",
+                 fontsize=9)
+    fig.tight_layout()
+    return fig
 
 
 def mode_graph_figure(manipulator, graph, unit=""):

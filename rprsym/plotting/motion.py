@@ -109,27 +109,6 @@ def motion_figure(manipulator, motion, slice_, regions=None):
     return fig
 
 
-def modes_figure(manipulator, change, poses):
-    """A mode change without a motion (impossible or undecided): the robot at the two modes' poses,
-    each coloured by its aspect (the sign of det A), and the answer in the title."""
-    fig = Figure(figsize=(5.6, 5.0))
-    ax = fig.add_subplot()
-    for mode, pose, aspect in zip((change.from_mode, change.to_mode), poses, change.aspects):
-        colour = "#1b9e77" if aspect > 0 else "#7570b3" if aspect < 0 else "0.5"
-        sign = {1: "det A > 0", -1: "det A < 0"}.get(aspect, "aspect not proved")
-        draw_robot(ax, manipulator, pose, colour, f"mode {mode} ({sign})")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
-    ax.legend(loc="best", fontsize=8)
-    why = {"impossible": "different aspects: every motion between them\ncrosses a singularity (proved)",
-           "undecided": "no certified motion found (not a proof that none exists)"}.get(change.status, change.status)
-    ax.set_title(f"Modes {change.from_mode} and {change.to_mode} at rho = {tuple(round(float(r), 6) for r in change.rho)}:\n{why}",
-                 fontsize=9)
-    fig.tight_layout()
-    return fig
-
-
 def motion_surface_figure(surface, motion, elev=22, azim=-125):
     """The joint path in 3-D over the singularity surface near it (rho1 vertical, as Fig. 4)."""
     fig = Figure(figsize=(6.4, 6.0))
