@@ -106,7 +106,13 @@ class _Problem:
         self.evaluations = 0
 
     def unpack(self, x):
-        return x[:3] * self.L, (_weights(x[3:]) if self.shape else np.ones(3))
+        """(center, weights) of x.  x = c / L and back moves c by an ulp or two: a center that many
+        ulps past a face of the range is put on it (a step to the face was refused, or not, by the
+        last bit of L: one ulp of the geometry led a maximal box to another local optimum)."""
+        c = x[:3] * self.L
+        inside = np.clip(c, self.lo, self.hi)
+        c = np.where(np.abs(c - inside) <= 4 * np.spacing(np.abs(c)), inside, c)
+        return c, (_weights(x[3:]) if self.shape else np.ones(3))
 
     def reachable(self, x):
         """The center of x lies in the range and has an assembly mode (the test of every trial step)."""

@@ -23,6 +23,8 @@ from .chebyshev import ACTIVE_TOL, check_center, check_weights, chebyshev, conta
 SEED_SEPARATION = 1 / 20  # seeds of the exact distance are this far apart (fraction of L)
 SEED_WINDOW = 2  # seeds lie within the index's upper bound + this many index spacings
 SEEDS = 8
+TIE = 5e-9  # contacts nearer than the nearest + TIE x L are equally near (an optimizer's last digits order them)
+TIE_QUANTUM = 1e-6  # equally near contacts are ordered by where they are, on a grid of TIE_QUANTUM x L
 
 
 @dataclasses.dataclass(frozen=True)
@@ -295,6 +297,17 @@ def nearby_contacts(robot, center, *, weights=None, spacing=None, known=()):
         if on_surface and not any(same_contact(contact, f, robot.length_scale) for f in found):
             found.append(contact)
     return sorted(found or [contact_at(robot, c, w, config[0])], key=lambda k: k.distance)
+
+
+def nearest_first(contacts, center, L):
+    """The contacts by distance; those within TIE x L of the nearest first, ordered by their witnesses
+    (lexicographically, on a grid of TIE_QUANTUM x L from the center): the same contact leads on every
+    machine where two are equally near, e.g. at a maximal box, whose distance several contacts share.
+    For what a result reports; a search steps on the nearest (`nearby_contacts`' order)."""
+    ordered = sorted(contacts, key=lambda k: k.distance)
+    tied = [k for k in ordered if k.distance <= ordered[0].distance + TIE * L]
+    tied.sort(key=lambda k: tuple(np.round((np.asarray(k.witness) - center) / (TIE_QUANTUM * L))))
+    return tied + ordered[len(tied):]
 
 
 def same_contact(a, b, L):

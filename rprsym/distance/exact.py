@@ -20,7 +20,7 @@ from ..model.robot import Robot
 from . import index
 from .certificates import certify_box
 from .chebyshev import check_center, check_weights, record
-from .contacts import local_contact, nearby_contacts
+from .contacts import local_contact, nearby_contacts, nearest_first
 from .sampled import sampled_distance
 
 HINT_RANGE = 1e-2  # contacts within this fraction of the nearest one's distance give the certificate KKT aggregates
@@ -69,7 +69,10 @@ def exact_distance(robot, center, *, weights=None, spacing=None, certify=True, m
     c, w = check_center(center, robot), check_weights(weights)
     max_rounds = count(max_rounds, "max_rounds", 1, MAX_ROUNDS, InvalidCubeError)
     contacts = nearby_contacts(robot, c, weights=w, spacing=spacing)
-    best = (contacts[0].distance, np.array(contacts[0].witness), np.array(contacts[0].config))
+    # d is the nearest contact's distance (an optimizer climbs it); the witness, of the contacts equally
+    # near (within TIE L: at a maximal box several are), the one every machine picks
+    shown = nearest_first(contacts, c, robot.length_scale)[0]
+    best = (contacts[0].distance, np.array(shown.witness), np.array(shown.config))
     # the contacts about as near as the best: the certificate's KKT aggregates (hints: sound whatever they are)
     hints = [k for k in contacts if k.distance <= contacts[0].distance * (1 + HINT_RANGE)]
     status, lower, free = "uncertified", None, None

@@ -27,11 +27,12 @@ def box_gap(robot, center, half, poses):
 def largest_box(cells, axes, seeds=8):
     """Largest axis-aligned voxel box inside the component (greedy): grown face by face,
     while the new face stays inside, from each of the `seeds` deepest voxels of the
-    chessboard distance transform; the largest result (physical volume) wins."""
+    chessboard distance transform; the largest result wins.  Sizes are compared in voxels (the
+    grid's steps are the same for every candidate) and ties go to the first seed in the grid's
+    order: the same box on every machine, whatever the steps' last digits."""
     depth = ndimage.distance_transform_cdt(cells, metric="chessboard")
-    order = np.argsort(depth.ravel())[::-1][:seeds]
-    steps = [ax[1] - ax[0] for ax in axes]
-    best, best_volume = None, -1.0
+    order = np.argsort(-depth.ravel(), kind="stable")[:seeds]
+    best, best_size = None, -1
     for flat in order:
         lo = list(np.unravel_index(flat, depth.shape))
         hi = list(lo)
@@ -49,15 +50,16 @@ def largest_box(cells, axes, seeds=8):
                         continue
                     if cells[tl[0] : th[0] + 1, tl[1] : th[1] + 1, tl[2] : th[2] + 1].all():
                         lo, hi, grown = tl, th, True
-        volume = np.prod([(u - l) * st for l, u, st in zip(lo, hi, steps)])
-        if volume > best_volume:
-            best, best_volume = (lo, hi), volume
+        size = math.prod(int(u - l) for l, u in zip(lo, hi))
+        if size > best_size:
+            best, best_size = (lo, hi), size
     lo, hi = best
     return tuple((float(ax[l]), float(ax[u])) for ax, l, u in zip(axes, lo, hi))
 
 
 def largest_disc(cells, axes):
-    """Largest cylinder: over contiguous alpha intervals, the largest disc inside every slice."""
+    """Largest cylinder: over contiguous alpha intervals, the largest disc inside every slice.
+    Sizes are compared in voxels, ties to the first found, as in `largest_box`."""
     x, y, a = axes
     best = (0.0, None, None, None)
     n = cells.shape[2]
@@ -67,12 +69,12 @@ def largest_disc(cells, axes):
             common &= cells[:, :, j]
             if not common.any():
                 break
-            dist = ndimage.distance_transform_edt(common) * (x[1] - x[0])
+            dist = ndimage.distance_transform_edt(common)
             k = np.unravel_index(np.argmax(dist), dist.shape)
-            r = float(dist[k]) - (x[1] - x[0])  # a voxel short of the boundary, conservatively
-            volume = math.pi * r * r * (a[j] - a[i])
-            if r > 0 and volume > best[0]:
-                best = (volume, (float(x[k[0]]), float(y[k[1]])), r, (float(a[i]), float(a[j])))
+            r = float(dist[k]) - 1.0  # in voxels, a voxel short of the boundary, conservatively
+            size = r * r * (j - i)
+            if r > 0 and size > best[0]:
+                best = (size, (float(x[k[0]]), float(y[k[1]])), r * (x[1] - x[0]), (float(a[i]), float(a[j])))
     _, center, radius, alpha_range = best
     return {"center": center, "radius": radius, "alpha_range": alpha_range}  # None where no disc fits
 
