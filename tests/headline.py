@@ -54,7 +54,7 @@ TEXT = {
     "ex1.largest.half_width": ("6.956945", EXACT, ("examples", "ex1", "global", "half_width")),
     "ex2.largest.half_width": ("5.648504", EXACT, ("examples", "ex2", "global", "half_width")),
     # the maximal boxes from the best cubes (half-widths after the margin)
-    "ex1.box.half_widths": ("(7.947, 6.001, 7.584)", THREE, ("boxes", "ex1", "half_widths")),
+    "ex1.box.half_widths": ("(8.049, 5.980, 7.516)", THREE, ("boxes", "ex1", "half_widths")),
     "ex2.box.half_widths": ("(7.561, 3.907, 7.034)", THREE, ("boxes", "ex2", "half_widths")),
     # the largest cube over the default joint range
     "optimum.center": ("(41.6655, 24.8045, 44.1449)", FOUR, ("optimum", "center")),

@@ -28,7 +28,7 @@ from rprsym.cli.main import main
 from rprsym.core import markup
 from rprsym.distance.certificates import certify_box
 from rprsym.model.paper import PAPER
-from rprsym.report import compute, render, reproduce
+from rprsym.report import compute, digits, render, reproduce
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -36,6 +36,20 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
 COMMITTED = ROOT / "reports" / "results.json"
+WRITTEN = 10.0 ** (1 - digits.SIGNIFICANT)  # results.json's relative precision (rprsym.report.digits)
+
+
+def singular_to_written_digits(m, pose):
+    """det A at a pose written to 8 significant digits vanishes to what that rounding can move it:
+    |det A| <= sum_i |d det A / d pose_i| x (pose_i's rounding), twice over."""
+    pose = np.asarray(pose, dtype=float)
+    slack = 0.0
+    for i in range(3):
+        step = np.zeros(3)
+        step[i] = 1e-6 * max(abs(pose[i]), 1.0)
+        slope = abs(det_a(m, pose + step) - det_a(m, pose - step)) / (2 * step[i])
+        slack += slope * 0.5 * 10.0 ** (math.floor(math.log10(max(abs(pose[i]), 1e-300))) + 1 - digits.SIGNIFICANT)
+    return abs(det_a(m, pose)) <= 2 * slack
 
 
 @pytest.fixture(scope="module")
@@ -156,8 +170,10 @@ def test_every_proved_claim_has_a_proof_file_the_checker_verifies(runs):
     data = json.loads((b / "results.json").read_text())
     rows = data["proofs"]
     assert len(rows) == len(proved_claims(data)) and all(r["verdict"] == "verified" for r in rows)
+    sizes = json.loads((b / "timings.json").read_text())["proof bytes"]  # sizes vary with the machine: not in results.json
+    assert sorted(sizes) == sorted(r["file"] for r in rows)
     for r in rows:
-        assert (b / r["file"]).stat().st_size == r["bytes"]
+        assert (b / r["file"]).stat().st_size == sizes[r["file"]] and "claim" not in r and "bytes" not in r
     kinds = {r["kind"] for r in rows}
     assert kinds >= {"distance", "free box", "largest cube", "singular point in box", "slice complete", "aspects", "motion",
                      "robust free box"}, kinds
@@ -211,8 +227,8 @@ def test_the_committed_cubes_are_certified_again_and_their_witnesses_singular(co
         lower, upper, d = (cube["distance"][k] for k in ("lower", "upper", "distance"))
         assert lower <= d <= upper and cube["half_width"] <= lower
         pose = np.array(cube["distance"]["pose"])
-        np.testing.assert_allclose(leg_lengths(m, pose), cube["distance"]["witness"], rtol=1e-9)
-        assert abs(det_a(m, pose)) <= 1e-8 * abs(det_a(m, pose + [0.5, 0.0, 0.0]))
+        np.testing.assert_allclose(leg_lengths(m, pose), cube["distance"]["witness"], rtol=WRITTEN)
+        assert singular_to_written_digits(m, pose)
 
 
 @pytest.mark.full
@@ -236,9 +252,8 @@ def test_the_reported_refutations_are_real_singular_points(runs):
         w = np.array(cube["witness"])
         assert np.all(np.abs(w - center) <= half)
         pose = np.array(cube["witness_pose"])
-        np.testing.assert_allclose(leg_lengths(m, pose), w, rtol=1e-9)
-        nearby = abs(det_a(m, pose + [0.5, 0.0, 0.0]))
-        assert abs(det_a(m, pose)) <= 1e-8 * nearby
+        np.testing.assert_allclose(leg_lengths(m, pose), w, rtol=WRITTEN)
+        assert singular_to_written_digits(m, pose)
 
 
 @pytest.mark.slow
@@ -247,15 +262,15 @@ def test_the_reported_cubes_are_certified_and_beat_the_sampled_values(runs):
     for name, e in data["examples"].items():
         best = e[e["best"]]
         assert best["certificate"]["status"] == "certified"
-        assert math.isclose(best["half_width"], best["distance"]["distance"] - best["margin"], rel_tol=1e-12)
+        assert math.isclose(best["half_width"], best["distance"]["distance"] - best["margin"], rel_tol=WRITTEN)
         # the sampled distance is an upper bound of the exact one at the same center
         assert e["sampled_at_q0"]["distance"] >= e["exact_at_q0"]["distance"] - 1e-9
         assert e["hooke_jeeves_sampled"]["value"] >= e["hooke_jeeves_sampled"]["exact"]["distance"] - 1e-9
         # the maximal box starts from the cube and only accepts improvements
         box = data["boxes"][name]
         assert box["certificate"]["status"] == "certified" and box["optimality"]["status"] == "local"
-        assert box["volume"] >= (2 * best["half_width"]) ** 3 * (1 - 1e-12)
-        assert math.isclose(np.prod(box["weights"]), 1.0, rel_tol=1e-12)
+        assert box["volume"] >= (2 * best["half_width"]) ** 3 * (1 - WRITTEN)
+        assert math.isclose(np.prod(box["weights"]), 1.0, rel_tol=WRITTEN)
         modes = direct_kinematics(Manipulator.paper(), best["center"])
         assert len(modes) == best["certificate"]["modes"] == len(data["workspace"][name]["components"])
         # the ascent beats Hooke-Jeeves, and the certified search proves the best cube the largest in its range
@@ -395,3 +410,33 @@ def test_the_critical_path_follows_the_tasks_dependencies():
     assert compute.critical_path(p, seconds) == ([("index",), ("example", "ex1", "global"), ("tolerance", "ex1")], 13.0)
     seconds[("optimum",)] = 12.5
     assert compute.critical_path(p, seconds) == ([("index",), ("optimum",)], 13.5)
+
+
+PAPER_ONLY = {"paper", "exact_at_published_center", "published_cube"}  # sections a robot other than the paper's has not
+
+
+def _computed(results):
+    """results.json without its inputs and the sections that only the paper's robot has."""
+    out = {k: v for k, v in results.items() if k not in ("robot", "paper_robot", "settings", "versions", "proofs")}
+    out["examples"] = {n: {k: v for k, v in e.items() if k not in PAPER_ONLY} for n, e in out["examples"].items()}
+    for t in out["tolerance"].values():
+        for row in (t or {}).get("curve", []):
+            row.get("witness_robot", {}).pop("name", None)
+    return out
+
+
+@pytest.mark.full
+def test_an_ulp_of_geometry_and_another_blas_thread_count_write_the_same_results(runs, tmp_path, monkeypatch):
+    """Another machine's last bits, simulated: every length of the geometry one ulp up and two BLAS
+    threads.  At stop 38, one ulp changed 1218 numbers of the draft run's results.json (and its
+    regular box); written at the digits they carry, none moves (rprsym.report.digits)."""
+    m = Manipulator.paper()
+    lengths = {k: math.nextafter(getattr(m, k), math.inf) if getattr(m, k) else 0.0 for k in ("a2x", "a3x", "a3y", "d1", "d2", "d3")}
+    geometry = tmp_path / "ulp.toml"
+    geometry.write_text("[manipulator]\n" + "".join(f"{k} = {v!r}\n" for k, v in lengths.items()))
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")
+    out = tmp_path / "ulp"
+    assert main(["reproduce", "--draft", "--no-pdf", "--out", str(out), "--geometry", str(geometry), "--q0", *map(repr, PAPER["ex1.Q0"])]) == 0
+    fresh, paper = (json.loads((b / "results.json").read_text()) for b in (out, runs[1]))
+    assert fresh["robot"]["d1"] == lengths["d1"] != paper["robot"]["d1"]
+    assert _computed(fresh) == _computed(paper)

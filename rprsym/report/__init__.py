@@ -1,11 +1,12 @@
 """`rprsym reproduce`: the paper regenerated as report.tex/report.pdf and an offline index.html.
 
-Writes into the output directory: results.json (every number of the report, sorted keys),
+Writes into the output directory: results.json (every number of the report, sorted keys, to the
+digits rprsym.report.digits writes: the same on every machine),
 report.tex (from a jinja2 template), report.pdf (when a TeX engine is present), index.html
 (MathML, plotly embedded: no network fetch), figures/*.png and *.pdf, surface.ply (the
 singularity-surface mesh), proofs/*.json.gz (the proof of every certified claim, checked by the
-independent checker: rprsym.report.proofs) and timings.json (wall-clock times; the only output that changes
-from run to run).  Data flow: compute (tasks on a process pool) -> results (JSON) ->
+independent checker: rprsym.report.proofs) and timings.json (wall-clock times and the proof files'
+sizes; the only output that changes from run to run).  Data flow: compute (tasks on a process pool) -> results (JSON) ->
 document (blocks) -> render (templates).
 """
 
@@ -18,7 +19,7 @@ import time
 from ..core import output
 from ..core.jsonable import dumps
 from ..model.robot import Robot
-from . import compute, document, figures, proofs, render, results
+from . import compute, digits, document, figures, proofs, render, results
 
 FILES = ("results.json", "report.tex", "report.pdf", "index.html", "timings.json", "surface.ply")
 
@@ -67,8 +68,8 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
     t = time.perf_counter()
     raw[("surface",)][0].save_mesh(out / "surface.ply")
     engine = render.tex_engine()
-    proof_rows, check_seconds = proofs.write(p, raw, out / proofs.FOLDER, workers)
-    res = {**results.collect(p, raw, engine), "figures": sorted(drawer.names), "proofs": proof_rows}
+    proof_rows, check_seconds, proof_bytes = proofs.write(p, raw, out / proofs.FOLDER, workers)
+    res = digits.written({**results.collect(p, raw, engine), "figures": sorted(drawer.names), "proofs": proof_rows})
     title = document.title(res)
     blocks = document.blocks(res)
     output.write_text(out / "results.json", dumps(res))
@@ -91,7 +92,7 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
         "tasks": sorted(((" ".join(k), v) for k, v in task_seconds.items()), key=lambda kv: -kv[1]),
         "task cpu": {" ".join(k): v for k, v in task_cpu.items()}, "task cpu seconds": sum(task_cpu.values()),
         "critical path": {"tasks": [" ".join(k) for k in path], "seconds": path_seconds},
-        "proof checks": check_seconds, "figure times": drawer.times,
+        "proof checks": check_seconds, "proof bytes": proof_bytes, "figure times": drawer.times,
     }
     output.write_text(out / "index.html", render.html(title, res, blocks, interactive, timings, pdf_path is not None))
     output.write_text(out / "timings.json", json.dumps(timings, indent=1, sort_keys=True) + "\n")

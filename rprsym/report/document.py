@@ -11,6 +11,7 @@ from ..core.markup import escape_tex, listed, plural, printed, scientific
 from ..core.markup import number as numeral
 from ..core.markup import vector as vec
 from ..cubes import comparison
+from .digits import SIGNIFICANT
 
 FIGURE_OF = {"slice": 3, "surface": 4, "cube_ex1": 5, "workspace_ex1": 6, "workspace_singularities_ex1": 7, "cube_ex2": 8, "workspace_ex2": 9}
 STEP_NAMES = {"hooke_jeeves_exact": "Hooke-Jeeves on the exact distance", "ascent": "max-min ascent", "global": "certified global search"}
@@ -386,17 +387,16 @@ def _motions(results):
 def _proofs(results):
     rows = results["proofs"]
     verified = sum(r["verdict"] == "verified" for r in rows)
-    total = sum(r["bytes"] for r in rows)
     text = (f"Every certified claim above has a proof file in \\texttt{{proofs/}} (format \\texttt{{rprsym-proof/1}}, "
             "\\texttt{docs/proof-format.md}): its claim and the evidence for it, numbers stored exactly. "
             "\\texttt{rprsym check FILE} verifies one with a checker whose trusted base is python-flint's ball arithmetic and the "
             "generated kernels; it shares no code with the searches that wrote the files. This run wrote "
-            f"{plural(len(rows), 'proof')} ({total / 1e6:.2f} MB compressed) and the checker verified {verified}.")
+            f"{plural(len(rows), 'proof')} and the checker verified {verified}.")
     table_rows = [(escape_tex(r["what"]), f"\\href{{{r['file']}}}{{{escape_tex(r['name'])}}}" if r["file"] else escape_tex(r["name"]),
-                   escape_tex(r["kind"] or "-"), f"{r['bytes'] / 1e3:.1f}", r["pieces"], r["verdict"]) for r in rows]
+                   escape_tex(r["kind"] or "-"), r["pieces"], r["verdict"]) for r in rows]
     return [section("Proofs"), para(text),
             table("The proof files of the report's claims, each checked by \\texttt{rprsym check} as \\texttt{reproduce} wrote it.",
-                  ["claim", "file", "kind", "kB", "pieces", "verdict"], table_rows, "p{0.36\\linewidth}llrrl")]
+                  ["claim", "file", "kind", "pieces", "verdict"], table_rows, "p{0.4\\linewidth}llrl")]
 
 
 def _reproducibility(results):
@@ -406,7 +406,9 @@ def _reproducibility(results):
     text = (f"Settings: slice $\\rho_1 = {s['slice_rho1']:g}$; surface over $({s['surface_range'][0]:g}, {s['surface_range'][1]:g}]$; "
             f"margin $s = {numeral(s['margin'], True)}$; sampled surface spacing {numeral(s['paper_resolution'])}; global search over $Q_0 \\pm {s['global_radius']:g}$. "
             "Every computation runs with one BLAS thread per task and fixed seeds, so two runs give the same bytes "
-            "(results.json, report.tex, report.pdf). Wall-clock times differ from run to run, so they are not in the PDF: "
-            "they are in timings.json and in the HTML report.")
+            "(results.json, report.tex, report.pdf). Another machine's floats may differ in their last digits (its BLAS "
+            f"kernels, its vector sin and cos): every number of this report is written to {SIGNIFICANT} significant "
+            "digits, each bound rounded the way that keeps it proved, so that they do not show. Wall-clock times differ "
+            "from run to run, so they are not in the PDF: they are in timings.json and in the HTML report.")
     return [section("Reproducibility"), para(text), {"kind": "timings"},
             table("Software used.", ["package", "version"], rows, "ll")]

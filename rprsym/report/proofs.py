@@ -86,23 +86,27 @@ def candidates(p, raw):
 
 def write(p, raw, folder, workers=None):
     """Write every proof, then check each file on a pool of `workers` processes (default the CPU
-    count; the checks are independent): (rows for results.json, {file: check seconds}).  A proved
-    claim without its proof file is listed with verdict "missing" (it would be a bug)."""
+    count; the checks are independent): (rows for results.json, {file: check seconds}, {file: bytes}).
+    A proved claim without its proof file is listed with verdict "missing" (it would be a bug).  A row
+    holds no number of the file (its claim, its size): their last digits depend on the machine, and
+    results.json must not (rprsym.report.digits); `rprsym check FILE` prints the claim."""
     folder = output.directory(folder, "proof folder")
     folder.mkdir(parents=True, exist_ok=True)
     written = [(name, what, proof and proof_files.write(folder / f"{name}.json.gz", proof)) for name, what, proof in candidates(p, raw)]
     paths = [path for _, _, path in written if path]
     with threads.pool(min(threads.count(workers), max(len(paths), 1))) as pool:
         checked = dict(zip(paths, threads.ordered(pool, _check, paths)))
-    rows, seconds = [], {}
+    rows, seconds, sizes = [], {}, {}
     for name, what, path in written:
         if not path:
-            rows.append({"file": None, "name": name, "what": what, "kind": None, "bytes": 0, "verdict": "missing", "claim": "", "pieces": 0})
+            rows.append({"file": None, "name": name, "what": what, "kind": None, "verdict": "missing", "pieces": 0})
             continue
-        v, seconds[f"{FOLDER}/{path.name}"] = checked[path]
-        rows.append({"file": f"{FOLDER}/{path.name}", "name": name, "what": what, "kind": v.kind, "bytes": path.stat().st_size,
-                     "verdict": v.status, "claim": v.claim if v.status == "verified" else v.reason, "pieces": v.pieces})
-    return rows, seconds
+        file = f"{FOLDER}/{path.name}"
+        v, seconds[file] = checked[path]
+        sizes[file] = path.stat().st_size
+        rows.append({"file": file, "name": name, "what": what, "kind": v.kind, "verdict": v.status, "pieces": v.pieces}
+                    | ({} if v.status == "verified" else {"reason": v.reason}))
+    return rows, seconds, sizes
 
 
 def _check(path):
