@@ -117,8 +117,12 @@ NUMBERS = [
     (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--reduction", "1.5"], "reduction = 1.5 must be in (0, 1)"),
     (["box", "40", "50", "40", "--optimizer", "hooke-jeeves", "--step", "1", "--final-step", "2"], "final step = 2.0 is above"),
     (["box", "40", "50", "40", "--optimizer", "global", "--tolerance", "0"], "tolerance = 0.0 must be a finite length > 0"),
+    # below what a distance proves (issue 35: 2.1e-8 ran 47-94 s towards a gap it cannot reach)
+    (["box", "30", "50", "35", "--optimizer", "global", "--tolerance", "2.1e-8"], "tolerance = 2.1e-08 is below the supported 1e-07 L"),
     (["box", "40", "50", "40", "--optimizer", "global", "--range", "50", "10", "10", "50", "10", "50"], "empty or inverted"),
     (["box", "40", "50", "40", "--optimizer", "global", "--range", "1", "2"], "lies outside the joint range"),
+    # within the ranges' 20 L, but no budget bounds its time (issue 35: still running after 60 s)
+    (["box", "30", "50", "35", "--optimizer", "global", "--range", "1", "416"], "covers joint ranges of sides up to 5 L = 104.2"),
     (["workspace", "40", "50", "40", "--half-widths", "0", "1", "1"], "must be > 0"),
     (["workspace", "40", "50", "40", "--half-widths", "1e300", "1", "1"], "reaches a leg length <= 0"),
     (["certify", "1e300", "1e300", "1e300", "--half-widths", "1e299", "1e299", "1e299"], "magnitude above the supported"),

@@ -150,6 +150,16 @@ def test_point_to_point_between_two_poses_of_one_aspect():
     assert point_to_point(PAPER, modes[1].pose, other.pose).status == "impossible"
 
 
+def test_point_to_point_grids_stop_at_the_finest_it_refines_to():
+    """A first grid of 64 (accepted, issue 35) took 38-60 s: the grids go up to pose_paths.GRIDS' finest."""
+    from rprsym.core.errors import InvalidPlanError
+    from rprsym.motion import pose_paths
+
+    modes = direct_kinematics(PAPER, Q)
+    with pytest.raises(InvalidPlanError, match=f"grid = 64.* {max(pose_paths.GRIDS)}"):
+        point_to_point(PAPER, modes[1].pose, modes[2].pose, grid=64)
+
+
 @pytest.mark.slow
 def test_path_cli_json(tmp_path, capsys):
     f = tmp_path / "w.csv"

@@ -39,7 +39,7 @@ import numpy as np
 from ..core import proof_files
 from ..core.bounds import down, up
 from ..core.checks import count
-from ..core.errors import InvalidCubeError, InvalidSearchError
+from ..core.errors import InvalidCubeError, InvalidRangeError, InvalidSearchError
 from ..distance import first_order, index
 from ..distance.certificates import certify_box, unreachable_cover
 from ..distance.chebyshev import check_center
@@ -53,6 +53,8 @@ from . import ascent
 from .evidence import OFFSETS, Tree
 
 TOLERANCE = 1e-4  # the default gap to prove, a fraction of L
+MAX_SIDE = 5.0  # the widest side of a range the search covers, in L: its cost grows with the range's volume
+MIN_TOLERANCE = 2 * CERTIFY_GAP  # the least gap that can be proved: twice what a distance leaves unproved
 BUDGET = 100_000  # boxes examined before the search ends undecided (about 1.4 ms each)
 MAX_BUDGET = 10**7  # about four hours
 MAX_SAMPLES = 100  # per axis of reachable_start's grid
@@ -209,6 +211,23 @@ class _Search:
         return half, d, (proof_files.hexes([half] * 3), cert.proof["evidence"]) if proof else None
 
 
+def check_range(robot, bounds):
+    """The joint range of a certified search (Robot.joint_range), each side at most MAX_SIDE x L: the
+    surface index is built over all of it and the boxes of centers tile it, so the cost grows with
+    its volume, and over sides of many L the gap closes too slowly for any budget to be a useful
+    limit.  InvalidRangeError naming the widest side otherwise."""
+    robot = Robot.of(robot)
+    b = robot.joint_range(bounds)
+    side = b[:, 1] - b[:, 0]
+    i = int(np.argmax(side))
+    if side[i] > MAX_SIDE * robot.length_scale:
+        raise InvalidRangeError(f"the certified search covers joint ranges of sides up to {MAX_SIDE:g} L = "
+                                f"{MAX_SIDE * robot.length_scale:.6g}; rho{i + 1}'s spans {side[i]:.6g} "
+                                f"({side[i] / robot.length_scale:.3g} L): its cost grows with the range's volume. "
+                                "Search parts of it, or use the local ascent")
+    return b
+
+
 def reachable_start(robot, bounds, samples=9):
     """A center of the range with an assembly mode: the range's center if it has one, else the
     reachable point of a samples^3 grid over the range nearest to it; InvalidCubeError if none."""
@@ -248,12 +267,15 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
     start : 3 leg lengths, optional
         Where the first ascent starts (default: the range's center).
     bounds : [(lo, hi)] * 3, optional
-        The joint range the center lies in (default rprsym.model.robot.JOINT_RANGE x L).  A range that
-        is not a cube is covered by cubes of its largest side.
+        The joint range the center lies in (default rprsym.model.robot.JOINT_RANGE x L), each side at
+        most MAX_SIDE x L (see `check_range`).  A range that is not a cube is covered by cubes of its
+        largest side.
     inside : bool
         The whole cube must lie inside the range.
     tolerance : float, optional
-        The gap to prove (default TOLERANCE x L).
+        The gap to prove (default TOLERANCE x L), at least MIN_TOLERANCE x L: the lower bound is a
+        cube certified at d - tolerance, and the distance d is itself proved only to CERTIFY_GAP L
+        (5e-8 L), so a smaller gap cannot be reached, only searched for until the budget ends.
     max_center_boxes : int
         Boxes of centers examined before ending undecided.
     spacing : float, optional
@@ -281,8 +303,8 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
     from tqdm import tqdm
 
     robot = Robot.of(robot)
-    b = robot.joint_range(bounds)
-    tolerance = robot.length(tolerance, TOLERANCE, "tolerance", low=1e-9, high=1.0)
+    b = check_range(robot, bounds)
+    tolerance = robot.length(tolerance, TOLERANCE, "tolerance", low=MIN_TOLERANCE, high=1.0)
     budget = count(max_center_boxes, "max_center_boxes", 1, MAX_BUDGET, InvalidSearchError)
     c0 = reachable_start(robot, b) if start is None else check_center(start, robot)
     if np.any(c0 < b[:, 0]) or np.any(c0 > b[:, 1]):
@@ -306,8 +328,11 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
 
     def show():
         upper = max(set_aside, -heap[0][0] if heap else 0.0, search.lower)
+        rate = bar.format_dict.get("rate") or (bar.n / bar.format_dict["elapsed"] if bar.format_dict["elapsed"] > 0 else 0)
+        # the search may end long before its budget: the budget's time is what it cannot exceed
+        limit = f", budget spent in <= {tqdm.format_interval((budget - bar.n) / rate)} at this rate" if rate else ""
         bar.set_postfix_str(f"lower {search.lower:.6g}, upper {upper:.6g}, gap {upper - search.lower:.3g} "
-                            f"-> {tolerance:.3g}, {len(heap)} queued", refresh=False)
+                            f"-> {tolerance:.3g}, {len(heap)} queued{limit}", refresh=False)
 
     def bounded(c, r, u, contacts, why):
         """The box c +- r's bound and its reason: U(c) + r (u = U(c), reason `why`), or where that misses

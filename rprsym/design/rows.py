@@ -20,6 +20,7 @@ from ..core import threads
 from ..core.checks import count, positive
 from ..core.errors import InvalidGeometryError, InvalidSweepError, RprsymError
 from ..cubes.boxes import optimize_cube
+from ..cubes.optimum import MAX_SIDE, MIN_TOLERANCE
 from ..distance.robust import robust_distance
 from ..model.geometry import LENGTH_FIELDS, Manipulator
 from ..model.robot import JOINT_RANGE, SEARCH_REACH
@@ -69,9 +70,12 @@ class Settings:
         lo, hi = (positive(v, "joint range fraction", InvalidSweepError, high=SEARCH_REACH) for v in self.joint_range)
         if hi <= lo:
             raise InvalidSweepError(f"joint range fractions {self.joint_range} must be (lo, hi) with lo < hi")
+        if hi - lo > MAX_SIDE:
+            raise InvalidSweepError(f"joint range fractions {self.joint_range} span {hi - lo:.3g} L: the certified search "
+                                    f"covers sides up to {MAX_SIDE:g} L (its cost grows with the range's volume)")
         object.__setattr__(self, "joint_range", (lo, hi))
         positive(self.margin, "margin fraction", InvalidSweepError, high=1.0)
-        positive(self.tolerance, "tolerance fraction", InvalidSweepError, low=1e-9, high=1.0)
+        positive(self.tolerance, "tolerance fraction", InvalidSweepError, low=MIN_TOLERANCE, high=1.0)
         positive(self.spacing, "index spacing fraction", InvalidSweepError)
         count(self.max_center_boxes, "max_center_boxes", 1, 10**8, InvalidSweepError)
         if self.geometry_tolerance is not None and not isinstance(self.geometry_tolerance, Tolerance):

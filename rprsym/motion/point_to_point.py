@@ -54,7 +54,8 @@ def point_to_point(robot, start_pose, goal_pose, limits=None, grid=GRID, max_ste
     limits : [(lo, hi)] * 3, optional
         The joint limits every waypoint keeps (length unit; default rprsym.model.robot.JOINT_RANGE x L).
     grid : int
-        The first pose grid's points per axis (4 to 64); the finer ones of pose_paths.GRIDS follow.
+        The first pose grid's points per axis, 4 to the finest of pose_paths.GRIDS (32); the finer
+        ones of pose_paths.GRIDS follow.  The work grows as grid^3.
     max_steps : int
         The certified tracker's budget.
 
@@ -94,7 +95,7 @@ def point_to_point(robot, start_pose, goal_pose, limits=None, grid=GRID, max_ste
             raise InvalidPlanError(f"the {name} pose {p.tolist()} is outside the joint limits {lim.tolist()}")
     if np.array_equal(p0, p1):
         return PoseMotion("found", "the start is the goal: no motion", np.array([p0]), robot.kernels.leg_lengths(*p0)[None], None)
-    first = count(grid, "grid", 4, 64, InvalidPlanError)
+    first = count(grid, "grid", 4, max(pose_paths.GRIDS), InvalidPlanError)
     last = None
     for _, poses in pose_paths.candidates(robot, p0, p1, a0, lim, first):
         for dense in (pose_paths.DENSE, pose_paths.DENSER):  # straight joint segments between denser waypoints
