@@ -199,3 +199,18 @@ def test_the_margin_curve_reuses_a_given_nominal_distance_and_gives_the_same_row
                  lambda: robust_distance(PAPER_ROBOT, CENTER, Tolerance.uniform(DELTA), nominal=moved)):
         with pytest.raises(InvalidCubeError, match=r"at \[20.0, 20.0, 20.5\]"):  # another center's distance is refused
             call()
+
+
+
+def test_a_cube_just_below_d_is_refuted_at_the_first_order_worst_robot_first():
+    """Issue 35: 1e-4 below d at (20, 20, 20), +-0.001 on every length, the drawing's cover, the
+    tolerance box's splits and the corners ran first: 869392 sub-boxes (90 s) before "refuted"."""
+    from rprsym.distance.exact import exact_distance
+    from rprsym.distance.robust import certify_robust
+    from rprsym.proofs.checker import check_proof
+
+    robot = Robot.paper()
+    d = exact_distance(robot, (20, 20, 20)).distance
+    r = certify_robust(robot, (20, 20, 20), [d - 1e-4] * 3, 0.001, proof=True)
+    assert r.status == "refuted" and r.subboxes < 20_000
+    assert check_proof(r.proof).status == "verified"

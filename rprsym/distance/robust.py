@@ -199,13 +199,24 @@ def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS,
     t = check_tolerance(robot, tolerance)
     m = robot.manipulator
     examined = 0
+    if refute and not t.exact:
+        # the robot first-order theory says is the worst built one: where the box is not free for every
+        # built robot, it is usually refuted there at once (else the drawing's cover, the tolerance box's
+        # splits and up to 64 corners ran first: 869392 sub-boxes, 90 s, for a cube 1e-4 below d)
+        signs = first_order(robot, c, t)[1]
+        if signs is not None:
+            worst = t.shifted(m, dict(zip(LENGTH_FIELDS, signs)))
+            cert = certify_box(Robot(worst), c, h, max_subboxes=max_subboxes // 10, proof=proof)
+            if cert.status == "refuted":
+                return RobustCertificate("refuted", 0, cert.subboxes, worst, cert.witness, cert.witness_pose, proof=cert.proof)
+            examined = cert.subboxes
     if refute or (t.exact and not proof):  # the drawing first: its refutation is a built robot's (a search skips it)
         nominal = certify_box(robot, c, h, max_subboxes=max_subboxes, proof=proof)
         if nominal.status == "refuted":
             return RobustCertificate("refuted", 0, nominal.subboxes, m, nominal.witness, nominal.witness_pose, proof=nominal.proof)
         if t.exact and not proof:
             return RobustCertificate(nominal.status, 1, nominal.subboxes, reason="" if nominal.status == "certified" else "budget")
-        examined = nominal.subboxes
+        examined += nominal.subboxes
     stack, done = [(m, t, 0)], 0
     tree, nodes, covers = [], [], []  # the proof's tree of tolerance boxes, depth-first
     while stack:
