@@ -34,6 +34,9 @@
    slice, distances, certificate and cube cost the same at every scale (ratios to x 1), and
    give the same results up to the factor.
 
+12. Intervals: the free-box certificate's tests on the same sub-boxes in balls and in intervals on
+   float arrays (time per sub-box, verdicts that agree), and whole certificates both ways.
+
 Every timing starts from a new Robot (cold caches) unless it says "warm".
 
 Run: ``python benchmarks/run.py [--json] [--only NAME ...]`` (needs the bench extra:
@@ -441,10 +444,10 @@ def modes_benchmark():
 
 
 def tolerance_benchmark():
-    from rprsym.distance.certificates import certify_box
-    from rprsym.distance.exact import exact_distance
     from rprsym.cubes.optimum import largest_cube
     from rprsym.cubes.robust import robust_cube
+    from rprsym.distance.certificates import certify_box
+    from rprsym.distance.exact import exact_distance
     from rprsym.distance.robust import certify_robust, robust_distance
     from rprsym.model.tolerance import Tolerance
 
@@ -481,7 +484,50 @@ def tolerance_benchmark():
     return out
 
 
+def intervals_benchmark(sizes=(128, 512, 2304)):
+    """The free-box certificate's tests (legs outside, S without a zero, KKT aggregates) on the same
+    sub-boxes in balls (arb, one at a time) and in intervals on float arrays (the batch at once):
+    time per sub-box, their ratio and how often the verdicts agree (each is a proof: where they
+    differ, one enclosure was the tighter); then whole certificates both ways, in one run."""
+    from rprsym.distance import certificates as C
+    from rprsym.distance import subboxes
+    from rprsym.distance.contacts import nearby_contacts
+
+    robot = Robot(Manipulator.paper())
+    c, h = np.array([41.665504, 24.804549, 44.144863]), np.full(3, 6.95)
+    problem = subboxes.Subboxes(robot, c, h, None, nearby_contacts(robot, c))
+    rng = np.random.default_rng(0)
+    out = {}
+    for n in sizes:
+        lo = np.column_stack([rng.uniform(c[0] - h[0], c[0] + h[0], n), rng.uniform(-np.pi, np.pi, n), rng.uniform(-np.pi, np.pi, n)])
+        hi = lo + np.column_stack([rng.uniform(0, 0.05, n) * robot.length_scale, rng.uniform(0, 0.05, n), rng.uniform(0, 0.05, n)])
+        mids = (0.5 * (lo + hi)).T
+        verdicts, seconds = {}, {}
+        for name, batch in (("balls", subboxes.balls), ("intervals", subboxes.intervals)):
+            def run():
+                X = [batch(lo[:, j], hi[:, j]) for j in range(3)]
+                legs = problem.legs_outside(X, mids)
+                free = problem.singular_free(X, mids, (hi - lo).T)[0]
+                kkt = problem.aggregates.positive(X, mids)
+                verdicts[name] = (legs, free, kkt)
+            seconds[name] = best_of(run, repeat=3)
+        out[f"{n}_subboxes_balls_us_each"] = 1e6 * seconds["balls"] / n
+        out[f"{n}_subboxes_intervals_us_each"] = 1e6 * seconds["intervals"] / n
+        out[f"{n}_subboxes_speedup"] = seconds["balls"] / seconds["intervals"]
+        agree = [np.mean(a == b) for a, b in zip(verdicts["balls"], verdicts["intervals"])]
+        out[f"{n}_subboxes_verdicts_agree_legs_S_KKT"] = [float(a) for a in agree]
+    for name, box in (("vertex contact, Example 1's cube", (c, h)), ("(20, 20, 20) +- 1.11 (d = 1.1126)", ((20.0, 20.0, 20.0), np.full(3, 1.11)))):
+        hints = nearby_contacts(robot, box[0])
+        for path, batch in (("balls", 10**9), ("intervals", C.INTERVAL_BATCH)):
+            t = best_of(lambda: C.certify_box(robot, *box, contacts=hints, interval_batch=batch), repeat=3)
+            r = C.certify_box(robot, *box, contacts=hints, interval_batch=batch)
+            out[f"certify {name}: {path} s"] = t
+            out[f"certify {name}: {path} status, subboxes"] = [r.status, r.subboxes]
+    return out
+
+
 BENCHMARKS = {
+    "intervals": intervals_benchmark,
     "modes": modes_benchmark,
     "tolerance": tolerance_benchmark,
     "tracking": tracking_benchmark,

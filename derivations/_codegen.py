@@ -82,7 +82,8 @@ BROADCAST_NOTE = (
     "All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)\n"
     "and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give\n"
     "rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to\n"
-    "a valid ball)."
+    "a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float\n"
+    "arrays rounded outward (the result is an Interval)."
 )
 
 SCALAR_NOTE = (
@@ -230,12 +231,17 @@ def module_source(script, summary, items):
         "    return dtype if dtype.kind in \"Oc\" else numpy.dtype(float)\n"
         "\n\n"
         "def _value(output):\n"
+        "    if hasattr(output, \"lo\"):  # an interval (rprsym.core.intervals.Interval) stays one\n"
+        "        return output\n"
         "    out = numpy.asarray(output)\n"
         "    return out.astype(_dtype(out.dtype))\n"
         "\n\n"
         "def _stack(*outputs):\n"
         "    # the outputs broadcast and stacked on a last axis; filled in place, which costs a third of\n"
         "    # numpy.stack(numpy.broadcast_arrays(...)) on the scalars the optimizers pass\n"
+        "    intervals = [o for o in outputs if hasattr(o, \"lo\")]\n"
+        "    if intervals:\n"
+        "        return type(intervals[0]).stack(outputs)\n"
         "    arrays = [numpy.asarray(o) for o in outputs]\n"
         "    shapes = {a.shape for a in arrays}\n"
         "    shape = shapes.pop() if len(shapes) == 1 else numpy.broadcast_shapes(*shapes)\n"

@@ -14,6 +14,8 @@ def _dtype(dtype):
 
 
 def _value(output):
+    if hasattr(output, "lo"):  # an interval (rprsym.core.intervals.Interval) stays one
+        return output
     out = numpy.asarray(output)
     return out.astype(_dtype(out.dtype))
 
@@ -21,6 +23,9 @@ def _value(output):
 def _stack(*outputs):
     # the outputs broadcast and stacked on a last axis; filled in place, which costs a third of
     # numpy.stack(numpy.broadcast_arrays(...)) on the scalars the optimizers pass
+    intervals = [o for o in outputs if hasattr(o, "lo")]
+    if intervals:
+        return type(intervals[0]).stack(outputs)
     arrays = [numpy.asarray(o) for o in outputs]
     shapes = {a.shape for a in arrays}
     shape = shapes.pop() if len(shapes) == 1 else numpy.broadcast_shapes(*shapes)
@@ -55,7 +60,8 @@ def dk_fourier_matrix(a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 1263 operations after common-subexpression elimination.
 
@@ -273,7 +279,8 @@ def platform_position(alpha, rho1, rho2, rho3, a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 39 operations after common-subexpression elimination.
 

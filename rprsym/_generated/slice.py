@@ -14,6 +14,8 @@ def _dtype(dtype):
 
 
 def _value(output):
+    if hasattr(output, "lo"):  # an interval (rprsym.core.intervals.Interval) stays one
+        return output
     out = numpy.asarray(output)
     return out.astype(_dtype(out.dtype))
 
@@ -21,6 +23,9 @@ def _value(output):
 def _stack(*outputs):
     # the outputs broadcast and stacked on a last axis; filled in place, which costs a third of
     # numpy.stack(numpy.broadcast_arrays(...)) on the scalars the optimizers pass
+    intervals = [o for o in outputs if hasattr(o, "lo")]
+    if intervals:
+        return type(intervals[0]).stack(outputs)
     arrays = [numpy.asarray(o) for o in outputs]
     shapes = {a.shape for a in arrays}
     shape = shapes.pop() if len(shapes) == 1 else numpy.broadcast_shapes(*shapes)
@@ -58,7 +63,8 @@ def slice_function(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 35 operations after common-subexpression elimination.
 
@@ -106,7 +112,8 @@ def slice_function_gradient(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 82 operations after common-subexpression elimination.
 
@@ -168,7 +175,8 @@ def slice_function_hessian(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 124 operations after common-subexpression elimination.
 
@@ -244,7 +252,8 @@ def slice_leg_lengths(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 32 operations after common-subexpression elimination.
 
@@ -288,7 +297,8 @@ def slice_leg_lengths_squared(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 28 operations after common-subexpression elimination.
 
@@ -332,7 +342,8 @@ def slice_leg_lengths_jacobian(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y)
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 69 operations after common-subexpression elimination.
 
@@ -390,7 +401,8 @@ def slice_leg_lengths_hessian(rho1, theta1, alpha, a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 149 operations after common-subexpression elimination.
 
@@ -469,7 +481,8 @@ def slice_alpha_fourier(rho1, theta1, a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 97 operations after common-subexpression elimination.
 
@@ -525,7 +538,8 @@ def slice_fourier(rho1, a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 50 operations after common-subexpression elimination.
 
@@ -579,7 +593,8 @@ def slice_alpha_fourier_dtheta1(rho1, theta1, a2x, a3x, a3y, d1, b3x, b3y):
     All arguments broadcast against each other (NumPy rules; ``...`` above is the broadcast shape)
     and share one length unit.  Object arrays of python-flint ``arb`` balls are accepted and give
     rigorous enclosures (integer powers are written as products, so a ball containing 0 squares to
-    a valid ball).
+    a valid ball); so are rprsym.core.intervals.Interval arguments, a batch of intervals on float
+    arrays rounded outward (the result is an Interval).
 
     Generated: 119 operations after common-subexpression elimination.
 

@@ -55,8 +55,7 @@ from .evidence import OFFSETS, Tree
 TOLERANCE = 1e-4  # the default gap to prove, a fraction of L
 MAX_SIDE = 5.0  # the widest side of a range the search covers, in L: its cost grows with the range's volume
 MIN_TOLERANCE = 2 * CERTIFY_GAP  # the least gap that can be proved: twice what a distance leaves unproved
-BUDGET = 100_000  # boxes examined before the search ends undecided (about 1.4 ms each)
-MAX_BUDGET = 10**7  # about four hours
+BUDGET, MAX_BUDGET = 100_000, 10**7  # boxes examined before the search ends undecided, default and largest
 MAX_SAMPLES = 100  # per axis of reachable_start's grid
 REDISCOVER = 2  # halvings of a kept box after which its contacts are searched for again
 
@@ -212,19 +211,16 @@ class _Search:
 
 
 def check_range(robot, bounds):
-    """The joint range of a certified search (Robot.joint_range), each side at most MAX_SIDE x L: the
-    surface index is built over all of it and the boxes of centers tile it, so the cost grows with
-    its volume, and over sides of many L the gap closes too slowly for any budget to be a useful
-    limit.  InvalidRangeError naming the widest side otherwise."""
-    robot = Robot.of(robot)
-    b = robot.joint_range(bounds)
-    side = b[:, 1] - b[:, 0]
+    """The joint range of a certified search (Robot.joint_range), each side at most MAX_SIDE x L (the
+    index is built over it and boxes of centers tile it: the cost grows with its volume, and over sides
+    of many L no budget is a useful limit), else InvalidRangeError naming the widest side."""
+    b = Robot.of(robot).joint_range(bounds)
+    side, L = b[:, 1] - b[:, 0], Robot.of(robot).length_scale
     i = int(np.argmax(side))
-    if side[i] > MAX_SIDE * robot.length_scale:
-        raise InvalidRangeError(f"the certified search covers joint ranges of sides up to {MAX_SIDE:g} L = "
-                                f"{MAX_SIDE * robot.length_scale:.6g}; rho{i + 1}'s spans {side[i]:.6g} "
-                                f"({side[i] / robot.length_scale:.3g} L): its cost grows with the range's volume. "
-                                "Search parts of it, or use the local ascent")
+    if side[i] > MAX_SIDE * L:
+        raise InvalidRangeError(f"the certified search covers joint ranges of sides up to {MAX_SIDE:g} L = {MAX_SIDE * L:.6g}; "
+                                f"rho{i + 1}'s spans {side[i]:.6g} ({side[i] / L:.3g} L): its cost grows with the range's "
+                                "volume. Search parts of it, or use the local ascent")
     return b
 
 
@@ -273,9 +269,8 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
     inside : bool
         The whole cube must lie inside the range.
     tolerance : float, optional
-        The gap to prove (default TOLERANCE x L), at least MIN_TOLERANCE x L: the lower bound is a
-        cube certified at d - tolerance, and the distance d is itself proved only to CERTIFY_GAP L
-        (5e-8 L), so a smaller gap cannot be reached, only searched for until the budget ends.
+        The gap to prove (default TOLERANCE x L), at least MIN_TOLERANCE x L: the lower bound is a cube
+        certified at d - tolerance, d itself proved to CERTIFY_GAP L only: a smaller gap is out of reach.
     max_center_boxes : int
         Boxes of centers examined before ending undecided.
     spacing : float, optional
@@ -329,7 +324,6 @@ def largest_cube(robot, start=None, *, bounds=None, inside=False, tolerance=None
     def show():
         upper = max(set_aside, -heap[0][0] if heap else 0.0, search.lower)
         rate = bar.format_dict.get("rate") or (bar.n / bar.format_dict["elapsed"] if bar.format_dict["elapsed"] > 0 else 0)
-        # the search may end long before its budget: the budget's time is what it cannot exceed
         limit = f", budget spent in <= {tqdm.format_interval((budget - bar.n) / rate)} at this rate" if rate else ""
         bar.set_postfix_str(f"lower {search.lower:.6g}, upper {upper:.6g}, gap {upper - search.lower:.3g} "
                             f"-> {tolerance:.3g}, {len(heap)} queued{limit}", refresh=False)

@@ -31,6 +31,7 @@ from flint import arb
 
 from ..core import proof_files
 from ..core.errors import InvalidBoxError
+from ..core.intervals import Interval
 from .contacts import Contact
 
 
@@ -38,10 +39,11 @@ class Aggregates:
     """The KKT aggregates of one certificate's box: `add` one per edge contact, `positive` tests sub-boxes.
 
     ball_kernels : the robot's generated kernels on balls; lo, hi : the box's float bounds (3,),
-    already rounded outwards."""
+    already rounded outwards; interval_kernels : the same on Intervals (rprsym.model.balls), for
+    `positive` on Intervals."""
 
-    def __init__(self, ball_kernels, lo, hi):
-        self.balls, self.lo, self.hi = ball_kernels, lo, hi
+    def __init__(self, ball_kernels, lo, hi, interval_kernels=None):
+        self.balls, self.lo, self.hi, self.intervals = ball_kernels, lo, hi, interval_kernels
         self.items = []  # (a (3,), s (3,), mu)
 
     def add(self, contact):
@@ -62,10 +64,13 @@ class Aggregates:
 
     def positive(self, X, mids):
         """(n,) True where some aggregate is certainly > 0 on the sub-box (balls X, three object arrays;
-        float midpoints mids, three arrays), by its mean-value form around the midpoint."""
+        float midpoints mids, three arrays), by its mean-value form around the midpoint.  X may be three
+        Intervals instead (rprsym.core.intervals): the same forms, the batch at once."""
         out = np.zeros(len(X[0]), dtype=bool)
         if not self.items or not len(out):
             return out
+        if isinstance(X[0], Interval):
+            return self._positive(X, mids, out)
         m = [np.array([arb(float(v)) for v in col], dtype=object) for col in mids]
         offsets = [X[j] - m[j] for j in range(3)]
         legs, at = self.balls.slice_leg_lengths(*m), self.balls.slice_function(*m)
@@ -78,6 +83,22 @@ class Aggregates:
             for j in range(3):
                 f = f + (arb(mu) * ds[:, j] + sum(w * d_rho[i][j] for i, w, _ in terms)) * offsets[j]
             out |= np.array([v > 0 for v in f], dtype=bool)
+        return out
+
+    def _positive(self, X, mids, out):
+        m = [Interval(v) for v in mids]
+        offsets = [X[j] - m[j] for j in range(3)]
+        legs, at = self.intervals.slice_leg_lengths(*m), self.intervals.slice_function(*m)
+        dz, ds = self.intervals.slice_leg_lengths_jacobian(*X), self.intervals.slice_function_gradient(*X)
+        rho = [m[0], legs[:, 0], legs[:, 1]]
+        d_rho = [[1.0, 0.0, 0.0]] + [[dz[:, k, j] for j in range(3)] for k in (0, 1)]
+        for a, s, mu in self.items:
+            # a_i s_i (s_i = +-1) and mu are floats, exact; so are the box's bounds
+            terms = [(i, float(a[i] * s[i]), float(self.hi[i] if s[i] > 0 else self.lo[i])) for i in range(3) if a[i] > 0]
+            f = float(mu) * at + sum(w * (rho[i] - b) for i, w, b in terms)
+            for j in range(3):
+                f = f + (float(mu) * ds[:, j] + sum(w * d_rho[i][j] for i, w, _ in terms)) * offsets[j]
+            out |= f.positive()
         return out
 
     def evidence(self):

@@ -5,7 +5,9 @@ theta1, sin theta1), alpha the platform angle; rho2, rho3 follow by Eq. (6) and 
 pose is singular iff S(rho1, theta1, alpha) = 0 (derivations/elimination.py).  The
 preimage of the box B = prod [lo_i, hi_i] is covered by [lo1, hi1] x [-pi, pi]^2.
 Each sub-box X of that cover is evaluated in ball arithmetic (python-flint's arb,
-through the same generated kernels, which accept object arrays of balls):
+through the same generated kernels, which accept object arrays of balls), or, in batches of at least
+INTERVAL_BATCH sub-boxes and where no proof is written, in intervals on float arrays rounded outward
+(rprsym.core.intervals; the tests are rprsym.distance.subboxes):
 
 - pruned if the enclosure of rho2 or rho3 over X misses [lo_i, hi_i] (no pose of X
   has its leg lengths in B; directly, or by the mean-value form rho(m) + d rho/dz (X)
@@ -29,7 +31,7 @@ about twice, since B3 = (b3x, b3y) moves with d1, d2, d3 and its balls hold thei
 two tests still hold for the worst robot of each separately (S may vanish for one built robot and the legs
 reach the box for another); rprsym.distance.robust halves the tolerance box where needed.
 
-`certified` means every sub-box was pruned: arb's enclosures are rigorous, so no
+`certified` means every sub-box was pruned: arb's enclosures and the intervals are rigorous, so no
 pose with leg lengths in B is singular.  Nothing on that path is a float comparison: the
 box's bounds are rounded outwards, the cover of theta1 and alpha reaches past +/- pi (the
 float pi is below pi), sub-boxes are balls holding their end points (arb union), the
@@ -49,13 +51,16 @@ from flint import arb
 from ..core import proof_files
 from ..core.checks import REACH, count, vector, within
 from ..core.errors import InvalidBoxError
+from ..core.intervals import check_arithmetic
 from ..kinematics.direct import direct_kinematics
 from ..model.balls import BallKernels
-from ..model.geometry import LENGTH_FIELDS
 from ..model.robot import Robot, check_joint_vectors
-from . import aggregates, cover_tree
+from . import cover_tree
+from .subboxes import Subboxes, balls, certain
+from .subboxes import intervals as intervals_of
 
 INITIAL_SPLITS = 48  # of theta1 and of alpha
+INTERVAL_BATCH = 128  # sub-boxes from which a batch is tested in intervals: below, their fixed cost a batch exceeds the balls' per box
 UNREACHABLE_SPLITS = 8  # of theta1 and of alpha, for a proof that a joint vector has no assembly mode
 UNREACHABLE_BUDGET = 20_000  # its sub-boxes (about 1 s); a reachable joint vector uses all of them
 MAX_SUBBOXES = 400_000
@@ -109,150 +114,8 @@ def check_box(robot, center, half_widths):
     return c, h
 
 
-def rounded(c, h, outwards):
-    """Float bounds of the box c +/- h, rounded then moved one ulp outwards (to prune) or inwards (a witness)."""
-    sign = 1 if outwards else -1
-    return np.nextafter(c - h, -sign * np.inf), np.nextafter(c + h, sign * np.inf)
-
-
-def _balls(lo, hi):
-    """Object array of arb balls holding [lo, hi] elementwise (the union of the exact end points)."""
-    return np.array([arb(float(a)).union(arb(float(b))) for a, b in zip(lo, hi)], dtype=object)
-
-
-def _points(values):
-    return np.array([arb(float(v)) for v in values], dtype=object)
-
-
-def _length_terms(ball_kernels, tolerance):
-    """[(dg/dl's column l over every built robot (6 balls), the ball [-t_l, t_l])] for each length with t_l > 0."""
-    jacobian = np.asarray(ball_kernels.geometry_jacobian(), dtype=object).reshape(6, 6)
-    widths = tolerance.widths
-    return [(jacobian[:, l], arb(0, widths[f])) for l, f in enumerate(LENGTH_FIELDS) if widths[f] > 0]
-
-
-def _certain(balls, op):
-    """Elementwise rigorous comparison of balls (True only if certain)."""
-    return np.array([op(b) for b in balls], dtype=bool)
-
-
-class _Problem:
-    def __init__(self, robot, c, h, tolerance=None, contacts=()):
-        # the pruning tests hold for every built robot; a witness is verified for the robot as given
-        self.k, self.float_k = BallKernels(robot.manipulator, tolerance), robot.kernels
-        self.exact = self.k if tolerance is None else BallKernels(robot.manipulator)
-        # the mean-value form in the lengths: the columns of dg/dl over every built robot, each with its l - drawing
-        self.lengths = None if tolerance is None else _length_terms(self.k, tolerance)
-        self.lo, self.hi = rounded(c, h, outwards=True)
-        self.inner = rounded(c, h, outwards=False)
-        # the bounds squared in arb (never overflowing): outer ones to prune, inner ones for a witness
-        self.lo_sq, self.hi_sq = ([arb(float(v)) ** 2 for v in b] for b in (self.lo, self.hi))
-        self.inner_sq = [[arb(float(v)) ** 2 for v in b] for b in self.inner]
-        # config-space distances: rho1 in units of L, angles in rad
-        self.units = np.array([robot.length_scale, 1.0, 1.0])
-        self.aggregates = aggregates.Aggregates(self.exact, self.lo, self.hi)
-        for contact in contacts:
-            self.aggregates.add(contact)
-
-    def legs_outside(self, X, mids):
-        """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously): the enclosure of rho^2, and
-        where that does not prune, the mean-value form rho(m) + d rho/dz (X) (X - m), whose width
-        shrinks quadratically with X's (with it a certificate at a vertex contact needs 3-8x fewer
-        sub-boxes).  Under a tolerance the form is also in the lengths, rho(m; drawing) + d rho/dz (X)
-        (X - m) + d rho/dg (X) dg/dl (l - drawing): the tolerance enters the naive enclosure with every
-        occurrence of a length, the form once.  Where a ball holds rho = 0 its derivative is not finite
-        and the form prunes nothing."""
-        r = self.k.slice_leg_lengths_squared(*X)  # no square roots: valid balls near rho = 0
-        out = np.zeros(len(X[0]), dtype=bool)
-        for k, i in ((0, 1), (1, 2)):
-            b = r[:, k]
-            out |= _certain(b, lambda v, lo=self.lo_sq[i]: v < lo) | _certain(b, lambda v, hi=self.hi_sq[i]: v > hi)
-        rest = np.flatnonzero(~out)  # the form only where the naive enclosure did not prune: the same union, cheaper
-        if len(rest):
-            Xr, mr = [x[rest] for x in X], [m[rest] for m in mids]
-            offsets = [Xr[j] - _points(mr[j]) for j in range(3)]
-            dz = self.k.slice_leg_lengths_jacobian(*Xr)
-            dg = self.k.slice_leg_lengths_geometry_jacobian(*Xr) if self.lengths is not None else None
-            drawing = self.exact.slice_leg_lengths(*[_points(m) for m in mr])
-            for k, i in ((0, 1), (1, 2)):
-                b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3))
-                if dg is not None:
-                    b = b + self.along_lengths(dg[:, k])
-                out[rest] |= _certain(b, lambda v, lo=arb(float(self.lo[i])): v < lo) | _certain(b, lambda v, hi=arb(float(self.hi[i])): v > hi)
-        return out
-
-    def along_lengths(self, dg):
-        """The lengths' term of a mean-value form: sum_l (df/dg . dg/dl) (l - drawing_l), from dg (n, 6),
-        df/dg in the kernels' geometry over the sub-boxes and every built robot."""
-        return sum(sum(dg[:, j] * column[j] for j in range(6)) * offset for column, offset in self.lengths)
-
-    def legs_inside(self, X):
-        """True when the ball box X certainly lies in the joint box (rho1, and the enclosures of rho2^2, rho3^2)."""
-        (lo, hi), (lo_sq, hi_sq) = self.inner, self.inner_sq
-        if not (X[0][0] >= lo[0] and X[0][0] <= hi[0]):
-            return False
-        legs = self.exact.slice_leg_lengths_squared(*X)[0]
-        return all(legs[k] >= lo_sq[i] and legs[k] <= hi_sq[i] for k, i in ((0, 1), (1, 2)))
-
-    def singular_free(self, X, mids, widths):
-        """Sub-boxes where S certainly has no zero; also the split scores |grad S| * width."""
-        naive = self.k.slice_function(*X)
-        grad = self.k.slice_function_gradient(*X)
-        at_mid = self.k.slice_function(*[_points(m) for m in mids])
-        offsets = [X[j] - _points(mids[j]) for j in range(3)]  # holds x - m for every x of the sub-box
-        mv = at_mid + sum(grad[:, j] * offsets[j] for j in range(3))
-        free = np.zeros(len(naive), dtype=bool)
-        for s in (naive, mv):
-            free |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
-        rest = np.flatnonzero(~free)
-        if self.lengths is not None and len(rest):  # every built robot: the mean-value form in the lengths too
-            dg = self.k.slice_function_geometry_gradient(*[x[rest] for x in X])
-            drawing = self.exact.slice_function(*[_points(m[rest]) for m in mids])
-            s = drawing + sum(grad[rest, j] * offsets[j][rest] for j in range(3)) + self.along_lengths(dg)
-            free[rest] |= _certain(s, lambda v: v > 0) | _certain(s, lambda v: v < 0)
-        # Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j.
-        J = np.abs(self.float_k.slice_leg_lengths_jacobian(*mids)).sum(axis=1)
-        J[:, 0] += 1.0
-        return free, J * np.column_stack(widths)
-
-    def float_state(self, points):
-        """S and 'leg lengths in the box' at float points (n, 3)."""
-        r1, t1, a = points.T
-        s = self.float_k.slice_function(r1, t1, a)
-        legs = self.float_k.slice_leg_lengths(r1, t1, a)
-        inside = (r1 >= self.lo[0]) & (r1 <= self.hi[0])
-        for k, i in ((0, 1), (1, 2)):
-            inside &= (legs[:, k] >= self.lo[i]) & (legs[:, k] <= self.hi[i])
-        return s, inside
-
-    def witness(self, p, q):
-        """A verified singular configuration between float points p and q (S of opposite signs), or None."""
-        s_p = self.float_state(p[None])[0][0]
-        for _ in range(80):
-            mid = 0.5 * (p + q)
-            s_m = self.float_state(mid[None])[0][0]
-            if s_m == 0:
-                p = q = mid
-                break
-            if np.sign(s_m) == np.sign(s_p):
-                p, s_p = mid, s_m
-            else:
-                q = mid
-        # verify: certain opposite signs at the ends of a tiny segment whose enclosure is in the box
-        d = (q - p) / self.units
-        unit = d / np.max(np.abs(d)) if np.any(d) else np.array([0.0, 1.0, 0.0])
-        a_end, b_end = p - 1e-9 * unit * self.units, q + 1e-9 * unit * self.units
-        s_a, s_b = (self.exact.slice_function(*_points(e)).item() for e in (a_end, b_end))
-        if not ((s_a > 0 and s_b < 0) or (s_a < 0 and s_b > 0)):
-            return None
-        if not self.legs_inside([_balls([u], [v]) for u, v in zip(a_end, b_end)]):
-            return None
-        z = 0.5 * (p + q)
-        legs = self.float_k.slice_leg_lengths(*z)
-        return z, (float(z[0]), float(legs[0]), float(legs[1])), (a_end, b_end)
-
-
-def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=False, tolerance=None, contacts=None):
+def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=False, tolerance=None, contacts=None,
+                interval_batch=INTERVAL_BATCH):
     """Certify, refute or leave undecided that the box center +/- half_widths is singularity-free.
 
     Parameters
@@ -276,6 +139,11 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     contacts : sequence of rprsym.distance.contacts.Contact at the box's center, optional
         Hints (any keeps the certificate sound): the edge contacts' KKT aggregates prune around them,
         and the proof lists them (rprsym.distance.aggregates).  Not with a tolerance.
+    interval_batch : int
+        Batches of at least this many sub-boxes are tested in intervals on float arrays
+        (rprsym.core.intervals), smaller ones in balls; with `proof`, every batch in balls (the
+        checker's arithmetic).  Either is a proof: the two enclosures differ in width only, so the
+        cover, not the status, may differ.
 
     Returns
     -------
@@ -296,11 +164,12 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     robot = Robot.of(robot)
     c, h = check_box(robot, center, half_widths)
     max_boxes = count(max_subboxes, "max_subboxes", 1, BUDGET_LIMIT, InvalidBoxError)
+    interval_batch = count(interval_batch, "interval_batch", 1, None, InvalidBoxError)
     if contacts is not None and tolerance is not None:
         raise InvalidBoxError("contact hints are for the robot as given, not with a tolerance")
     if contacts is not None and not isinstance(contacts, (list, tuple)):
         raise InvalidBoxError(f"contact hints must be a list of Contacts, got {contacts!r}")
-    problem = _Problem(robot, c, h, tolerance, contacts or ())
+    problem = Subboxes(robot, c, h, tolerance, contacts or ())
     lo, hi = problem.lo, problem.hi
     edges = np.linspace(-np.pi, np.pi, INITIAL_SPLITS + 1)
     edges[0], edges[-1] = np.nextafter(-np.pi, -np.inf), np.nextafter(np.pi, np.inf)  # |float pi| < pi: cover the seam
@@ -308,12 +177,17 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     box_lo = np.column_stack([np.full(T0.size, lo[0]), edges[T0.ravel()], edges[A0.ravel()]])
     box_hi = np.column_stack([np.full(T0.size, hi[0]), edges[T0.ravel() + 1], edges[A0.ravel() + 1]])
     cover = cover_tree.Cover(T0.size) if proof else None
+    if not proof:
+        check_arithmetic()
     examined = 0
     while len(box_lo):
         if examined + len(box_lo) > max_boxes:
             return Certificate("undecided", examined, None, None, None, tuple(c), tuple(h))
         examined += len(box_lo)
-        X = [_balls(box_lo[:, j], box_hi[:, j]) for j in range(3)]
+        # a batch of sub-boxes in intervals on float arrays where it is large enough to be cheaper; a
+        # proof's search in balls, as the checker verifies its leaves (see the module)
+        batch = intervals_of if not proof and len(box_lo) >= interval_batch else balls
+        X = [batch(box_lo[:, j], box_hi[:, j]) for j in range(3)]
         mids = 0.5 * (box_lo + box_hi)
         keep = ~problem.legs_outside(X, mids.T)
         box_lo, box_hi, mids = box_lo[keep], box_hi[keep], mids[keep]
@@ -359,7 +233,7 @@ def unreachable_cover(robot, rho, max_subboxes=UNREACHABLE_BUDGET):
     """
     robot = Robot.of(robot)
     q = check_joint_vectors(rho, robot)
-    balls = BallKernels(robot.manipulator)
+    kernels = BallKernels(robot.manipulator)
     squared = [arb(float(v)) ** 2 for v in q[1:]]
     n = UNREACHABLE_SPLITS
     edges = np.linspace(-np.pi, np.pi, n + 1)
@@ -372,10 +246,10 @@ def unreachable_cover(robot, rho, max_subboxes=UNREACHABLE_BUDGET):
         examined += len(box_lo)
         if examined > max_subboxes:
             return None
-        legs = balls.slice_leg_lengths_squared(*[_balls(box_lo[:, j], box_hi[:, j]) for j in range(3)])
+        legs = kernels.slice_leg_lengths_squared(*[balls(box_lo[:, j], box_hi[:, j]) for j in range(3)])
         out = np.zeros(len(box_lo), dtype=bool)
         for k in (0, 1):
-            out |= _certain(legs[:, k], lambda v, s=squared[k]: v < s or v > s)
+            out |= certain(legs[:, k], lambda v, s=squared[k]: v < s or v > s)
         cover.leaves(out, "L")
         box_lo, box_hi = box_lo[~out], box_hi[~out]
         axis = 1 + np.argmax(box_hi[:, 1:] - box_lo[:, 1:], axis=1)

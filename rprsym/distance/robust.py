@@ -16,8 +16,7 @@ singularity surface of any built robot is bounded:
 - `robust_distance`: upper bound from a witness robot -- the first-order worst corner: each contact's
   distance moves with the lengths as the envelope theorem says (its KKT multipliers times dS/dg), the
   contact that the tolerance box can bring nearest is taken and every length moved against its
-  gradient --
-  whose distance is an upper bound (that robot is built, d_delta <= its d), proved by a verified singular
+  gradient -- whose distance is an upper bound (that robot is built, d_delta <= its d), proved by a verified singular
   point: the drawing's contacts followed to it, the nearest (no surface index for that robot); lower bound
   from the largest cube c +- h certified robustly, h = that upper bound minus 0, 1, 3, 7, ... times
   the predicted margin, then BISECT halvings between the last failure and the first success (a search
@@ -44,9 +43,7 @@ from .exact import CERTIFY_GAP, exact_distance, upper_bound
 MAX_SPLITS = 2  # halvings of the tolerance box (up to 4 boxes) before a certificate is undecided
 SPLIT_BUDGET = 100_000  # sub-boxes of the joint cover per box of the tolerance
 SEARCH_BUDGET = 30_000  # the same for the certificates of a search (robust_distance, covered_tolerance)
-# ... which do not halve the tolerance box: near the limit of the enclosures the halves fail where the whole
-# box does (the report's margin curves and covered tolerances: the same bounds with one halving, in 1.3x the time)
-SEARCH_SPLITS = 0
+SEARCH_SPLITS = 0  # ... which do not halve the tolerance box: near the enclosures' limit, halves fail where it does
 LOWER_STEPS = 8  # cube sizes tried for the robust lower bound, then
 COVER_STEPS = 6  # bisections of the tolerance a cube is proved to tolerate
 BISECT = 3  # halvings of the interval between the largest certified and the smallest failed size
@@ -161,8 +158,7 @@ def _refute_at_corners(robot, c, h, m, t, budget, proof=False):
 
 
 def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS, max_subboxes=SPLIT_BUDGET, refute=True, proof=False):
-    """Certify, refute or leave undecided that the joint box is free for every built robot (see the
-    module rprsym.distance.robust).
+    """Certify, refute or leave undecided that the joint box is free for every built robot (see the module).
 
     Parameters
     ----------
@@ -200,9 +196,7 @@ def certify_robust(robot, center, half_widths, tolerance, max_splits=MAX_SPLITS,
     m = robot.manipulator
     examined = 0
     if refute and not t.exact:
-        # the robot first-order theory says is the worst built one: where the box is not free for every
-        # built robot, it is usually refuted there at once (else the drawing's cover, the tolerance box's
-        # splits and up to 64 corners ran first: 869392 sub-boxes, 90 s, for a cube 1e-4 below d)
+        # first-order theory's worst built robot: usually refuted at once, before the cover, splits, corners
         signs = first_order(robot, c, t)[1]
         if signs is not None:
             worst = t.shifted(m, dict(zip(LENGTH_FIELDS, signs)))

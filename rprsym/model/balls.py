@@ -1,4 +1,5 @@
-"""The robot's geometry in ball arithmetic (python-flint's arb) and the kernels bound to it.
+"""The robot's geometry in ball arithmetic (python-flint's arb) and the kernels bound to it, in
+balls or in intervals on float arrays (rprsym.core.intervals, the searches' batches).
 
 Rigorous computations (certificates, verified singular points, tracking, reachability) evaluate
 the generated kernels on arb balls.  Their geometry must be the robot as given, not its float
@@ -9,6 +10,7 @@ rounding of beta or of its cosine enters a proof.
 from flint import arb
 
 from .. import kernels
+from ..core.intervals import Interval
 
 
 def geometry_balls(manipulator, widths=None):
@@ -30,6 +32,22 @@ class BallKernels:
 
     def __init__(self, manipulator, tolerance=None):
         self.geometry = geometry_balls(manipulator, None if tolerance is None else tolerance.widths)
+
+    def __getattr__(self, name):
+        kernel = getattr(kernels, name)
+        return lambda *args: kernel(*args, **self.geometry)
+
+
+class IntervalKernels:
+    """The generated kernels bound to the same geometry as intervals on float arrays
+    (rprsym.core.intervals): ``IntervalKernels(m).slice_function(R1, T1, A)`` with Interval arguments
+    gives an Interval enclosing the kernel over them, for the robot as given or, with a `tolerance`,
+    for every built robot of its box (each geometry ball widened to floats outward).
+    """
+
+    def __init__(self, manipulator, tolerance=None):
+        balls = geometry_balls(manipulator, None if tolerance is None else tolerance.widths)
+        self.geometry = {k: Interval.enclosing(v) for k, v in balls.items()}
 
     def __getattr__(self, name):
         kernel = getattr(kernels, name)

@@ -1,0 +1,217 @@
+"""The free-box certificate's tests of a batch of sub-boxes of slice coordinates (rho1, theta1, alpha).
+
+`Subboxes` holds what a certificate of one box tests its sub-boxes with (rprsym.distance.certificates,
+which searches the cover): test L (a leg's enclosure misses the box), test S (S has no zero), the
+KKT aggregates (rprsym.distance.aggregates), and a witness from a sign change of S.  A batch is
+either balls (object arrays of arb, one sub-box at a time: what the checker verifies) or Intervals
+on float arrays (rprsym.core.intervals, the batch at once): the same enclosures and mean-value forms,
+each a proof.
+"""
+
+import numpy as np
+from flint import arb
+
+from ..core.intervals import Interval
+from ..model.balls import BallKernels, IntervalKernels
+from ..model.geometry import LENGTH_FIELDS
+from . import aggregates
+
+
+def rounded(c, h, outwards):
+    """Float bounds of the box c +/- h, rounded then moved one ulp outwards (to prune) or inwards (a witness)."""
+    sign = 1 if outwards else -1
+    return np.nextafter(c - h, -sign * np.inf), np.nextafter(c + h, sign * np.inf)
+
+
+def balls(lo, hi):
+    """Object array of arb balls holding [lo, hi] elementwise (the union of the exact end points)."""
+    return np.array([arb(float(a)).union(arb(float(b))) for a, b in zip(lo, hi)], dtype=object)
+
+
+def intervals(lo, hi):
+    """The Interval [lo, hi] (float arrays, exact end points)."""
+    return Interval(lo, hi)
+
+
+def _points(values):
+    return np.array([arb(float(v)) for v in values], dtype=object)
+
+
+def _length_terms(ball_kernels, tolerance):
+    """[(dg/dl's column l over every built robot (6 balls), the ball [-t_l, t_l])] for each length with t_l > 0."""
+    jacobian = np.asarray(ball_kernels.geometry_jacobian(), dtype=object).reshape(6, 6)
+    widths = tolerance.widths
+    return [(jacobian[:, l], arb(0, widths[f])) for l, f in enumerate(LENGTH_FIELDS) if widths[f] > 0]
+
+
+def certain(balls, op):
+    """Elementwise rigorous comparison of balls (True only if certain)."""
+    return np.array([op(b) for b in balls], dtype=bool)
+
+
+class Subboxes:
+    """The tests of one certificate's box c +/- h (robot, tolerance, contact hints): see the module."""
+
+    def __init__(self, robot, c, h, tolerance=None, contacts=()):
+        # the pruning tests hold for every built robot; a witness is verified for the robot as given
+        self.k, self.float_k = BallKernels(robot.manipulator, tolerance), robot.kernels
+        self.exact = self.k if tolerance is None else BallKernels(robot.manipulator)
+        # the same tests in intervals on float arrays (the batch at once), where no proof is written
+        self.ik = IntervalKernels(robot.manipulator, tolerance)
+        self.iexact = self.ik if tolerance is None else IntervalKernels(robot.manipulator)
+        # the mean-value form in the lengths: the columns of dg/dl over every built robot, each with its l - drawing
+        self.lengths = None if tolerance is None else _length_terms(self.k, tolerance)
+        self.interval_lengths = None if tolerance is None else [(Interval.enclosing(col), Interval.enclosing(off)) for col, off in self.lengths]
+        self.lo, self.hi = rounded(c, h, outwards=True)
+        self.inner = rounded(c, h, outwards=False)
+        # float bounds of the squared box bounds: below lo^2 and above hi^2
+        self.lo_sq_float, self.hi_sq_float = np.nextafter(self.lo * self.lo, -np.inf), np.nextafter(self.hi * self.hi, np.inf)
+        # the bounds squared in arb (never overflowing): outer ones to prune, inner ones for a witness
+        self.lo_sq, self.hi_sq = ([arb(float(v)) ** 2 for v in b] for b in (self.lo, self.hi))
+        self.inner_sq = [[arb(float(v)) ** 2 for v in b] for b in self.inner]
+        # config-space distances: rho1 in units of L, angles in rad
+        self.units = np.array([robot.length_scale, 1.0, 1.0])
+        self.aggregates = aggregates.Aggregates(self.exact, self.lo, self.hi, self.iexact)
+        for contact in contacts:
+            self.aggregates.add(contact)
+
+    def legs_outside(self, X, mids):
+        """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously): the enclosure of rho^2, and
+        where that does not prune, the mean-value form rho(m) + d rho/dz (X) (X - m), whose width
+        shrinks quadratically with X's (with it a certificate at a vertex contact needs 3-8x fewer
+        sub-boxes).  Under a tolerance the form is also in the lengths, rho(m; drawing) + d rho/dz (X)
+        (X - m) + d rho/dg (X) dg/dl (l - drawing): the tolerance enters the naive enclosure with every
+        occurrence of a length, the form once.  Where a ball holds rho = 0 its derivative is not finite
+        and the form prunes nothing.  X: three object arrays of balls, or three Intervals (`_legs_outside`)."""
+        if isinstance(X[0], Interval):
+            return self._legs_outside(X, mids)
+        r = self.k.slice_leg_lengths_squared(*X)  # no square roots: valid balls near rho = 0
+        out = np.zeros(len(X[0]), dtype=bool)
+        for k, i in ((0, 1), (1, 2)):
+            b = r[:, k]
+            out |= certain(b, lambda v, lo=self.lo_sq[i]: v < lo) | certain(b, lambda v, hi=self.hi_sq[i]: v > hi)
+        rest = np.flatnonzero(~out)  # the form only where the naive enclosure did not prune: the same union, cheaper
+        if len(rest):
+            Xr, mr = [x[rest] for x in X], [m[rest] for m in mids]
+            offsets = [Xr[j] - _points(mr[j]) for j in range(3)]
+            dz = self.k.slice_leg_lengths_jacobian(*Xr)
+            dg = self.k.slice_leg_lengths_geometry_jacobian(*Xr) if self.lengths is not None else None
+            drawing = self.exact.slice_leg_lengths(*[_points(m) for m in mr])
+            for k, i in ((0, 1), (1, 2)):
+                b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3))
+                if dg is not None:
+                    b = b + self.along_lengths(dg[:, k])
+                out[rest] |= certain(b, lambda v, lo=arb(float(self.lo[i])): v < lo) | certain(b, lambda v, hi=arb(float(self.hi[i])): v > hi)
+        return out
+
+    def _legs_outside(self, X, mids):
+        """`legs_outside` on Intervals: the same enclosure and mean-value form, the batch at once."""
+        r = self.ik.slice_leg_lengths_squared(*X)
+        out = np.zeros(len(X[0]), dtype=bool)
+        for k, i in ((0, 1), (1, 2)):
+            out |= (r.hi[:, k] < self.lo_sq_float[i]) | (r.lo[:, k] > self.hi_sq_float[i])
+        rest = np.flatnonzero(~out)
+        if len(rest):
+            Xr, mr = [x[rest] for x in X], [Interval(m[rest]) for m in mids]
+            offsets = [Xr[j] - mr[j] for j in range(3)]
+            dz = self.ik.slice_leg_lengths_jacobian(*Xr)
+            dg = self.ik.slice_leg_lengths_geometry_jacobian(*Xr) if self.lengths is not None else None
+            drawing = self.iexact.slice_leg_lengths(*mr)
+            for k, i in ((0, 1), (1, 2)):
+                b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3))
+                if dg is not None:
+                    b = b + self.along_lengths(dg[:, k], self.interval_lengths)
+                out[rest] |= (b.hi < self.lo[i]) | (b.lo > self.hi[i])
+        return out
+
+    def along_lengths(self, dg, lengths=None):
+        """The lengths' term of a mean-value form: sum_l (df/dg . dg/dl) (l - drawing_l), from dg (n, 6),
+        df/dg in the kernels' geometry over the sub-boxes and every built robot (balls, or Intervals with
+        `lengths` the Interval terms)."""
+        return sum(sum(dg[:, j] * column[j] for j in range(6)) * offset for column, offset in (lengths or self.lengths))
+
+    def legs_inside(self, X):
+        """True when the ball box X certainly lies in the joint box (rho1, and the enclosures of rho2^2, rho3^2)."""
+        (lo, hi), (lo_sq, hi_sq) = self.inner, self.inner_sq
+        if not (X[0][0] >= lo[0] and X[0][0] <= hi[0]):
+            return False
+        legs = self.exact.slice_leg_lengths_squared(*X)[0]
+        return all(legs[k] >= lo_sq[i] and legs[k] <= hi_sq[i] for k, i in ((0, 1), (1, 2)))
+
+    def singular_free(self, X, mids, widths):
+        """Sub-boxes where S certainly has no zero; also the split scores |grad S| * width.  X: balls or Intervals."""
+        if isinstance(X[0], Interval):
+            return self._singular_free(X, mids), self.split_scores(mids, widths)
+        naive = self.k.slice_function(*X)
+        grad = self.k.slice_function_gradient(*X)
+        at_mid = self.k.slice_function(*[_points(m) for m in mids])
+        offsets = [X[j] - _points(mids[j]) for j in range(3)]  # holds x - m for every x of the sub-box
+        mv = at_mid + sum(grad[:, j] * offsets[j] for j in range(3))
+        free = np.zeros(len(naive), dtype=bool)
+        for s in (naive, mv):
+            free |= certain(s, lambda v: v > 0) | certain(s, lambda v: v < 0)
+        rest = np.flatnonzero(~free)
+        if self.lengths is not None and len(rest):  # every built robot: the mean-value form in the lengths too
+            dg = self.k.slice_function_geometry_gradient(*[x[rest] for x in X])
+            drawing = self.exact.slice_function(*[_points(m[rest]) for m in mids])
+            s = drawing + sum(grad[rest, j] * offsets[j][rest] for j in range(3)) + self.along_lengths(dg)
+            free[rest] |= certain(s, lambda v: v > 0) | certain(s, lambda v: v < 0)
+        return free, self.split_scores(mids, widths)
+
+    def _singular_free(self, X, mids):
+        """`singular_free`'s verdicts on Intervals: the naive enclosure and the mean-value forms."""
+        grad = self.ik.slice_function_gradient(*X)
+        m = [Interval(v) for v in mids]
+        offsets = [X[j] - m[j] for j in range(3)]
+        naive = self.ik.slice_function(*X)
+        mv = self.ik.slice_function(*m) + sum(grad[:, j] * offsets[j] for j in range(3))
+        free = naive.positive() | naive.negative() | mv.positive() | mv.negative()
+        rest = np.flatnonzero(~free)
+        if self.lengths is not None and len(rest):
+            dg = self.ik.slice_function_geometry_gradient(*[x[rest] for x in X])
+            s = (self.iexact.slice_function(*[v[rest] for v in m]) + sum(grad[rest, j] * offsets[j][rest] for j in range(3))
+                 + self.along_lengths(dg, self.interval_lengths))
+            free[rest] |= s.positive() | s.negative()
+        return free
+
+    def split_scores(self, mids, widths):
+        """Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j."""
+        J = np.abs(self.float_k.slice_leg_lengths_jacobian(*mids)).sum(axis=1)
+        J[:, 0] += 1.0
+        return J * np.column_stack(widths)
+
+    def float_state(self, points):
+        """S and 'leg lengths in the box' at float points (n, 3)."""
+        r1, t1, a = points.T
+        s = self.float_k.slice_function(r1, t1, a)
+        legs = self.float_k.slice_leg_lengths(r1, t1, a)
+        inside = (r1 >= self.lo[0]) & (r1 <= self.hi[0])
+        for k, i in ((0, 1), (1, 2)):
+            inside &= (legs[:, k] >= self.lo[i]) & (legs[:, k] <= self.hi[i])
+        return s, inside
+
+    def witness(self, p, q):
+        """A verified singular configuration between float points p and q (S of opposite signs), or None."""
+        s_p = self.float_state(p[None])[0][0]
+        for _ in range(80):
+            mid = 0.5 * (p + q)
+            s_m = self.float_state(mid[None])[0][0]
+            if s_m == 0:
+                p = q = mid
+                break
+            if np.sign(s_m) == np.sign(s_p):
+                p, s_p = mid, s_m
+            else:
+                q = mid
+        # verify: certain opposite signs at the ends of a tiny segment whose enclosure is in the box
+        d = (q - p) / self.units
+        unit = d / np.max(np.abs(d)) if np.any(d) else np.array([0.0, 1.0, 0.0])
+        a_end, b_end = p - 1e-9 * unit * self.units, q + 1e-9 * unit * self.units
+        s_a, s_b = (self.exact.slice_function(*_points(e)).item() for e in (a_end, b_end))
+        if not ((s_a > 0 and s_b < 0) or (s_a < 0 and s_b > 0)):
+            return None
+        if not self.legs_inside([balls([u], [v]) for u, v in zip(a_end, b_end)]):
+            return None
+        z = 0.5 * (p + q)
+        legs = self.float_k.slice_leg_lengths(*z)
+        return z, (float(z[0]), float(legs[0]), float(legs[1])), (a_end, b_end)
