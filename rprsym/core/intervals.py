@@ -192,7 +192,7 @@ class Interval:
     def reciprocal(self):
         """1 / x; the whole line where the interval holds 0."""
         holds0 = (self.lo <= 0) & (self.hi >= 0)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             lo, hi = _down(1.0 / self.hi), _up(1.0 / self.lo)
         return Interval(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
 
