@@ -37,8 +37,30 @@ def test_the_four_operations_enclose_the_exact_rational_results(a, b, c, d):
             assert _holds(x + y, fu + fv) and _holds(x - y, fu - fv) and _holds(x * y, fu * fv)
             if v != 0 and not (y.lo <= 0 <= y.hi):
                 assert _holds(x / y, fu / fv)
-    sq = x * x  # one interval times itself: its square, >= 0
+    sq = x.square()  # one variable squared: >= 0
     assert _holds(sq, Fraction(a) ** 2) and _holds(sq, Fraction(b) ** 2) and float(sq.lo) >= 0
+    # one Interval object as two factors is two variables over one range: every product of its end points
+    assert _holds(x * x, Fraction(a) * Fraction(b))
+
+
+def test_one_interval_given_for_two_arguments_is_two_variables():
+    """The reviewer's case: theta1 and alpha given the same object; x * x was taken for a square (their
+    sines, kept on the object, were one object too), and some of such enclosures came out
+    narrower than with two objects: an enclosure must not depend on which objects hold the ranges."""
+    m = Manipulator.paper()
+    geometry = {k: Interval.enclosing(v) for k, v in geometry_balls(m).items()}
+    rng = np.random.default_rng(0)
+    lo = rng.uniform(-3, 3, 50)
+    hi = lo + rng.uniform(0, 2, 50)
+    T = Interval(lo, hi)
+    R = Interval(np.full(50, 20.0), np.full(50, 21.0))
+    out = kernels.slice_function_geometry_gradient(R, T, T, **geometry)
+    apart = kernels.slice_function_geometry_gradient(R, T, Interval(lo.copy(), hi.copy()), **geometry)
+    assert np.array_equal(out.lo, apart.lo) and np.array_equal(out.hi, apart.hi)
+    r, t1, t2 = (rng.uniform(a, b, (2000, 50)) for a, b in ((20.0, 21.0), (lo, hi), (lo, hi)))
+    values = kernels.slice_function_geometry_gradient(r, t1, t2, **m.kernel_geometry)  # (2000, 50, 6)
+    slack = 1e-9 * np.abs(values).max()
+    assert np.all(values >= out.lo - slack) and np.all(values <= out.hi + slack)
 
 
 @pytest.fixture

@@ -9,7 +9,7 @@ Why each result encloses the exact one:
 - ``+ - * /`` and sqrt: IEEE 754 rounds each to the nearest float, so the exact result lies within
   half an ulp of it; the result moved one ulp outward (`numpy.nextafter`) encloses it.  A product of
   intervals is the hull of the four end-point products, each widened so; a quotient by an interval
-  holding 0 is the whole line.  An interval times itself (the kernels write x**2 as x*x) is its square.
+  holding 0 is the whole line.
 - sin and cos do not trust the platform's libm, whose error no standard bounds: at each end point the
   argument is reduced, x = k pi/2 + r, with r enclosed by interval arithmetic on an enclosure of pi/2,
   and sin r, cos r come from their Taylor polynomials to degree 19 and 18, evaluated in floats with
@@ -170,8 +170,8 @@ class Interval:
         return Interval.of(other) - self
 
     def __mul__(self, other):
-        if other is self:
-            return self.square()
+        # no shortcut for x * x: two arguments given the same Interval object are two variables over one
+        # range, and their product must hold every product (square() is for one variable)
         o = Interval.of(other)
         if o.lo is o.hi or self.lo is self.hi:  # a point factor: two end-point products
             a, b = (self, o) if o.lo is o.hi else (o, self)
