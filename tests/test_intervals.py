@@ -158,3 +158,13 @@ def test_the_kernels_on_intervals_hold_the_exact_value_at_the_midpoint_and_every
 
 def test_this_process_rounds_to_nearest_and_keeps_subnormals():
     check_arithmetic()
+
+
+def test_an_interval_keeps_its_own_copy_of_the_bounds():
+    """The reviewer's case: the caller's buffer changed after Interval(a, b) changed the interval, and
+    its sine, kept on it, no longer held sin over the new range."""
+    a, b = np.array([0.0]), np.array([0.1])
+    x = Interval(a, b)
+    np.sin(x)
+    b[:] = 3.0
+    assert float(x.hi[0]) == 0.1 and float(np.sin(x).hi[0]) < 0.2

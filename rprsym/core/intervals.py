@@ -104,9 +104,17 @@ class Interval:
     __array_priority__ = 1000  # ndarray op Interval goes to Interval's reflected operators
 
     def __init__(self, lo, hi=None):
-        self.lo = np.asarray(lo, dtype=float)
-        self.hi = self.lo if hi is None else np.asarray(hi, dtype=float)
+        # copies: a caller's buffer changed later must not change the interval (or its kept sin and cos)
+        self.lo = np.array(lo, dtype=float)
+        self.hi = self.lo if hi is None else np.array(hi, dtype=float)
         self._sincos = None
+
+    @classmethod
+    def _new(cls, lo, hi):
+        """An Interval of arrays just computed here (no copy)."""
+        out = cls.__new__(cls)
+        out.lo, out.hi, out._sincos = lo, hi, None
+        return out
 
     @classmethod
     def enclosing(cls, balls):
@@ -137,10 +145,14 @@ class Interval:
         return self.shape[0]
 
     def reshape(self, shape):
-        return Interval(np.broadcast_to(self.lo, self.shape).reshape(shape), np.broadcast_to(self.hi, self.shape).reshape(shape))
+        return self._pair(np.broadcast_to(self.lo, self.shape).reshape(shape), np.broadcast_to(self.hi, self.shape).reshape(shape))
 
     def __getitem__(self, index):
-        return Interval(np.broadcast_to(self.lo, self.shape)[index], np.broadcast_to(self.hi, self.shape)[index])
+        return self._pair(np.broadcast_to(self.lo, self.shape)[index], np.broadcast_to(self.hi, self.shape)[index])
+
+    def _pair(self, lo, hi):
+        """An Interval of (lo, hi) derived from this one's arrays: a point stays a point (one array)."""
+        return Interval._new(lo, lo if self.lo is self.hi else hi)
 
     def __repr__(self):
         return f"Interval({self.lo!r}, {self.hi!r})"
@@ -154,17 +166,17 @@ class Interval:
         return self.hi < 0
 
     def __neg__(self):
-        return Interval(-self.hi, -self.lo)
+        return self._pair(-self.hi, -self.lo)
 
     def __add__(self, other):
         o = Interval.of(other)
-        return Interval(_down(self.lo + o.lo), _up(self.hi + o.hi))
+        return Interval._new(_down(self.lo + o.lo), _up(self.hi + o.hi))
 
     __radd__ = __add__
 
     def __sub__(self, other):
         o = Interval.of(other)
-        return Interval(_down(self.lo - o.hi), _up(self.hi - o.lo))
+        return Interval._new(_down(self.lo - o.hi), _up(self.hi - o.lo))
 
     def __rsub__(self, other):
         return Interval.of(other) - self
@@ -176,9 +188,9 @@ class Interval:
         if o.lo is o.hi or self.lo is self.hi:  # a point factor: two end-point products
             a, b = (self, o) if o.lo is o.hi else (o, self)
             p, q = a.lo * b.lo, a.hi * b.lo
-            return Interval(_down(np.minimum(p, q)), _up(np.maximum(p, q)))
+            return Interval._new(_down(np.minimum(p, q)), _up(np.maximum(p, q)))
         p = (self.lo * o.lo, self.lo * o.hi, self.hi * o.lo, self.hi * o.hi)
-        return Interval(_down(np.minimum(np.minimum(p[0], p[1]), np.minimum(p[2], p[3]))),
+        return Interval._new(_down(np.minimum(np.minimum(p[0], p[1]), np.minimum(p[2], p[3]))),
                         _up(np.maximum(np.maximum(p[0], p[1]), np.maximum(p[2], p[3]))))
 
     __rmul__ = __mul__
@@ -187,14 +199,14 @@ class Interval:
         """x^2 over the interval: 0 at the least where it holds 0."""
         a, b = self.lo * self.lo, self.hi * self.hi
         low = np.where((self.lo <= 0) & (self.hi >= 0), 0.0, np.maximum(_down(np.minimum(a, b)), 0.0))
-        return Interval(low, _up(np.maximum(a, b)))
+        return Interval._new(low, _up(np.maximum(a, b)))
 
     def reciprocal(self):
         """1 / x; the whole line where the interval holds 0."""
         holds0 = (self.lo <= 0) & (self.hi >= 0)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             lo, hi = _down(1.0 / self.hi), _up(1.0 / self.lo)
-        return Interval(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
+        return Interval._new(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
 
     def __truediv__(self, other):
         o = Interval.of(other)
@@ -203,7 +215,7 @@ class Interval:
             q = (self.lo / o.lo, self.lo / o.hi, self.hi / o.lo, self.hi / o.hi)
             lo = _down(np.minimum(np.minimum(q[0], q[1]), np.minimum(q[2], q[3])))
             hi = _up(np.maximum(np.maximum(q[0], q[1]), np.maximum(q[2], q[3])))
-        return Interval(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
+        return Interval._new(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
 
     def __rtruediv__(self, other):
         return Interval.of(other) / self
@@ -226,7 +238,7 @@ class Interval:
         with np.errstate(invalid="ignore"):
             lo = np.maximum(_down(np.sqrt(np.maximum(self.lo, 0.0))), 0.0)
             hi = _up(np.sqrt(self.hi))
-        return Interval(lo, hi)
+        return Interval._new(lo, hi)
 
     def sin(self):
         return self._trig()[0]
@@ -257,7 +269,7 @@ class Interval:
 
 
 def _constant(bounds):
-    return Interval(np.float64(bounds[0]), np.float64(bounds[1]))
+    return Interval._new(np.float64(bounds[0]), np.float64(bounds[1]))
 
 
 def _gamma(n):
@@ -339,5 +351,5 @@ def _trig(x):
         (a_lo, a_hi), (b_lo, b_hi) = ends[0][f], ends[1][f]
         out_hi = np.where(_may_hold(lo, hi, top) | wide, 1.0, np.maximum(a_hi, b_hi))
         out_lo = np.where(_may_hold(lo, hi, bottom) | wide, -1.0, np.minimum(a_lo, b_lo))
-        out.append(Interval(out_lo, out_hi))
+        out.append(Interval._new(out_lo, out_hi))
     return tuple(out)
