@@ -168,3 +168,11 @@ def test_an_interval_keeps_its_own_copy_of_the_bounds():
     np.sin(x)
     b[:] = 3.0
     assert float(x.hi[0]) == 0.1 and float(np.sin(x).hi[0]) < 0.2
+
+
+def test_a_nan_bound_is_never_certain():
+    """The reviewer's case: [nan, 2] ** -1 gave [0.5, nan], which `positive` called certain."""
+    x = Interval(np.array([np.nan, 1.0]), np.array([2.0, np.nan]))
+    for y in (x ** -1, 1.0 / x, x, x * x, x + 1.0):
+        assert not np.any(y.positive()) and not np.any(y.negative())
+    assert not np.any((Interval(0.0) * Interval(-np.inf, np.inf)).positive())

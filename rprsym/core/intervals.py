@@ -17,6 +17,9 @@ Why each result encloses the exact one:
   |r|^20 / 20! and the width of r's enclosure (sin and cos are 1-Lipschitz).  Between two consecutive extrema
   (pi/2 + k pi for sin) the function is monotone, so over [a, b] its range is the hull of the end
   points' enclosures, and +-1 where [a, b] may hold an extremum (tested with outward bounds).
+- A NaN bound (0 x inf, an overflow) means unknown: `positive` and `negative` are never true there.
+- Horner's rounding bound is Higham's relative one; where |r| < 1e-154 its products underflow, and the
+  absolute errors (a few 2^-1074) are far inside the bound, whose scale is sinh(1).
 - Python numbers in an expression are taken as exact: the generated kernels' literals are dyadic
   (1/2, -1.0; tests/test_intervals.py checks every kernel's source); anything else enters as an
   Interval (`Interval.enclosing`, e.g. the geometry from its arb balls).
@@ -85,7 +88,8 @@ def check_arithmetic():
     """Raise ArithmeticModeError unless floats round to nearest and keep subnormals (see the module)."""
     tiny = np.float64(2.0**-1074)
     third = np.float64(1.0) / np.float64(3.0)
-    if not (tiny / 2 == 0 and tiny * 1 > 0 and np.float64(2.0**-1022) / 4 > 0 and third * 3 == 1.0
+    if not (tiny / 2 == 0 and tiny * 1 > 0 and np.float64(2.0**-1022) / 4 > 0 and np.float64(1e-160) * np.float64(1e-160) > 0
+            and third * 3 == 1.0
             and np.float64(1.0) + np.float64(2.0**-53) == 1.0 and np.float64(1.0) + np.float64(2.0**-52) > 1.0):
         raise ArithmeticModeError("floating point is not IEEE round-to-nearest with subnormals in this process "
                                   "(a library built with fast-math may have set flush-to-zero): intervals would not enclose")
@@ -158,12 +162,12 @@ class Interval:
         return f"Interval({self.lo!r}, {self.hi!r})"
 
     def positive(self):
-        """Elementwise: certainly > 0."""
-        return self.lo > 0
+        """Elementwise: certainly > 0 (a NaN bound, an unknown, is never certain)."""
+        return (self.lo > 0) & ~np.isnan(self.hi)
 
     def negative(self):
-        """Elementwise: certainly < 0."""
-        return self.hi < 0
+        """Elementwise: certainly < 0 (a NaN bound, an unknown, is never certain)."""
+        return (self.hi < 0) & ~np.isnan(self.lo)
 
     def __neg__(self):
         return self._pair(-self.hi, -self.lo)
@@ -202,15 +206,15 @@ class Interval:
         return Interval._new(low, _up(np.maximum(a, b)))
 
     def reciprocal(self):
-        """1 / x; the whole line where the interval holds 0."""
-        holds0 = (self.lo <= 0) & (self.hi >= 0)
+        """1 / x; the whole line where the interval may hold 0 (a NaN bound may)."""
+        holds0 = ~((self.lo > 0) | (self.hi < 0))
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             lo, hi = _down(1.0 / self.hi), _up(1.0 / self.lo)
         return Interval._new(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
 
     def __truediv__(self, other):
         o = Interval.of(other)
-        holds0 = (o.lo <= 0) & (o.hi >= 0)
+        holds0 = ~((o.lo > 0) | (o.hi < 0))  # a NaN bound may hold 0
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             q = (self.lo / o.lo, self.lo / o.hi, self.hi / o.lo, self.hi / o.hi)
             lo = _down(np.minimum(np.minimum(q[0], q[1]), np.minimum(q[2], q[3])))

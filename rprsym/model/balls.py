@@ -10,7 +10,7 @@ rounding of beta or of its cosine enters a proof.
 from flint import arb
 
 from .. import kernels
-from ..core.intervals import Interval
+from ..core.intervals import Interval, check_arithmetic
 
 
 def geometry_balls(manipulator, widths=None):
@@ -46,6 +46,7 @@ class IntervalKernels:
     """
 
     def __init__(self, manipulator, tolerance=None):
+        check_arithmetic()  # ArithmeticModeError where this process's floats would not enclose
         balls = geometry_balls(manipulator, None if tolerance is None else tolerance.widths)
         self.geometry = {k: Interval.enclosing(v) for k, v in balls.items()}
 
