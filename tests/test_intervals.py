@@ -175,4 +175,5 @@ def test_a_nan_bound_is_never_certain():
     x = Interval(np.array([np.nan, 1.0]), np.array([2.0, np.nan]))
     for y in (x ** -1, 1.0 / x, x, x * x, x + 1.0):
         assert not np.any(y.positive()) and not np.any(y.negative())
-    assert not np.any((Interval(0.0) * Interval(-np.inf, np.inf)).positive())
+    with np.errstate(invalid="ignore"):  # 0 x inf
+        assert not np.any((Interval(0.0) * Interval(-np.inf, np.inf)).positive())
