@@ -45,6 +45,7 @@ from fractions import Fraction
 import numpy as np
 from flint import arb
 
+from .bounds import down, lower, up, upper
 from .errors import RprsymError
 
 TAYLOR_TERMS = 10  # sin: r^1 .. r^19 (remainder r^21 / 21!), cos: r^0 .. r^18 (remainder r^20 / 20!)
@@ -55,14 +56,6 @@ class ArithmeticModeError(RprsymError, ArithmeticError):
     """The process's floating point is not IEEE round-to-nearest with subnormals: intervals would not enclose."""
 
 
-def _down(x):
-    return np.nextafter(x, -np.inf)
-
-
-def _up(x):
-    return np.nextafter(x, np.inf)
-
-
 def _fraction_bounds(q):
     """The floats just below and above the rational q (equal when q is a float)."""
     f = float(q)
@@ -71,11 +64,10 @@ def _fraction_bounds(q):
     return lo, hi
 
 
-# pi/2 and 2 pi enclosed from a rational approximation good to 1e-40, itself widened below and above
+# pi/2 and 1/(2 pi) enclosed from a 49-digit rational approximation of pi, widened by its error (< 1e-48)
 _PI = Fraction(31415926535897932384626433832795028841971693993751, 10**49)
 _PI_ERR = Fraction(1, 10**48)
 _PIO2 = (_fraction_bounds((_PI - _PI_ERR) / 2)[0], _fraction_bounds((_PI + _PI_ERR) / 2)[1])
-_TWOPI = (_fraction_bounds(2 * (_PI - _PI_ERR))[0], _fraction_bounds(2 * (_PI + _PI_ERR))[1])
 _INV_TWOPI = (_fraction_bounds(1 / (2 * (_PI + _PI_ERR)))[0], _fraction_bounds(1 / (2 * (_PI - _PI_ERR)))[1])
 # Taylor coefficients 1/n! enclosed, with their signs: sin's (-1)^k / (2k+1)!, cos's (-1)^k / (2k)!
 _SIN = [_fraction_bounds(Fraction((-1) ** k, math.factorial(2 * k + 1))) for k in range(TAYLOR_TERMS)]
@@ -124,10 +116,9 @@ class Interval:
     def enclosing(cls, balls):
         """The Interval holding each arb ball of `balls` (an arb or an object array of them)."""
         b = np.asarray(balls, dtype=object)
-        flat = b.ravel()
-        lo = np.array([float(arb(x).lower()) for x in flat]).reshape(b.shape)
-        hi = np.array([float(arb(x).upper()) for x in flat]).reshape(b.shape)
-        return cls(_down(lo), _up(hi))  # float() of an arb end point is within an ulp of it
+        lo = np.array([lower(arb(x)) for x in b.ravel()]).reshape(b.shape)
+        hi = np.array([upper(arb(x)) for x in b.ravel()]).reshape(b.shape)
+        return cls(lo, hi)
 
     @staticmethod
     def of(value):
@@ -174,13 +165,13 @@ class Interval:
 
     def __add__(self, other):
         o = Interval.of(other)
-        return Interval._new(_down(self.lo + o.lo), _up(self.hi + o.hi))
+        return Interval._new(down(self.lo + o.lo), up(self.hi + o.hi))
 
     __radd__ = __add__
 
     def __sub__(self, other):
         o = Interval.of(other)
-        return Interval._new(_down(self.lo - o.hi), _up(self.hi - o.lo))
+        return Interval._new(down(self.lo - o.hi), up(self.hi - o.lo))
 
     def __rsub__(self, other):
         return Interval.of(other) - self
@@ -192,24 +183,24 @@ class Interval:
         if o.lo is o.hi or self.lo is self.hi:  # a point factor: two end-point products
             a, b = (self, o) if o.lo is o.hi else (o, self)
             p, q = a.lo * b.lo, a.hi * b.lo
-            return Interval._new(_down(np.minimum(p, q)), _up(np.maximum(p, q)))
+            return Interval._new(down(np.minimum(p, q)), up(np.maximum(p, q)))
         p = (self.lo * o.lo, self.lo * o.hi, self.hi * o.lo, self.hi * o.hi)
-        return Interval._new(_down(np.minimum(np.minimum(p[0], p[1]), np.minimum(p[2], p[3]))),
-                        _up(np.maximum(np.maximum(p[0], p[1]), np.maximum(p[2], p[3]))))
+        return Interval._new(down(np.minimum(np.minimum(p[0], p[1]), np.minimum(p[2], p[3]))),
+                             up(np.maximum(np.maximum(p[0], p[1]), np.maximum(p[2], p[3]))))
 
     __rmul__ = __mul__
 
     def square(self):
         """x^2 over the interval: 0 at the least where it holds 0."""
         a, b = self.lo * self.lo, self.hi * self.hi
-        low = np.where((self.lo <= 0) & (self.hi >= 0), 0.0, np.maximum(_down(np.minimum(a, b)), 0.0))
-        return Interval._new(low, _up(np.maximum(a, b)))
+        low = np.where((self.lo <= 0) & (self.hi >= 0), 0.0, np.maximum(down(np.minimum(a, b)), 0.0))
+        return Interval._new(low, up(np.maximum(a, b)))
 
     def reciprocal(self):
         """1 / x; the whole line where the interval may hold 0 (a NaN bound may)."""
         holds0 = ~((self.lo > 0) | (self.hi < 0))
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            lo, hi = _down(1.0 / self.hi), _up(1.0 / self.lo)
+            lo, hi = down(1.0 / self.hi), up(1.0 / self.lo)
         return Interval._new(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
 
     def __truediv__(self, other):
@@ -217,8 +208,8 @@ class Interval:
         holds0 = ~((o.lo > 0) | (o.hi < 0))  # a NaN bound may hold 0
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             q = (self.lo / o.lo, self.lo / o.hi, self.hi / o.lo, self.hi / o.hi)
-            lo = _down(np.minimum(np.minimum(q[0], q[1]), np.minimum(q[2], q[3])))
-            hi = _up(np.maximum(np.maximum(q[0], q[1]), np.maximum(q[2], q[3])))
+            lo = down(np.minimum(np.minimum(q[0], q[1]), np.minimum(q[2], q[3])))
+            hi = up(np.maximum(np.maximum(q[0], q[1]), np.maximum(q[2], q[3])))
         return Interval._new(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
 
     def __rtruediv__(self, other):
@@ -240,8 +231,8 @@ class Interval:
     def sqrt(self):
         """sqrt over the part >= 0 (NaN where the whole interval is < 0)."""
         with np.errstate(invalid="ignore"):
-            lo = np.maximum(_down(np.sqrt(np.maximum(self.lo, 0.0))), 0.0)
-            hi = _up(np.sqrt(self.hi))
+            lo = np.maximum(down(np.sqrt(np.maximum(self.lo, 0.0))), 0.0)
+            hi = up(np.sqrt(self.hi))
         return Interval._new(lo, hi)
 
     def sin(self):
@@ -321,10 +312,10 @@ def _at_points(x):
     usable &= (r.lo >= -1.0) & (r.hi <= 1.0)
     m = 0.5 * (r.lo + r.hi)
     m2 = m * m
-    w = _up(r.hi - r.lo)
+    w = up(r.hi - r.lo)
     s, c = _series(m, m2, _SIN_FLOAT), _series(None, m2, _COS_FLOAT)
-    es, ec = _up(w + _SIN_ERROR), _up(w + _COS_ERROR)
-    s_lo, s_hi, c_lo, c_hi = _down(s - es), _up(s + es), _down(c - ec), _up(c + ec)
+    es, ec = up(w + _SIN_ERROR), up(w + _COS_ERROR)
+    s_lo, s_hi, c_lo, c_hi = down(s - es), up(s + es), down(c - ec), up(c + ec)
     q = k.astype(np.int64) % 4  # sin(k pi/2 + r): sin r, cos r, -sin r, -cos r; cos: cos r, -sin r, -cos r, sin r
     sines = (np.choose(q, (s_lo, c_lo, -s_hi, -c_hi)), np.choose(q, (s_hi, c_hi, -s_lo, -c_lo)))
     cosines = (np.choose(q, (c_lo, -s_hi, -c_hi, s_lo)), np.choose(q, (c_hi, -s_lo, -c_lo, s_hi)))
@@ -349,11 +340,11 @@ def _trig(x):
     if np.array_equal(lo, hi):  # points: the end points' enclosures
         return tuple(Interval(*e) for e in _at_points(lo))
     ends = [_at_points(lo), _at_points(hi)]
-    wide = ~(hi - lo < _TWOPI[0])
     out = []
     for f, (top, bottom) in enumerate(((1, 3), (0, 2))):
         (a_lo, a_hi), (b_lo, b_hi) = ends[0][f], ends[1][f]
-        out_hi = np.where(_may_hold(lo, hi, top) | wide, 1.0, np.maximum(a_hi, b_hi))
-        out_lo = np.where(_may_hold(lo, hi, bottom) | wide, -1.0, np.minimum(a_lo, b_lo))
+        # an interval of 2 pi or more holds both (and _may_hold says so)
+        out_hi = np.where(_may_hold(lo, hi, top), 1.0, np.maximum(a_hi, b_hi))
+        out_lo = np.where(_may_hold(lo, hi, bottom), -1.0, np.minimum(a_lo, b_lo))
         out.append(Interval._new(out_lo, out_hi))
     return tuple(out)

@@ -70,35 +70,23 @@ class Aggregates:
         if not self.items or not len(out):
             return out
         if isinstance(X[0], Interval):
-            return self._positive(X, mids, out)
-        m = [np.array([arb(float(v)) for v in col], dtype=object) for col in mids]
+            kernels, point, certain = self.intervals, Interval, Interval.positive
+        else:
+            kernels, certain = self.balls, lambda f: np.array([v > 0 for v in f], dtype=bool)
+            point = lambda col: np.array([arb(float(v)) for v in col], dtype=object)  # noqa: E731
+        m = [point(col) for col in mids]
         offsets = [X[j] - m[j] for j in range(3)]
-        legs, at = self.balls.slice_leg_lengths(*m), self.balls.slice_function(*m)
-        dz, ds = self.balls.slice_leg_lengths_jacobian(*X), self.balls.slice_function_gradient(*X)
-        rho = [m[0], legs[:, 0], legs[:, 1]]
-        d_rho = [[arb(1), arb(0), arb(0)]] + [[dz[:, k, j] for j in range(3)] for k in (0, 1)]
-        for a, s, mu in self.items:
-            terms = [(i, arb(a[i] * s[i]), arb(float(self.hi[i] if s[i] > 0 else self.lo[i]))) for i in range(3) if a[i] > 0]
-            f = arb(mu) * at + sum(w * (rho[i] - b) for i, w, b in terms)
-            for j in range(3):
-                f = f + (arb(mu) * ds[:, j] + sum(w * d_rho[i][j] for i, w, _ in terms)) * offsets[j]
-            out |= np.array([v > 0 for v in f], dtype=bool)
-        return out
-
-    def _positive(self, X, mids, out):
-        m = [Interval(v) for v in mids]
-        offsets = [X[j] - m[j] for j in range(3)]
-        legs, at = self.intervals.slice_leg_lengths(*m), self.intervals.slice_function(*m)
-        dz, ds = self.intervals.slice_leg_lengths_jacobian(*X), self.intervals.slice_function_gradient(*X)
+        legs, at = kernels.slice_leg_lengths(*m), kernels.slice_function(*m)
+        dz, ds = kernels.slice_leg_lengths_jacobian(*X), kernels.slice_function_gradient(*X)
         rho = [m[0], legs[:, 0], legs[:, 1]]
         d_rho = [[1.0, 0.0, 0.0]] + [[dz[:, k, j] for j in range(3)] for k in (0, 1)]
         for a, s, mu in self.items:
-            # a_i s_i (s_i = +-1) and mu are floats, exact; so are the box's bounds
+            # a_i s_i (s_i = +-1), mu and the box's bounds are floats, exact in either arithmetic
             terms = [(i, float(a[i] * s[i]), float(self.hi[i] if s[i] > 0 else self.lo[i])) for i in range(3) if a[i] > 0]
             f = float(mu) * at + sum(w * (rho[i] - b) for i, w, b in terms)
             for j in range(3):
                 f = f + (float(mu) * ds[:, j] + sum(w * d_rho[i][j] for i, w, _ in terms)) * offsets[j]
-            out |= f.positive()
+            out |= certain(f)
         return out
 
     def evidence(self):

@@ -8,9 +8,12 @@ on float arrays (rprsym.core.intervals, the batch at once): the same enclosures 
 each a proof.
 """
 
+import dataclasses
+
 import numpy as np
 from flint import arb
 
+from ..core.bounds import down, up
 from ..core.intervals import Interval
 from ..model.balls import BallKernels, IntervalKernels
 from ..model.geometry import LENGTH_FIELDS
@@ -44,36 +47,71 @@ def _length_terms(ball_kernels, tolerance):
     return [(jacobian[:, l], arb(0, widths[f])) for l, f in enumerate(LENGTH_FIELDS) if widths[f] > 0]
 
 
+def along_lengths(dg, lengths):
+    """The lengths' term of a mean-value form: sum_l (df/dg . dg/dl) (l - drawing_l), from dg (n, 6),
+    df/dg in the kernels' geometry over the sub-boxes and every built robot; `lengths` the terms
+    [(dg/dl column, l - drawing)] in the same arithmetic."""
+    return sum(sum(dg[:, j] * column[j] for j in range(6)) * offset for column, offset in lengths)
+
+
 def certain(balls, op):
     """Elementwise rigorous comparison of balls (True only if certain)."""
     return np.array([op(b) for b in balls], dtype=bool)
+
+
+@dataclasses.dataclass(frozen=True)
+class Arithmetic:
+    """What the tests need of one arithmetic, balls or Intervals: the kernels over every built robot (k)
+    and for the drawing (exact), exact points, the lengths' mean-value terms, the box's bounds and
+    their squares as thresholds, and the certain comparisons."""
+
+    k: object
+    exact: object
+    point: object  # float array -> exact points
+    lengths: list  # [(dg/dl column, l - drawing)] or None
+    bounds: tuple  # (lo, hi) of the joint box, each (3,)
+    squares: tuple  # thresholds below lo^2 and above hi^2, each (3,)
+    below: object  # (enclosures, threshold) -> certainly below, elementwise
+    above: object
+
+
+def _ball_arithmetic(robot, tolerance, lo, hi):
+    k = BallKernels(robot.manipulator, tolerance)
+    return Arithmetic(k, k if tolerance is None else BallKernels(robot.manipulator), _points,
+                      None if tolerance is None else _length_terms(k, tolerance),
+                      ([arb(float(v)) for v in lo], [arb(float(v)) for v in hi]),
+                      ([arb(float(v)) ** 2 for v in lo], [arb(float(v)) ** 2 for v in hi]),  # exact squares
+                      lambda b, t: certain(b, lambda v: v < t), lambda b, t: certain(b, lambda v: v > t))
+
+
+def _interval_arithmetic(robot, tolerance, lo, hi, balls):
+    k = IntervalKernels(robot.manipulator, tolerance)
+    lengths = None if balls.lengths is None else [(Interval.enclosing(col), Interval.enclosing(off)) for col, off in balls.lengths]
+    return Arithmetic(k, k if tolerance is None else IntervalKernels(robot.manipulator), Interval, lengths, (lo, hi),
+                      (down(lo * lo), up(hi * hi)),  # below lo^2 and above hi^2
+                      lambda b, t: (b.hi < t) & ~np.isnan(b.lo), lambda b, t: (b.lo > t) & ~np.isnan(b.hi))
 
 
 class Subboxes:
     """The tests of one certificate's box c +/- h (robot, tolerance, contact hints): see the module."""
 
     def __init__(self, robot, c, h, tolerance=None, contacts=()):
-        # the pruning tests hold for every built robot; a witness is verified for the robot as given
-        self.k, self.float_k = BallKernels(robot.manipulator, tolerance), robot.kernels
-        self.exact = self.k if tolerance is None else BallKernels(robot.manipulator)
-        # the same tests in intervals on float arrays (the batch at once), where no proof is written
-        self.ik = IntervalKernels(robot.manipulator, tolerance)
-        self.iexact = self.ik if tolerance is None else IntervalKernels(robot.manipulator)
-        # the mean-value form in the lengths: the columns of dg/dl over every built robot, each with its l - drawing
-        self.lengths = None if tolerance is None else _length_terms(self.k, tolerance)
-        self.interval_lengths = None if tolerance is None else [(Interval.enclosing(col), Interval.enclosing(off)) for col, off in self.lengths]
+        self.float_k = robot.kernels
         self.lo, self.hi = rounded(c, h, outwards=True)
         self.inner = rounded(c, h, outwards=False)
-        # float bounds of the squared box bounds: below lo^2 and above hi^2
-        self.lo_sq_float, self.hi_sq_float = np.nextafter(self.lo * self.lo, -np.inf), np.nextafter(self.hi * self.hi, np.inf)
-        # the bounds squared in arb (never overflowing): outer ones to prune, inner ones for a witness
-        self.lo_sq, self.hi_sq = ([arb(float(v)) ** 2 for v in b] for b in (self.lo, self.hi))
-        self.inner_sq = [[arb(float(v)) ** 2 for v in b] for b in self.inner]
+        # the pruning tests hold for every built robot; a witness is verified for the robot as given
+        self.balls = _ball_arithmetic(robot, tolerance, self.lo, self.hi)
+        self.intervals = _interval_arithmetic(robot, tolerance, self.lo, self.hi, self.balls)
+        self.exact = self.balls.exact
+        self.inner_sq = [[arb(float(v)) ** 2 for v in b] for b in self.inner]  # for a witness
         # config-space distances: rho1 in units of L, angles in rad
         self.units = np.array([robot.length_scale, 1.0, 1.0])
-        self.aggregates = aggregates.Aggregates(self.exact, self.lo, self.hi, self.iexact)
+        self.aggregates = aggregates.Aggregates(self.exact, self.lo, self.hi, self.intervals.exact)
         for contact in contacts:
             self.aggregates.add(contact)
+
+    def arithmetic(self, X):
+        return self.intervals if isinstance(X[0], Interval) else self.balls
 
     def legs_outside(self, X, mids):
         """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously): the enclosure of rho^2, and
@@ -82,53 +120,25 @@ class Subboxes:
         sub-boxes).  Under a tolerance the form is also in the lengths, rho(m; drawing) + d rho/dz (X)
         (X - m) + d rho/dg (X) dg/dl (l - drawing): the tolerance enters the naive enclosure with every
         occurrence of a length, the form once.  Where a ball holds rho = 0 its derivative is not finite
-        and the form prunes nothing.  X: three object arrays of balls, or three Intervals (`_legs_outside`)."""
-        if isinstance(X[0], Interval):
-            return self._legs_outside(X, mids)
-        r = self.k.slice_leg_lengths_squared(*X)  # no square roots: valid balls near rho = 0
+        and the form prunes nothing.  X: three object arrays of balls, or three Intervals."""
+        a = self.arithmetic(X)
+        r = a.k.slice_leg_lengths_squared(*X)  # no square roots: valid enclosures near rho = 0
         out = np.zeros(len(X[0]), dtype=bool)
         for k, i in ((0, 1), (1, 2)):
-            b = r[:, k]
-            out |= certain(b, lambda v, lo=self.lo_sq[i]: v < lo) | certain(b, lambda v, hi=self.hi_sq[i]: v > hi)
+            out |= a.below(r[:, k], a.squares[0][i]) | a.above(r[:, k], a.squares[1][i])
         rest = np.flatnonzero(~out)  # the form only where the naive enclosure did not prune: the same union, cheaper
         if len(rest):
-            Xr, mr = [x[rest] for x in X], [m[rest] for m in mids]
-            offsets = [Xr[j] - _points(mr[j]) for j in range(3)]
-            dz = self.k.slice_leg_lengths_jacobian(*Xr)
-            dg = self.k.slice_leg_lengths_geometry_jacobian(*Xr) if self.lengths is not None else None
-            drawing = self.exact.slice_leg_lengths(*[_points(m) for m in mr])
-            for k, i in ((0, 1), (1, 2)):
-                b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3))
-                if dg is not None:
-                    b = b + self.along_lengths(dg[:, k])
-                out[rest] |= certain(b, lambda v, lo=arb(float(self.lo[i])): v < lo) | certain(b, lambda v, hi=arb(float(self.hi[i])): v > hi)
-        return out
-
-    def _legs_outside(self, X, mids):
-        """`legs_outside` on Intervals: the same enclosure and mean-value form, the batch at once."""
-        r = self.ik.slice_leg_lengths_squared(*X)
-        out = np.zeros(len(X[0]), dtype=bool)
-        for k, i in ((0, 1), (1, 2)):
-            out |= (r.hi[:, k] < self.lo_sq_float[i]) | (r.lo[:, k] > self.hi_sq_float[i])
-        rest = np.flatnonzero(~out)
-        if len(rest):
-            Xr, mr = [x[rest] for x in X], [Interval(m[rest]) for m in mids]
+            Xr, mr = [x[rest] for x in X], [a.point(m[rest]) for m in mids]
             offsets = [Xr[j] - mr[j] for j in range(3)]
-            dz = self.ik.slice_leg_lengths_jacobian(*Xr)
-            dg = self.ik.slice_leg_lengths_geometry_jacobian(*Xr) if self.lengths is not None else None
-            drawing = self.iexact.slice_leg_lengths(*mr)
+            dz = a.k.slice_leg_lengths_jacobian(*Xr)
+            dg = a.k.slice_leg_lengths_geometry_jacobian(*Xr) if a.lengths is not None else None
+            drawing = a.exact.slice_leg_lengths(*mr)
             for k, i in ((0, 1), (1, 2)):
                 b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3))
                 if dg is not None:
-                    b = b + self.along_lengths(dg[:, k], self.interval_lengths)
-                out[rest] |= (b.hi < self.lo[i]) | (b.lo > self.hi[i])
+                    b = b + along_lengths(dg[:, k], a.lengths)
+                out[rest] |= a.below(b, a.bounds[0][i]) | a.above(b, a.bounds[1][i])
         return out
-
-    def along_lengths(self, dg, lengths=None):
-        """The lengths' term of a mean-value form: sum_l (df/dg . dg/dl) (l - drawing_l), from dg (n, 6),
-        df/dg in the kernels' geometry over the sub-boxes and every built robot (balls, or Intervals with
-        `lengths` the Interval terms)."""
-        return sum(sum(dg[:, j] * column[j] for j in range(6)) * offset for column, offset in (lengths or self.lengths))
 
     def legs_inside(self, X):
         """True when the ball box X certainly lies in the joint box (rho1, and the enclosures of rho2^2, rho3^2)."""
@@ -139,40 +149,24 @@ class Subboxes:
         return all(legs[k] >= lo_sq[i] and legs[k] <= hi_sq[i] for k, i in ((0, 1), (1, 2)))
 
     def singular_free(self, X, mids, widths):
-        """Sub-boxes where S certainly has no zero; also the split scores |grad S| * width.  X: balls or Intervals."""
-        if isinstance(X[0], Interval):
-            return self._singular_free(X, mids), self.split_scores(mids, widths)
-        naive = self.k.slice_function(*X)
-        grad = self.k.slice_function_gradient(*X)
-        at_mid = self.k.slice_function(*[_points(m) for m in mids])
-        offsets = [X[j] - _points(mids[j]) for j in range(3)]  # holds x - m for every x of the sub-box
-        mv = at_mid + sum(grad[:, j] * offsets[j] for j in range(3))
-        free = np.zeros(len(naive), dtype=bool)
+        """Sub-boxes where S certainly has no zero (naive enclosure and mean-value forms); also the split
+        scores |grad S| * width.  X: balls or Intervals."""
+        a = self.arithmetic(X)
+        naive = a.k.slice_function(*X)
+        grad = a.k.slice_function_gradient(*X)
+        m = [a.point(v) for v in mids]
+        offsets = [X[j] - m[j] for j in range(3)]  # holds x - m for every x of the sub-box
+        mv = a.k.slice_function(*m) + sum(grad[:, j] * offsets[j] for j in range(3))
+        free = np.zeros(len(X[0]), dtype=bool)
         for s in (naive, mv):
-            free |= certain(s, lambda v: v > 0) | certain(s, lambda v: v < 0)
+            free |= a.above(s, 0) | a.below(s, 0)
         rest = np.flatnonzero(~free)
-        if self.lengths is not None and len(rest):  # every built robot: the mean-value form in the lengths too
-            dg = self.k.slice_function_geometry_gradient(*[x[rest] for x in X])
-            drawing = self.exact.slice_function(*[_points(m[rest]) for m in mids])
-            s = drawing + sum(grad[rest, j] * offsets[j][rest] for j in range(3)) + self.along_lengths(dg)
-            free[rest] |= certain(s, lambda v: v > 0) | certain(s, lambda v: v < 0)
+        if a.lengths is not None and len(rest):  # every built robot: the mean-value form in the lengths too
+            dg = a.k.slice_function_geometry_gradient(*[x[rest] for x in X])
+            s = (a.exact.slice_function(*[v[rest] for v in m]) + sum(grad[rest, j] * offsets[j][rest] for j in range(3))
+                 + along_lengths(dg, a.lengths))
+            free[rest] |= a.above(s, 0) | a.below(s, 0)
         return free, self.split_scores(mids, widths)
-
-    def _singular_free(self, X, mids):
-        """`singular_free`'s verdicts on Intervals: the naive enclosure and the mean-value forms."""
-        grad = self.ik.slice_function_gradient(*X)
-        m = [Interval(v) for v in mids]
-        offsets = [X[j] - m[j] for j in range(3)]
-        naive = self.ik.slice_function(*X)
-        mv = self.ik.slice_function(*m) + sum(grad[:, j] * offsets[j] for j in range(3))
-        free = naive.positive() | naive.negative() | mv.positive() | mv.negative()
-        rest = np.flatnonzero(~free)
-        if self.lengths is not None and len(rest):
-            dg = self.ik.slice_function_geometry_gradient(*[x[rest] for x in X])
-            s = (self.iexact.slice_function(*[v[rest] for v in m]) + sum(grad[rest, j] * offsets[j][rest] for j in range(3))
-                 + self.along_lengths(dg, self.interval_lengths))
-            free[rest] |= s.positive() | s.negative()
-        return free
 
     def split_scores(self, mids, widths):
         """Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j."""
