@@ -189,19 +189,22 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         batch = intervals_of if not proof and len(box_lo) >= interval_batch else balls
         X = [batch(box_lo[:, j], box_hi[:, j]) for j in range(3)]
         mids = 0.5 * (box_lo + box_hi)
-        keep = ~problem.legs_outside(X, mids.T)
-        box_lo, box_hi, mids = box_lo[keep], box_hi[keep], mids[keep]
-        if cover:
-            cover.leaves(~keep, "L")
-        if not len(box_lo):
-            break
-        X = [x[keep] for x in X]
-        widths = box_hi - box_lo
-        free, score = problem.singular_free(X, mids.T, widths.T)
-        box_lo, box_hi, mids, score = box_lo[~free], box_hi[~free], mids[~free], score[~free]
-        if cover:
-            cover.leaves(free, "S")
-        kkt = problem.aggregates.positive([x[~free] for x in X], mids.T)
+        # in intervals an overflow or 0 x inf gives a NaN bound, an unknown that no test takes as certain:
+        # not a warning for the user
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            keep = ~problem.legs_outside(X, mids.T)
+            box_lo, box_hi, mids = box_lo[keep], box_hi[keep], mids[keep]
+            if cover:
+                cover.leaves(~keep, "L")
+            if not len(box_lo):
+                break
+            X = [x[keep] for x in X]
+            widths = box_hi - box_lo
+            free, score = problem.singular_free(X, mids.T, widths.T)
+            box_lo, box_hi, mids, score = box_lo[~free], box_hi[~free], mids[~free], score[~free]
+            if cover:
+                cover.leaves(free, "S")
+            kkt = problem.aggregates.positive([x[~free] for x in X], mids.T)
         box_lo, box_hi, mids, score = box_lo[~kkt], box_hi[~kkt], mids[~kkt], score[~kkt]
         if cover:
             cover.leaves(kkt, "F")
