@@ -2,7 +2,9 @@
 
 An `Interval` holds two float64 arrays of one shape, lo <= hi, and encloses every real number
 between them, elementwise.  The generated kernels (rprsym._generated) run on Intervals unchanged:
-their arithmetic operators and the NumPy functions they call (sin, cos, sqrt) dispatch here.
+their arithmetic operators and the NumPy functions they call (sin, cos, sqrt) dispatch here.  The
+operations themselves are rprsym.core.interval_ops' on (lo, hi) pairs, and the one-box sine and
+cosine is `sin_cos`: the same code, compiled, is rprsym.core.compiled_intervals, used where numba is.
 
 Why each result encloses the exact one:
 
@@ -45,6 +47,7 @@ from fractions import Fraction
 import numpy as np
 from flint import arb
 
+from . import interval_ops as ops
 from .bounds import down, lower, up, upper
 from .errors import RprsymError
 
@@ -106,8 +109,9 @@ class Interval:
         self._sincos = None
 
     @classmethod
-    def _new(cls, lo, hi):
-        """An Interval of arrays just computed here (no copy)."""
+    def of_arrays(cls, lo, hi):
+        """The Interval [lo, hi] of float arrays just computed, taken as they are (no copy: the caller
+        must not change them later)."""
         out = cls.__new__(cls)
         out.lo, out.hi, out._sincos = lo, hi, None
         return out
@@ -134,20 +138,20 @@ class Interval:
 
     @property
     def shape(self):
-        return np.broadcast_shapes(self.lo.shape, self.hi.shape)
+        return self.lo.shape if self.lo.shape == self.hi.shape else np.broadcast_shapes(self.lo.shape, self.hi.shape)
 
     def __len__(self):
         return self.shape[0]
 
     def reshape(self, shape):
-        return self._pair(np.broadcast_to(self.lo, self.shape).reshape(shape), np.broadcast_to(self.hi, self.shape).reshape(shape))
+        return Interval.of_arrays(np.broadcast_to(self.lo, self.shape).reshape(shape), np.broadcast_to(self.hi, self.shape).reshape(shape))
 
     def __getitem__(self, index):
-        return self._pair(np.broadcast_to(self.lo, self.shape)[index], np.broadcast_to(self.hi, self.shape)[index])
-
-    def _pair(self, lo, hi):
-        """An Interval of (lo, hi) derived from this one's arrays: a point stays a point (one array)."""
-        return Interval._new(lo, lo if self.lo is self.hi else hi)
+        lo, hi = (self.lo, self.hi) if self.lo.shape == self.hi.shape else np.broadcast_arrays(self.lo, self.hi)
+        out = Interval.of_arrays(lo[index], hi[index])
+        if self._sincos is not None:  # each element's sin and cos depend on it alone (_trig): they slice too
+            out._sincos = tuple(t[index] for t in self._sincos)
+        return out
 
     def __repr__(self):
         return f"Interval({self.lo!r}, {self.hi!r})"
@@ -161,17 +165,17 @@ class Interval:
         return (self.hi < 0) & ~np.isnan(self.lo)
 
     def __neg__(self):
-        return self._pair(-self.hi, -self.lo)
+        return Interval.of_arrays(*ops.neg((self.lo, self.hi)))
 
     def __add__(self, other):
         o = Interval.of(other)
-        return Interval._new(down(self.lo + o.lo), up(self.hi + o.hi))
+        return Interval.of_arrays(*ops.add((self.lo, self.hi), (o.lo, o.hi)))
 
     __radd__ = __add__
 
     def __sub__(self, other):
         o = Interval.of(other)
-        return Interval._new(down(self.lo - o.hi), up(self.hi - o.lo))
+        return Interval.of_arrays(*ops.sub((self.lo, self.hi), (o.lo, o.hi)))
 
     def __rsub__(self, other):
         return Interval.of(other) - self
@@ -180,13 +184,7 @@ class Interval:
         # no shortcut for x * x: two arguments given the same Interval object are two variables over one
         # range, and their product must hold every product (square() is for one variable)
         o = Interval.of(other)
-        if o.lo is o.hi or self.lo is self.hi:  # a point factor: two end-point products
-            a, b = (self, o) if o.lo is o.hi else (o, self)
-            p, q = a.lo * b.lo, a.hi * b.lo
-            return Interval._new(down(np.minimum(p, q)), up(np.maximum(p, q)))
-        p = (self.lo * o.lo, self.lo * o.hi, self.hi * o.lo, self.hi * o.hi)
-        return Interval._new(down(np.minimum(np.minimum(p[0], p[1]), np.minimum(p[2], p[3]))),
-                             up(np.maximum(np.maximum(p[0], p[1]), np.maximum(p[2], p[3]))))
+        return Interval.of_arrays(*ops.mul((self.lo, self.hi), (o.lo, o.hi)))
 
     __rmul__ = __mul__
 
@@ -194,14 +192,14 @@ class Interval:
         """x^2 over the interval: 0 at the least where it holds 0."""
         a, b = self.lo * self.lo, self.hi * self.hi
         low = np.where((self.lo <= 0) & (self.hi >= 0), 0.0, np.maximum(down(np.minimum(a, b)), 0.0))
-        return Interval._new(low, up(np.maximum(a, b)))
+        return Interval.of_arrays(low, up(np.maximum(a, b)))
 
     def reciprocal(self):
         """1 / x; the whole line where the interval may hold 0 (a NaN bound may)."""
         holds0 = ~((self.lo > 0) | (self.hi < 0))
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             lo, hi = down(1.0 / self.hi), up(1.0 / self.lo)
-        return Interval._new(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
+        return Interval.of_arrays(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
 
     def __truediv__(self, other):
         o = Interval.of(other)
@@ -210,7 +208,7 @@ class Interval:
             q = (self.lo / o.lo, self.lo / o.hi, self.hi / o.lo, self.hi / o.hi)
             lo = down(np.minimum(np.minimum(q[0], q[1]), np.minimum(q[2], q[3])))
             hi = up(np.maximum(np.maximum(q[0], q[1]), np.maximum(q[2], q[3])))
-        return Interval._new(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
+        return Interval.of_arrays(np.where(holds0, -np.inf, lo), np.where(holds0, np.inf, hi))
 
     def __rtruediv__(self, other):
         return Interval.of(other) / self
@@ -231,9 +229,7 @@ class Interval:
     def sqrt(self):
         """sqrt over the part >= 0 (NaN where the whole interval is < 0)."""
         with np.errstate(invalid="ignore"):
-            lo = np.maximum(down(np.sqrt(np.maximum(self.lo, 0.0))), 0.0)
-            hi = up(np.sqrt(self.hi))
-        return Interval._new(lo, hi)
+            return Interval.of_arrays(*ops.sqrt((self.lo, self.hi)))
 
     def sin(self):
         return self._trig()[0]
@@ -245,7 +241,9 @@ class Interval:
         # sin and cos share their reductions; a kernel takes both of each angle, and a batch's angles
         # go through several kernels: kept on the (immutable) interval
         if self._sincos is None:
-            self._sincos = _trig(self)
+            from . import compiled_intervals  # numba's, where enabled: the same bounds, faster
+
+            self._sincos = compiled_intervals.sin_cos(self) if compiled_intervals.enabled() else _trig(self)
         return self._sincos
 
     def __array_ufunc__(self, ufunc, method, *inputs, **kwargs):
@@ -264,7 +262,7 @@ class Interval:
 
 
 def _constant(bounds):
-    return Interval._new(np.float64(bounds[0]), np.float64(bounds[1]))
+    return Interval.of_arrays(np.float64(bounds[0]), np.float64(bounds[1]))
 
 
 def _gamma(n):
@@ -334,17 +332,77 @@ def _may_hold(a, b, offset):
 
 
 def _trig(x):
-    """(sin, cos) over each interval of x: the hull of the end points' enclosures, and +-1 where an
-    extremum may lie inside (sin's maxima at pi/2 + 2 k pi, minima at 3 pi/2; cos's at 0 and pi)."""
+    """(sin, cos) over each interval of x: at a point, its enclosures; elsewhere the hull of the end
+    points' enclosures, and +-1 where an extremum may lie inside (sin's maxima at pi/2 + 2 k pi,
+    minima at 3 pi/2; cos's at 0 and pi).  Each element's bounds depend on it alone."""
     lo, hi = np.broadcast_arrays(x.lo, x.hi)
-    if np.array_equal(lo, hi):  # points: the end points' enclosures
-        return tuple(Interval(*e) for e in _at_points(lo))
-    ends = [_at_points(lo), _at_points(hi)]
+    start = _at_points(lo)
+    if np.array_equal(lo, hi):  # points only: their enclosures
+        return tuple(Interval(*e) for e in start)
+    point, end = lo == hi, _at_points(hi)
     out = []
     for f, (top, bottom) in enumerate(((1, 3), (0, 2))):
-        (a_lo, a_hi), (b_lo, b_hi) = ends[0][f], ends[1][f]
+        (a_lo, a_hi), (b_lo, b_hi) = start[f], end[f]
         # an interval of 2 pi or more holds both (and _may_hold says so)
         out_hi = np.where(_may_hold(lo, hi, top), 1.0, np.maximum(a_hi, b_hi))
         out_lo = np.where(_may_hold(lo, hi, bottom), -1.0, np.minimum(a_lo, b_lo))
-        out.append(Interval._new(out_lo, out_hi))
+        out.append(Interval.of_arrays(np.where(point, a_lo, out_lo), np.where(point, a_hi, out_hi)))
     return tuple(out)
+
+
+# One box at a time: the same enclosures as _at_points and _trig, step for step on floats, for the
+# compiled batches (rprsym.core.compiled_intervals runs them in numba; tests/test_intervals.py checks
+# they give the very bounds of the array functions).
+SIN_COEFFICIENTS, COS_COEFFICIENTS = tuple(_SIN_FLOAT), tuple(_COS_FLOAT)
+PIO2, INV_TWOPI = _PIO2, _INV_TWOPI
+
+
+def sin_cos_at(x):
+    """Enclosures (sin lo, sin hi, cos lo, cos hi) of sin x and cos x at a float x (_at_points' steps)."""
+    if not (np.isfinite(x) and abs(x) <= MAX_REDUCTION):
+        return -1.0, 1.0, -1.0, 1.0
+    k = np.rint(x * (2 / np.pi))
+    r = ops.sub((x, x), ops.mul((k, k), PIO2))
+    if not (r[0] >= -1.0 and r[1] <= 1.0):
+        return -1.0, 1.0, -1.0, 1.0
+    m = 0.5 * (r[0] + r[1])
+    m2 = m * m
+    w = up(r[1] - r[0])
+    s = SIN_COEFFICIENTS[TAYLOR_TERMS - 1]
+    c = COS_COEFFICIENTS[TAYLOR_TERMS - 1]
+    for i in range(TAYLOR_TERMS - 2, -1, -1):
+        s = s * m2 + SIN_COEFFICIENTS[i]
+        c = c * m2 + COS_COEFFICIENTS[i]
+    s = s * m
+    es, ec = up(w + _SIN_ERROR), up(w + _COS_ERROR)
+    s_lo, s_hi, c_lo, c_hi = down(s - es), up(s + es), down(c - ec), up(c + ec)
+    q = int(k) % 4  # sin(k pi/2 + r): sin r, cos r, -sin r, -cos r; cos: cos r, -sin r, -cos r, sin r
+    if q == 0:
+        out = (s_lo, s_hi, c_lo, c_hi)
+    elif q == 1:
+        out = (c_lo, c_hi, -s_hi, -s_lo)
+    elif q == 2:
+        out = (-s_hi, -s_lo, -c_hi, -c_lo)
+    else:
+        out = (-c_hi, -c_lo, s_lo, s_hi)
+    return np.maximum(out[0], -1.0), np.minimum(out[1], 1.0), np.maximum(out[2], -1.0), np.minimum(out[3], 1.0)
+
+
+def may_hold(a, b, offset):
+    """Whether [a, b] (floats) may hold offset pi/2 + 2 k pi for an integer k (_may_hold's steps)."""
+    lo = ops.mul(ops.sub((a, a), ops.mul(PIO2, (offset, offset))), INV_TWOPI)[0]
+    hi = ops.mul(ops.sub((b, b), ops.mul(PIO2, (offset, offset))), INV_TWOPI)[1]
+    return not (np.floor(hi) < np.ceil(lo))  # NaN (unbounded) counts as may
+
+
+def sin_cos(lo, hi):
+    """(sin lo, sin hi, cos lo, cos hi) over [lo, hi] (_trig's steps)."""
+    a = sin_cos_at(lo)
+    if lo == hi:
+        return a
+    b = sin_cos_at(hi)
+    s_hi = 1.0 if may_hold(lo, hi, 1.0) else np.maximum(a[1], b[1])
+    s_lo = -1.0 if may_hold(lo, hi, 3.0) else np.minimum(a[0], b[0])
+    c_hi = 1.0 if may_hold(lo, hi, 0.0) else np.maximum(a[3], b[3])
+    c_lo = -1.0 if may_hold(lo, hi, 2.0) else np.minimum(a[2], b[2])
+    return s_lo, s_hi, c_lo, c_hi

@@ -16,18 +16,14 @@ leg-length test decides.
 Without numba the functions stay plain Python (never called: compiled.require stops first).
 """
 
-import hashlib
 import math
-import os
 import pathlib
-import tempfile
 
 import numpy as np
 
-try:
-    import numba
-except ImportError:  # the extra is optional: the NumPy back-end needs none of this
-    numba = None
+from ..core import jit
+
+numba = jit.load()  # None without the extra: the functions below stay plain Python
 
 SAMPLES = 12  # 4 n sample angles for psi, as trigpoly's critical points
 DEGREE = 6  # the sextic s(t) of P, P of degree 3
@@ -55,40 +51,13 @@ SOURCES = (HERE / "compiled_roots.py", HERE / "compiled.py", HERE.parent / "_gen
 
 def cache_dir():
     """numba's cache of the compiled loop: ~/.cache/rprsym/numba-<hash of SOURCES> (XDG_CACHE_HOME)."""
-    digest = hashlib.sha256(b"".join(path.read_bytes() for path in SOURCES)).hexdigest()[:16]
-    home = pathlib.Path(os.environ.get("XDG_CACHE_HOME") or pathlib.Path.home() / ".cache")
-    return home / "rprsym" / f"numba-{digest}"
-
-
-def _writable_cache_dir():
-    """cache_dir() if it can be made and written, else None (no home, a read-only one)."""
-    try:
-        directory = cache_dir()
-        directory.mkdir(parents=True, exist_ok=True)
-        tempfile.TemporaryFile(dir=directory).close()
-        return str(directory)
-    except (OSError, RuntimeError):
-        return None
+    return jit.cache_dir(SOURCES)
 
 
 def _jit(**options):
-    """numba.njit, cached in cache_dir() (numba reads its CACHE_DIR as it decorates).  Where that
-    directory cannot be written, not cached: each process compiles again (~15 s), rather than let
-    numba fall back to a cache that checks only each function's own file."""
-    if numba is None:  # plain Python functions, never called: compiled.require stops first
-        return lambda function: function
-    directory = _writable_cache_dir()
-
-    def decorate(function):
-        if directory is None:
-            return numba.njit(cache=False, error_model="numpy", **options)(function)
-        saved, numba.config.CACHE_DIR = numba.config.CACHE_DIR, directory
-        try:
-            return numba.njit(cache=True, error_model="numpy", **options)(function)
-        finally:
-            numba.config.CACHE_DIR = saved
-
-    return decorate
+    """numba.njit, cached in cache_dir(); plain Python functions without numba (never called:
+    compiled.require stops first)."""
+    return jit.njit(SOURCES, **options)
 
 
 compiled = _jit()
