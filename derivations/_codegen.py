@@ -7,9 +7,11 @@ compared byte for byte with the checked-in module (tests/test_generated_fresh.py
 """
 
 import argparse
+import ast
 import json
 import math
 import dataclasses
+import re
 import pathlib
 import sys
 
@@ -30,7 +32,8 @@ class Kernel:
     result is (shape, unit, meaning); shape: trailing shape of the result, () for a
     single scalar output, (k,) for k outputs, (3, 3) for a matrix; notes: an
     optional paragraph (the equation it implements, how it was proved); scalar: emit the
-    scalar twin (see scalar_form) instead of the array kernel.
+    scalar twin (see scalar_form) instead of the array kernel; intervals: also emit the interval
+    twin (see interval_twin_source), for the certificates' compiled batches.
     """
 
     name: str
@@ -41,6 +44,7 @@ class Kernel:
     shape: tuple
     notes: str = ""
     scalar: bool = False
+    intervals: bool = False
 
 
 COS_ALPHA, SIN_ALPHA = sp.symbols("cos_alpha sin_alpha", real=True)
@@ -202,6 +206,99 @@ def kernel_source(kernel):
     return "\n".join(lines) + "\n", ops
 
 
+# The interval twin: the array kernel's printed statements, each operator a call of
+# rprsym.core.interval_ops (imported as iv) on (lo, hi) pairs, in Python's own evaluation order.
+_IV_OPS = {ast.Add: "add", ast.Sub: "sub", ast.Mult: "mul", ast.Div: "div"}
+ANGLES = ("theta1", "theta2", "theta3", "alpha")
+
+INTERVAL_NOTE = (
+    "The array kernel's statements with each operation a call of rprsym.core.interval_ops, in\n"
+    "the order Python evaluates them on rprsym.core.intervals.Interval arguments: the same bounds,\n"
+    "one box at a time, so that numba compiles the loop (rprsym.model.compiled_kernels).  sin and\n"
+    "cos come in as columns, enclosed by rprsym.core.intervals (no libm is trusted)."
+)
+
+
+def _interval_expr(node, trig):
+    """Source of the (lo, hi) pair of an expression node of a printed kernel; `trig` collects the
+    sin_<angle> and cos_<angle> names it reads."""
+    if not any(isinstance(n, ast.Name) for n in ast.walk(node)):  # numbers only: Python's own float
+        value = float(eval(compile(ast.Expression(node), "<kernel>", "eval")))  # noqa: S307 (printed literals)
+        return f"({value!r}, {value!r})"
+    if isinstance(node, ast.Name):
+        return node.id
+    if isinstance(node, ast.BinOp) and type(node.op) in _IV_OPS:
+        return f"iv.{_IV_OPS[type(node.op)]}({_interval_expr(node.left, trig)}, {_interval_expr(node.right, trig)})"
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        return f"iv.neg({_interval_expr(node.operand, trig)})"
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and len(node.args) == 1:
+        f, (arg,) = node.func.attr, node.args
+        if f == "sqrt":
+            return f"iv.sqrt({_interval_expr(arg, trig)})"
+        if f in ("sin", "cos") and isinstance(arg, ast.Name) and arg.id in ANGLES:
+            trig.add(f"{f}_{arg.id}")
+            return f"{f}_{arg.id}"
+    raise ValueError(f"no interval twin for {ast.unparse(node)!r}")
+
+
+def interval_columns(kernel):
+    """The input columns of a kernel's interval twin: its coordinates, then sin and cos of each angle."""
+    names = [str(a) for a in kernel.args if str(a) not in GEOMETRY_ARGS]
+    return names + [f"{f}_{a}" for a in names if a in ANGLES for f in ("sin", "cos")]
+
+
+def interval_twin_source(kernel, source):
+    """Source of the interval twin of a kernel, from the array kernel's `source`: `<name>_box` (one box:
+    (lo, hi) pairs in, a tuple of pairs out) and `<name>_intervals(lo, hi, geometry, out_lo, out_hi)`
+    (a batch of boxes, in a loop)."""
+    body = ast.parse(source).body[0].body[1:]  # after the docstring
+    columns = interval_columns(kernel)
+    trig, lines, outputs = set(), [], []
+    for statement in body:
+        if isinstance(statement, ast.Assign) and statement.targets[0].id == "out":  # a matrix's reshape: flat here
+            statement = ast.Return(statement.value)
+        if isinstance(statement, ast.Assign):
+            lines.append(f"{statement.targets[0].id} = {_interval_expr(statement.value, trig)}")
+        elif isinstance(statement, ast.Return) and getattr(statement.value.func, "id", None) in ("_stack", "_value"):
+            outputs = [_interval_expr(output, trig) for output in statement.value.args]
+    arguments = ", ".join(columns + list(GEOMETRY_ARGS))
+    box = [
+        f"def {kernel.name}_box({arguments}):",
+        f'    """Interval twin of {kernel.name} on one box.',
+        "",
+        "    Each argument is a (lo, hi) pair of floats (sin_<angle> and cos_<angle> the enclosures of sin",
+        "    and cos of the angle); returns the tuple of the outputs' pairs (row-major): the bounds the",
+        f"    array kernel gives on Intervals.",
+        "",
+        "    Notes",
+        "    -----",
+        *["    " + line for line in INTERVAL_NOTE.splitlines()],
+        '    """',
+        *["    " + line for line in lines],
+        "    return (" + ", ".join(outputs) + ("," if len(outputs) == 1 else "") + ")",
+    ]
+    reads = ", ".join([f"(lo[i, {j}], hi[i, {j}])" for j in range(len(columns))] + list(GEOMETRY_ARGS))
+    doc = [
+        f"Interval twin of {kernel.name} over a batch of boxes: {kernel.name}_box on each.",
+        "",
+        "Parameters",
+        "----------",
+        f"lo, hi : ndarray, shape (n, {len(columns)})",
+        "    The boxes' bounds, columns " + ", ".join(columns),
+        "    (rad for angles; sin and cos enclosed by rprsym.core.intervals).",
+        "geometry : ndarray, shape (6, 2)",
+        "    Bounds of " + ", ".join(GEOMETRY_ARGS) + " (``Manipulator.kernel_geometry``).",
+        f"out_lo, out_hi : ndarray, shape (n, {len(outputs)})",
+        f"    Filled with the bounds of {kernel.name}'s outputs (row-major).",
+    ]
+    loop = [f"def {kernel.name}_intervals(lo, hi, geometry, out_lo, out_hi):", '    """' + doc[0]]
+    loop += [("    " + line).rstrip() for line in doc[1:]] + ['    """']
+    loop += [f"    {g} = (geometry[{j}, 0], geometry[{j}, 1])" for j, g in enumerate(GEOMETRY_ARGS)]
+    loop += ["    for i in range(lo.shape[0]):", f"        out = {kernel.name}_box({reads})"]
+    loop += [f"        out_lo[i, {j}], out_hi[i, {j}] = out[{j}]" for j in range(len(outputs))]
+    return "\n".join(box) + "\n\n\n" + "\n".join(loop) + "\n"
+
+
 def constant_source(const):
     rows = [[float(v) for v in const.value.row(i)] for i in range(const.value.rows)]
     doc = "\n".join("# " + line for line in const.doc.strip().splitlines())
@@ -253,6 +350,30 @@ def module_source(script, summary, items):
     return header + "\n\n" + "\n\n".join(parts)
 
 
+def twins_module_source(script, summary, items):
+    """The interval twins' module of a kernel module's items (None when no kernel has intervals=True):
+    each kernel's `<name>_box` and `<name>_intervals`, and INTERVAL_TWINS.  A module of its own, so that
+    the proof checker, which imports the kernels, does not import the interval arithmetic."""
+    twins = [item for item in items if isinstance(item, Kernel) and item.intervals]
+    if not twins:
+        return None
+    parts = [interval_twin_source(t, kernel_source(t)[0]) for t in twins]
+    operations = sum(len(re.findall(r"\biv\.\w+\(", part)) for part in parts)
+    rows = [f"    {t.name!r}: ({t.name}_intervals, {t.name}_box, {tuple(interval_columns(t))!r}, {tuple(t.shape)!r}),"
+            for t in twins]
+    parts.append("# kernel -> (its interval twins on a batch and on one box, their input columns, the output shape)\n"
+                 "INTERVAL_TWINS = {\n" + "\n".join(rows) + "\n}\n")
+    header = (
+        f'"""Interval twins of: {summary}\n\n'
+        f"Generated by derivations/{script} with SymPy {sp.__version__} from the array kernels' printed statements; "
+        f"{operations} interval operations in all.\n"
+        f"DO NOT EDIT: regenerate with `python derivations/{script}`.\n"
+        '"""\n\n'
+        "from ..core import interval_ops as iv\n"
+    )
+    return header + "\n\n" + "\n\n".join(parts)
+
+
 @dataclasses.dataclass
 class Derivation:
     """What a derivation script produces.
@@ -269,7 +390,13 @@ class Derivation:
 
     def sources(self):
         """Kernel file name -> generated Python source."""
-        return {name: module_source(self.script, summary, items) for name, (summary, items) in self.modules.items()}
+        out = {}
+        for name, (summary, items) in self.modules.items():
+            out[name] = module_source(self.script, summary, items)
+            twins = twins_module_source(self.script, summary, items)
+            if twins is not None:
+                out[name.replace(".py", "_intervals.py")] = twins
+        return out
 
     def write(self, kernels_dir=KERNELS_DIR, tex_dir=TEX_DIR):
         for name, source in self.sources().items():

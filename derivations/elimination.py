@@ -90,6 +90,7 @@ def slice_part():
             (),
             "Eq. (4) with the leg directions of Eq. (5) substituted and multiplied by rho2 rho3, which\n"
             "removes every square root (Section IV, Step 1).",
+            intervals=True,
         ),
         _codegen.Kernel(
             "slice_function_gradient",
@@ -98,6 +99,7 @@ def slice_part():
             "Gradient of slice_function with respect to the configuration (rho1, theta1, alpha).",
             "(dS/drho1, dS/dtheta1, dS/dalpha): length unit^2, then length unit^3 per rad twice.",
             (3,),
+            intervals=True,
         ),
         _codegen.Kernel(
             "slice_function_hessian",
@@ -115,6 +117,7 @@ def slice_part():
             "Eq. (6): the leg lengths rho2, rho3 of a configuration (rho1, theta1, alpha).",
             f"(rho2, rho3) at the {config} (length unit).",
             (2,),
+            intervals=True,
         ),
         _codegen.Kernel(
             "slice_leg_lengths_squared",
@@ -123,6 +126,7 @@ def slice_part():
             "Eq. (6) squared: (rho2^2, rho3^2), without square roots (valid on balls around rho = 0).",
             "(rho2^2, rho3^2) (length unit squared).",
             (2,),
+            intervals=True,
         ),
         _codegen.Kernel(
             "slice_leg_lengths_jacobian",
@@ -131,6 +135,7 @@ def slice_part():
             "Jacobian of slice_leg_lengths: d(rho2, rho3)/d(rho1, theta1, alpha).",
             "Rows rho2, rho3; columns rho1 (dimensionless), theta1, alpha (length unit per rad).",
             (2, 3),
+            intervals=True,
         ),
         _codegen.Kernel(
             "slice_leg_lengths_hessian",

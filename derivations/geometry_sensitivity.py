@@ -77,6 +77,7 @@ def derive():
             "dS/d(a2x, a3x, a3y, d1, b3x, b3y) at a configuration (rho1, theta1, alpha) (length unit^2).",
             (6,),
             "Times geometry_jacobian: the gradient in the six lengths (a2x, a3x, a3y, d1, d2, d3).",
+            intervals=True,
         ),
         _codegen.Kernel(
             "slice_leg_lengths_geometry_jacobian",
@@ -85,6 +86,7 @@ def derive():
             "Jacobian of slice_leg_lengths with respect to the kernels' geometry (a2x, a3x, a3y, d1, b3x, b3y).",
             "Rows rho2, rho3; columns a2x, a3x, a3y, d1, b3x, b3y (dimensionless).",
             (2, 6),
+            intervals=True,
         ),
         _codegen.Kernel(
             "geometry_jacobian",

@@ -40,6 +40,16 @@ det_a, platform_position): the same expressions on floats, with (cos_alpha, sin_
 alpha, returning a tuple, for the compiled direct kinematics (rprsym.kinematics.compiled; numba
 compiles them, and one sine and cosine serve every kernel of a pose).
 
+Seven kernels, those of the certificates (slice_function and its gradient, the three of Eq. (6) and
+the two geometry sensitivities), have interval twins: ``<name>_box``, the array kernel's statements
+with each operation a call of rprsym.core.interval_ops on one box's (lo, hi) bounds, and
+``<name>_intervals``, a loop of it over a batch of boxes, which numba compiles
+(rprsym.model.compiled_kernels).  Their bounds are the array kernel's on
+rprsym.core.intervals.Interval arguments, bit for bit.  `interval_twins()` maps each such kernel to
+(its batch twin, its box twin, their input columns, the output shape); the twins' modules
+(``<module>_intervals``) are imported then, not with the kernels, so the proof checker never loads
+the interval arithmetic.
+
 `DERIVATIONS` names the derivation scripts; `derivation_checks()` and `latex_fragments()`
 return what they recorded when they generated these kernels (the exact checks, and the
 equations as LaTeX for the report).
@@ -118,6 +128,27 @@ def latex_fragments():
     return {name: (_TEX / f"{name}.tex").read_text() for name in DERIVATIONS}
 
 
+def interval_twins():
+    """The generated interval twins of the certificates' kernels.
+
+    Returns
+    -------
+    dict
+        {kernel name: (twin on a batch, twin on one box, the twins' input columns, the kernel's output
+        shape)}.
+
+    Examples
+    --------
+    >>> from rprsym import kernels
+    >>> loop, box, columns, shape = kernels.interval_twins()["slice_function_gradient"]
+    >>> columns[:3], shape
+    (('rho1', 'theta1', 'alpha'), (3,))
+    """
+    from ._generated import sensitivity_intervals, slice_intervals
+
+    return {**slice_intervals.INTERVAL_TWINS, **sensitivity_intervals.INTERVAL_TWINS}
+
+
 def sympy_version():
     """The SymPy version that generated the kernels (from their headers), a string, or None.
 
@@ -161,6 +192,7 @@ __all__ = [
     "slice_leg_lengths_jacobian",
     "slice_leg_lengths_squared",
     "geometry_jacobian",
+    "interval_twins",
     "slice_function_geometry_gradient",
     "slice_leg_lengths_geometry_jacobian",
     "sympy_version",

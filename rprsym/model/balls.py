@@ -10,7 +10,9 @@ rounding of beta or of its cosine enters a proof.
 from flint import arb
 
 from .. import kernels
+from ..core import compiled_intervals
 from ..core.intervals import Interval, check_arithmetic
+from . import compiled_kernels
 
 
 def geometry_balls(manipulator, widths=None):
@@ -42,14 +44,19 @@ class IntervalKernels:
     """The generated kernels bound to the same geometry as intervals on float arrays
     (rprsym.core.intervals): ``IntervalKernels(m).slice_function(R1, T1, A)`` with Interval arguments
     gives an Interval enclosing the kernel over them, for the robot as given or, with a `tolerance`,
-    for every built robot of its box (each geometry ball widened to floats outward).
+    for every built robot of its box (each geometry ball widened to floats outward).  Where numba is
+    installed, a kernel with an interval twin runs compiled (rprsym.model.compiled_kernels), with the
+    same bounds.
     """
 
     def __init__(self, manipulator, tolerance=None):
         check_arithmetic()  # ArithmeticModeError where this process's floats would not enclose
         balls = geometry_balls(manipulator, None if tolerance is None else tolerance.widths)
         self.geometry = {k: Interval.enclosing(v) for k, v in balls.items()}
+        self.compiled = compiled_intervals.enabled()
 
     def __getattr__(self, name):
+        if self.compiled and compiled_kernels.has_twin(name):  # the same bounds, compiled
+            return lambda *args: compiled_kernels.evaluate(name, args, self.geometry)
         kernel = getattr(kernels, name)
         return lambda *args: kernel(*args, **self.geometry)
