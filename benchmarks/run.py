@@ -501,14 +501,15 @@ def intervals_benchmark(sizes=(128, 512, 2304)):
     for n in sizes:
         lo = np.column_stack([rng.uniform(c[0] - h[0], c[0] + h[0], n), rng.uniform(-np.pi, np.pi, n), rng.uniform(-np.pi, np.pi, n)])
         hi = lo + np.column_stack([rng.uniform(0, 0.05, n) * robot.length_scale, rng.uniform(0, 0.05, n), rng.uniform(0, 0.05, n)])
-        mids = (0.5 * (lo + hi)).T
+        mids = 0.5 * (lo + hi)
         verdicts, seconds = {}, {}
         for name, batch in (("balls", subboxes.balls), ("intervals", subboxes.intervals)):
             def run():
                 X = [batch(lo[:, j], hi[:, j]) for j in range(3)]
-                legs = problem.legs_outside(X, mids)
-                free = problem.singular_free(X, mids, (hi - lo).T)[0]
-                kkt = problem.aggregates.positive(X, mids)
+                M = problem.points(X, mids)
+                legs = problem.legs_outside(X, M)
+                free = problem.singular_free(X, M)
+                kkt = problem.aggregates.positive(X, M)
                 verdicts[name] = (legs, free, kkt)
             seconds[name] = best_of(run, repeat=3)
         out[f"{n}_subboxes_balls_us_each"] = 1e6 * seconds["balls"] / n

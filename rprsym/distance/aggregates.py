@@ -33,6 +33,7 @@ from ..core import proof_files
 from ..core.errors import InvalidBoxError
 from ..core.intervals import Interval
 from .contacts import Contact
+from .forms import total
 
 
 class Aggregates:
@@ -62,19 +63,17 @@ class Aggregates:
         self.items.append((a, s, -contact.surface_multiplier))
         return self.items[-1]
 
-    def positive(self, X, mids):
+    def positive(self, X, m):
         """(n,) True where some aggregate is certainly > 0 on the sub-box (balls X, three object arrays;
-        float midpoints mids, three arrays), by its mean-value form around the midpoint.  X may be three
-        Intervals instead (rprsym.core.intervals): the same forms, the batch at once."""
+        m their exact midpoints, three arrays of arb), by its mean-value form around the midpoint.  X
+        and m may be Intervals instead (rprsym.core.intervals): the same forms, the batch at once."""
         out = np.zeros(len(X[0]), dtype=bool)
         if not self.items or not len(out):
             return out
         if isinstance(X[0], Interval):
-            kernels, point, certain = self.intervals, Interval, Interval.positive
+            kernels, certain = self.intervals, Interval.positive
         else:
             kernels, certain = self.balls, lambda f: np.array([v > 0 for v in f], dtype=bool)
-            point = lambda col: np.array([arb(float(v)) for v in col], dtype=object)  # noqa: E731
-        m = [point(col) for col in mids]
         offsets = [X[j] - m[j] for j in range(3)]
         legs, at = kernels.slice_leg_lengths(*m), kernels.slice_function(*m)
         dz, ds = kernels.slice_leg_lengths_jacobian(*X), kernels.slice_function_gradient(*X)
@@ -83,9 +82,9 @@ class Aggregates:
         for a, s, mu in self.items:
             # a_i s_i (s_i = +-1), mu and the box's bounds are floats, exact in either arithmetic
             terms = [(i, float(a[i] * s[i]), float(self.hi[i] if s[i] > 0 else self.lo[i])) for i in range(3) if a[i] > 0]
-            f = float(mu) * at + sum(w * (rho[i] - b) for i, w, b in terms)
+            f = float(mu) * at + total([w * (rho[i] - b) for i, w, b in terms])
             for j in range(3):
-                f = f + (float(mu) * ds[:, j] + sum(w * d_rho[i][j] for i, w, _ in terms)) * offsets[j]
+                f = f + (float(mu) * ds[:, j] + total([w * d_rho[i][j] for i, w, _ in terms])) * offsets[j]
             out |= certain(f)
         return out
 

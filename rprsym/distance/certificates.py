@@ -48,18 +48,19 @@ import dataclasses
 import numpy as np
 from flint import arb
 
-from ..core import proof_files
+from ..core import compiled_intervals, proof_files
 from ..core.checks import REACH, count, vector, within
 from ..core.errors import InvalidBoxError
 from ..core.intervals import check_arithmetic
 from ..kinematics.direct import direct_kinematics
 from ..model.balls import BallKernels
 from ..model.robot import Robot, check_joint_vectors
-from . import cover_tree
+from . import compiled_subboxes, cover_tree
 from .subboxes import Subboxes, balls, certain
 from .subboxes import intervals as intervals_of
 
 INITIAL_SPLITS = 48  # of theta1 and of alpha
+MAX_HALVINGS = 3  # a small batch's sub-boxes are split into at most 2^3
 INTERVAL_BATCH = 128  # sub-boxes from which a batch is tested in intervals: below, their fixed cost a batch exceeds the balls' per box
 UNREACHABLE_SPLITS = 8  # of theta1 and of alpha, for a proof that a joint vector has no assembly mode
 UNREACHABLE_BUDGET = 20_000  # its sub-boxes (about 1 s); a reachable joint vector uses all of them
@@ -186,28 +187,8 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         examined += len(box_lo)
         # a batch of sub-boxes in intervals on float arrays where it is large enough to be cheaper; a
         # proof's search in balls, as the checker verifies its leaves (see the module)
-        batch = intervals_of if not proof and len(box_lo) >= interval_batch else balls
-        X = [batch(box_lo[:, j], box_hi[:, j]) for j in range(3)]
-        mids = 0.5 * (box_lo + box_hi)
-        # in intervals an overflow or 0 x inf gives a NaN bound, an unknown that no test takes as certain:
-        # not a warning for the user
-        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-            keep = ~problem.legs_outside(X, mids.T)
-            box_lo, box_hi, mids = box_lo[keep], box_hi[keep], mids[keep]
-            if cover:
-                cover.leaves(~keep, "L")
-            if not len(box_lo):
-                break
-            X = [x[keep] for x in X]
-            widths = box_hi - box_lo
-            free, score = problem.singular_free(X, mids.T, widths.T)
-            box_lo, box_hi, mids, score = box_lo[~free], box_hi[~free], mids[~free], score[~free]
-            if cover:
-                cover.leaves(free, "S")
-            kkt = problem.aggregates.positive([x[~free] for x in X], mids.T)
-        box_lo, box_hi, mids, score = box_lo[~kkt], box_hi[~kkt], mids[~kkt], score[~kkt]
-        if cover:
-            cover.leaves(kkt, "F")
+        in_intervals = not proof and len(box_lo) >= interval_batch
+        box_lo, box_hi, mids, score = _tested(problem, box_lo, box_hi, in_intervals, cover)
         found = _refute(problem, box_lo, box_hi, mids)
         if found is not None:
             z, rho, segment = found
@@ -215,10 +196,17 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
             evidence = {"segment": [proof_files.hexes(e) for e in segment]}
             return Certificate("refuted", examined, rho, pose, None, tuple(c), tuple(h),
                                _proof(robot, "singular point in box", c, h, evidence) if proof else None)
-        axis = np.argmax(score, axis=1) if len(score) else np.zeros(0, int)
-        if cover:
-            cover.split(axis)
-        box_lo, box_hi = _split(box_lo, box_hi, axis)
+        # a proof's cover halves each sub-box; a search without one splits a small batch into 4 or 8
+        # (halving its widest sides again) so that the next batch reaches interval_batch
+        halvings = 1 if proof or not len(box_lo) else int(np.clip(np.ceil(np.log2(interval_batch / len(box_lo))), 1, MAX_HALVINGS))
+        for _ in range(halvings):
+            axis = np.argmax(score, axis=1) if len(score) else np.zeros(0, int)
+            if cover:
+                cover.split(axis)
+            box_lo, box_hi = _split(box_lo, box_hi, axis)
+            score = score.copy()
+            score[np.arange(len(score)), axis] *= 0.5
+            score = np.concatenate([score, score])
     modes = len(direct_kinematics(robot, c))
     evidence = {"rho1": proof_files.hexes([lo[0], hi[0]]), "edges": proof_files.hexes(edges), "cells": cover.trees(),
                 **problem.aggregates.evidence()} if proof else None
@@ -265,6 +253,36 @@ def _proof(robot, kind, c, h, evidence):
     claim = {"kind": kind, "geometry": proof_files.geometry(robot.manipulator), "center": proof_files.hexes(c),
              "half_widths": proof_files.hexes(h)}
     return proof_files.document(claim, evidence)
+
+
+def _tested(problem, box_lo, box_hi, in_intervals, cover):
+    """The sub-boxes no test prunes, their midpoints and split scores: test L, test S, the aggregates,
+    in balls or in intervals (compiled where numba is: the same verdicts, rprsym.distance.compiled_subboxes);
+    each pruned leaf with its reason in the cover (a proof's search)."""
+    mids = 0.5 * (box_lo + box_hi)
+    if in_intervals and compiled_intervals.enabled():
+        keep = compiled_subboxes.prune(problem, box_lo, box_hi, mids) == compiled_subboxes.KEPT
+        box_lo, box_hi, mids = box_lo[keep], box_hi[keep], mids[keep]
+        return box_lo, box_hi, mids, problem.split_scores(mids, box_hi - box_lo)
+    batch = intervals_of if in_intervals else balls
+    X = [batch(box_lo[:, j], box_hi[:, j]) for j in range(3)]
+    M = problem.points(X, mids)
+    # in intervals an overflow or 0 x inf gives a NaN bound, an unknown that no test takes as certain:
+    # not a warning for the user
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        keep = ~problem.legs_outside(X, M)
+        if cover:
+            cover.leaves(~keep, "L")
+        X, M, box_lo, box_hi, mids = [x[keep] for x in X], [m[keep] for m in M], box_lo[keep], box_hi[keep], mids[keep]
+        keep = ~problem.singular_free(X, M) if len(box_lo) else np.zeros(0, dtype=bool)
+        if cover:
+            cover.leaves(~keep, "S")
+        X, M, box_lo, box_hi, mids = [x[keep] for x in X], [m[keep] for m in M], box_lo[keep], box_hi[keep], mids[keep]
+        kkt = problem.aggregates.positive(X, M)
+    if cover:
+        cover.leaves(kkt, "F")
+    box_lo, box_hi, mids = box_lo[~kkt], box_hi[~kkt], mids[~kkt]
+    return box_lo, box_hi, mids, problem.split_scores(mids, box_hi - box_lo)
 
 
 def _refute(problem, box_lo, box_hi, mids):

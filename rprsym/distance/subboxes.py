@@ -18,6 +18,7 @@ from ..core.intervals import Interval
 from ..model.balls import BallKernels, IntervalKernels
 from ..model.geometry import LENGTH_FIELDS
 from . import aggregates
+from .forms import along_lengths, total
 
 
 def rounded(c, h, outwards):
@@ -45,13 +46,6 @@ def _length_terms(ball_kernels, tolerance):
     jacobian = np.asarray(ball_kernels.geometry_jacobian(), dtype=object).reshape(6, 6)
     widths = tolerance.widths
     return [(jacobian[:, l], arb(0, widths[f])) for l, f in enumerate(LENGTH_FIELDS) if widths[f] > 0]
-
-
-def along_lengths(dg, lengths):
-    """The lengths' term of a mean-value form: sum_l (df/dg . dg/dl) (l - drawing_l), from dg (n, 6),
-    df/dg in the kernels' geometry over the sub-boxes and every built robot; `lengths` the terms
-    [(dg/dl column, l - drawing)] in the same arithmetic."""
-    return sum(sum(dg[:, j] * column[j] for j in range(6)) * offset for column, offset in lengths)
 
 
 def certain(balls, op):
@@ -113,14 +107,20 @@ class Subboxes:
     def arithmetic(self, X):
         return self.intervals if isinstance(X[0], Interval) else self.balls
 
-    def legs_outside(self, X, mids):
+    def points(self, X, mids):
+        """The sub-boxes' midpoints (n, 3 floats) as exact points in X's arithmetic: three arrays of arb
+        or three Intervals, for the tests' mean-value forms."""
+        return [self.arithmetic(X).point(mids[:, j]) for j in range(3)]
+
+    def legs_outside(self, X, M):
         """Sub-boxes whose rho2 or rho3 enclosure misses the box (rigorously): the enclosure of rho^2, and
         where that does not prune, the mean-value form rho(m) + d rho/dz (X) (X - m), whose width
         shrinks quadratically with X's (with it a certificate at a vertex contact needs 3-8x fewer
         sub-boxes).  Under a tolerance the form is also in the lengths, rho(m; drawing) + d rho/dz (X)
         (X - m) + d rho/dg (X) dg/dl (l - drawing): the tolerance enters the naive enclosure with every
         occurrence of a length, the form once.  Where a ball holds rho = 0 its derivative is not finite
-        and the form prunes nothing.  X: three object arrays of balls, or three Intervals."""
+        and the form prunes nothing.  X: three object arrays of balls, or three Intervals; M: their
+        midpoints (`points`)."""
         a = self.arithmetic(X)
         r = a.k.slice_leg_lengths_squared(*X)  # no square roots: valid enclosures near rho = 0
         out = np.zeros(len(X[0]), dtype=bool)
@@ -128,13 +128,13 @@ class Subboxes:
             out |= a.below(r[:, k], a.squares[0][i]) | a.above(r[:, k], a.squares[1][i])
         rest = np.flatnonzero(~out)  # the form only where the naive enclosure did not prune: the same union, cheaper
         if len(rest):
-            Xr, mr = [x[rest] for x in X], [a.point(m[rest]) for m in mids]
+            Xr, mr = [x[rest] for x in X], [m[rest] for m in M]
             offsets = [Xr[j] - mr[j] for j in range(3)]
             dz = a.k.slice_leg_lengths_jacobian(*Xr)
             dg = a.k.slice_leg_lengths_geometry_jacobian(*Xr) if a.lengths is not None else None
             drawing = a.exact.slice_leg_lengths(*mr)
             for k, i in ((0, 1), (1, 2)):
-                b = drawing[:, k] + sum(dz[:, k, j] * offsets[j] for j in range(3))
+                b = drawing[:, k] + total([dz[:, k, j] * offsets[j] for j in range(3)])
                 if dg is not None:
                     b = b + along_lengths(dg[:, k], a.lengths)
                 out[rest] |= a.below(b, a.bounds[0][i]) | a.above(b, a.bounds[1][i])
@@ -148,31 +148,31 @@ class Subboxes:
         legs = self.exact.slice_leg_lengths_squared(*X)[0]
         return all(legs[k] >= lo_sq[i] and legs[k] <= hi_sq[i] for k, i in ((0, 1), (1, 2)))
 
-    def singular_free(self, X, mids, widths):
-        """Sub-boxes where S certainly has no zero (naive enclosure and mean-value forms); also the split
-        scores |grad S| * width.  X: balls or Intervals."""
+    def singular_free(self, X, M):
+        """Sub-boxes where S certainly has no zero (naive enclosure and mean-value forms).  X: balls or
+        Intervals; M: their midpoints (`points`)."""
         a = self.arithmetic(X)
         naive = a.k.slice_function(*X)
         grad = a.k.slice_function_gradient(*X)
-        m = [a.point(v) for v in mids]
-        offsets = [X[j] - m[j] for j in range(3)]  # holds x - m for every x of the sub-box
-        mv = a.k.slice_function(*m) + sum(grad[:, j] * offsets[j] for j in range(3))
+        offsets = [X[j] - M[j] for j in range(3)]  # holds x - m for every x of the sub-box
+        mv = a.k.slice_function(*M) + total([grad[:, j] * offsets[j] for j in range(3)])
         free = np.zeros(len(X[0]), dtype=bool)
         for s in (naive, mv):
             free |= a.above(s, 0) | a.below(s, 0)
         rest = np.flatnonzero(~free)
         if a.lengths is not None and len(rest):  # every built robot: the mean-value form in the lengths too
             dg = a.k.slice_function_geometry_gradient(*[x[rest] for x in X])
-            s = (a.exact.slice_function(*[v[rest] for v in m]) + sum(grad[rest, j] * offsets[j][rest] for j in range(3))
+            s = (a.exact.slice_function(*[m[rest] for m in M]) + total([grad[rest, j] * offsets[j][rest] for j in range(3)])
                  + along_lengths(dg, a.lengths))
             free[rest] |= a.above(s, 0) | a.below(s, 0)
-        return free, self.split_scores(mids, widths)
+        return free
 
     def split_scores(self, mids, widths):
-        """Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j."""
-        J = np.abs(self.float_k.slice_leg_lengths_jacobian(*mids)).sum(axis=1)
+        """Split where the box is widest in joint space: |d(rho1, rho2, rho3)/dx_j| * width_j (mids and
+        widths (n, 3) floats)."""
+        J = np.abs(self.float_k.slice_leg_lengths_jacobian(*mids.T)).sum(axis=1)
         J[:, 0] += 1.0
-        return J * np.column_stack(widths)
+        return J * widths
 
     def float_state(self, points):
         """S and 'leg lengths in the box' at float points (n, 3)."""

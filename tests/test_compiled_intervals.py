@@ -1,0 +1,164 @@
+"""The compiled interval path (numba) gives the NumPy path's bounds and verdicts, bit for bit.
+
+rprsym.core.compiled_intervals, rprsym.model.compiled_kernels and rprsym.distance.compiled_subboxes
+compile the very pair operations the NumPy Intervals use; these tests hold them to that: equal bounds
+of sin and cos and of every interval twin over random robots (scales 1e-3 to 1e3) and boxes, equal
+sub-box verdicts (with a tolerance, with contact hints), and equal certificates with
+RPRSYM_INTERVALS=numpy and without.  If a compiled operation rounded differently, or a twin evaluated
+in another order, an equality here would break.
+"""
+
+import contextlib
+import os
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conftest import PAPER_ROBOT, manipulators, scaled
+from rprsym import Robot, kernels
+from rprsym.core import intervals
+from rprsym.core.intervals import Interval
+from rprsym.distance import forms
+from rprsym.distance.certificates import certify_box
+from rprsym.distance.contacts import nearby_contacts
+from rprsym.distance.exact import exact_distance
+from rprsym.distance.subboxes import Subboxes
+from rprsym.model.balls import geometry_balls
+from rprsym.model.tolerance import Tolerance
+
+pytest.importorskip("numba")
+from rprsym.core import compiled_intervals  # noqa: E402
+from rprsym.distance import compiled_subboxes  # noqa: E402
+from rprsym.model import compiled_kernels  # noqa: E402
+
+EDGE_CENTER = (20.26966861807677, 40.8953676704966, 31.24383660747275)  # an edge contact (rho2, rho3): tests/test_distance.py
+
+
+@contextlib.contextmanager
+def numpy_path():
+    """The NumPy Intervals run inside (RPRSYM_INTERVALS=numpy), the compiled ones after."""
+    os.environ["RPRSYM_INTERVALS"] = "numpy"
+    try:
+        assert not compiled_intervals.enabled()
+        yield
+    finally:
+        del os.environ["RPRSYM_INTERVALS"]
+    assert compiled_intervals.enabled()
+
+
+def _same(a, b):
+    """Equal bounds, NaN where NaN."""
+    return np.array_equal(a.lo, b.lo, equal_nan=True) and np.array_equal(a.hi, b.hi, equal_nan=True)
+
+
+def _boxes(rng, n, L):
+    """n random boxes of (rho1, theta1, alpha), some of them points, some a whole turn wide."""
+    lo = np.column_stack([rng.uniform(0.05, 2.5, n) * L, rng.uniform(-7, 7, n), rng.uniform(-7, 7, n)])
+    width = np.column_stack([rng.uniform(0, 0.3, n) * L, rng.uniform(0, 1.0, n), rng.uniform(0, 1.0, n)])
+    width *= rng.choice([0.0, 1e-9, 1.0, 7.0], (n, 1), p=[0.2, 0.1, 0.6, 0.1])
+    return lo, lo + width
+
+
+def test_compiled_sine_and_cosine_are_the_numpy_bounds():
+    rng = np.random.default_rng(0)
+    a = np.concatenate([rng.uniform(-40, 40, 3000), np.arange(-16, 17) * np.pi / 4, [0.0, 5e-324, -1e-300, 1e6]])
+    b = a + rng.uniform(0, 4, a.size) * rng.integers(0, 2, a.size)
+    s, c = compiled_intervals.sin_cos(Interval(a, b))
+    with numpy_path():
+        x = Interval(a, b)
+        assert _same(np.sin(x), s) and _same(np.cos(x), c)
+        for i in range(0, a.size, 97):  # the one-box function, run by Python, is the same too
+            assert intervals.sin_cos(a[i], b[i]) == (s.lo[i], s.hi[i], c.lo[i], c.hi[i])
+
+
+@settings(max_examples=12)
+@given(manipulators(), st.sampled_from([1e-3, 1.0, 1e3]), st.integers(0, 2**32 - 1))
+def test_every_interval_twin_gives_the_numpy_kernels_bounds(m, unit, seed):
+    m = scaled(m, unit)
+    geometry = {k: Interval.enclosing(v) for k, v in geometry_balls(m).items()}
+    lo, hi = _boxes(np.random.default_rng(seed), 200, m.scale)
+    for name in kernels.interval_twins():
+        X = [Interval(lo[:, j], hi[:, j]) for j in range(3)]
+        compiled = compiled_kernels.evaluate(name, X, geometry)
+        with numpy_path():
+            expected = getattr(kernels, name)(*[Interval(lo[:, j], hi[:, j]) for j in range(3)], **geometry)
+        assert compiled.shape == expected.shape and _same(compiled, expected), name
+
+
+def _numpy_verdicts(problem, lo, hi):
+    """Each sub-box's verdict by Subboxes' NumPy tests, in the certificate's order (L, S, then F)."""
+    X = [Interval(lo[:, j], hi[:, j]) for j in range(3)]
+    M = problem.points(X, 0.5 * (lo + hi))
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        tests = [problem.legs_outside(X, M), problem.singular_free(X, M), problem.aggregates.positive(X, M)]
+    out = np.zeros(len(lo), dtype=np.int8)
+    for verdict, pruned in zip((compiled_subboxes.F, compiled_subboxes.S, compiled_subboxes.L), tests[::-1]):
+        out[pruned] = verdict
+    return out
+
+
+@pytest.mark.parametrize("case", ["plain", "tolerance", "contacts", "metres"])
+def test_the_compiled_tests_give_each_subbox_the_numpy_verdict(case):
+    robot, c, h, tolerance, contacts = PAPER_ROBOT, (20.0, 20.0, 20.0), (2.0, 2.0, 2.0), None, ()
+    if case == "tolerance":
+        tolerance = Tolerance.uniform(0.02)
+    if case == "contacts":
+        c, h = EDGE_CENTER, (2.9, 2.9, 2.9)
+        contacts = nearby_contacts(robot, c)
+    if case == "metres":
+        robot = Robot(scaled(PAPER_ROBOT.manipulator, 1e-3))
+        c, h = tuple(1e-3 * v for v in c), tuple(1e-3 * v for v in h)
+    problem = Subboxes(robot, np.array(c), np.array(h), tolerance, contacts)
+    rng = np.random.default_rng(1)
+    n = 4000
+    turn, rho = 2 * np.pi, problem.hi[0] - problem.lo[0]
+    width = rng.choice([1, 1 / 4, 1 / 32, 1 / 128], (n, 3)) * np.array([rho, turn / 48, turn / 48])
+    start = np.column_stack([problem.lo[0] + rng.uniform(0, 1, n) * (rho - width[:, 0]), rng.uniform(-np.pi, np.pi, (n, 2))])
+    if contacts:  # half of them near the contacts' configurations, where the aggregates prune
+        near = np.array([k.config for k in contacts])[rng.integers(0, len(contacts), n // 2)]
+        start[: n // 2] = near - rng.uniform(0, 1, (n // 2, 3)) * width[: n // 2]
+    lo, hi = start, start + width
+    compiled = compiled_subboxes.prune(problem, lo, hi, 0.5 * (lo + hi))
+    with numpy_path():
+        expected = _numpy_verdicts(problem, lo, hi)
+    assert np.array_equal(compiled, expected)
+    assert len(set(expected)) >= 3  # the test exercises several tests, not only one
+    if contacts:
+        assert np.any(expected == compiled_subboxes.F)
+
+
+def _record(cert):
+    witness = None if cert.witness is None else tuple(cert.witness)
+    return cert.status, cert.subboxes, witness, cert.modes
+
+
+@pytest.mark.parametrize("batch", [1, 128])
+def test_certificates_are_the_same_on_either_path(batch):
+    hints = nearby_contacts(PAPER_ROBOT, EDGE_CENTER)
+    cases = [((20, 20, 20), (1, 1, 1), {}), ((20, 20, 20), (4, 4, 4), {}), (EDGE_CENTER, (2.9,) * 3, {"contacts": hints}),
+             ((20, 20, 20), (1, 1, 1), {"tolerance": Tolerance.uniform(0.01)})]
+    for c, h, options in cases:
+        compiled = certify_box(PAPER_ROBOT, c, h, interval_batch=batch, **options)
+        with numpy_path():
+            assert _record(certify_box(PAPER_ROBOT, c, h, interval_batch=batch, **options)) == _record(compiled)
+
+
+def test_the_exact_distance_is_the_same_on_either_path():
+    compiled = exact_distance(PAPER_ROBOT, EDGE_CENTER)
+    with numpy_path():
+        assert exact_distance(PAPER_ROBOT, EDGE_CENTER) == compiled
+
+
+def test_a_slice_of_an_interval_keeps_its_sine_and_cosine():
+    x = Interval(np.array([0.0, 1.0, 2.0]), np.array([0.5, 1.5, 2.5]))
+    s, c = np.sin(x), np.cos(x)
+    part = x[1:]
+    assert _same(np.sin(part), s[1:]) and _same(np.cos(part), c[1:])
+
+
+def test_a_sum_of_terms_is_summed_from_the_left_with_no_zero_added():
+    terms = [Interval(0.1, 0.2), Interval(1e-17), Interval(-0.3, 0.0)]
+    assert _same(forms.total(terms), (terms[0] + terms[1]) + terms[2])
+    assert forms.total([terms[0]]) is terms[0] and forms.total([]) == 0
