@@ -60,7 +60,7 @@ from .subboxes import Subboxes, balls, certain
 from .subboxes import intervals as intervals_of
 
 INITIAL_SPLITS = 48  # of theta1 and of alpha
-MAX_HALVINGS = 3  # a small batch's sub-boxes are split into at most 2^3
+MAX_HALVINGS = 6  # a small batch's sub-boxes are split into at most 2^6: then nearly every batch is tested in intervals
 INTERVAL_BATCH = 128  # sub-boxes from which a batch is tested in intervals: below, their fixed cost a batch exceeds the balls' per box
 UNREACHABLE_SPLITS = 8  # of theta1 and of alpha, for a proof that a joint vector has no assembly mode
 UNREACHABLE_BUDGET = 20_000  # its sub-boxes (about 1 s); a reachable joint vector uses all of them
@@ -196,7 +196,7 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
             evidence = {"segment": [proof_files.hexes(e) for e in segment]}
             return Certificate("refuted", examined, rho, pose, None, tuple(c), tuple(h),
                                _proof(robot, "singular point in box", c, h, evidence) if proof else None)
-        # a proof's cover halves each sub-box; a search without one splits a small batch into 4 or 8
+        # a proof's cover halves each sub-box; a search without one splits a small batch 2 to 64 ways
         # (halving its widest sides again) so that the next batch reaches interval_batch
         halvings = 1 if proof or not len(box_lo) else int(np.clip(np.ceil(np.log2(interval_batch / len(box_lo))), 1, MAX_HALVINGS))
         for _ in range(halvings):
