@@ -484,13 +484,22 @@ def tolerance_benchmark():
     return out
 
 
+def _verdict(legs, free, kkt):
+    """A sub-box's verdict as the certificate takes it: 1 legs outside, 2 S without a zero, 3 KKT, 0 kept."""
+    return np.where(legs, 1, np.where(free, 2, np.where(kkt, 3, 0)))
+
+
 def intervals_benchmark(sizes=(128, 512, 2304)):
     """The free-box certificate's tests (legs outside, S without a zero, KKT aggregates) on the same
-    sub-boxes in balls (arb, one at a time) and in intervals on float arrays (the batch at once):
-    time per sub-box, their ratio and how often the verdicts agree (each is a proof: where they
-    differ, one enclosure was the tighter); then whole certificates both ways, in one run."""
+    sub-boxes in balls (arb, one at a time), in intervals on float arrays (NumPy, the batch at once)
+    and in intervals compiled (numba, one sub-box at a time: rprsym.distance.compiled_subboxes): time
+    per sub-box, the ratios, and how often the verdicts agree (balls against intervals: each is a
+    proof, where they differ one enclosure was the tighter; NumPy against compiled: always); then
+    whole certificates the three ways, in one run; then the kernels' interval widths against arb's."""
+    import os
+
     from rprsym.distance import certificates as C
-    from rprsym.distance import subboxes
+    from rprsym.distance import compiled_subboxes, subboxes
     from rprsym.distance.contacts import nearby_contacts
 
     robot = Robot(Manipulator.paper())
@@ -498,32 +507,72 @@ def intervals_benchmark(sizes=(128, 512, 2304)):
     problem = subboxes.Subboxes(robot, c, h, None, nearby_contacts(robot, c))
     rng = np.random.default_rng(0)
     out = {}
+    compiled_subboxes.prune(problem, np.array([c - h]), np.array([c + h]), np.array([c]))  # compile (or load) first
     for n in sizes:
         lo = np.column_stack([rng.uniform(c[0] - h[0], c[0] + h[0], n), rng.uniform(-np.pi, np.pi, n), rng.uniform(-np.pi, np.pi, n)])
         hi = lo + np.column_stack([rng.uniform(0, 0.05, n) * robot.length_scale, rng.uniform(0, 0.05, n), rng.uniform(0, 0.05, n)])
         mids = 0.5 * (lo + hi)
         verdicts, seconds = {}, {}
+        os.environ["RPRSYM_INTERVALS"] = "numpy"
         for name, batch in (("balls", subboxes.balls), ("intervals", subboxes.intervals)):
             def run():
                 X = [batch(lo[:, j], hi[:, j]) for j in range(3)]
                 M = problem.points(X, mids)
-                legs = problem.legs_outside(X, M)
-                free = problem.singular_free(X, M)
-                kkt = problem.aggregates.positive(X, M)
-                verdicts[name] = (legs, free, kkt)
+                with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+                    verdicts[name] = _verdict(problem.legs_outside(X, M), problem.singular_free(X, M), problem.aggregates.positive(X, M))
             seconds[name] = best_of(run, repeat=3)
-        out[f"{n}_subboxes_balls_us_each"] = 1e6 * seconds["balls"] / n
-        out[f"{n}_subboxes_intervals_us_each"] = 1e6 * seconds["intervals"] / n
-        out[f"{n}_subboxes_speedup"] = seconds["balls"] / seconds["intervals"]
-        agree = [np.mean(a == b) for a, b in zip(verdicts["balls"], verdicts["intervals"])]
-        out[f"{n}_subboxes_verdicts_agree_legs_S_KKT"] = [float(a) for a in agree]
+        del os.environ["RPRSYM_INTERVALS"]
+
+        def run():
+            verdicts["compiled"] = compiled_subboxes.prune(problem, lo, hi, mids)
+        seconds["compiled"] = best_of(run, repeat=3)
+        for name in ("balls", "intervals", "compiled"):
+            out[f"{n}_subboxes_{name}_us_each"] = 1e6 * seconds[name] / n
+        out[f"{n}_subboxes_speedup_intervals_numpy_over_balls"] = seconds["balls"] / seconds["intervals"]
+        out[f"{n}_subboxes_speedup_compiled_over_balls"] = seconds["balls"] / seconds["compiled"]
+        out[f"{n}_subboxes_verdicts_agree_balls_vs_intervals"] = float(np.mean(verdicts["balls"] == verdicts["intervals"]))
+        out[f"{n}_subboxes_verdicts_equal_numpy_vs_compiled"] = bool(np.array_equal(verdicts["intervals"], verdicts["compiled"]))
     for name, box in (("vertex contact, Example 1's cube", (c, h)), ("(20, 20, 20) +- 1.11 (d = 1.1126)", ((20.0, 20.0, 20.0), np.full(3, 1.11)))):
         hints = nearby_contacts(robot, box[0])
-        for path, batch in (("balls", 10**9), ("intervals", C.INTERVAL_BATCH)):
+        for path, batch, env in (("balls", 10**9, "numpy"), ("intervals NumPy", C.INTERVAL_BATCH, "numpy"),
+                                 ("intervals compiled", C.INTERVAL_BATCH, "")):
+            os.environ["RPRSYM_INTERVALS"] = env
             t = best_of(lambda: C.certify_box(robot, *box, contacts=hints, interval_batch=batch), repeat=3)
             r = C.certify_box(robot, *box, contacts=hints, interval_batch=batch)
             out[f"certify {name}: {path} s"] = t
             out[f"certify {name}: {path} status, subboxes"] = [r.status, r.subboxes]
+        del os.environ["RPRSYM_INTERVALS"]
+    out["interval width / arb width, median over boxes (1e-3 L, 1e-2 rad)"] = _width_ratios(robot, rng)
+    return out
+
+
+def _width_ratios(robot, rng, n=200):
+    """Per certificate kernel, the median over n random boxes of (interval width) / (arb ball width) of
+    its outputs: above 1 where float intervals are the looser (their one-ulp widening and the hull of
+    four products per multiplication), below where arb's radius propagation is."""
+    from flint import arb
+
+    from rprsym import kernels
+    from rprsym.core.intervals import Interval
+    from rprsym.model.balls import geometry_balls
+
+    m = robot.manipulator
+    balls = geometry_balls(m)
+    geometry = {k: Interval.enclosing(v) for k, v in balls.items()}
+    L = robot.length_scale
+    lo = np.column_stack([rng.uniform(0.5, 2.5, n) * L, rng.uniform(-np.pi, np.pi, n), rng.uniform(-np.pi, np.pi, n)])
+    hi = lo + np.array([1e-3 * L, 1e-2, 1e-2])
+    X = [Interval(lo[:, j], hi[:, j]) for j in range(3)]
+    B = [np.array([arb(0.5 * (a + b), 0.5 * (b - a)) for a, b in zip(lo[:, j], hi[:, j])], dtype=object) for j in range(3)]
+    out = {}
+    for name in kernels.interval_twins():
+        kernel = getattr(kernels, name)
+        iv = kernel(*X, **geometry)
+        ball = np.asarray(kernel(*B, **balls), dtype=object)
+        widths = np.vectorize(lambda b: 2 * float(arb(b).rad()))(ball)  # a constant output is an int
+        with np.errstate(invalid="ignore", divide="ignore"):  # a constant output: 0 / 0
+            ratio = (iv.hi - iv.lo) / widths
+        out[name] = float(np.median(ratio[np.isfinite(ratio)]))
     return out
 
 

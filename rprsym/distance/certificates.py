@@ -60,7 +60,7 @@ from .subboxes import Subboxes, balls, certain
 from .subboxes import intervals as intervals_of
 
 INITIAL_SPLITS = 48  # of theta1 and of alpha
-MAX_HALVINGS = 6  # a small batch's sub-boxes are split into at most 2^6: then nearly every batch is tested in intervals
+MAX_HALVINGS = 7  # a small batch's sub-boxes are split into up to 2^7 = INTERVAL_BATCH: then every batch is tested in intervals
 INTERVAL_BATCH = 128  # sub-boxes from which a batch is tested in intervals: below, their fixed cost a batch exceeds the balls' per box
 UNREACHABLE_SPLITS = 8  # of theta1 and of alpha, for a proof that a joint vector has no assembly mode
 UNREACHABLE_BUDGET = 20_000  # its sub-boxes (about 1 s); a reachable joint vector uses all of them
@@ -196,9 +196,7 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
             evidence = {"segment": [proof_files.hexes(e) for e in segment]}
             return Certificate("refuted", examined, rho, pose, None, tuple(c), tuple(h),
                                _proof(robot, "singular point in box", c, h, evidence) if proof else None)
-        # a proof's cover halves each sub-box; a search without one splits a small batch 2 to 64 ways
-        # (halving its widest sides again) so that the next batch reaches interval_batch
-        halvings = 1 if proof or not len(box_lo) else int(np.clip(np.ceil(np.log2(interval_batch / len(box_lo))), 1, MAX_HALVINGS))
+        halvings = 1 if proof else _halvings(len(box_lo), interval_batch)
         for _ in range(halvings):
             axis = np.argmax(score, axis=1) if len(score) else np.zeros(0, int)
             if cover:
@@ -253,6 +251,14 @@ def _proof(robot, kind, c, h, evidence):
     claim = {"kind": kind, "geometry": proof_files.geometry(robot.manipulator), "center": proof_files.hexes(c),
              "half_widths": proof_files.hexes(h)}
     return proof_files.document(claim, evidence)
+
+
+def _halvings(n, interval_batch):
+    """How many times a search without a proof halves each of n sub-boxes (its widest sides, again and
+    again): enough for the next batch to reach interval_batch, and be tested in intervals, where at most
+    MAX_HALVINGS do; else once (a proof's cover halves each sub-box once, as it records)."""
+    needed = int(np.ceil(np.log2(interval_batch / n))) if n else 1
+    return needed if 1 <= needed <= MAX_HALVINGS else 1
 
 
 def _tested(problem, box_lo, box_hi, in_intervals, cover):
