@@ -10,6 +10,7 @@ in another order, an equality here would break.
 
 import contextlib
 import os
+import pathlib
 
 import numpy as np
 import pytest
@@ -111,6 +112,9 @@ def test_the_compiled_tests_give_each_subbox_the_numpy_verdict(case):
         robot = Robot(scaled(PAPER_ROBOT.manipulator, 1e-3))
         c, h = tuple(1e-3 * v for v in c), tuple(1e-3 * v for v in h)
     problem = Subboxes(robot, np.array(c), np.array(h), tolerance, contacts)
+    with numpy_path():  # its IntervalKernels choose the NumPy kernels as they are built
+        reference = Subboxes(robot, np.array(c), np.array(h), tolerance, contacts)
+    assert problem.intervals.k.compiled and not reference.intervals.k.compiled
     rng = np.random.default_rng(1)
     n = 4000
     turn, rho = 2 * np.pi, problem.hi[0] - problem.lo[0]
@@ -122,7 +126,7 @@ def test_the_compiled_tests_give_each_subbox_the_numpy_verdict(case):
     lo, hi = start, start + width
     compiled = compiled_subboxes.prune(problem, lo, hi, 0.5 * (lo + hi))
     with numpy_path():
-        expected = _numpy_verdicts(problem, lo, hi)
+        expected = _numpy_verdicts(reference, lo, hi)
     assert np.array_equal(compiled, expected)
     assert len(set(expected)) >= 3  # the test exercises several tests, not only one
     if contacts:
@@ -162,3 +166,30 @@ def test_a_sum_of_terms_is_summed_from_the_left_with_no_zero_added():
     terms = [Interval(0.1, 0.2), Interval(1e-17), Interval(-0.3, 0.0)]
     assert _same(forms.total(terms), (terms[0] + terms[1]) + terms[2])
     assert forms.total([terms[0]]) is terms[0] and forms.total([]) == 0
+
+
+def test_the_compiled_caches_are_keyed_by_every_source_and_the_compile_options(monkeypatch, tmp_path):
+    """numba's own cache key holds neither the callees' code nor the compile options: a stale loop
+    would survive an edit of either.  Every compiled file is in SOURCES, and a byte more in any of
+    them, or in rprsym.core.jit (the options), moves the cache."""
+    from rprsym.core import interval_ops, jit
+
+    sources = compiled_subboxes.SOURCES
+    twins = {pathlib.Path(box.__code__.co_filename).resolve() for _, box, _, _ in kernels.interval_twins().values()}
+    used = {pathlib.Path(m.__file__).resolve() for m in (interval_ops, intervals, compiled_intervals, compiled_kernels, compiled_subboxes, kernels)}
+    assert twins | used <= set(sources) and set(compiled_kernels.SOURCES) <= set(sources)
+    copies = []
+    for i, path in enumerate((jit.OPTIONS_SOURCE, *sources)):
+        copies.append(tmp_path / f"{i}.py")
+        copies[-1].write_bytes(path.read_bytes())
+    monkeypatch.setattr(jit, "OPTIONS_SOURCE", copies[0])
+    seen = {jit.cache_dir(copies[1:])}
+    for copy in copies:
+        copy.write_bytes(copy.read_bytes() + b"\n")
+        seen.add(jit.cache_dir(copies[1:]))
+    assert len(seen) == len(copies) + 1
+    a, b = tmp_path / "a", tmp_path / "b"  # contents moved across a file boundary: another key
+    a.write_bytes(b"xy"), b.write_bytes(b"z")
+    first = jit.cache_dir([a, b])
+    a.write_bytes(b"x"), b.write_bytes(b"yz")
+    assert jit.cache_dir([a, b]) != first

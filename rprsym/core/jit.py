@@ -21,6 +21,10 @@ import tempfile
 import types
 
 
+# this file: it sets the compile options (numba's own cache key holds none of them), so it keys every cache
+OPTIONS_SOURCE = pathlib.Path(__file__).resolve()
+
+
 def available():
     """True when numba is installed (``pip install 'rprsym[fast]'``); nothing is imported."""
     return importlib.util.find_spec("numba") is not None
@@ -38,8 +42,13 @@ def load():
 
 def cache_dir(sources):
     """numba's cache for functions compiled from `sources` (paths): ~/.cache/rprsym/numba-<hash of
-    their bytes> (XDG_CACHE_HOME)."""
-    digest = hashlib.sha256(b"".join(pathlib.Path(path).read_bytes() for path in sources)).hexdigest()[:16]
+    their bytes and of OPTIONS_SOURCE's> (XDG_CACHE_HOME).  Each file enters with its length, so that
+    no two lists of contents hash alike."""
+    digest = hashlib.sha256()
+    for path in (OPTIONS_SOURCE, *sources):
+        data = pathlib.Path(path).read_bytes()
+        digest.update(len(data).to_bytes(8, "little") + data)
+    digest = digest.hexdigest()[:16]
     home = pathlib.Path(os.environ.get("XDG_CACHE_HOME") or pathlib.Path.home() / ".cache")
     return home / "rprsym" / f"numba-{digest}"
 

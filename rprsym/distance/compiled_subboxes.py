@@ -7,7 +7,7 @@ numba compiles (the optional extra ``rprsym[fast]``): the kernels' box twins
 (``kernels.interval_twins()``), the pair operations of rprsym.core.interval_ops and the one-box sine
 and cosine of rprsym.core.intervals, in the order subboxes evaluates them (its sums from the left,
 rprsym.distance.forms).  So each sub-box gets the very bounds, and the very verdict, of the NumPy
-path (tests/test_intervals.py checks it over random robots, boxes, tolerances and contacts), and which
+path (tests/test_compiled_intervals.py checks it over random robots, boxes, tolerances and contacts), and which
 path runs is a matter of speed only.
 
 `prune(problem, box_lo, box_hi, mids)` gives each sub-box's verdict: KEPT, or pruned by test L, test
@@ -15,6 +15,7 @@ S or an aggregate (F), as the NumPy path would in that order.
 """
 
 import functools
+import pathlib
 
 import numpy as np
 
@@ -24,6 +25,7 @@ from ..core.intervals import Interval
 from ..model import compiled_kernels
 
 KEPT, L, S, F = 0, 1, 2, 3  # a sub-box's verdict
+SOURCES = compiled_kernels.SOURCES + (pathlib.Path(__file__).resolve(),)  # what the compiled loop is built from
 BOXES = ("slice_leg_lengths_squared", "slice_leg_lengths_jacobian", "slice_leg_lengths", "slice_function",
          "slice_function_gradient", "slice_leg_lengths_geometry_jacobian", "slice_function_geometry_gradient")
 # the kernels' box twins, as Python: `_compiled` replaces each with its compiled version
@@ -175,8 +177,7 @@ def _prune_loop(box_lo, box_hi, mids, k_geometry, e_geometry, bounds, squares, l
 @functools.cache
 def _compiled():
     """_prune_loop compiled with its callees (numba; cached on disk with their sources)."""
-    decorate = jit.njit(compiled_kernels.SOURCES + (compiled_intervals.HERE.parent / "distance" / "compiled_subboxes.py",),
-                        nogil=True)
+    decorate = jit.njit(SOURCES, nogil=True)
     base = compiled_intervals.compiled()
     scope = {"iv": base["iv"], "intervals": jit.namespace("intervals", {"sin_cos": base["sin_cos_box"]})}
     scope.update({f"{name}_box": compiled_kernels.compiled_twins(name)[1] for name in BOXES})

@@ -1,7 +1,7 @@
 """The certificates' kernels on Intervals, compiled with numba (the optional extra ``rprsym[fast]``).
 
 `evaluate(name, args, geometry)` gives what ``kernels.<name>(*args, **geometry)`` gives on Intervals
-(rprsym.core.intervals), the same bounds bit for bit, from the kernel's generated interval twin
+(rprsym.core.intervals), the same bounds (equal floats), from the kernel's generated interval twin
 (``kernels.interval_twins()``) compiled by rprsym.core.compiled_intervals: one box at a time, a few
 nanoseconds an operation, where the NumPy kernel pays a few NumPy calls an operation over the whole
 batch.  sin and cos of the angles are the Intervals' own (compiled too, and kept on each Interval:
@@ -22,7 +22,7 @@ from ..core.intervals import Interval
 
 GENERATED = pathlib.Path(kernels.__file__).resolve().parent / "_generated"
 SOURCES = compiled_intervals.SOURCES + (GENERATED / "slice_intervals.py", GENERATED / "sensitivity_intervals.py",
-                                        pathlib.Path(__file__).resolve())
+                                        GENERATED.parent / "kernels.py", pathlib.Path(__file__).resolve())
 
 
 @functools.cache
