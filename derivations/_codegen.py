@@ -14,6 +14,7 @@ import dataclasses
 import re
 import pathlib
 import sys
+from fractions import Fraction
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
@@ -219,11 +220,27 @@ INTERVAL_NOTE = (
 )
 
 
+def _exact(node):
+    """The exact rational value of a printed constant expression (numbers, unary minus, + - * /)."""
+    if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
+        return Fraction(node.value)
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        return -_exact(node.operand)
+    if isinstance(node, ast.BinOp) and type(node.op) in _IV_OPS:
+        a, b = _exact(node.left), _exact(node.right)
+        operations = {ast.Add: lambda: a + b, ast.Sub: lambda: a - b, ast.Mult: lambda: a * b, ast.Div: lambda: a / b}
+        return operations[type(node.op)]()
+    raise ValueError(f"the constant {ast.unparse(node)!r} (a function of numbers) has no interval twin")
+
+
 def _interval_expr(node, trig):
     """Source of the (lo, hi) pair of an expression node of a printed kernel; `trig` collects the
     sin_<angle> and cos_<angle> names it reads."""
-    if not any(isinstance(n, ast.Name) for n in ast.walk(node)):  # numbers only: Python's own float
+    if not any(isinstance(n, ast.Name) and n.id != "numpy" for n in ast.walk(node)):  # numbers only: Python's own float
+        exact = _exact(node)  # raises for a function of numbers (numpy.sqrt(2)): a float the kernel would take as exact
         value = float(eval(compile(ast.Expression(node), "<kernel>", "eval")))  # noqa: S307 (printed literals)
+        if Fraction(value) != exact:  # e.g. -1/3: the array kernel on Intervals takes it as exact
+            raise ValueError(f"the constant {ast.unparse(node)!r} is not a float exactly: no interval twin")
         return f"({value!r}, {value!r})"
     if isinstance(node, ast.Name):
         return node.id
@@ -261,6 +278,10 @@ def interval_twin_source(kernel, source):
             lines.append(f"{statement.targets[0].id} = {_interval_expr(statement.value, trig)}")
         elif isinstance(statement, ast.Return) and getattr(statement.value.func, "id", None) in ("_stack", "_value"):
             outputs = [_interval_expr(output, trig) for output in statement.value.args]
+        elif not (outputs and isinstance(statement, ast.Return) and ast.unparse(statement.value).startswith("out.reshape(")):
+            raise ValueError(f"no interval twin for the statement {ast.unparse(statement)!r} of {kernel.name}")
+    if len(outputs) != math.prod(kernel.shape):
+        raise ValueError(f"{kernel.name}'s interval twin has {len(outputs)} outputs, its shape {kernel.shape} holds {math.prod(kernel.shape)}")
     arguments = ", ".join(columns + list(GEOMETRY_ARGS))
     box = [
         f"def {kernel.name}_box({arguments}):",

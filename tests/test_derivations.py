@@ -158,3 +158,42 @@ def test_running_a_derivation_from_python_leaves_nothing_behind():
     assert sys.path == path
     assert not {"_model", "_codegen", "concurrence"} & set(sys.modules)
     assert not [n for n in set(sys.modules) - before if "derivations" in str(getattr(sys.modules[n], "__file__", ""))]
+
+
+@pytest.fixture
+def codegen():
+    """derivations/_codegen.py as a module (SymPy needed), without touching sys.path."""
+    pytest.importorskip("sympy")
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("rprsym_test_codegen", ROOT / "derivations" / "_codegen.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("source, message", [
+    ("-1/3*x", "not a float exactly"),  # an inexact constant the array kernel would take as exact
+    ("numpy.sqrt(2)*x", "function of numbers"),
+    ("x**2", "no interval twin"),
+    ("numpy.exp(x)", "no interval twin"),
+])
+def test_an_interval_twin_refuses_what_it_cannot_enclose(codegen, source, message):
+    import ast
+
+    with pytest.raises(ValueError, match=message):
+        codegen._interval_expr(ast.parse(source, mode="eval").body, set())
+    assert codegen._interval_expr(ast.parse("(1/2)*x - 2*x", mode="eval").body, set()) == "iv.sub(iv.mul((0.5, 0.5), x), iv.mul((2.0, 2.0), x))"
+
+
+def test_an_interval_twin_refuses_a_statement_it_does_not_know_and_a_wrong_output_count(codegen):
+    import sympy as sp
+
+    x = sp.Symbol("rho1")
+    kernel = codegen.Kernel("probe", (x,), [x], "", "", (), intervals=True)
+    source = "def probe(rho1):\n    '''doc'''\n    _c0 = rho1\n    _c0 += rho1\n    return _value(_c0)\n"
+    with pytest.raises(ValueError, match="statement"):
+        codegen.interval_twin_source(kernel, source)
+    source = "def probe(rho1):\n    '''doc'''\n    return _stack(rho1, rho1)\n"
+    with pytest.raises(ValueError, match="2 outputs"):
+        codegen.interval_twin_source(kernel, source)

@@ -100,14 +100,24 @@ def test_sin_and_cos_over_intervals_hold_every_sampled_value_and_their_extrema()
     assert np.all(np.sin(Interval(-0.1, 2 * np.pi + 0.1)).lo == -1.0)
 
 
+def _number(node):
+    """The exact value of a literal number or a negated one (a node), else None."""
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        value = _number(node.operand)
+        return None if value is None else -value
+    return Fraction(node.value) if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) else None
+
+
 def test_the_generated_kernels_literals_are_dyadic():
     """Intervals take a kernel's Python numbers as exact: each must be a float exactly (1/2, -1.0),
     or a new kernel's 1/3 would enter unenclosed."""
     for path in GENERATED.glob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Div) and all(isinstance(v, ast.Constant) for v in (node.left, node.right)):
-                q = Fraction(node.left.value) / Fraction(node.right.value)
+            if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Div) and None not in (_number(node.left), _number(node.right)):
+                q = _number(node.left) / _number(node.right)  # -1/3 parses as (-1)/3
                 assert Fraction(float(q)) == q, (path.name, ast.unparse(node))
+            if isinstance(node, ast.Call) and node.args and all(_number(a) is not None for a in node.args):
+                raise AssertionError(f"{path.name}: {ast.unparse(node)} is a rounded float the kernels would take as exact")
             if isinstance(node, ast.Constant) and isinstance(node.value, float):
                 assert Fraction(node.value) == Fraction(repr(node.value)), (path.name, node.value)
 
