@@ -45,7 +45,7 @@ the two geometry sensitivities), have interval twins: ``<name>_box``, the array 
 with each operation a call of rprsym.core.interval_ops on one box's (lo, hi) bounds, and
 ``<name>_intervals``, a loop of it over a batch of boxes, which numba compiles
 (rprsym.model.compiled_kernels).  Their bounds are the array kernel's on
-rprsym.core.intervals.Interval arguments, bit for bit.  `interval_twins()` maps each such kernel to
+rprsym.core.intervals.Interval arguments, equal floats.  `interval_twins()` maps each such kernel to
 (its batch twin, its box twin, their input columns, the output shape); the twins' modules
 (``<module>_intervals``) are imported then, not with the kernels, so the proof checker never loads
 the interval arithmetic.

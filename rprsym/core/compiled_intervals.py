@@ -5,11 +5,13 @@ batch of the certificates, whatever its size.  Compiled, one box at a time, the 
 cost a few nanoseconds each.  What is compiled is the very source that runs without numba: the
 pair operations of rprsym.core.interval_ops and the one-box sine and cosine of
 rprsym.core.intervals (`sin_cos`), rebuilt (rprsym.core.jit.rebuilt) to call each other's compiled
-versions.  So the compiled results are the NumPy ones, bit for bit (tests/test_intervals.py), and
-which one runs is a matter of speed only.
+versions.  So the compiled results are the NumPy ones, equal floats (tests/test_compiled_intervals.py:
+only a NaN's payload and a zero's sign may differ, which no bound or verdict reads), and which one
+runs is a matter of speed only.
 
-Interval.sin and Interval.cos use `sin_cos` where `enabled()`.  `compile_twin` compiles a generated kernel's interval twin (rprsym.model.compiled_kernels) the same
-way.  numba is imported the first time something here is compiled, never at import.
+Interval.sin and Interval.cos use `sin_cos` where `enabled()`.  `compile_twin` compiles a generated
+kernel's interval twin (rprsym.model.compiled_kernels) the same way.  The on-disk cache is keyed by
+SOURCES and rprsym.core.jit (which sets the compile options).  numba is imported the first time something here is compiled, never at import.
 """
 
 import functools
