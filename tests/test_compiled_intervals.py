@@ -149,6 +149,22 @@ def test_certificates_are_the_same_on_either_path(batch):
             assert _record(certify_box(PAPER_ROBOT, c, h, interval_batch=batch, **options)) == _record(compiled)
 
 
+@settings(max_examples=10)
+@given(manipulators(), st.sampled_from([1e-3, 1.0, 1e3]), st.floats(0.8, 2.2), st.floats(0.003, 0.1))
+def test_a_random_robots_certificate_is_the_same_on_either_path(m, unit, reach, half):
+    """A robot nobody tuned for, in mm, m or km: a box around a joint vector of its workspace, certified,
+    refuted or undecided alike on both paths, with the same sub-box count and witness."""
+    robot = Robot(scaled(m, unit))
+    L = robot.length_scale
+    center = robot.joints_of(np.array([reach * L, 0.7, -0.4]))
+    h = np.full(3, half * L)
+    if np.any(center - h <= 0):
+        return
+    compiled = certify_box(robot, center, h, max_subboxes=40_000)
+    with numpy_path():
+        assert _record(certify_box(robot, center, h, max_subboxes=40_000)) == _record(compiled)
+
+
 def test_the_exact_distance_is_the_same_on_either_path():
     compiled = exact_distance(PAPER_ROBOT, EDGE_CENTER)
     with numpy_path():
