@@ -6,15 +6,18 @@ one after the other: the rows are wall times, so only such pairs are comparable.
 """
 
 import json
+import tempfile
 import time
 
 import numpy as np
 
 from rprsym import Manipulator, Robot
 from rprsym.cubes import optimum
+from rprsym.design.sweep import sweep
 from rprsym.distance import index
 from rprsym.distance.exact import exact_distance
 from rprsym.distance.robust import robust_distance
+from rprsym.report import reproduce
 from rprsym.singular.tracer import trace_slice
 
 
@@ -47,6 +50,10 @@ def main():
     out["largest cube: boxes of centers, gap"] = [o.center_boxes, o.gap]
     out["robust distance at (20, 20, 20), +-1e-3 L s"], d = best(lambda: robust_distance(robot, (20, 20, 20), 1e-3 * L), 2)
     out["robust distance: bounds, status"] = [d.lower, d.upper, d.status]
+    rows = sweep({"d1": [17.04]}, backend="serial", progress=False)
+    out["design sweep, one geometry (d1 = 17.04), serial s"] = float(rows[0]["seconds"])
+    with tempfile.TemporaryDirectory() as tmp:
+        out["reproduce without the PDF, all cores s"], _ = best(lambda: reproduce(out=tmp, progress=False, pdf=False), 1)
     print(json.dumps(out, indent=1))
 
 
