@@ -209,3 +209,28 @@ def test_the_compiled_caches_are_keyed_by_every_source_and_the_compile_options(m
     first = jit.cache_dir([a, b])
     a.write_bytes(b"x"), b.write_bytes(b"yz")
     assert jit.cache_dir([a, b]) != first
+
+
+@pytest.mark.parametrize("value, error", [("nmupy", "must be numba, numpy or empty"), ("1", "must be numba, numpy or empty")])
+def test_a_wrong_choice_of_intervals_is_refused_by_name(monkeypatch, value, error):
+    from rprsym.core.errors import InvalidValueError
+
+    monkeypatch.setenv("RPRSYM_INTERVALS", value)
+    with pytest.raises(InvalidValueError, match=error):
+        certify_box(PAPER_ROBOT, (20, 20, 20), (1, 1, 1))
+    monkeypatch.setenv("RPRSYM_INTERVALS", " NumPy ")
+    assert not compiled_intervals.enabled()
+    monkeypatch.setenv("RPRSYM_INTERVALS", "numba")
+    assert compiled_intervals.enabled()
+
+
+def test_asking_for_numba_without_it_names_the_extra(monkeypatch):
+    from rprsym.core import jit
+    from rprsym.core.errors import MissingExtraError
+
+    monkeypatch.setattr(jit, "available", lambda: False)
+    monkeypatch.setenv("RPRSYM_INTERVALS", "numba")
+    with pytest.raises(MissingExtraError, match="rprsym\\[fast\\]"):
+        compiled_intervals.enabled()
+    monkeypatch.setenv("RPRSYM_INTERVALS", "")
+    assert not compiled_intervals.enabled()

@@ -21,16 +21,24 @@ import pathlib
 import numpy as np
 
 from . import interval_ops, intervals, jit
+from .errors import InvalidValueError, MissingExtraError
 
 HERE = pathlib.Path(__file__).resolve().parent
 # every source compiled into the functions here (numba's cache is keyed by all of them: rprsym.core.jit)
+ENVIRONMENT = "RPRSYM_INTERVALS"
 SOURCES = (HERE / "bounds.py", HERE / "interval_ops.py", HERE / "intervals.py", HERE / "compiled_intervals.py")
 
 
 def enabled():
-    """True where the compiled arithmetic is used: numba installed and the environment variable
-    RPRSYM_INTERVALS is not 'numpy' (which keeps the NumPy arrays; the results are the same)."""
-    return os.environ.get("RPRSYM_INTERVALS", "").strip().lower() != "numpy" and jit.available()
+    """True where the compiled arithmetic is used, by the environment variable RPRSYM_INTERVALS: unset
+    or empty, where numba is installed; "numba", always (MissingExtraError without it); "numpy", never
+    (the NumPy arrays; the results are the same).  InvalidValueError for any other value."""
+    choice = os.environ.get(ENVIRONMENT, "").strip().lower()
+    if choice not in ("", "numba", "numpy"):
+        raise InvalidValueError(f"{ENVIRONMENT} = {os.environ[ENVIRONMENT]!r} must be numba, numpy or empty")
+    if choice == "numba" and not jit.available():
+        raise MissingExtraError(f"{ENVIRONMENT} = numba needs numba: pip install 'rprsym[fast]'")
+    return choice != "numpy" and jit.available()
 
 
 def _sin_cos_loop(lo, hi, out):

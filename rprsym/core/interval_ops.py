@@ -1,9 +1,9 @@
 """Interval operations on (lo, hi) pairs: of float arrays (a batch at once) or of floats (one box).
 
 These are the arithmetic of rprsym.core.intervals: `Interval`'s operators call them on its arrays,
-and the generated kernels' interval twins (``<kernel>_intervals`` in rprsym._generated) call them
-on one box's floats in a loop that numba compiles (the optional extra ``rprsym[fast]``,
-rprsym.model.compiled_intervals).  So both give the very same bounds.  Each result is the
+and the generated kernels' interval twins (``<kernel>_box`` in rprsym._generated) call them on
+one box's floats, in loops that numba compiles (the optional extra ``rprsym[fast]``,
+rprsym.core.compiled_intervals).  So both give the same bounds.  Each result is the
 round-to-nearest one moved one ulp outward (`numpy.nextafter`), an enclosure of the exact one
 (IEEE 754 rounds +, -, *, / and sqrt correctly); a product is the hull of the four end-point
 products; NaN (an unknown) propagates through ``numpy.minimum`` and ``numpy.maximum``.  Every
@@ -59,5 +59,5 @@ def div(a, b):
     return (down(np.minimum(np.minimum(q0, q1), np.minimum(q2, q3))), up(np.maximum(np.maximum(q0, q1), np.maximum(q2, q3))))
 
 
-# what the twins call, in the order rprsym.model.compiled_intervals compiles them (callees first)
+# what the twins call, in the order rprsym.core.compiled_intervals compiles them (callees first)
 OPERATIONS = ("down", "up", "neg", "add", "sub", "mul", "sqrt", "div")

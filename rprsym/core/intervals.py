@@ -351,8 +351,8 @@ def _trig(x):
 
 
 # One box at a time: the same enclosures as _at_points and _trig, step for step on floats, for the
-# compiled batches (rprsym.core.compiled_intervals runs them in numba; tests/test_intervals.py checks
-# they give the very bounds of the array functions).
+# compiled batches (rprsym.core.compiled_intervals runs them in numba; tests/test_compiled_intervals.py
+# checks they give the bounds of the array functions).
 SIN_COEFFICIENTS, COS_COEFFICIENTS = tuple(_SIN_FLOAT), tuple(_COS_FLOAT)
 PIO2, INV_TWOPI = _PIO2, _INV_TWOPI
 

@@ -25,6 +25,7 @@ import types
 OPTIONS_SOURCE = pathlib.Path(__file__).resolve()
 
 
+@functools.cache  # find_spec reads the file system: ~40 us, and the hot paths ask on every batch
 def available():
     """True when numba is installed (``pip install 'rprsym[fast]'``); nothing is imported."""
     return importlib.util.find_spec("numba") is not None

@@ -4,7 +4,7 @@ A mean-value form adds terms: f(m) + sum_j df/dz_j (X) (X_j - m_j), and under a 
 terms.  In balls the order hardly matters; in intervals on floats each addition rounds outward, so
 the order is part of the bounds.  Every arithmetic here adds from the left, starting at the first
 term (no 0 + ..., which would widen an interval by an ulp for nothing), and the compiled mirror of the
-tests (rprsym.distance.compiled_subboxes) adds in the same order: so its bounds are these, bit for bit.
+tests (rprsym.distance.compiled_subboxes) adds in the same order: so its bounds are these, as equal floats.
 
 Examples
 --------
