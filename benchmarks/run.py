@@ -36,6 +36,9 @@
 
 12. Intervals: the free-box certificate's tests on the same sub-boxes in balls and in intervals on
    float arrays (time per sub-box, verdicts that agree), and whole certificates both ways.
+13. Contacts: the local contacts from the surface index's seeds by Newton on the KKT system (compiled,
+   SLSQP where it falls back) against SLSQP alone, on the same seeds (time per seed, how many Newton
+   solved, the same contacts), and the warm uncertified exact distance both ways.
 
 Every timing starts from a new Robot (cold caches) unless it says "warm".
 
@@ -576,7 +579,56 @@ def _width_ratios(robot, rng, n=200):
     return out
 
 
+def contacts_benchmark(n=40):
+    """local_contact with Newton (rprsym.distance.kkt_newton) against SLSQP alone on the same seeds.
+
+    On the paper's robot and on a robot in mm nobody tuned for, at n random centers: every seed that
+    nearby_contacts refines, both ways (newton=True falls back to SLSQP where Newton does not reach a
+    strict local minimum); and the warm uncertified exact distance at the same centers both ways.
+    """
+    from unittest import mock
+
+    from rprsym.distance import contacts, index, kkt_newton
+    from rprsym.distance.exact import exact_distance
+
+    if not kkt_newton.available():
+        return {"skipped": "numba is not installed (pip install 'rprsym[fast]')"}
+    robots = {"paper": Robot(Manipulator.paper()),
+              "mm": Robot(Manipulator(a2x=412.0, a3x=96.0, a3y=301.0, d1=358.0, d2=287.0, d3=402.0, name="mm"))}
+    out = {}
+    for name, robot in robots.items():
+        rng = np.random.default_rng(0)
+        L, w = robot.length_scale, np.ones(3)
+        centers = rng.uniform(0.9, 2.6, (n, 3)) * L
+        spacing = index.check_spacing(robot, None)
+        cases = []
+        for c in centers:
+            upper, point, _ = index.nearest(robot, c, spacing, w)
+            if np.isfinite(upper[0]):
+                cases += [(c, s) for s in contacts.seeds(robot, c, w, spacing, float(np.max(np.abs(point[0] - c))))]
+        kkt_newton.newton_contact(robot, centers[0], w, cases[0][1])  # load the compiled code
+        solved = sum(kkt_newton.newton_contact(robot, c, w, s) is not None for c, s in cases)
+        t_newton = best_of(lambda: [contacts.local_contact(robot, c, s, w, newton=True) for c, s in cases], repeat=3)
+        t_slsqp = best_of(lambda: [contacts.local_contact(robot, c, s, w, newton=False) for c, s in cases], repeat=3)
+        same = sum(contacts.same_contact(contacts.local_contact(robot, c, s, w, newton=True),
+                                         contacts.local_contact(robot, c, s, w, newton=False), L) for c, s in cases)
+        reachable = [c for c in centers if np.isfinite(index.nearest(robot, c, spacing, w)[0][0])]
+        for c in reachable:
+            exact_distance(robot, c, certify=False)
+        times = {}
+        for label, on in (("newton", True), ("slsqp", False)):
+            with mock.patch.object(kkt_newton, "available", lambda on=on: on):
+                times[label] = [best_of(lambda: exact_distance(robot, c, certify=False), repeat=3) for c in reachable]
+        out[name] = {"seeds": len(cases), "solved by Newton": solved, "same contact as SLSQP alone": same,
+                     "per seed, Newton (with its fallbacks) ms": 1e3 * t_newton / len(cases),
+                     "per seed, SLSQP alone ms": 1e3 * t_slsqp / len(cases), "speed-up": t_slsqp / t_newton,
+                     "exact distance uncertified warm median, Newton ms": 1e3 * float(np.median(times["newton"])),
+                     "exact distance uncertified warm median, SLSQP alone ms": 1e3 * float(np.median(times["slsqp"]))}
+    return out
+
+
 BENCHMARKS = {
+    "contacts": contacts_benchmark,
     "intervals": intervals_benchmark,
     "modes": modes_benchmark,
     "tolerance": tolerance_benchmark,

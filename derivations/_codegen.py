@@ -68,7 +68,8 @@ def scalar_form(kernel):
         i = args.index(alpha)
         args = args[:i] + (COS_ALPHA, SIN_ALPHA) + args[i + 1 :]
     summary = kernel.summary.rstrip(".") + " (scalar form, for compiled loops)."
-    return dataclasses.replace(kernel, name=f"{kernel.name}_scalar", args=args, outputs=outputs, summary=summary, scalar=True)
+    return dataclasses.replace(kernel, name=f"{kernel.name}_scalar", args=args, outputs=outputs, summary=summary, scalar=True,
+                               intervals=False)  # a twin of the array kernel only
 
 
 # The docstrings' Parameters sections: consecutive arguments of a group are documented together.
@@ -190,7 +191,8 @@ def kernel_source(kernel):
     printer = _printer()
     arg_names = ", ".join(str(a) for a in kernel.args)
     body = [f"{sym} = {printer.doprint(expr)}" for sym, expr in replacements]
-    outs = ", ".join(printer.doprint(e) for e in reduced)
+    # a scalar twin's constant outputs as floats: a tuple of one type, which numba indexes by a variable
+    outs = ", ".join(repr(float(e)) if kernel.scalar and e.is_number else printer.doprint(e) for e in reduced)
     stacked = f"_stack({outs})"
     if kernel.scalar:
         body.append(f"return {outs}")

@@ -55,6 +55,10 @@ def paper_eq6():
     return rho2_sq, rho3_sq
 
 
+NEWTON_KERNELS = ("slice_function", "slice_function_gradient", "slice_function_hessian", "slice_leg_lengths",
+                  "slice_leg_lengths_jacobian", "slice_leg_lengths_hessian")
+
+
 def slice_part():
     """Checks, kernels and LaTeX of the slice function."""
     (u2, u3), (px, py) = slice_legs()
@@ -184,6 +188,8 @@ def slice_part():
         + _codegen.latex_display("slice-harmonics", "S = A_0 + A_1 \\cos\\alpha + B_1 \\sin\\alpha + A_2 \\cos 2\\alpha + B_2 \\sin 2\\alpha")
         + "whose coefficients, functions of $(\\rho_1, \\theta_1)$, are the kernel \\texttt{slice\\_alpha\\_fourier}.\n"
     )
+    # the contacts' compiled Newton on the KKT system (rprsym.distance.kkt) calls these one point at a time
+    kernels += [_codegen.scalar_form(k) for k in kernels if k.name in NEWTON_KERNELS]
     return checks, kernels, tex
 
 

@@ -110,6 +110,8 @@ def derive():
                                   b3_jacobian().subs({sp.sqrt(m.b3x**2 + m.b3y**2): sp.Symbol("d_3"),
                                                       sp.sqrt((m.b3x - m.d1) ** 2 + m.b3y**2): sp.Symbol("d_2")}))
     )
+    # a contact's gradients from rprsym.distance.kkt, one point at a time (compiled)
+    kernels += [_codegen.scalar_form(k) for k in kernels if k.name != "geometry_jacobian"]
     modules = {"sensitivity.py": ("Geometry-sensitivity kernels: the slice function and Eq. (6) in the six lengths.", kernels)}
     return _codegen.Derivation(SCRIPT, checks, modules, tex)
 

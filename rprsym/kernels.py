@@ -35,10 +35,12 @@ slice_leg_lengths_geometry_jacobian   d(rho2, rho3)/d(a2x, a3x, a3y, d1, b3x, b3
 geometry_jacobian                     d(a2x, a3x, a3y, d1, b3x, b3y)/d(a2x, a3x, a3y, d1, d2, d3)
 ====================================  ===========================================================
 
-Five kernels have a scalar twin, ``<name>_scalar`` (leg_lengths, constraint_residuals, jacobian_a,
-det_a, platform_position): the same expressions on floats, with (cos_alpha, sin_alpha) in place of
-alpha, returning a tuple, for the compiled direct kinematics (rprsym.kinematics.compiled; numba
-compiles them, and one sine and cosine serve every kernel of a pose).
+Thirteen kernels have a scalar twin, ``<name>_scalar``: the same expressions on floats, with
+(cos_alpha, sin_alpha) in place of alpha, returning a tuple of floats, which numba compiles (one sine
+and cosine serve every kernel of a pose): leg_lengths, constraint_residuals, jacobian_a, det_a and
+platform_position for the compiled direct kinematics (rprsym.kinematics.compiled); slice_function,
+slice_leg_lengths, their gradients or Jacobians, Hessians and geometry sensitivities for the contacts'
+Newton (rprsym.model.compiled_scalars, rprsym.distance.kkt_newton).
 
 Seven kernels, those of the certificates (slice_function and its gradient, the three of Eq. (6) and
 the two geometry sensitivities), have interval twins: ``<name>_box``, the array kernel's statements
@@ -60,7 +62,13 @@ import pathlib
 
 from ._generated.concurrence import concurrence
 from ._generated.direct_kinematics import RHO_MONOMIALS, dk_fourier_matrix, platform_position, platform_position_scalar
-from ._generated.sensitivity import geometry_jacobian, slice_function_geometry_gradient, slice_leg_lengths_geometry_jacobian
+from ._generated.sensitivity import (
+    geometry_jacobian,
+    slice_function_geometry_gradient,
+    slice_function_geometry_gradient_scalar,
+    slice_leg_lengths_geometry_jacobian,
+    slice_leg_lengths_geometry_jacobian_scalar,
+)
 from ._generated.pose import (
     constraint_residuals,
     constraint_residuals_scalar,
@@ -78,10 +86,16 @@ from ._generated.slice import (
     slice_fourier,
     slice_function,
     slice_function_gradient,
+    slice_function_gradient_scalar,
     slice_function_hessian,
+    slice_function_hessian_scalar,
+    slice_function_scalar,
     slice_leg_lengths,
     slice_leg_lengths_hessian,
+    slice_leg_lengths_hessian_scalar,
     slice_leg_lengths_jacobian,
+    slice_leg_lengths_jacobian_scalar,
+    slice_leg_lengths_scalar,
     slice_leg_lengths_squared,
 )
 from ._generated.workspace import singularity_conic
@@ -186,14 +200,22 @@ __all__ = [
     "slice_fourier",
     "slice_function",
     "slice_function_gradient",
+    "slice_function_gradient_scalar",
     "slice_function_hessian",
+    "slice_function_hessian_scalar",
+    "slice_function_scalar",
     "slice_leg_lengths",
     "slice_leg_lengths_hessian",
+    "slice_leg_lengths_hessian_scalar",
     "slice_leg_lengths_jacobian",
+    "slice_leg_lengths_jacobian_scalar",
+    "slice_leg_lengths_scalar",
     "slice_leg_lengths_squared",
     "geometry_jacobian",
     "interval_twins",
     "slice_function_geometry_gradient",
+    "slice_function_geometry_gradient_scalar",
     "slice_leg_lengths_geometry_jacobian",
+    "slice_leg_lengths_geometry_jacobian_scalar",
     "sympy_version",
 ]

@@ -403,7 +403,7 @@ def jacobian_a_scalar(x, y, cos_alpha, sin_alpha, a2x, a3x, a3y, d1, b3x, b3y):
     _c8 = b3x*sin_alpha
     _c9 = b3y*cos_alpha
     _c10 = 2*_c8 + 2*_c9
-    return _c0, _c1, 0, _c0 + _c3 - 2*a2x, _c1 + _c5, _c3*(_c4 + y) - _c5*(_c2 - a2x + x), -_c7 - 2*a3x + 2*b3x*cos_alpha + 2*x, _c1 + _c10 - 2*a3y, -_c10*(-_c6 - a3x + b3x*cos_alpha + x) + (-_c7 + 2*b3x*cos_alpha)*(_c8 + _c9 - a3y + y)
+    return _c0, _c1, 0.0, _c0 + _c3 - 2*a2x, _c1 + _c5, _c3*(_c4 + y) - _c5*(_c2 - a2x + x), -_c7 - 2*a3x + 2*b3x*cos_alpha + 2*x, _c1 + _c10 - 2*a3y, -_c10*(-_c6 - a3x + b3x*cos_alpha + x) + (-_c7 + 2*b3x*cos_alpha)*(_c8 + _c9 - a3y + y)
 
 
 def det_a_scalar(x, y, cos_alpha, sin_alpha, a2x, a3x, a3y, d1, b3x, b3y):

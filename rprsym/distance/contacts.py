@@ -17,7 +17,7 @@ from scipy.optimize import minimize
 from ..core.checks import vector
 from ..core.errors import InvalidCubeError
 from ..model.robot import Robot
-from . import index
+from . import index, kkt, kkt_newton
 from .chebyshev import ACTIVE_TOL, check_center, check_weights, chebyshev, contact_kind
 
 SEED_SEPARATION = 1 / 20  # seeds of the exact distance are this far apart (fraction of L)
@@ -75,16 +75,39 @@ class Contact:
     surface_multiplier: float
 
 
-def local_contact(robot, center, config, weights=None):
-    """The local minimum of the weighted Chebyshev distance on the surface from a seed config (SLSQP),
-    with its KKT multipliers and the gradients of the distance in the center and the weights.
+def local_contact(robot, center, config, weights=None, newton=None):
+    """The local minimum of the weighted Chebyshev distance on the surface from a seed config, with its
+    KKT multipliers and the gradients of the distance in the center and the weights.
 
-    SLSQP works on z = (rho1 / L, theta1, alpha, r / L): the same problem for a robot in any unit.
+    Newton on the KKT system (rprsym.distance.kkt_newton, compiled: where numba is installed) where it reaches a
+    strict local minimum no farther than the seed, with the seed's bounds in the contact and no
+    degenerate multipliers; else SLSQP, on z = (rho1 / L, theta1, alpha, r / L).  Both work in units of
+    L: the same problem for a robot in any unit.  newton: True or False to choose (None: where compiled).
     Returns a Contact.
     """
     robot = Robot.of(robot)
     center, weights = check_center(center, robot), check_weights(weights)
     config = vector(config, "seed configuration (rho1, theta1, alpha)", InvalidCubeError)
+    if kkt_newton.available() if newton is None else newton:
+        contact = _newton_contact(robot, center, weights, config)
+        if contact is not None:
+            return contact
+    return _slsqp_contact(robot, center, weights, config)
+
+
+def _newton_contact(robot, center, weights, config):
+    """kkt_newton.newton_contact's contact as a Contact (landed on S = 0 as SLSQP's), or None where Newton did
+    not reach a non-degenerate strict local minimum at most the seed's distance from the center."""
+    found = kkt_newton.newton_contact(robot, center, weights, config)
+    if found is None:
+        return None
+    contact = contact_at(robot, center, weights, found)
+    seed_distance = float(np.max(np.abs(robot.joints_of(config) - center) / weights))
+    return contact if contact.gradient is not None and contact.distance <= seed_distance else None
+
+
+def _slsqp_contact(robot, center, weights, config):
+    """local_contact by SLSQP."""
     k, L = robot.kernels, robot.length_scale
     units = np.array([L, 1.0, 1.0])
     c0, w = center / L, weights[:, None]
@@ -130,43 +153,17 @@ def local_contact(robot, center, config, weights=None):
 
 
 def contact_at(robot, center, weights, cfg):
-    """The Contact at configuration cfg: active bounds, KKT multipliers, gradients."""
-    q = robot.joints_of(cfg)
-    gaps = np.abs(q - center) / weights
-    t = float(np.max(gaps))
-    active = np.flatnonzero(gaps >= t * (1 - ACTIVE_TOL))
-    signs = np.sign(q - center)[active]
-    # stationarity: sum_i lambda_i s_i grad_z q_i = mu grad_z S, and sum_i lambda_i w_i = 1, in the
-    # units of SLSQP (rho1 / L, theta1, alpha; q / L) so that its residual means the same at every scale
-    units = np.array([1.0, 1.0 / robot.length_scale, 1.0 / robot.length_scale])
-    dq = np.vstack([[1.0, 0.0, 0.0], robot.kernels.slice_leg_lengths_jacobian(*cfg)]) * units
-    ds = robot.kernels.slice_function_gradient(*cfg) * units
-    scale = np.linalg.norm(ds) or 1.0
-    M = np.vstack([np.column_stack([dq[active].T * signs, -ds / scale]), np.append(weights[active], 0.0)])
-    rhs = np.zeros(4)
-    rhs[3] = 1.0
-    solution, *_ = np.linalg.lstsq(M, rhs, rcond=None)
-    lam = solution[:-1]
-    residual = np.linalg.norm(M @ solution - rhs)
-    gradient = weight_gradient = geometry_gradient = mu = None
-    if residual <= 1e-6 and np.all(lam >= -1e-9):
+    """The Contact at configuration cfg: active bounds, KKT multipliers, gradients (rprsym.distance.kkt's
+    kkt_point: least-squares multipliers of the stationarity, in units of L)."""
+    q, t, active, signs, lam, mu, regular, geometry = kkt.kkt_point(robot, center, weights, cfg)
+    gradient = weight_gradient = geometry_gradient = surface = None
+    if regular:
         g, gw = np.zeros(3), np.zeros(3)
         g[active], gw[active] = -lam * signs, -lam * t
         gradient, weight_gradient = tuple(map(float, g)), tuple(map(float, gw))
-        mu = float(solution[-1] / scale)
-        geometry_gradient = tuple(map(float, _geometry_gradient(robot, cfg, active, signs, lam, mu)))
-    return Contact(contact_kind(len(active)), t, tuple(map(float, q)), tuple(map(float, cfg)), tuple(int(i) for i in active), tuple(float(x) for x in signs),
-                   tuple(float(x) for x in lam), gradient, weight_gradient, geometry_gradient, mu)
-
-
-def _geometry_gradient(robot, cfg, active, signs, lam, mu):
-    """dt/d(a2x, a3x, a3y, d1, d2, d3) (6,) of a KKT point: sum_i lambda_i s_i dq_i/dg - mu dS/dg, with
-    mu in the physical units of S (sum_i lambda_i s_i grad q_i = mu grad S).  q_1 = rho1 is a coordinate
-    of the configuration: it does not move with the geometry."""
-    k = robot.kernels
-    dq = np.vstack([np.zeros(6), k.slice_leg_lengths_geometry_jacobian(*cfg)])  # d q / d(kernel geometry)
-    dt = (lam * signs) @ dq[active] - mu * k.slice_function_geometry_gradient(*cfg)
-    return dt @ k.geometry_jacobian()
+        surface, geometry_gradient = float(mu), tuple(map(float, geometry))
+    return Contact(contact_kind(len(active)), float(t), tuple(map(float, q)), tuple(map(float, cfg)), tuple(int(i) for i in active),
+                   tuple(float(x) for x in signs), tuple(float(x) for x in lam), gradient, weight_gradient, geometry_gradient, surface)
 
 
 def follow(robot, centers, contacts, steps=12):
@@ -259,16 +256,16 @@ def seeds(robot, center, weights, spacing, upper):
     pts, cfg = index.neighbours(robot, center, window * weights.max(), spacing)
     d = chebyshev(pts, center, weights) if len(pts) else np.zeros(0)
     order = np.argsort(d, kind="stable")
+    order = order[d[order] <= window]
     chosen = []
     separation = SEED_SEPARATION * robot.length_scale
-    for i in order:
-        if d[i] > window:
-            break
-        if all(np.max(np.abs(pts[i] - pts[j])) > separation for j in chosen):
-            chosen.append(i)
+    points = pts[order].tolist()  # Python floats: a few of them at a time, where NumPy's calls cost more
+    for i, p in zip(order, points):
+        if all(max(abs(p[0] - o[0]), abs(p[1] - o[1]), abs(p[2] - o[2])) > separation for _, o in chosen):
+            chosen.append((i, p))
         if len(chosen) == SEEDS:
             break
-    return [cfg[i] for i in chosen]
+    return [cfg[i] for i, _ in chosen]
 
 
 def nearby_contacts(robot, center, *, weights=None, spacing=None, known=()):
@@ -288,13 +285,16 @@ def nearby_contacts(robot, center, *, weights=None, spacing=None, known=()):
     found = list(known)
     separation = SEED_SEPARATION * robot.length_scale
     witnesses = [np.array(k.witness) for k in known]
+    refined = []
     for seed in seeds(robot, c, w, spacing, min([k.distance for k in found] + [float(np.max(np.abs(point[0] - c) / w))])):
         if any(np.max(np.abs(robot.joints_of(seed) - q)) <= separation for q in witnesses):
             continue
-        contact = local_contact(robot, c, seed, w)
-        z = np.array(contact.config)
-        on_surface = abs(robot.kernels.slice_function(*z)) <= 1e-9 * robot.slice_scale(z[0])
-        if on_surface and not any(same_contact(contact, f, robot.length_scale) for f in found):
+        refined.append(local_contact(robot, c, seed, w))
+    if refined:  # the residuals all at once: slice_scale's cost is mostly per call
+        z = np.array([k.config for k in refined])
+        on_surface = np.abs(robot.kernels.slice_function(*z.T)) <= 1e-9 * robot.slice_scale(z[:, 0])
+    for contact, landed in zip(refined, on_surface if refined else ()):
+        if landed and not any(same_contact(contact, f, robot.length_scale) for f in found):
             found.append(contact)
     return sorted(found or [contact_at(robot, c, w, config[0])], key=lambda k: k.distance)
 
