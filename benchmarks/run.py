@@ -591,7 +591,7 @@ def contacts_benchmark(n=40):
     from rprsym.distance import contacts, index, kkt_newton
     from rprsym.distance.exact import exact_distance
 
-    if not kkt_newton.available():
+    if not kkt_newton.enabled():
         return {"skipped": "numba is not installed (pip install 'rprsym[fast]')"}
     robots = {"paper": Robot(Manipulator.paper()),
               "mm": Robot(Manipulator(a2x=412.0, a3x=96.0, a3y=301.0, d1=358.0, d2=287.0, d3=402.0, name="mm"))}
@@ -617,7 +617,7 @@ def contacts_benchmark(n=40):
             exact_distance(robot, c, certify=False)
         times = {}
         for label, on in (("newton", True), ("slsqp", False)):
-            with mock.patch.object(kkt_newton, "available", lambda on=on: on):
+            with mock.patch.dict(os.environ, {"RPRSYM_CONTACTS": "newton" if on else "slsqp"}):
                 times[label] = [best_of(lambda: exact_distance(robot, c, certify=False), repeat=3) for c in reachable]
         out[name] = {"seeds": len(cases), "solved by Newton": solved, "same contact as SLSQP alone": same,
                      "per seed, Newton (with its fallbacks) ms": 1e3 * t_newton / len(cases),

@@ -77,12 +77,12 @@ def test_the_exact_distance_is_the_same_with_newton_and_with_slsqp_alone(m, k):
             with_newton = exact_distance(robot, c, certify=False)
         except Exception:  # noqa: BLE001 (a center out of this robot's reach: not this test's subject)
             continue
-        old = kkt_newton.available
-        kkt_newton.available = lambda: False
+        os.environ["RPRSYM_CONTACTS"] = "slsqp"
         try:
+            assert not kkt_newton.enabled()
             alone = exact_distance(robot, c, certify=False)
         finally:
-            kkt_newton.available = old
+            del os.environ["RPRSYM_CONTACTS"]
         assert abs(with_newton.distance - alone.distance) <= 1e-9 * robot.length_scale
         np.testing.assert_allclose(with_newton.witness, alone.witness, atol=1e-6 * robot.length_scale)
 
@@ -148,7 +148,7 @@ import numpy as np
 from rprsym import Robot
 from rprsym.distance import kkt_newton
 from rprsym.distance.exact import exact_distance
-assert not kkt_newton.available()
+assert not kkt_newton.enabled()
 robot = Robot.paper()
 print(json.dumps([exact_distance(robot, c, certify=False).distance for c in json.loads(sys.argv[1])]))
 """
@@ -161,3 +161,21 @@ def test_without_numba_slsqp_alone_gives_the_same_distances():
                          capture_output=True, text=True, check=True)
     for c, d in zip(centers, json.loads(run.stdout)):
         assert abs(exact_distance(PAPER_ROBOT, c, certify=False).distance - d) <= 1e-9 * PAPER_ROBOT.length_scale
+
+
+def test_rprsym_contacts_chooses_and_refuses_a_typo(monkeypatch):
+    from rprsym.core import jit
+    from rprsym.core.errors import InvalidValueError, MissingExtraError
+
+    monkeypatch.setenv("RPRSYM_CONTACTS", "slqsp")
+    with pytest.raises(InvalidValueError, match="RPRSYM_CONTACTS = 'slqsp' must be newton, slsqp or empty"):
+        exact_distance(PAPER_ROBOT, (35, 25, 45), certify=False)
+    monkeypatch.setenv("RPRSYM_CONTACTS", " SLSQP ")
+    assert not kkt_newton.enabled()
+    monkeypatch.setenv("RPRSYM_CONTACTS", "newton")
+    assert kkt_newton.enabled()
+    monkeypatch.setattr(jit, "available", lambda: False)
+    with pytest.raises(MissingExtraError, match="rprsym\\[fast\\]"):
+        kkt_newton.enabled()
+    monkeypatch.setenv("RPRSYM_CONTACTS", "")
+    assert not kkt_newton.enabled()

@@ -82,13 +82,14 @@ def local_contact(robot, center, config, weights=None, newton=None):
     Newton on the KKT system (rprsym.distance.kkt_newton, compiled: where numba is installed) where it reaches a
     strict local minimum no farther than the seed, with the seed's bounds in the contact and no
     degenerate multipliers; else SLSQP, on z = (rho1 / L, theta1, alpha, r / L).  Both work in units of
-    L: the same problem for a robot in any unit.  newton: True or False to choose (None: where compiled).
+    L: the same problem for a robot in any unit.  newton: True or False to choose (None: kkt_newton.enabled(),
+where numba is, unless RPRSYM_CONTACTS=slsqp).
     Returns a Contact.
     """
     robot = Robot.of(robot)
     center, weights = check_center(center, robot), check_weights(weights)
     config = vector(config, "seed configuration (rho1, theta1, alpha)", InvalidCubeError)
-    if kkt_newton.available() if newton is None else newton:
+    if kkt_newton.enabled() if newton is None else newton:
         contact = _newton_contact(robot, center, weights, config)
         if contact is not None:
             return contact

@@ -19,18 +19,22 @@ slack, the Lagrangian's Hessian positive definite on the active constraints' tan
 second-order sufficient condition).  Otherwise the caller uses SLSQP; so this only ever replaces
 SLSQP by a faster route to a contact of the same kind, checked the same way (contacts.contact_at).
 
-Where numba is not installed, `available()` is False and rprsym.distance.contacts uses SLSQP alone.
+Where numba is not installed, or RPRSYM_CONTACTS=slsqp, rprsym.distance.contacts uses SLSQP alone
+(`enabled`).
 """
 
 import math
+import os
 import pathlib
 
 import numpy as np
 
 from ..core import jit
+from ..core.errors import InvalidValueError, MissingExtraError
 from ..model import compiled_scalars as cs
 
 SOURCES = cs.SOURCES + (pathlib.Path(__file__).resolve(),)  # compiled into `_contact`
+ENVIRONMENT = "RPRSYM_CONTACTS"
 MAX_STEPS = 30  # Newton steps for one active set; quadratic convergence needs a handful
 MAX_CHANGES = 4  # active-set changes
 MAX_STEP = 0.1  # largest step of a coordinate (rho1 / L, rad, t / L): a longer one is shortened to it
@@ -45,9 +49,18 @@ FOUND, DIVERGED, SINGULAR, NOT_MINIMUM, CHANGES = 0, 1, 2, 3, 4
 compiled = jit.njit(SOURCES)
 
 
-def available():
-    """True when numba is installed: `newton_contact` runs compiled (else contacts uses SLSQP alone)."""
-    return jit.available()
+def enabled():
+    """True where local contacts come from `newton_contact` first, by the environment variable
+    RPRSYM_CONTACTS: unset or empty, where numba is installed; "newton", always (MissingExtraError
+    without numba); "slsqp", never (SLSQP alone, as without numba).  InvalidValueError for any other
+    value.  The two give the same contacts to ~1e-13 L, not the same floats: a result that amplifies
+    such a difference (an ascent that stops anywhere on a flat ridge) moves within its own tolerance."""
+    choice = os.environ.get(ENVIRONMENT, "").strip().lower()
+    if choice not in ("", "newton", "slsqp"):
+        raise InvalidValueError(f"{ENVIRONMENT} = {os.environ[ENVIRONMENT]!r} must be newton, slsqp or empty")
+    if choice == "newton" and not jit.available():
+        raise MissingExtraError(f"{ENVIRONMENT} = newton needs numba: pip install 'rprsym[fast]'")
+    return choice != "slsqp" and jit.available()
 
 
 @compiled
