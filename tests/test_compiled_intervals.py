@@ -133,6 +133,21 @@ def test_the_compiled_tests_give_each_subbox_the_numpy_verdict(case):
         assert np.any(expected == compiled_subboxes.F)
 
 
+def test_the_verdicts_do_not_depend_on_the_thread_count(monkeypatch):
+    """A batch split among threads (chunks of at least PARALLEL_BATCH sub-boxes) gets each sub-box's
+    verdict of one thread."""
+    problem = Subboxes(PAPER_ROBOT, np.array([20.0, 20.0, 20.0]), np.full(3, 2.0), None, ())
+    lo, hi = _boxes(np.random.default_rng(5), 5000, PAPER_ROBOT.length_scale)
+    lo[:, 0], hi[:, 0] = problem.lo[0], problem.hi[0]
+    mids = 0.5 * (lo + hi)
+    verdicts = {}
+    for count in ("1", "2", "7"):
+        monkeypatch.setenv("RPRSYM_THREADS", count)
+        verdicts[count] = compiled_subboxes.prune(problem, lo, hi, mids)
+    assert np.array_equal(verdicts["1"], verdicts["2"]) and np.array_equal(verdicts["1"], verdicts["7"])
+    assert len(set(verdicts["1"])) >= 2
+
+
 def _record(cert):
     witness = None if cert.witness is None else tuple(cert.witness)
     return cert.status, cert.subboxes, witness, cert.modes

@@ -14,17 +14,19 @@ path runs is a matter of speed only.
 S or an aggregate (F), as the NumPy path would in that order.
 """
 
+import concurrent.futures
 import functools
 import pathlib
 
 import numpy as np
 
-from ..core import compiled_intervals, intervals, jit
+from ..core import compiled_intervals, intervals, jit, threads
 from ..core import interval_ops as iv
 from ..core.intervals import Interval
 from ..model import compiled_kernels
 
 KEPT, L, S, F = 0, 1, 2, 3  # a sub-box's verdict
+PARALLEL_BATCH = 512  # sub-boxes a thread takes at least (~0.6 ms): a smaller share costs more to start than it saves
 SOURCES = compiled_kernels.SOURCES + (pathlib.Path(__file__).resolve(),)  # what the compiled loop is built from
 BOXES = ("slice_leg_lengths_squared", "slice_leg_lengths_jacobian", "slice_leg_lengths", "slice_function",
          "slice_function_gradient", "slice_leg_lengths_geometry_jacobian", "slice_function_geometry_gradient")
@@ -195,7 +197,9 @@ def _bounds(x):
 
 def prune(problem, box_lo, box_hi, mids):
     """Each sub-box's verdict (KEPT, L, S or F; (n,) int8) of the certificate's tests (a
-    subboxes.Subboxes) on the sub-boxes box_lo, box_hi (n, 3), with midpoints mids (n, 3)."""
+    subboxes.Subboxes) on the sub-boxes box_lo, box_hi (n, 3), with midpoints mids (n, 3).  A batch of
+    at least 2 x PARALLEL_BATCH runs in chunks on rprsym.core.threads.count() threads (one inside a
+    pool's task); each verdict depends on its sub-box alone, so not on the thread count."""
     a = problem.intervals
     k = np.array([_bounds(a.k.geometry[g]) for g in ("a2x", "a3x", "a3y", "d1", "b3x", "b3y")])
     e = np.array([_bounds(a.exact.geometry[g]) for g in ("a2x", "a3x", "a3y", "d1", "b3x", "b3y")])
@@ -208,7 +212,19 @@ def prune(problem, box_lo, box_hi, mids):
     sides = np.array([s for _, s, _ in items], dtype=float).reshape(len(items), 3)
     mus = np.array([float(mu) for _, _, mu in items], dtype=float)
     out = np.empty(len(box_lo), dtype=np.int8)
-    _compiled()(np.ascontiguousarray(box_lo, dtype=float), np.ascontiguousarray(box_hi, dtype=float),
-                np.ascontiguousarray(mids, dtype=float), k, e, np.array(a.bounds, dtype=float),
-                np.array(a.squares, dtype=float), lengths, columns, offsets, weights, sides, mus, out)
+    boxes = [np.ascontiguousarray(x, dtype=float) for x in (box_lo, box_hi, mids)]
+    constants = (k, e, np.array(a.bounds, dtype=float), np.array(a.squares, dtype=float), lengths, columns, offsets,
+                 weights, sides, mus)
+
+    def run(rows):  # the loop releases the GIL (nogil): chunks of rows run on threads at once
+        _compiled()(*(x[rows] for x in boxes), *constants, out[rows])
+
+    workers = min(threads.count(), len(out) // PARALLEL_BATCH)
+    cuts = np.linspace(0, len(out), max(workers, 1) + 1).astype(int)
+    chunks = [slice(int(i), int(j)) for i, j in zip(cuts[:-1], cuts[1:])]
+    if len(chunks) == 1:
+        run(chunks[0])
+    else:
+        with concurrent.futures.ThreadPoolExecutor(len(chunks)) as pool:
+            list(pool.map(run, chunks))
     return out
