@@ -164,6 +164,43 @@ def test_certificates_are_the_same_on_either_path(batch):
             assert _record(certify_box(PAPER_ROBOT, c, h, interval_batch=batch, **options)) == _record(compiled)
 
 
+def test_a_proof_is_the_same_on_either_path_and_verifies():
+    """A proof's search tests its batches in intervals too (each leaf then confirmed in balls): the same
+    proof document, leaf for leaf, compiled or not, and `rprsym check` verifies it."""
+    from rprsym.proofs.checker import check_proof
+
+    hints = nearby_contacts(PAPER_ROBOT, EDGE_CENTER)
+    for c, h, options in [((20, 20, 20), (1, 1, 1), {}), (EDGE_CENTER, (2.9,) * 3, {"contacts": hints})]:
+        compiled = certify_box(PAPER_ROBOT, c, h, proof=True, **options)
+        with numpy_path():
+            plain = certify_box(PAPER_ROBOT, c, h, proof=True, **options)
+        assert _record(plain) == _record(compiled) and plain.proof == compiled.proof
+        assert check_proof(compiled.proof).status == "verified"
+
+
+@pytest.mark.parametrize("numpy", [False, True])
+def test_an_interval_verdict_reaches_a_proof_only_where_balls_confirm_it(monkeypatch, numpy):
+    """Intervals that called every sub-box free of S (a wrong enclosure) cannot certify a box that holds
+    a singular point: each leaf is tested again in balls, so the search still refutes it, and a free box's
+    proof still verifies."""
+    from rprsym.distance import certificates
+    from rprsym.proofs.checker import check_proof
+
+    if numpy:
+        monkeypatch.setenv("RPRSYM_INTERVALS", "numpy")
+    real = certificates._verdicts
+
+    def lying(problem, box_lo, box_hi, mids, in_intervals):
+        if in_intervals:
+            return np.full(len(box_lo), compiled_subboxes.S, dtype=np.int8)
+        return real(problem, box_lo, box_hi, mids, in_intervals)
+
+    monkeypatch.setattr(certificates, "_verdicts", lying)
+    assert certify_box(PAPER_ROBOT, (20, 20, 20), (4, 4, 4), proof=True).status == "refuted"
+    free = certify_box(PAPER_ROBOT, (20, 20, 20), (1, 1, 1), proof=True)
+    assert free.status == "certified" and check_proof(free.proof).status == "verified"
+
+
 @settings(max_examples=10)
 @given(manipulators(), st.sampled_from([1e-3, 1.0, 1e3]), st.floats(0.8, 2.2), st.floats(0.003, 0.1))
 def test_a_random_robots_certificate_is_the_same_on_either_path(m, unit, reach, half):

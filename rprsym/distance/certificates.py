@@ -6,8 +6,12 @@ pose is singular iff S(rho1, theta1, alpha) = 0 (derivations/elimination.py).  T
 preimage of the box B = prod [lo_i, hi_i] is covered by [lo1, hi1] x [-pi, pi]^2.
 Each sub-box X of that cover is evaluated in ball arithmetic (python-flint's arb,
 through the same generated kernels, which accept object arrays of balls), or, in batches of at least
-INTERVAL_BATCH sub-boxes and where no proof is written, in intervals on float arrays rounded outward
-(rprsym.core.intervals; the tests are rprsym.distance.subboxes):
+INTERVAL_BATCH sub-boxes, in intervals on float arrays rounded outward (rprsym.core.intervals, compiled
+where numba is: the same verdicts; the tests are rprsym.distance.subboxes).  Where a proof is written,
+each sub-box the intervals prune is tested again in balls, the arithmetic `rprsym check` verifies in,
+and a leaf only where balls prune it too (else it is split further: the intervals' bounds are a little
+tighter than arb's about as often as wider), so every leaf verifies; the sub-boxes the intervals keep,
+most of the balls' work in a search, are not evaluated in balls at all:
 
 - pruned if the enclosure of rho2 or rho3 over X misses [lo_i, hi_i] (no pose of X
   has its leg lengths in B; directly, or by the mean-value form rho(m) + d rho/dz (X)
@@ -142,9 +146,9 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
         and the proof lists them (rprsym.distance.aggregates).  Not with a tolerance.
     interval_batch : int
         Batches of at least this many sub-boxes are tested in intervals on float arrays
-        (rprsym.core.intervals), smaller ones in balls; with `proof`, every batch in balls (the
-        checker's arithmetic).  Either is a proof: the two enclosures differ in width only, so the
-        cover, not the status, may differ.
+        (rprsym.core.intervals), smaller ones in balls; with `proof`, each leaf the intervals find is
+        confirmed in balls (the checker's arithmetic) before the proof lists it.  Either is a proof:
+        the two enclosures differ in width only, so the cover, not the status, may differ.
 
     Returns
     -------
@@ -178,16 +182,15 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     box_lo = np.column_stack([np.full(T0.size, lo[0]), edges[T0.ravel()], edges[A0.ravel()]])
     box_hi = np.column_stack([np.full(T0.size, hi[0]), edges[T0.ravel() + 1], edges[A0.ravel() + 1]])
     cover = cover_tree.Cover(T0.size) if proof else None
-    if not proof:
-        check_arithmetic()
+    check_arithmetic()
     examined = 0
     while len(box_lo):
         if examined + len(box_lo) > max_boxes:
             return Certificate("undecided", examined, None, None, None, tuple(c), tuple(h))
         examined += len(box_lo)
-        # a batch of sub-boxes in intervals on float arrays where it is large enough to be cheaper; a
-        # proof's search in balls, as the checker verifies its leaves (see the module)
-        in_intervals = not proof and len(box_lo) >= interval_batch
+        # a batch of sub-boxes in intervals on float arrays where it is large enough to be cheaper (a
+        # proof's leaves then confirmed in balls, the checker's arithmetic: see the module)
+        in_intervals = len(box_lo) >= interval_batch
         box_lo, box_hi, mids, score = _tested(problem, box_lo, box_hi, in_intervals, cover)
         found = _refute(problem, box_lo, box_hi, mids)
         if found is not None:
@@ -264,31 +267,65 @@ def _halvings(n, interval_batch):
 def _tested(problem, box_lo, box_hi, in_intervals, cover):
     """The sub-boxes no test prunes, their midpoints and split scores: test L, test S, the aggregates,
     in balls or in intervals (compiled where numba is: the same verdicts, rprsym.distance.compiled_subboxes);
-    each pruned leaf with its reason in the cover (a proof's search)."""
+    each pruned leaf with its reason in the cover (a proof's search: a leaf of the intervals' only where
+    balls confirm it)."""
     mids = 0.5 * (box_lo + box_hi)
+    verdicts = _verdicts(problem, box_lo, box_hi, mids, in_intervals)
+    if cover:
+        if in_intervals:
+            verdicts = _confirmed(problem, box_lo, box_hi, mids, verdicts)
+        for code, reason in ((compiled_subboxes.L, "L"), (compiled_subboxes.S, "S"), (compiled_subboxes.F, "F")):
+            leaf = verdicts == code
+            cover.leaves(leaf, reason)
+            box_lo, box_hi, mids, verdicts = box_lo[~leaf], box_hi[~leaf], mids[~leaf], verdicts[~leaf]
+    keep = verdicts == compiled_subboxes.KEPT
+    box_lo, box_hi, mids = box_lo[keep], box_hi[keep], mids[keep]
+    return box_lo, box_hi, mids, problem.split_scores(mids, box_hi - box_lo)
+
+
+def _tests(problem):
+    """The tests in their order, each with its verdict's code: L, S, then the aggregates (F)."""
+    return ((compiled_subboxes.L, problem.legs_outside), (compiled_subboxes.S, problem.singular_free),
+            (compiled_subboxes.F, problem.aggregates.positive))
+
+
+def _verdicts(problem, box_lo, box_hi, mids, in_intervals):
+    """Each sub-box's verdict (compiled_subboxes' codes: the first of test L, test S and the aggregates
+    that prunes it, else KEPT), in intervals (compiled where enabled, else NumPy's: the same floats, so
+    the same verdicts) or in balls."""
     if in_intervals and compiled_intervals.enabled():
-        keep = compiled_subboxes.prune(problem, box_lo, box_hi, mids) == compiled_subboxes.KEPT
-        box_lo, box_hi, mids = box_lo[keep], box_hi[keep], mids[keep]
-        return box_lo, box_hi, mids, problem.split_scores(mids, box_hi - box_lo)
+        return compiled_subboxes.prune(problem, box_lo, box_hi, mids)
     batch = intervals_of if in_intervals else balls
     X = [batch(box_lo[:, j], box_hi[:, j]) for j in range(3)]
     M = problem.points(X, mids)
+    out = np.full(len(box_lo), compiled_subboxes.KEPT, dtype=np.int8)
+    rest = np.arange(len(box_lo))
     # in intervals an overflow or 0 x inf gives a NaN bound, an unknown that no test takes as certain:
     # not a warning for the user
     with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-        keep = ~problem.legs_outside(X, M)
-        if cover:
-            cover.leaves(~keep, "L")
-        X, M, box_lo, box_hi, mids = [x[keep] for x in X], [m[keep] for m in M], box_lo[keep], box_hi[keep], mids[keep]
-        keep = ~problem.singular_free(X, M) if len(box_lo) else np.zeros(0, dtype=bool)
-        if cover:
-            cover.leaves(~keep, "S")
-        X, M, box_lo, box_hi, mids = [x[keep] for x in X], [m[keep] for m in M], box_lo[keep], box_hi[keep], mids[keep]
-        kkt = problem.aggregates.positive(X, M)
-    if cover:
-        cover.leaves(kkt, "F")
-    box_lo, box_hi, mids = box_lo[~kkt], box_hi[~kkt], mids[~kkt]
-    return box_lo, box_hi, mids, problem.split_scores(mids, box_hi - box_lo)
+        for code, test in _tests(problem):
+            if not len(rest):
+                break
+            hit = test([x[rest] for x in X], [m[rest] for m in M])
+            out[rest[hit]] = code
+            rest = rest[~hit]
+    return out
+
+
+def _confirmed(problem, box_lo, box_hi, mids, verdicts):
+    """The verdicts with each pruned sub-box's test redone in balls (the arithmetic `rprsym check`
+    verifies in); where balls do not confirm it (their enclosure is the wider one there), every test in
+    balls decides (KEPT: split further)."""
+    out = verdicts.copy()
+    doubt = np.zeros(len(out), dtype=bool)
+    for code, test in _tests(problem):
+        rows = np.flatnonzero(verdicts == code)
+        if len(rows):
+            X = [balls(box_lo[rows, j], box_hi[rows, j]) for j in range(3)]
+            doubt[rows[~test(X, problem.points(X, mids[rows]))]] = True
+    if doubt.any():
+        out[doubt] = _verdicts(problem, box_lo[doubt], box_hi[doubt], mids[doubt], in_intervals=False)
+    return out
 
 
 def _refute(problem, box_lo, box_hi, mids):
