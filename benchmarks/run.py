@@ -35,7 +35,8 @@
    give the same results up to the factor.
 
 12. Intervals: the free-box certificate's tests on the same sub-boxes in balls and in intervals on
-   float arrays (time per sub-box, verdicts that agree), and whole certificates both ways.
+   float arrays (time per sub-box, verdicts that agree), whole certificates both ways, and a proof's
+   search in balls against its batches in intervals with each leaf confirmed in balls.
 13. Contacts: the local contacts from the surface index's seeds by Newton on the KKT system (compiled,
    SLSQP where it falls back) against SLSQP alone, on the same seeds (time per seed, how many Newton
    solved, the same contacts), and the warm uncertified exact distance both ways.
@@ -545,6 +546,20 @@ def intervals_benchmark(sizes=(128, 512, 2304)):
             out[f"certify {name}: {path} s"] = t
             out[f"certify {name}: {path} status, subboxes"] = [r.status, r.subboxes]
         del os.environ["RPRSYM_INTERVALS"]
+    # a proof's search: in balls, or its batches in intervals with every leaf confirmed in balls (the
+    # same proof where the verdicts agree), under a tolerance too; and the checker's cost of the proof
+    from rprsym.model.tolerance import Tolerance
+    from rprsym.proofs.checker import check_proof
+
+    for name, box, options in (("Example 1's cube", (c, h), {}), ("(20, 20, 20) +- 1, every length +- 1e-3 L", ((20.0, 20.0, 20.0), np.ones(3)),
+                                                                  {"tolerance": Tolerance.uniform(1e-3 * robot.length_scale)})):
+        proofs = {}
+        for path, batch in (("balls", 10**9), ("intervals, leaves confirmed in balls", C.INTERVAL_BATCH)):
+            out[f"proof search {name}: {path} s"] = best_of(
+                lambda: proofs.__setitem__(path, C.certify_box(robot, *box, proof=True, interval_batch=batch, **options)), repeat=3)
+        out[f"proof search {name}: same cover both ways"] = proofs["balls"].proof == proofs["intervals, leaves confirmed in balls"].proof
+        if not options:
+            out[f"proof search {name}: rprsym check s"] = best_of(lambda: check_proof(proofs["balls"].proof), repeat=3)
     out["interval width / arb width, median over boxes (1e-3 L, 1e-2 rad)"] = _width_ratios(robot, rng)
     return out
 
