@@ -594,15 +594,17 @@ def _width_ratios(robot, rng, n=200):
     return out
 
 
-def contacts_benchmark(n=40):
+def contacts_benchmark(n=40, agreement=2000):
     """local_contact with Newton (rprsym.distance.kkt_newton) against SLSQP alone on the same seeds.
 
     On the paper's robot and on a robot in mm nobody tuned for, at n random centers: every seed that
     nearby_contacts refines, both ways (newton=True falls back to SLSQP where Newton does not reach a
-    strict local minimum); and the warm uncertified exact distance at the same centers both ways.
+    strict local minimum); the warm uncertified exact distance at the same centers both ways; and at
+    `agreement` other random centers, how often that distance differs between the two.
     """
     from unittest import mock
 
+    from rprsym.core.errors import InvalidCubeError
     from rprsym.distance import contacts, index, kkt_newton
     from rprsym.distance.exact import exact_distance
 
@@ -634,7 +636,19 @@ def contacts_benchmark(n=40):
         for label, on in (("newton", True), ("slsqp", False)):
             with mock.patch.dict(os.environ, {"RPRSYM_CONTACTS": "newton" if on else "slsqp"}):
                 times[label] = [best_of(lambda: exact_distance(robot, c, certify=False), repeat=3) for c in reachable]
+        agree = rng.uniform(0.9, 2.6, (agreement, 3)) * L  # how often the distance itself differs
+        differ = 0
+        for c in agree:
+            try:
+                with mock.patch.dict(os.environ, {"RPRSYM_CONTACTS": "newton"}):
+                    a = exact_distance(robot, c, certify=False).distance
+                with mock.patch.dict(os.environ, {"RPRSYM_CONTACTS": "slsqp"}):
+                    b = exact_distance(robot, c, certify=False).distance
+            except InvalidCubeError:  # out of this robot's reach
+                continue
+            differ += abs(a - b) > 1e-9 * L
         out[name] = {"seeds": len(cases), "solved by Newton": solved, "same contact as SLSQP alone": same,
+                     f"centers of {agreement} whose uncertified distance differs from SLSQP's alone by > 1e-9 L": differ,
                      "per seed, Newton (with its fallbacks) ms": 1e3 * t_newton / len(cases),
                      "per seed, SLSQP alone ms": 1e3 * t_slsqp / len(cases), "speed-up": t_slsqp / t_newton,
                      "exact distance uncertified warm median, Newton ms": 1e3 * float(np.median(times["newton"])),

@@ -286,3 +286,24 @@ def test_asking_for_numba_without_it_names_the_extra(monkeypatch):
         compiled_intervals.enabled()
     monkeypatch.setenv("RPRSYM_INTERVALS", "")
     assert not compiled_intervals.enabled()
+
+
+def test_decorating_on_threads_leaves_numbas_cache_dir_as_it_was():
+    """jit.njit sets numba's one global CACHE_DIR while it decorates: threads decorating at once must
+    neither mix their directories nor leave one behind."""
+    import concurrent.futures
+
+    from rprsym.core import jit
+
+    numba = jit.load()
+    before = numba.config.CACHE_DIR
+    decorate = jit.njit(compiled_subboxes.SOURCES)
+
+    def one(i):
+        def f(x):
+            return x + i
+        return decorate(f)
+
+    with concurrent.futures.ThreadPoolExecutor(8) as pool:
+        list(pool.map(one, range(64)))
+    assert numba.config.CACHE_DIR == before

@@ -60,11 +60,26 @@ def test_a_newton_contact_is_a_local_minimum_slsqp_keeps(m, k):
 
 
 def test_newton_replaces_slsqp_for_most_seeds_of_the_paper_robot():
-    """The speed-up is real: Newton, not the fallback, gives most contacts (about 90% here)."""
+    """The speed-up is real: Newton, not the fallback, gives most contacts (about 70% here)."""
     rng = np.random.default_rng(0)
     outcomes = [kkt_newton.newton_contact(PAPER_ROBOT, c, np.ones(3), s) is not None
                 for c in rng.uniform(15, 45, (12, 3)) for s in _seeds(PAPER_ROBOT, c)]
-    assert len(outcomes) >= 30 and np.mean(outcomes) >= 0.75
+    assert len(outcomes) >= 30 and np.mean(outcomes) >= 0.55
+
+
+def test_the_uncertified_distance_is_slsqps_where_newton_would_reach_a_farther_minimum():
+    """At this center Newton from the second seed reaches a vertex minimum 0.0079 of whose multipliers
+    is one bound's, 0.14 (0.7% of L) farther than the edge contact SLSQP descends to: MIN_MULTIPLIER and MAX_TRAVEL
+    send that seed to SLSQP, and the uncertified distance is SLSQP's (4.5127, not 4.6540)."""
+    c = np.array([42.54211004485092, 50.72165139264095, 30.039640693956194])
+    with_newton = exact_distance(PAPER_ROBOT, c, certify=False).distance
+    os.environ["RPRSYM_CONTACTS"] = "slsqp"
+    try:
+        alone = exact_distance(PAPER_ROBOT, c, certify=False).distance
+    finally:
+        del os.environ["RPRSYM_CONTACTS"]
+    assert abs(with_newton - alone) <= 1e-9 * PAPER_ROBOT.length_scale
+    assert round(alone, 4) == 4.5127
 
 
 @settings(max_examples=5, deadline=None)

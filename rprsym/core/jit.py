@@ -18,11 +18,13 @@ import importlib.util
 import os
 import pathlib
 import tempfile
+import threading
 import types
 
 
 # this file: it sets the compile options (numba's own cache key holds none of them), so it keys every cache
 OPTIONS_SOURCE = pathlib.Path(__file__).resolve()
+_CACHE_DIR_LOCK = threading.Lock()
 
 
 @functools.cache  # find_spec reads the file system: ~40 us, and the hot paths ask on every batch
@@ -76,11 +78,12 @@ def njit(sources, **options):
     def decorate(function):
         if directory is None:
             return numba.njit(cache=False, error_model="numpy", **options)(function)
-        saved, numba.config.CACHE_DIR = numba.config.CACHE_DIR, directory
-        try:
-            return numba.njit(cache=True, error_model="numpy", **options)(function)
-        finally:
-            numba.config.CACHE_DIR = saved
+        with _CACHE_DIR_LOCK:  # numba's CACHE_DIR is one global: two threads decorating must not mix theirs
+            saved, numba.config.CACHE_DIR = numba.config.CACHE_DIR, directory
+            try:
+                return numba.njit(cache=True, error_model="numpy", **options)(function)
+            finally:
+                numba.config.CACHE_DIR = saved
 
     return decorate
 

@@ -182,7 +182,8 @@ def certify_box(robot, center, half_widths, max_subboxes=MAX_SUBBOXES, proof=Fal
     box_lo = np.column_stack([np.full(T0.size, lo[0]), edges[T0.ravel()], edges[A0.ravel()]])
     box_hi = np.column_stack([np.full(T0.size, hi[0]), edges[T0.ravel() + 1], edges[A0.ravel() + 1]])
     cover = cover_tree.Cover(T0.size) if proof else None
-    check_arithmetic()
+    if not proof:  # a proof's leaves are confirmed in balls: the intervals' rounding cannot reach it
+        check_arithmetic()
     examined = 0
     while len(box_lo):
         if examined + len(box_lo) > max_boxes:

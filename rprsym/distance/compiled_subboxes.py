@@ -216,8 +216,10 @@ def prune(problem, box_lo, box_hi, mids):
     constants = (k, e, np.array(a.bounds, dtype=float), np.array(a.squares, dtype=float), lengths, columns, offsets,
                  weights, sides, mus)
 
+    loop = _compiled()  # compiled (or loaded) here, once, before any thread starts
+
     def run(rows):  # the loop releases the GIL (nogil): chunks of rows run on threads at once
-        _compiled()(*(x[rows] for x in boxes), *constants, out[rows])
+        loop(*(x[rows] for x in boxes), *constants, out[rows])
 
     workers = min(threads.count(), len(out) // PARALLEL_BATCH)
     cuts = np.linspace(0, len(out), max(workers, 1) + 1).astype(int)

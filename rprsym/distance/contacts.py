@@ -79,12 +79,11 @@ def local_contact(robot, center, config, weights=None, newton=None):
     """The local minimum of the weighted Chebyshev distance on the surface from a seed config, with its
     KKT multipliers and the gradients of the distance in the center and the weights.
 
-    Newton on the KKT system (rprsym.distance.kkt_newton, compiled: where numba is installed) where it reaches a
-    strict local minimum no farther than the seed, with the seed's bounds in the contact and no
-    degenerate multipliers; else SLSQP, on z = (rho1 / L, theta1, alpha, r / L).  Both work in units of
-    L: the same problem for a robot in any unit.  newton: True or False to choose (None: kkt_newton.enabled(),
-where numba is, unless RPRSYM_CONTACTS=slsqp).
-    Returns a Contact.
+    Newton on the KKT system (rprsym.distance.kkt_newton, compiled: where numba is installed) where it
+    reaches a strict local minimum near the seed (kkt_newton's conditions), no farther than the seed and
+    with regular multipliers; else SLSQP, on z = (rho1 / L, theta1, alpha, r / L).  Both work in units
+    of L: the same problem for a robot in any unit.  newton: True or False to choose (None:
+    kkt_newton.enabled(), where numba is, unless RPRSYM_CONTACTS=slsqp).  Returns a Contact.
     """
     robot = Robot.of(robot)
     center, weights = check_center(center, robot), check_weights(weights)
@@ -97,8 +96,9 @@ where numba is, unless RPRSYM_CONTACTS=slsqp).
 
 
 def _newton_contact(robot, center, weights, config):
-    """kkt_newton.newton_contact's contact as a Contact (landed on S = 0 as SLSQP's), or None where Newton did
-    not reach a non-degenerate strict local minimum at most the seed's distance from the center."""
+    """local_contact by Newton: kkt_newton.newton_contact's contact as a Contact (landed on S = 0 as
+    SLSQP's), or None where Newton did not reach one, its multipliers are not regular, or it lies
+    farther from the center than the seed."""
     found = kkt_newton.newton_contact(robot, center, weights, config)
     if found is None:
         return None

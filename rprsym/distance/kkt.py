@@ -19,6 +19,7 @@ import numpy as np
 
 from ..core import jit
 from ..model import compiled_scalars as cs
+from ..model.robot import Robot
 from .chebyshev import ACTIVE_TOL
 
 HERE = pathlib.Path(__file__).resolve()
@@ -79,7 +80,7 @@ def kkt_point(robot, center, weights, cfg):
 
     Parameters
     ----------
-    robot : rprsym.Robot
+    robot : rprsym.Robot or Manipulator
     center, weights : ndarray (3,)
         The joint vector c (length unit) and the weights w (> 0).
     cfg : ndarray (3,)
@@ -118,8 +119,11 @@ def kkt_point(robot, center, weights, cfg):
     >>> round(float(t), 6), active.tolist(), signs.tolist(), round(float(lam.sum()), 12), regular
     (5.420281, [0, 1, 2], [-1.0, 1.0, 1.0], 1.0, True)
     """
+    robot = Robot.of(robot)
     L = float(robot.length_scale)
     g = cs.geometry(robot)
     G = np.ascontiguousarray(robot.kernels.geometry_jacobian(), dtype=float)
-    return _point(np.asarray(cfg, dtype=float), np.asarray(center, dtype=float), np.asarray(weights, dtype=float), g, L, G)
+    q, t, active, signs, lam, mu, regular, geometry = _point(np.asarray(cfg, dtype=float), np.asarray(center, dtype=float),
+                                                             np.asarray(weights, dtype=float), g, L, G)
+    return q, float(t), active, signs, lam, float(mu), bool(regular), geometry  # the same types without numba
 

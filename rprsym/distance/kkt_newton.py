@@ -16,7 +16,9 @@ q / L, S over its gradient's norm at the seed): the same steps for a robot in an
 its solution violates joins A and a negative multiplier leaves it, up to MAX_CHANGES times; the
 solution is kept only if it is a strict local minimum: every multiplier > 0, every other bound
 slack, the Lagrangian's Hessian positive definite on the active constraints' tangent space (the
-second-order sufficient condition).  Otherwise the caller uses SLSQP; so this only ever replaces
+second-order sufficient condition); and only if it is clearly the seed's (every lambda_i w_i at least
+MIN_MULTIPLIER, every coordinate within MAX_TRAVEL of the seed's: Newton is no descent, and may
+otherwise reach a farther minimum than SLSQP's).  Otherwise the caller uses SLSQP; so this only ever replaces
 SLSQP by a faster route to a contact of the same kind, checked the same way (contacts.contact_at).
 
 Where numba is not installed, or RPRSYM_CONTACTS=slsqp, rprsym.distance.contacts uses SLSQP alone
@@ -32,6 +34,7 @@ import numpy as np
 from ..core import jit
 from ..core.errors import InvalidValueError, MissingExtraError
 from ..model import compiled_scalars as cs
+from ..model.robot import Robot
 
 SOURCES = cs.SOURCES + (pathlib.Path(__file__).resolve(),)  # compiled into `_contact`
 ENVIRONMENT = "RPRSYM_CONTACTS"
@@ -42,9 +45,17 @@ CONVERGED = 1e-12  # |Newton step| in those units at which a solution is taken
 RESIDUAL = 1e-11  # and its largest residual
 CURVATURE = 1e-9  # smallest eigenvalue of the reduced Hessian, relative to its largest |entry| + 1
 SLACK = 1e-9  # an inactive bound must hold with this margin (relative to t)
+# Newton is not a descent: from a seed it may reach another local minimum than SLSQP's descent, a
+# farther one, which an uncertified distance would then report.  It is kept only where the contact is
+# clearly one (every multiplier lambda_i w_i >= MIN_MULTIPLIER, of a sum of 1) and near its seed (every
+# coordinate within MAX_TRAVEL, in rho1 / L and rad).  Without them the uncertified exact distance
+# differed from SLSQP's alone at 14 of 6000 random centers of two robots (the paper's, one in mm), by
+# up to 0.7% of L; with them at none of 8000 others, nor of `benchmarks/run.py --only contacts`' 4000.
+MIN_MULTIPLIER = 0.1
+MAX_TRAVEL = 0.2
 FLIPS = (0, 1, 2)  # the attempts' numbers of flipped signs (see _contact)
 # newton_contact's outcomes
-FOUND, DIVERGED, SINGULAR, NOT_MINIMUM, CHANGES = 0, 1, 2, 3, 4
+FOUND, DIVERGED, SINGULAR, NOT_MINIMUM, CHANGES, FAR = 0, 1, 2, 3, 4, 5
 
 compiled = jit.njit(SOURCES)
 
@@ -53,8 +64,9 @@ def enabled():
     """True where local contacts come from `newton_contact` first, by the environment variable
     RPRSYM_CONTACTS: unset or empty, where numba is installed; "newton", always (MissingExtraError
     without numba); "slsqp", never (SLSQP alone, as without numba).  InvalidValueError for any other
-    value.  The two give the same contacts to ~1e-13 L, not the same floats: a result that amplifies
-    such a difference (an ascent that stops anywhere on a flat ridge) moves within its own tolerance."""
+    value.  Where both reach the same contact it agrees to ~1e-13 L, not to the last float: a result
+    that amplifies such a difference (an ascent that stops anywhere on a flat ridge) moves within its
+    own tolerance."""
     choice = os.environ.get(ENVIRONMENT, "").strip().lower()
     if choice not in ("", "newton", "slsqp"):
         raise InvalidValueError(f"{ENVIRONMENT} = {os.environ[ENVIRONMENT]!r} must be newton, slsqp or empty")
@@ -315,8 +327,12 @@ def _attempt(u0, c, w, g, L, scale, signs0):
         if not t > 0.0:
             return NOT_MINIMUM, x[:3].copy(), t
         for k in range(m):
-            if not x[4 + k] > 0.0:
+            if not x[4 + k] * w[active[k]] >= MIN_MULTIPLIER:
                 return NOT_MINIMUM, x[:3].copy(), t
+        for i in range(3):
+            step = x[i] - u0[i] if i == 0 else (x[i] - u0[i] + math.pi) % (2 * math.pi) - math.pi
+            if not abs(step) <= MAX_TRAVEL:
+                return FAR, x[:3].copy(), t
         if not _strict_minimum(x, active, signs, m, dq, hq, s):
             return NOT_MINIMUM, x[:3].copy(), t
         return FOUND, x[:3].copy(), t
@@ -328,7 +344,7 @@ def newton_contact(robot, center, weights, config):
 
     Parameters
     ----------
-    robot : rprsym.Robot
+    robot : rprsym.Robot or Manipulator
     center : ndarray (3,)
         The joint vector c (length unit).
     weights : ndarray (3,)
@@ -344,15 +360,17 @@ def newton_contact(robot, center, weights, config):
 
     Examples
     --------
-    From a seed at (20, 20, 20)'s vertex contact of the paper's robot (SLSQP's: the same point):
+    Example 1's center Q0 = (35, 25, 45) of the paper's robot, from a seed near its vertex contact: the
+    cube of half-width 5.234 (SLSQP's contact, the same point):
 
     >>> import numpy as np, rprsym
     >>> from rprsym.distance import kkt_newton
     >>> robot = rprsym.Robot.paper()
-    >>> cfg = kkt_newton.newton_contact(robot, np.array([20.0, 20, 20]), np.ones(3), np.array([20.0, 1.0, 0.5]))
-    >>> [round(float(v), 4) for v in robot.joints_of(cfg)]
-    [14.5797, 25.4203, 25.4203]
+    >>> cfg = kkt_newton.newton_contact(robot, np.array([35.0, 25, 45]), np.ones(3), np.array([30.3, -0.24, 0.1]))
+    >>> [round(float(v), 3) for v in robot.joints_of(cfg)]
+    [29.766, 30.234, 39.766]
     """
+    robot = Robot.of(robot)
     L = float(robot.length_scale)
     g = cs.geometry(robot)
     c = np.asarray(center, dtype=float) / L
