@@ -235,7 +235,7 @@ def test_the_committed_cubes_are_certified_again_and_their_witnesses_singular(co
 def test_the_committed_results_are_what_reproduce_writes(tmp_path, committed, monkeypatch):
     """The full-detail run (minutes): results.json as committed, but for the library versions.  As the
     README installs it, without numba: SLSQP's contacts (RPRSYM_CONTACTS=slsqp).  Newton's same contacts
-    agree to ~1e-13 L, and Example 2's max-min ascent, on a flat ridge, then stops ~1e-5 L away, within its tolerance."""
+    agree to ~1e-13 L, and with them the largest cube's gap differs in its 8th digit."""
     monkeypatch.setenv("RPRSYM_CONTACTS", "slsqp")
     reproduce(out=tmp_path, progress=False, pdf=False)
     fresh = json.loads((tmp_path / "results.json").read_text())

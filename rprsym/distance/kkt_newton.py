@@ -65,8 +65,7 @@ def enabled():
     RPRSYM_CONTACTS: unset or empty, where numba is installed; "newton", always (MissingExtraError
     without numba); "slsqp", never (SLSQP alone, as without numba).  InvalidValueError for any other
     value.  Where both reach the same contact it agrees to ~1e-13 L, not to the last float: a result
-    that amplifies such a difference (an ascent that stops anywhere on a flat ridge) moves within its
-    own tolerance."""
+    built on many contacts may differ in its last printed digit."""
     choice = os.environ.get(ENVIRONMENT, "").strip().lower()
     if choice not in ("", "newton", "slsqp"):
         raise InvalidValueError(f"{ENVIRONMENT} = {os.environ[ENVIRONMENT]!r} must be newton, slsqp or empty")
