@@ -19,19 +19,23 @@ ANGLES = {"alpha", "theta1", "theta2", "theta3"}
 
 
 def random_arguments(rng, symbols, n):
-    """n random values per argument: geometry from random robots, angles in [-pi, pi], lengths in [2, 40]."""
+    """n random values per argument: geometry from random robots, angles in [-pi, pi] (a scalar twin's
+    cos_alpha and sin_alpha those of one), lengths in [2, 40]."""
     robots = []
     for _ in range(n):
         d1, d3, beta = rng.uniform(8, 25), rng.uniform(8, 25), rng.uniform(0.3, 2.8)
         d2 = np.sqrt(d1**2 + d3**2 - 2 * d1 * d3 * np.cos(beta))
         robots.append(Manipulator(rng.uniform(5, 25), rng.uniform(-10, 20), rng.uniform(3, 20), d1, d2, d3))
     values = {}
+    alpha = rng.uniform(-np.pi, np.pi, n)  # a scalar twin's (cos_alpha, sin_alpha): of an angle, as its callers pass
     for s in symbols:
         name = str(s)
         if name in robots[0].kernel_geometry:
             values[name] = np.array([r.kernel_geometry[name] for r in robots])
         elif name in ANGLES:
             values[name] = rng.uniform(-np.pi, np.pi, n)
+        elif name in ("cos_alpha", "sin_alpha"):
+            values[name] = np.cos(alpha) if name == "cos_alpha" else np.sin(alpha)
         else:
             values[name] = rng.uniform(2, 40, n)
     return values
