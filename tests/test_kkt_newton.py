@@ -194,3 +194,18 @@ def test_rprsym_contacts_chooses_and_refuses_a_typo(monkeypatch):
         kkt_newton.enabled()
     monkeypatch.setenv("RPRSYM_CONTACTS", "")
     assert not kkt_newton.enabled()
+
+
+def test_slsqp_unless_chosen_keeps_a_users_choice_and_restores(monkeypatch):
+    monkeypatch.delenv("RPRSYM_CONTACTS", raising=False)
+    with kkt_newton.slsqp_unless_chosen():
+        assert os.environ["RPRSYM_CONTACTS"] == "slsqp" and not kkt_newton.enabled()
+    assert "RPRSYM_CONTACTS" not in os.environ
+    monkeypatch.setenv("RPRSYM_CONTACTS", "")
+    with kkt_newton.slsqp_unless_chosen():
+        assert os.environ["RPRSYM_CONTACTS"] == "slsqp"
+    assert os.environ["RPRSYM_CONTACTS"] == ""
+    monkeypatch.setenv("RPRSYM_CONTACTS", "newton")
+    with kkt_newton.slsqp_unless_chosen():
+        assert kkt_newton.enabled()
+    assert os.environ["RPRSYM_CONTACTS"] == "newton"

@@ -12,6 +12,7 @@ skip); CI sets RPRSYM_REQUIRE_TOOLS=1, which turns a missing tool into a failure
 
 import json
 import math
+import os
 import pathlib
 import re
 import shutil
@@ -232,12 +233,13 @@ def test_the_committed_cubes_are_certified_again_and_their_witnesses_singular(co
 
 
 @pytest.mark.full
-def test_the_committed_results_are_what_reproduce_writes(tmp_path, committed, monkeypatch):
-    """The full-detail run (minutes): results.json as committed, but for the library versions.  As the
-    README installs it, without numba: SLSQP's contacts (RPRSYM_CONTACTS=slsqp).  Newton's same contacts
-    agree to ~1e-13 L, and with them the largest cube's gap differs in its 8th digit."""
-    monkeypatch.setenv("RPRSYM_CONTACTS", "slsqp")
+def test_the_committed_results_are_what_reproduce_writes(tmp_path, committed):
+    """The full-detail run (minutes): results.json as committed, but for the library versions, with or
+    without numba: reproduce takes SLSQP's contacts unless RPRSYM_CONTACTS says otherwise (Newton's same
+    contacts agree to ~1e-13 L, and with them the largest cube's gap differs in its 8th digit)."""
+    assert not os.environ.get("RPRSYM_CONTACTS")
     reproduce(out=tmp_path, progress=False, pdf=False)
+    assert "RPRSYM_CONTACTS" not in os.environ  # restored
     fresh = json.loads((tmp_path / "results.json").read_text())
     assert {k: v for k, v in fresh.items() if k != "versions"} == {k: v for k, v in committed.items() if k != "versions"}
 

@@ -25,6 +25,7 @@ Where numba is not installed, or RPRSYM_CONTACTS=slsqp, rprsym.distance.contacts
 (`enabled`).
 """
 
+import contextlib
 import math
 import os
 import pathlib
@@ -58,6 +59,25 @@ FLIPS = (0, 1, 2)  # the attempts' numbers of flipped signs (see _contact)
 FOUND, DIVERGED, SINGULAR, NOT_MINIMUM, CHANGES, FAR = 0, 1, 2, 3, 4, 5
 
 compiled = jit.njit(SOURCES)
+
+
+@contextlib.contextmanager
+def slsqp_unless_chosen():
+    """The block with RPRSYM_CONTACTS=slsqp unless the environment already chooses (a non-empty value),
+    restored after; processes started inside inherit it.  For results that must not depend on whether
+    numba is installed, to their last printed digit (`rprsym reproduce`)."""
+    previous = os.environ.get(ENVIRONMENT)
+    chosen = bool((previous or "").strip())
+    if not chosen:
+        os.environ[ENVIRONMENT] = "slsqp"
+    try:
+        yield
+    finally:
+        if not chosen:
+            if previous is None:
+                os.environ.pop(ENVIRONMENT, None)
+            else:
+                os.environ[ENVIRONMENT] = previous
 
 
 def enabled():

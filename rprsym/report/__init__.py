@@ -18,6 +18,7 @@ import time
 
 from ..core import output
 from ..core.jsonable import dumps
+from ..distance import kkt_newton
 from ..model.robot import Robot
 from . import compute, digits, document, figures, proofs, render, results
 
@@ -55,8 +56,16 @@ def reproduce(robot=None, out="reports", q0s=None, workers=None, progress=True, 
     pdf : compile report.pdf when a TeX engine is present.  draft : every task at coarse settings
     (rprsym.report.compute.DRAFT), to check the pipeline quickly; the report says it is a draft.  Every file is written atomically
     (a failed or interrupted run leaves the earlier files whole); a report.pdf of an earlier run
-    that this run does not rebuild is removed, so it cannot be mistaken for this run's.
+    that this run does not rebuild is removed, so it cannot be mistaken for this run's.  The local
+    contacts are SLSQP's unless RPRSYM_CONTACTS chooses (rprsym.distance.kkt_newton.slsqp_unless_chosen),
+    so that results.json is the same, digit for digit, with the fast extra installed or not.
     """
+    with kkt_newton.slsqp_unless_chosen():
+        return _reproduce(robot, out, q0s, workers, progress, pdf, draft)
+
+
+def _reproduce(robot, out, q0s, workers, progress, pdf, draft):
+    """reproduce's work (see there)."""
     start = time.perf_counter()
     robot = Robot.of(robot) if robot is not None else Robot.paper()
     p = compute.plan(robot, q0s, compute.DRAFT if draft else compute.FULL)
