@@ -209,3 +209,19 @@ def test_slsqp_unless_chosen_keeps_a_users_choice_and_restores(monkeypatch):
     with kkt_newton.slsqp_unless_chosen():
         assert kkt_newton.enabled()
     assert os.environ["RPRSYM_CONTACTS"] == "newton"
+
+
+@pytest.mark.parametrize("center, weights, config, message", [
+    ((35, 25, float("nan")), (1, 1, 1), (30.3, -0.24, 0.1), "center .* is not finite"),
+    ((35, 25, 45), (1, -1, 1), (30.3, -0.24, 0.1), "weights must be 3 finite values > 0"),
+    ((35, 25, 45), (1, 1, 1), (1.0, 2.0), "must have a last axis of length 3"),
+    ((35, 25, 45), (1, 1, 1), (float("inf"), 0, 0), "is not finite"),
+    ((-1, 25, 45), (1, 1, 1), (30.3, -0.24, 0.1), "leg length <= 0"),
+])
+def test_bad_input_to_the_kkt_functions_is_refused_by_name(center, weights, config, message):
+    from rprsym.core.errors import InvalidCubeError
+    from rprsym.distance import kkt
+
+    for call in (kkt.kkt_point, kkt_newton.newton_contact):
+        with pytest.raises(InvalidCubeError, match=message):
+            call(PAPER_ROBOT, center, weights, config)

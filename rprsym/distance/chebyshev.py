@@ -88,6 +88,15 @@ def check_center(center, robot=None):
     return c
 
 
+def check_config(config, what="configuration (rho1, theta1, alpha)"):
+    """A configuration as a float array (3,): rho1 (length unit), theta1, alpha (rad); InvalidCubeError
+    unless 3 finite values."""
+    z = vector(config, what, InvalidCubeError)
+    if z.shape != (3,):
+        raise InvalidCubeError(f"{what} must be 3 finite values, got {np.asarray(config).tolist()}")
+    return z
+
+
 def check_weights(weights):
     """Box shape weights as a float array (3,) (None: the cube, (1, 1, 1)); InvalidCubeError unless
     finite, > 0 and within a ratio of MAX_WEIGHT_RATIO of each other."""

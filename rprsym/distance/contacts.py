@@ -18,7 +18,7 @@ from ..core.checks import vector
 from ..core.errors import InvalidCubeError
 from ..model.robot import Robot
 from . import index, kkt, kkt_newton
-from .chebyshev import ACTIVE_TOL, check_center, check_weights, chebyshev, contact_kind
+from .chebyshev import check_center, check_config, check_weights, chebyshev, contact_kind
 
 SEED_SEPARATION = 1 / 20  # seeds of the exact distance are this far apart (fraction of L)
 SEED_WINDOW = 2  # seeds lie within the index's upper bound + this many index spacings
@@ -87,7 +87,7 @@ def local_contact(robot, center, config, weights=None, newton=None):
     """
     robot = Robot.of(robot)
     center, weights = check_center(center, robot), check_weights(weights)
-    config = vector(config, "seed configuration (rho1, theta1, alpha)", InvalidCubeError)
+    config = check_config(config, "seed configuration (rho1, theta1, alpha)")
     if kkt_newton.enabled() if newton is None else newton:
         contact = _newton_contact(robot, center, weights, config)
         if contact is not None:

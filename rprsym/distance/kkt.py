@@ -20,7 +20,7 @@ import numpy as np
 from ..core import jit
 from ..model import compiled_scalars as cs
 from ..model.robot import Robot
-from .chebyshev import ACTIVE_TOL
+from .chebyshev import ACTIVE_TOL, check_center, check_config, check_weights
 
 HERE = pathlib.Path(__file__).resolve()
 SOURCES = cs.SOURCES + (HERE, HERE.parent / "chebyshev.py")  # compiled into `_point` (ACTIVE_TOL: a constant there)
@@ -120,10 +120,10 @@ def kkt_point(robot, center, weights, cfg):
     (5.420281, [0, 1, 2], [-1.0, 1.0, 1.0], 1.0, True)
     """
     robot = Robot.of(robot)
+    center, weights, cfg = check_center(center, robot), check_weights(weights), check_config(cfg)
     L = float(robot.length_scale)
     g = cs.geometry(robot)
     G = np.ascontiguousarray(robot.kernels.geometry_jacobian(), dtype=float)
-    q, t, active, signs, lam, mu, regular, geometry = _point(np.asarray(cfg, dtype=float), np.asarray(center, dtype=float),
-                                                             np.asarray(weights, dtype=float), g, L, G)
+    q, t, active, signs, lam, mu, regular, geometry = _point(cfg, center, weights, g, L, G)
     return q, float(t), active, signs, lam, float(mu), bool(regular), geometry  # the same types without numba
 

@@ -36,6 +36,7 @@ from ..core import jit
 from ..core.errors import InvalidValueError, MissingExtraError
 from ..model import compiled_scalars as cs
 from ..model.robot import Robot
+from .chebyshev import check_center, check_config, check_weights
 
 SOURCES = cs.SOURCES + (pathlib.Path(__file__).resolve(),)  # compiled into `_contact`
 ENVIRONMENT = "RPRSYM_CONTACTS"
@@ -56,7 +57,7 @@ MIN_MULTIPLIER = 0.1
 MAX_TRAVEL = 0.2
 FLIPS = (0, 1, 2)  # the attempts' numbers of flipped signs (see _contact)
 # newton_contact's outcomes
-FOUND, DIVERGED, SINGULAR, NOT_MINIMUM, CHANGES, FAR = 0, 1, 2, 3, 4, 5
+FOUND, DIVERGED, NOT_MINIMUM, CHANGES, FAR = 0, 1, 2, 3, 4
 
 compiled = jit.njit(SOURCES)
 
@@ -390,11 +391,12 @@ def newton_contact(robot, center, weights, config):
     [29.766, 30.234, 39.766]
     """
     robot = Robot.of(robot)
+    center, weights = check_center(center, robot), check_weights(weights)
+    config = check_config(config, "seed configuration (rho1, theta1, alpha)")
     L = float(robot.length_scale)
     g = cs.geometry(robot)
-    c = np.asarray(center, dtype=float) / L
+    c = center / L
     units = np.array([L, 1.0, 1.0])
-    config = np.asarray(config, dtype=float)
     scale = float(np.linalg.norm(robot.kernels.slice_function_gradient(*config) * units)) or 1.0
     u0 = np.array([config[0] / L, config[1], config[2]])
     outcome, u, _ = _contact(u0, c, np.asarray(weights, dtype=float), g, L, scale)

@@ -32,11 +32,6 @@ slice_function_geometry_gradient = compiled(kernels.slice_function_geometry_grad
 slice_leg_lengths_geometry_jacobian = compiled(kernels.slice_leg_lengths_geometry_jacobian_scalar)
 
 
-def available():
-    """True when numba is installed: these functions run compiled."""
-    return jit.available()
-
-
 def geometry(robot):
     """The kernels' geometry of a Robot as the float array (6,) these functions take."""
     return np.array(list(robot.manipulator.kernel_geometry.values()), dtype=float)
