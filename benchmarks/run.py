@@ -194,6 +194,10 @@ def slice_benchmark(n_grid=1200):
             k = max(1, int(np.hypot(*(c - a)) / 1e-3))
             curve.append(a + np.linspace(0, 1, k, endpoint=False)[:, None] * (c - a))
     brute_error = float(cKDTree(brute()).query(np.concatenate(curve))[0].max())
+    # the index's tracing: the unproved sweep with its cusps, against trace_branches (none), same levels
+    levels = [float(r) for r in np.linspace(8.0, 30.0, 32)]
+    t_swept = best_of(lambda: [trace_slice(Robot(m), r, prove=False) for r in levels], repeat=3)
+    t_branches = best_of(lambda: [tracer.trace_branches(Robot(m), r) for r in levels], repeat=3)
     tolerance = tracer.CHORD_RTOL * Robot(m).length_scale
     scale = brute_error / tolerance
     return {
@@ -205,6 +209,9 @@ def slice_benchmark(n_grid=1200):
         "tracer_distance_bound": tolerance,
         "brute_s_at_tracer_accuracy": t_brute * scale**2,
         "speedup_at_equal_accuracy": t_brute * scale**2 / t_trace,
+        "unproved_sweep_per_slice_s": t_swept / len(levels),
+        "branches_only_per_slice_s": t_branches / len(levels),
+        "branches_only_over_sweep": t_branches / t_swept,
     }
 
 

@@ -20,7 +20,7 @@ from rprsym.singular.regions import mode_regions
 from rprsym.singular.sampling import grid_sample
 from rprsym.singular.tracer import slice_residuals, trace_slice
 
-from conftest import PAPER_ROBOT, any_proportions
+from conftest import PAPER_ROBOT, any_proportions, scaled
 
 
 @pytest.fixture(scope="module")
@@ -102,6 +102,23 @@ def test_paper_slice_is_complete(paper_slice):
 def test_random_slices_are_complete(m, fraction):
     rho1 = fraction * m.scale
     assert_complete(m, rho1, trace_slice(m, rho1))
+
+
+@settings(max_examples=6, deadline=None)
+@given(any_proportions(), st.floats(0.1, 1.5), st.sampled_from([1e-3, 1.0, 1e3]))
+def test_trace_branches_are_the_sweeps_branches(m, fraction, unit):
+    """trace_branches (the index's and the sampled surface's tracing, without cusps) gives the
+    unproved sweep's branches to the bit, whether it runs first or after trace_slice(prove=False)."""
+    m = scaled(m, unit)
+    rho1 = fraction * m.scale
+    first = tracer.trace_branches(Robot(m), rho1)
+    robot = Robot(m)
+    swept = trace_slice(robot, rho1, prove=False)
+    assert len(first) == len(swept.branches)
+    for a, b in zip(first, swept.branches):
+        assert np.array_equal(a.configs, b.configs) and np.array_equal(a.points, b.points)
+    assert tracer.trace_branches(robot, rho1) is swept.branches  # the kept slice's, not traced again
+    assert not first or not first[0].configs.flags.writeable
 
 
 def test_a_platform_much_larger_than_the_base():

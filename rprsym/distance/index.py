@@ -1,7 +1,7 @@
 """The surface index: verified singular points of the joint space in k-d trees (Chebyshev norm).
 
 The singularity surface Sigma (the joint vectors with a singular assembly mode) is sampled by
-traced slices every `spacing` in rho1 (rprsym.singular.tracer.trace_slice, not proved complete:
+traced slices every `spacing` in rho1 (rprsym.singular.tracer.trace_branches, not proved complete:
 the index traces hundreds of slices, and its bounds need no completeness, only verified points;
 a branch the sweep misses only costs seeds), their curves resampled every
 `spacing` in (rho2, rho3) and projected back onto S = 0 (Robot.project).  A point is *verified*
@@ -32,7 +32,7 @@ from scipy.spatial import cKDTree
 from ..core import threads
 from ..core.bounds import chebyshev_upper, interval, up, upper
 from ..model.robot import Robot
-from ..singular.tracer import trace_slice
+from ..singular.tracer import trace_branches
 
 SPACING = 1 / 64  # slice spacing and point spacing along the curves, a fraction of L
 SPACING_RANGE = (1 / 256, 1 / 4)  # the spacings supported: a tile's cost grows as the inverse square
@@ -69,17 +69,17 @@ def slacks(robot, k, spacing, j):
     return np.array([robot.cached("index slack", (k, spacing, i), None, limit=SLACK_CACHE) for i in j])
 
 
-def _resampled(robot, s, spacing):
-    """Configs (m, 3) along the branches of a traced slice, every `spacing` of arc in (rho2, rho3), on S = 0."""
+def _resampled(robot, rho1, branches, spacing):
+    """Configs (m, 3) along the traced branches of the slice rho1, every `spacing` of arc in (rho2, rho3), on S = 0."""
     out = []
-    for b in s.branches:
+    for b in branches:
         p = np.vstack([b.points, b.points[:1]])
         c = np.vstack([b.configs, b.configs[:1]])
         arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))])
         t = np.arange(0.0, arc[-1], spacing)
         theta, alpha = np.interp(t, arc, c[:, 0]), np.interp(t, arc, c[:, 1])
-        theta, alpha = robot.project(s.rho1, theta, alpha)
-        out.append(np.column_stack([np.full(len(t), s.rho1), theta, alpha]))
+        theta, alpha = robot.project(rho1, theta, alpha)
+        out.append(np.column_stack([np.full(len(t), rho1), theta, alpha]))
     return np.concatenate(out) if out else np.zeros((0, 3))
 
 
@@ -158,7 +158,7 @@ def witness_upper(robot, configs, centers, weights=None):
 
 def _tile(robot, k, spacing):
     levels = spacing * np.arange(k * TILE + 1, (k + 1) * TILE + 1)
-    configs = np.concatenate([_resampled(robot, trace_slice(robot, float(r), prove=False), spacing) for r in levels])
+    configs = np.concatenate([_resampled(robot, float(r), trace_branches(robot, float(r)), spacing) for r in levels])
     points = robot.joints_of(configs)
     tree = cKDTree(points) if len(points) else None
     return Tile((float(k * TILE * spacing), float((k + 1) * TILE * spacing)), points, configs, tree)

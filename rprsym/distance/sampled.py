@@ -11,7 +11,7 @@ import numpy as np
 
 from ..core.errors import InvalidCubeError
 from ..model.robot import Robot
-from ..singular.tracer import trace_slice
+from ..singular.tracer import trace_branches
 from .chebyshev import check_center, check_weights, chebyshev, record
 
 RESOLUTION = 1 / 40  # default sampled-surface spacing, a fraction of L (0.521 for the paper's robot)
@@ -23,7 +23,7 @@ def slice_samples(robot, k, resolution):
     """Points (n, 3) and configs (n, 3) of the traced slice rho1 = k x resolution, resampled every `resolution`."""
     rho1 = k * resolution
     pts, cfg = [], []
-    for b in trace_slice(robot, rho1, prove=False).branches:
+    for b in trace_branches(robot, rho1):
         p = np.vstack([b.points, b.points[:1]])
         c = np.vstack([b.configs, b.configs[:1]])
         arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))])

@@ -270,8 +270,8 @@ def trace_slice(robot, rho1, prove=True):
         Prove the slice complete (and trace again where the proof names what the sweep missed).
         False returns the sweep's slice unproved (its status "undecided"), even where a proved one
         is kept (its branches hold more vertices: what a caller gets must not depend on what ran
-        before in the process): for the surface index and the sampled surface, whose points are
-        verified or bounded one by one, and which trace hundreds of slices.
+        before in the process).  The surface index and the sampled surface take only its branches
+        (`trace_branches`, which skips the cusps).
 
     Returns
     -------
@@ -295,6 +295,38 @@ def trace_slice(robot, rho1, prove=True):
     if prove:
         return robot.cached("slice", rho1, lambda: complete(robot, rho1))
     return robot.cached("traced slice", rho1, lambda: traced(robot, rho1))
+
+
+def trace_branches(robot, rho1):
+    """The branches of the slice rho1 = const as the sweep traces them, unproved and without cusps.
+
+    The branches of ``trace_slice(robot, rho1, prove=False)``, the very same numbers (the cusps are
+    found on the curves, they do not move them), without locating and proving the cusps: for the surface
+    index and the sampled surface, which trace hundreds of slices and read only their curves.
+
+    Parameters
+    ----------
+    robot : Robot or Manipulator
+    rho1 : float
+        Length of leg 1, > 0, length unit.
+
+    Returns
+    -------
+    tuple of Branch
+        Kept by the robot, read-only.
+
+    Examples
+    --------
+    >>> import rprsym
+    >>> from rprsym.singular.tracer import trace_branches
+    >>> len(trace_branches(rprsym.Robot.paper(), 17.0))
+    1
+    """
+    robot = Robot.of(robot)
+    rho1 = check_rho1(rho1, robot)
+    if robot.is_cached("traced slice", rho1):
+        return trace_slice(robot, rho1, prove=False).branches
+    return robot.cached("traced branches", rho1, lambda: traced(robot, rho1, cusps=False).branches)
 
 
 def complete(robot, rho1):
@@ -326,8 +358,9 @@ def merged(ranges):
     return out
 
 
-def traced(robot, rho1, extra=()):
-    """The Slice of rho1 traced afresh, not yet proved complete; `extra`: more theta1 samples."""
+def traced(robot, rho1, extra=(), cusps=True):
+    """The Slice of rho1 traced afresh, not yet proved complete; `extra`: more theta1 samples;
+    `cusps` False: none sought (the Slice's cusps empty)."""
     f = SliceFunction(robot, rho1)
     theta = np.linspace(-np.pi, np.pi, SAMPLES, endpoint=False)
     extra = np.concatenate([critical_thetas(f, theta), wrap(np.asarray(extra, dtype=float))])
@@ -351,12 +384,12 @@ def traced(robot, rho1, extra=()):
     tracks = [interval_tracks(t, roots[i:i + len(t)], int(c)) for t, i, c in zip(samples, starts, interval_counts)]
     tracks, link, fold_vertex = join_tracks(tracks, folds, intervals)
     curves = [refine(f, c) for c in walk(tracks, link, fold_vertex)]
-    branches, cusps = [], []
+    branches, found = [], []
     for c in curves:
-        for t, a in find_cusps(f, c):
-            cusps.append(cusp_record(f, t, a))
+        for t, a in find_cusps(f, c) if cusps else ():
+            found.append(cusp_record(f, t, a))
         branches.append(Branch(c, f.image(c[:, 0], c[:, 1])))
-    return Slice(robot.manipulator, rho1, tuple(branches), tuple(cusps), turning)
+    return Slice(robot.manipulator, rho1, tuple(branches), tuple(found), turning)
 
 
 def slice_residuals(slice_):
