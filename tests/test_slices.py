@@ -206,10 +206,11 @@ def test_tracer_benchmark_geometry_has_turning_points(paper_slice):
     assert np.max(np.abs(s)) / scale <= 1e-10 and np.max(np.abs(sa)) / scale <= 1e-8
 
 
-@pytest.mark.parametrize("rho1", [0.0, -3.0, float("nan"), float("inf")])
-def test_bad_rho1_is_rejected(rho1):
+@pytest.mark.parametrize("trace", [trace_slice, tracer.trace_branches])
+@pytest.mark.parametrize("rho1", [0.0, -3.0, float("nan"), float("inf"), "17", 1e9])
+def test_bad_rho1_is_rejected(trace, rho1):
     with pytest.raises(InvalidSliceError, match="rho1"):
-        trace_slice(Manipulator.paper(), rho1)
+        trace(Manipulator.paper(), rho1)
 
 
 @pytest.mark.slow

@@ -15,13 +15,11 @@ SOURCES and rprsym.core.jit (which sets the compile options).  numba is imported
 """
 
 import functools
-import os
 import pathlib
 
 import numpy as np
 
 from . import interval_ops, intervals, jit
-from .errors import InvalidValueError, MissingExtraError
 
 HERE = pathlib.Path(__file__).resolve().parent
 # every source compiled into the functions here (numba's cache is keyed by all of them: rprsym.core.jit)
@@ -33,12 +31,7 @@ def enabled():
     """True where the compiled arithmetic is used, by the environment variable RPRSYM_INTERVALS: unset
     or empty, where numba is installed; "numba", always (MissingExtraError without it); "numpy", never
     (the NumPy arrays; the results are the same).  InvalidValueError for any other value."""
-    choice = os.environ.get(ENVIRONMENT, "").strip().lower()
-    if choice not in ("", "numba", "numpy"):
-        raise InvalidValueError(f"{ENVIRONMENT} = {os.environ[ENVIRONMENT]!r} must be numba, numpy or empty")
-    if choice == "numba" and not jit.available():
-        raise MissingExtraError(f"{ENVIRONMENT} = numba needs numba: pip install 'rprsym[fast]'")
-    return choice != "numpy" and jit.available()
+    return jit.chosen(ENVIRONMENT, "numba", "numpy")
 
 
 def _sin_cos_loop(lo, hi, out):

@@ -21,6 +21,8 @@ import tempfile
 import threading
 import types
 
+from .errors import InvalidValueError, MissingExtraError
+
 
 # this file: it sets the compile options (numba's own cache key holds none of them), so it keys every cache
 OPTIONS_SOURCE = pathlib.Path(__file__).resolve()
@@ -31,6 +33,18 @@ _CACHE_DIR_LOCK = threading.Lock()
 def available():
     """True when numba is installed (``pip install 'rprsym[fast]'``); nothing is imported."""
     return importlib.util.find_spec("numba") is not None
+
+
+def chosen(variable, compiled, plain):
+    """True where the compiled path is taken, by the environment variable `variable`: unset or empty,
+    where numba is installed; the value `compiled`, always (MissingExtraError without numba); the value
+    `plain`, never.  InvalidValueError for any other value (a typo must not choose silently)."""
+    choice = os.environ.get(variable, "").strip().lower()
+    if choice not in ("", compiled, plain):
+        raise InvalidValueError(f"{variable} = {os.environ[variable]!r} must be {compiled}, {plain} or empty")
+    if choice == compiled and not available():
+        raise MissingExtraError(f"{variable} = {compiled} needs numba: pip install 'rprsym[fast]'")
+    return choice != plain and available()
 
 
 @functools.cache

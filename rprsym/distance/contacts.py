@@ -88,7 +88,9 @@ def local_contact(robot, center, config, weights=None, newton=None):
     robot = Robot.of(robot)
     center, weights = check_center(center, robot), check_weights(weights)
     config = check_config(config, "seed configuration (rho1, theta1, alpha)")
-    if kkt_newton.enabled() if newton is None else newton:
+    if newton is None:
+        newton = kkt_newton.enabled()
+    if newton:
         contact = _newton_contact(robot, center, weights, config)
         if contact is not None:
             return contact
@@ -291,10 +293,11 @@ def nearby_contacts(robot, center, *, weights=None, spacing=None, known=()):
         if any(np.max(np.abs(robot.joints_of(seed) - q)) <= separation for q in witnesses):
             continue
         refined.append(local_contact(robot, c, seed, w))
+    on_surface = np.zeros(0, dtype=bool)
     if refined:  # the residuals all at once: slice_scale's cost is mostly per call
         z = np.array([k.config for k in refined])
         on_surface = np.abs(robot.kernels.slice_function(*z.T)) <= 1e-9 * robot.slice_scale(z[:, 0])
-    for contact, landed in zip(refined, on_surface if refined else ()):
+    for contact, landed in zip(refined, on_surface):
         if landed and not any(same_contact(contact, f, robot.length_scale) for f in found):
             found.append(contact)
     return sorted(found or [contact_at(robot, c, w, config[0])], key=lambda k: k.distance)

@@ -33,7 +33,6 @@ import pathlib
 import numpy as np
 
 from ..core import jit
-from ..core.errors import InvalidValueError, MissingExtraError
 from ..model import compiled_scalars as cs
 from ..model.robot import Robot
 from .chebyshev import check_center, check_config, check_weights
@@ -87,12 +86,7 @@ def enabled():
     without numba); "slsqp", never (SLSQP alone, as without numba).  InvalidValueError for any other
     value.  Where both reach the same contact it agrees to ~1e-13 L, not to the last float: a result
     built on many contacts may differ in its last printed digit."""
-    choice = os.environ.get(ENVIRONMENT, "").strip().lower()
-    if choice not in ("", "newton", "slsqp"):
-        raise InvalidValueError(f"{ENVIRONMENT} = {os.environ[ENVIRONMENT]!r} must be newton, slsqp or empty")
-    if choice == "newton" and not jit.available():
-        raise MissingExtraError(f"{ENVIRONMENT} = newton needs numba: pip install 'rprsym[fast]'")
-    return choice != "slsqp" and jit.available()
+    return jit.chosen(ENVIRONMENT, "newton", "slsqp")
 
 
 @compiled
